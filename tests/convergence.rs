@@ -54,3 +54,48 @@ fn a_target_grows_the_basis_until_met() {
     let bad = paper_plate(8, 4, None).with_value("modes.target", "{ relative_error = -1.0 }").unwrap();
     assert!(bad.validate().is_err());
 }
+
+#[test]
+fn the_built_in_case_runs_converged_on_phase_aligned_levels() {
+    // 48 x 16 -> 40 is four units of the patch edges' periods (6, 4): the
+    // levels 12x4, 24x8, 36x12, 48x16 keep the edges' sine phase.
+    let c = aeroplate::Config::default();
+    let (r, conv) = critical_mach_converged(&c).unwrap();
+    assert!(conv.aligned, "{conv:?}");
+    assert_eq!(conv.periods, Some((6, 4)));
+    assert_eq!(conv.sequence.iter().map(|s| s.0).collect::<Vec<_>>(), vec![(12, 4), (24, 8), (36, 12), (48, 16)]);
+    let e = conv.extrapolation.unwrap();
+    // Issue 8: the default's estimate within 0.5 %.
+    assert!(e.error < 0.005 * e.limit, "{e:?}");
+    let p = e.order.unwrap();
+    assert!(p > 0.8 && p < 1.6, "order {p}");
+    // An independent check the fit never saw: the law L + C m^-p fitted on
+    // 12x4 ... 48x16 must predict the 84 x 28 basis (computed directly, 1.75
+    // times finer) to a tenth of that basis's own distance from L.
+    let v48 = r.critical_mach.unwrap();
+    let c_coef = (v48 - e.limit) * 48f64.powf(p);
+    let predicted = e.limit + c_coef * 84f64.powf(-p);
+    let v84 = paper_plate(84, 28, Some(40)).validate().unwrap().system().unwrap().critical_mach().unwrap();
+    let v84 = v84.critical_mach.unwrap();
+    assert!(
+        (predicted - v84).abs() < 0.1 * (v84 - e.limit).abs(),
+        "predicted {predicted}, computed {v84}, L {}",
+        e.limit
+    );
+    // ... and 84 x 28 lies between the limit (minus its error) and 48 x 16.
+    assert!(v84 < v48 && v84 > e.limit - e.error, "{v84} {e:?}");
+    // Doubling the retained modes moves the result by under 0.01 %.
+    let k = conv.retained_check.unwrap();
+    assert_eq!((k.retained, k.doubled), (40, 80));
+    assert!(conv.retained_effect().unwrap() < 1e-4, "{k:?}");
+}
+
+#[test]
+fn unaligned_levels_are_flagged_and_a_full_basis_has_no_retained_check() {
+    let (_, conv) = critical_mach_converged(&paper_plate(40, 16, Some(40))).unwrap();
+    assert!(!conv.aligned);
+    assert!(conv.retained_check.is_some());
+    let (_, conv) = critical_mach_converged(&paper_plate(12, 4, None)).unwrap();
+    assert_eq!(conv.retained_check, None);
+    assert_eq!(conv.retained_effect(), None);
+}

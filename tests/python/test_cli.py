@@ -69,6 +69,8 @@ def test_convergence_report_equals_the_cli(cli: Path, case: Path) -> None:
     assert [((s["modes"][0], s["modes"][1]), s["critical_mach"]) for s in conv["sequence"]] == c.sequence
     assert conv["extrapolated"] == c.extrapolated and conv["estimated_error"] == c.estimated_error
     assert conv["order"] == c.order and conv["relative_error_of_value"] == c.relative_error_of_value
+    assert conv["aligned"] == c.aligned and tuple(conv["periods"]) == c.periods
+    assert conv["retained_effect"] == c.retained_effect
     assert theirs["critical_mach"] == c.result.critical_mach
 
 
@@ -103,10 +105,12 @@ def test_study_equals_the_cli(cli: Path, case: Path) -> None:
     ]
     rows.sort(key=lambda r: r["index"])
     assert len(rows) == len(s)
-    for row, point, mach in zip(rows, s.points, s.critical_mach):
+    for row, point, mach, ext in zip(rows, s.points, s.critical_mach, s.extrapolated_mach):
         assert row["gpl.weight_fraction"] == point["gpl.weight_fraction"]
         assert row["gpl.pattern"] == point["gpl.pattern"]
         assert (row["critical_mach"] is None and math.isnan(mach)) or row["critical_mach"] == mach
+        theirs = (row["convergence"] or {}).get("extrapolated")
+        assert (theirs is None and math.isnan(ext)) or theirs == ext
 
 
 def test_presets_equal_the_cli(cli: Path) -> None:

@@ -18,7 +18,7 @@ def test_default_is_the_papers_section_43_case() -> None:
     d = m.to_dict()
     assert d["gpl"]["pattern"] == "X" and d["gpl"]["weight_fraction"] == 0.006
     assert d["plate"] == {"length": 0.6, "width": 0.4, "thickness": 0.006, "layers": 10}
-    assert "patch" in d and m.modes == (40, 16) and m.dof == 40
+    assert "patch" in d and m.modes == (48, 16) and m.dof == 40
 
 
 def test_with_returns_a_changed_copy(small: aeroplate.Model) -> None:
@@ -143,7 +143,18 @@ def test_feedback_raises_the_flutter_point(small: aeroplate.Model) -> None:
 
 def test_convergence_report(small: aeroplate.Model) -> None:
     c = small.critical_mach_converged()
-    assert c.result == small.critical_mach()
+    assert c.result == small.critical_mach(convergence=False)
+    # critical_mach() carries the same report by default.
+    r = small.critical_mach()
+    assert r.convergence == c and r.critical_mach == c.result.critical_mach
+    assert r.extrapolated_mach == c.extrapolated and r.estimated_error == c.estimated_error
+    assert small.critical_mach(convergence=False).convergence is None
+    # 8 x 4 is no multiple of the patch edges' periods (6, 4): plain levels, flagged.
+    assert c.periods == (6, 4) and not c.aligned
+    # 16 retained modes, checked against 32 (the full 8 x 4 basis).
+    assert c.retained_check is not None and c.retained_check[:2] == (16, 32)
+    assert c.retained_effect == pytest.approx(abs(c.retained_check[2] - c.result.critical_mach) / c.result.critical_mach)
+    assert small.with_(**{"modes.retained": 32}).critical_mach().convergence.retained_check is None  # type: ignore[union-attr]
     assert c.sequence[-1] == ((8, 4), c.result.critical_mach)
     assert [lv[0] for lv in c.sequence] == sorted(lv[0] for lv in c.sequence) and len(c.sequence) >= 3
     if c.extrapolated is not None:

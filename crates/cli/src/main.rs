@@ -92,6 +92,10 @@ enum Command {
         /// Plot the first varied key against Ma_c (or f1) into FILE.svg or FILE.png.
         #[arg(long, value_name = "FILE")]
         plot: Option<PathBuf>,
+        /// Skip each point's convergence report (one search per point on the
+        /// basis as given, about 4 times faster).
+        #[arg(long)]
+        no_convergence: bool,
     },
     /// Aeroelastic time response at a fixed Mach number (exact propagator):
     /// w at probe points and the control voltage.
@@ -205,7 +209,7 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
             }
             output::write_all(case.output.as_deref(), &sweep::render(&d, case.format, *branches))
         }
-        Command::Study { case, vary, compute, threads, plot } => {
+        Command::Study { case, vary, compute, threads, plot, no_convergence } => {
             if let Some(p) = plot {
                 plot::check_path(p)?;
             }
@@ -216,7 +220,7 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
                 ComputeArg::Frequencies => Compute::Frequencies,
                 ComputeArg::Both => Compute::Both,
             };
-            let study = Study::new(base, axes, compute, *threads)?;
+            let study = Study::new(base, axes, compute, *threads)?.with_convergence(!no_convergence);
             let out = output::Stream::open(case.output.as_deref())?;
             let points = study::run(&study, case.format, out)?;
             if let Some(p) = plot {

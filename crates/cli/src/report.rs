@@ -54,7 +54,7 @@ pub fn frequencies(sys: &AeroelasticSystem, format: Format) -> String {
 }
 
 /// The convergence report as JSON (null without one).
-fn convergence_json(conv: Option<&FlutterConvergence>) -> serde_json::Value {
+pub fn convergence_json(conv: Option<&FlutterConvergence>) -> serde_json::Value {
     let Some(c) = conv else { return serde_json::Value::Null };
     let seq: Vec<_> = c.sequence.iter().map(|((x, y), v)| json!({"modes": [x, y], "critical_mach": v})).collect();
     let e = c.extrapolation;
@@ -65,6 +65,12 @@ fn convergence_json(conv: Option<&FlutterConvergence>) -> serde_json::Value {
         "estimated_error": e.map(|e| e.error),
         "order": e.and_then(|e| e.order),
         "relative_error_of_value": c.relative_error_of_value(),
+        "periods": c.periods.map(|(px, py)| [px, py]),
+        "aligned": c.aligned,
+        "retained_check": c.retained_check.map(|k| json!({
+            "retained": k.retained, "doubled": k.doubled, "critical_mach": k.critical_mach,
+        })),
+        "retained_effect": c.retained_effect(),
     })
 }
 
@@ -91,7 +97,7 @@ pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergenc
             let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
             let pair = |i: usize| r.coalescing_modes.map(|m| format!("{},{}", m[i].0, m[i].1)).unwrap_or_default();
             format!(
-                "status,critical_mach,flutter_frequency_hz,critical_lambda,mode_a_p,mode_a_q,mode_b_p,mode_b_q,modes_x,modes_y,eigen_solves,extrapolated_mach,estimated_error,order\n{},{},{},{},{},{},{},{},{},{},{},{}\n",
+                "status,critical_mach,flutter_frequency_hz,critical_lambda,mode_a_p,mode_a_q,mode_b_p,mode_b_q,modes_x,modes_y,eigen_solves,extrapolated_mach,estimated_error,order,aligned,retained_effect\n{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
                 r.status.as_str(),
                 opt(r.critical_mach),
                 opt(r.flutter_frequency_hz),
@@ -104,6 +110,8 @@ pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergenc
                 opt(ext.map(|e| e.limit)),
                 opt(ext.map(|e| e.error)),
                 opt(ext.and_then(|e| e.order)),
+                conv.map(|c| c.aligned.to_string()).unwrap_or_default(),
+                opt(conv.and_then(|c| c.retained_effect())),
             )
         }
         Format::Table => {
@@ -138,6 +146,25 @@ pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergenc
                                 e.limit,
                                 e.error,
                                 100.0 * c.relative_error_of_value().unwrap_or(0.0)
+                            );
+                        }
+                        if !c.aligned {
+                            let why = match c.periods {
+                                Some((px, py)) => format!(
+                                    "the levels are not multiples of the patch edges' periods ({px} x {py} modes), so the sequence can oscillate about its trend; a basis of whole multiples of them is smoother"
+                                ),
+                                None => "the patch edges sit at no simple fraction of the plate, so the levels cannot keep their sine phase and the sequence can oscillate about its trend".into(),
+                            };
+                            let _ = writeln!(out, "note                   {why}");
+                        }
+                        if let Some(k) = c.retained_check {
+                            let _ = writeln!(
+                                out,
+                                "retained modes         {} (with {}: {:.6}, {:.4} % change)",
+                                k.retained,
+                                k.doubled,
+                                k.critical_mach,
+                                100.0 * c.retained_effect().unwrap_or(0.0)
                             );
                         }
                     }

@@ -4,9 +4,10 @@
 //! (`data/*.csv`, compiled in), with the basis used and a convergence
 //! column: the same result with a larger basis.
 //!
-//! Bases ([`Plan::full`]): with the patch, 20 x 8 sine modes reduced to
+//! Bases ([`Plan::full`]): with the patch, 24 x 8 sine modes reduced to
 //! their lowest 24 structural modes (`modes.retained`), checked against
-//! 40 x 16 reduced to 40 (the built-in default); without it (Table 1,
+//! 48 x 16 reduced to 40 (the built-in default, whose convergence levels
+//! keep the patch edges' phase); without it (Table 1,
 //! Figs. 3 and 4) the sine modes are the structural modes, 6 x 6 and 10 x 3,
 //! checked against 10 x 10 and 20 x 6. The time responses (Figs. 6, 7, 9,
 //! 10, 12, 13, 15) are taken at the presets' fractions of the computed
@@ -53,7 +54,7 @@ impl Plan {
         Plan {
             table1: ((6, 6, None), (10, 10, None)),
             plain: ((10, 3, None), (20, 6, None)),
-            patch: ((20, 8, Some(24)), (40, 16, Some(40))),
+            patch: ((24, 8, Some(24)), (48, 16, Some(40))),
             step: 0.05,
             quick: false,
             sets: Vec::new(),

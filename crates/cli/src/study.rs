@@ -20,6 +20,13 @@ use std::sync::Mutex;
 /// How many of the lowest natural frequencies a row reports.
 pub const FREQUENCIES: usize = 6;
 
+/// The convergence columns of a critical-Mach study (CSV and table): the
+/// basis used, Ma_c at the next smaller level, the extrapolated Ma_c, its
+/// estimated error, the fitted order and whether the levels kept the patch
+/// edges' phase.
+pub const CONVERGENCE_COLUMNS: [&str; 7] =
+    ["modes_x", "modes_y", "previous_mach", "extrapolated_mach", "estimated_error", "order", "aligned"];
+
 /// A value of an axis as text (strings bare, numbers as TOML writes them).
 pub fn value_text(v: &toml::Value) -> String {
     match v {
@@ -39,6 +46,9 @@ pub fn header(study: &Study, format: Format) -> String {
     cols.push("status".into());
     if study.compute.flutter() {
         cols.extend(["critical_mach".into(), "flutter_frequency_hz".into()]);
+        if study.convergence {
+            cols.extend(CONVERGENCE_COLUMNS.iter().map(|c| c.to_string()));
+        }
     }
     if study.compute.frequencies() {
         cols.extend((1..=FREQUENCIES).map(|i| format!("f{i}_hz")));
@@ -64,6 +74,7 @@ pub fn row(study: &Study, p: &StudyPoint, format: Format) -> String {
     let ok = p.outcome.as_ref().ok();
     let flutter = ok.and_then(|r| r.flutter.as_ref());
     let freqs = ok.and_then(|r| r.frequencies.as_ref());
+    let conv = ok.and_then(|r| r.convergence.as_ref());
     let error = p.outcome.as_ref().err().map(|e| e.to_string());
     if format == Format::Json {
         let mut obj = serde_json::Map::new();
@@ -75,6 +86,10 @@ pub fn row(study: &Study, p: &StudyPoint, format: Format) -> String {
         if study.compute.flutter() {
             obj.insert("critical_mach".into(), json!(flutter.and_then(|f| f.critical_mach)));
             obj.insert("flutter_frequency_hz".into(), json!(flutter.and_then(|f| f.flutter_frequency_hz)));
+            if study.convergence {
+                obj.insert("basis".into(), json!(flutter.map(|f| [f.modes.0, f.modes.1])));
+                obj.insert("convergence".into(), crate::report::convergence_json(conv));
+            }
         }
         if study.compute.frequencies() {
             let list: Vec<_> = freqs
@@ -99,6 +114,16 @@ pub fn row(study: &Study, p: &StudyPoint, format: Format) -> String {
     if study.compute.flutter() {
         cols.push(opt(flutter.and_then(|f| f.critical_mach)));
         cols.push(opt(flutter.and_then(|f| f.flutter_frequency_hz)));
+        if study.convergence {
+            let ext = conv.and_then(|c| c.extrapolation);
+            cols.push(flutter.map(|f| f.modes.0.to_string()).unwrap_or_default());
+            cols.push(flutter.map(|f| f.modes.1.to_string()).unwrap_or_default());
+            cols.push(opt(conv.and_then(|c| c.previous()).map(|p| p.1)));
+            cols.push(opt(ext.map(|e| e.limit)));
+            cols.push(opt(ext.map(|e| e.error)));
+            cols.push(opt(ext.and_then(|e| e.order)));
+            cols.push(conv.map(|c| c.aligned.to_string()).unwrap_or_default());
+        }
     }
     if study.compute.frequencies() {
         for i in 0..FREQUENCIES {

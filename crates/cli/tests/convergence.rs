@@ -35,3 +35,53 @@ fn flutter_json_carries_the_convergence_report() {
     assert!(j2["convergence"].is_null());
     assert_eq!(j2["critical_mach"], j["critical_mach"]);
 }
+
+#[test]
+fn flutter_json_reports_alignment_and_the_retained_check() {
+    // The built-in case: aligned levels, 40 retained modes checked against 80.
+    let out = Command::cargo_bin("aeroplate").unwrap().args(["flutter", "--format", "json"]).assert().success();
+    let j: Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
+    let c = &j["convergence"];
+    let (_, conv) = critical_mach_converged(&aeroplate::Config::default()).unwrap();
+    assert_eq!(c["aligned"], Value::Bool(true));
+    assert_eq!(c["periods"], serde_json::json!([6, 4]));
+    let k = conv.retained_check.unwrap();
+    assert_eq!(c["retained_check"]["doubled"].as_u64(), Some(k.doubled as u64));
+    assert_eq!(c["retained_check"]["critical_mach"].as_f64(), Some(k.critical_mach));
+    assert_eq!(c["retained_effect"].as_f64(), conv.retained_effect());
+    // The extrapolated value's estimated error meets issue 8's 0.5 %.
+    assert!(c["estimated_error"].as_f64().unwrap() < 0.005 * c["extrapolated"].as_f64().unwrap());
+}
+
+#[test]
+fn study_rows_carry_the_convergence_columns() {
+    let args = ["study", "--set", "modes.x=12", "--set", "modes.y=4", "--vary", "gpl.pattern=X,O", "--format", "csv"];
+    let out = Command::cargo_bin("aeroplate").unwrap().args(args).assert().success().get_output().stdout.clone();
+    let text = String::from_utf8(out).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap_or_else(|| panic!("no column {name}"));
+    for line in lines {
+        let f: Vec<&str> = line.split(',').collect();
+        let cfg = aeroplate::Config::default()
+            .with_value("modes.x", "12")
+            .unwrap()
+            .with_value("modes.y", "4")
+            .unwrap()
+            .with_value("gpl.pattern", f[col("gpl.pattern")])
+            .unwrap();
+        let (r, conv) = critical_mach_converged(&cfg).unwrap();
+        let e = conv.extrapolation.unwrap();
+        assert_eq!(f[col("critical_mach")].parse::<f64>().unwrap(), r.critical_mach.unwrap());
+        assert_eq!(f[col("extrapolated_mach")].parse::<f64>().unwrap(), e.limit);
+        assert_eq!(f[col("estimated_error")].parse::<f64>().unwrap(), e.error);
+        assert_eq!(f[col("previous_mach")].parse::<f64>().unwrap(), conv.previous().unwrap().1);
+        assert_eq!((f[col("modes_x")], f[col("modes_y")]), ("12", "4"));
+    }
+    // --no-convergence: the plain columns only.
+    let mut a = args.to_vec();
+    a.push("--no-convergence");
+    let out = Command::cargo_bin("aeroplate").unwrap().args(&a).assert().success().get_output().stdout.clone();
+    let head = String::from_utf8(out).unwrap().lines().next().unwrap().to_string();
+    assert_eq!(head, "index,gpl.pattern,status,critical_mach,flutter_frequency_hz,error");
+}

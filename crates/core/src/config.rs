@@ -262,14 +262,16 @@ impl Default for AnalysisConfig {
     }
 }
 
-/// Sine basis and retained structural modes of the built-in case: 40 x 16
-/// sine modes reduced to their lowest 40 structural modes. On the built-in
-/// case this gives Ma_c = 8.0161, within 0.5 % of a 60 x 24 basis (7.9797)
-/// and 0.007 % of the unreduced 40 x 16 model (8.0167); the extrapolation
-/// of 10 x 4 ... 40 x 16 is 7.867 +- 0.062 (so about 1.9 % high, which
-/// `aeroplate flutter` reports). Without the reduction, 8 x 4 modes give
-/// 8.557 (8.8 % high).
-pub const DEFAULT_MODES: (usize, usize, Option<usize>) = (40, 16, Some(40));
+/// Sine basis and retained structural modes of the built-in case: 48 x 16
+/// sine modes reduced to their lowest 40 structural modes. 48 x 16 is four
+/// whole units of the patch edges' phase periods (6, 4)
+/// ([`crate::alignment`]), so its convergence levels 12 x 4 ... 48 x 16
+/// form a smooth sequence: Ma_c = 8.0066, extrapolated 7.912 +- 0.015
+/// (0.19 %, fitted order 1.14; 72 x 24 extrapolates to 7.910 +- 0.008);
+/// doubling the retained modes moves it by 0.0012 %, and the unreduced
+/// 48 x 16 model gives 8.0071. Without the reduction, 8 x 4 modes give
+/// 8.557 (8.2 % above the extrapolated value).
+pub const DEFAULT_MODES: (usize, usize, Option<usize>) = (48, 16, Some(40));
 
 /// Upper bound on x * y sine modes (the state matrix is 2N x 2N, dense).
 pub const MAX_MODES: usize = 2500;

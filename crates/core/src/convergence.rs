@@ -107,6 +107,28 @@ pub struct FlutterConvergence {
     pub sequence: Vec<((usize, usize), f64)>,
     /// The extrapolation, when the sequence allows one.
     pub extrapolation: Option<Extrapolation>,
+    /// The (x, y) periods of the basis in the patch edges' sine phase
+    /// ([`crate::alignment`]), when the edges have them.
+    pub periods: Option<(usize, usize)>,
+    /// Whether every level is a multiple of those periods (a smooth
+    /// sequence); when not, the levels can oscillate about their trend.
+    pub aligned: bool,
+    /// The truncation effect of `modes.retained` on the requested basis:
+    /// the retained count used, the doubled count, and Ma_c with the
+    /// doubled count (`None` without a reduction, or when doubling reaches
+    /// the full basis and the full model flutters nowhere).
+    pub retained_check: Option<RetainedCheck>,
+}
+
+/// Ma_c of the requested basis with twice the retained structural modes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RetainedCheck {
+    /// Structural modes retained in the result.
+    pub retained: usize,
+    /// The doubled count (at most the full basis).
+    pub doubled: usize,
+    /// Ma_c with `doubled` modes.
+    pub critical_mach: f64,
 }
 
 impl FlutterConvergence {
@@ -120,6 +142,12 @@ impl FlutterConvergence {
         let (_, v) = *self.sequence.last()?;
         self.extrapolation.map(|e| (v - e.limit).abs() / e.limit.abs())
     }
+    /// Relative change of Ma_c when the retained modes are doubled,
+    /// |Ma(2k) - Ma(k)| / Ma(k).
+    pub fn retained_effect(&self) -> Option<f64> {
+        let (_, v) = *self.sequence.last()?;
+        self.retained_check.map(|c| (c.critical_mach - v).abs() / v.abs())
+    }
 }
 
 fn gcd(a: usize, b: usize) -> usize {
@@ -130,11 +158,46 @@ fn gcd(a: usize, b: usize) -> usize {
     }
 }
 
-/// The basis levels for a requested (x, y): multiples k (x/g, y/g) of the
-/// reduced ratio (g = gcd(x, y)) with k = round(g s) for s in [`LEVELS`], so
-/// that every level has exactly the same x:y ratio; when g is too small for
-/// three distinct levels, x and y are scaled and rounded separately.
-pub fn levels(x: usize, y: usize) -> Vec<(usize, usize)> {
+/// The basis levels of a convergence report.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Levels {
+    /// (x, y) of each level, coarsest first, the requested basis last.
+    pub sizes: Vec<(usize, usize)>,
+    /// Every level is a multiple of the basis periods.
+    pub aligned: bool,
+}
+
+/// The aligned unit of (x, y): the smallest k0 (bx, by), with (bx, by) the
+/// reduced x:y ratio, whose components are multiples of `periods`, and how
+/// many units (x, y) holds; `None` when (x, y) is not a whole number of units.
+fn aligned_unit(x: usize, y: usize, periods: Option<(usize, usize)>) -> Option<((usize, usize), usize)> {
+    let (px, py) = periods?;
+    let g = gcd(x, y).max(1);
+    let (bx, by) = (x / g, y / g);
+    let k0 = crate::alignment::lcm(px / gcd(px, bx), py / gcd(py, by));
+    (k0 > 0 && g.is_multiple_of(k0)).then_some(((k0 * bx, k0 * by), g / k0))
+}
+
+/// The basis levels for a requested (x, y) with the basis `periods`
+/// ([`crate::alignment::basis_periods`]). When (x, y) holds n >= 3 aligned
+/// units, the levels are round(n s) units for s in [`LEVELS`] (so each level
+/// has exactly the x:y ratio and the patch edges' phase). Otherwise they are
+/// multiples k (x/g, y/g) of the reduced ratio (g = gcd(x, y)) with
+/// k = round(g s), and when g is too small for three distinct levels, x and
+/// y scaled and rounded separately; `aligned` says which.
+pub fn levels(x: usize, y: usize, periods: Option<(usize, usize)>) -> Levels {
+    if let Some(((ux, uy), n)) = aligned_unit(x, y, periods).filter(|u| u.1 >= 3) {
+        let mut sizes: Vec<(usize, usize)> = Vec::new();
+        for s in LEVELS {
+            let k = ((n as f64) * s).round().max(1.0) as usize;
+            if sizes.last().is_none_or(|p| p.0 < k * ux) {
+                sizes.push((k * ux, k * uy));
+            }
+        }
+        if sizes.len() >= 3 {
+            return Levels { sizes, aligned: true };
+        }
+    }
     let g = gcd(x, y).max(1);
     let (bx, by) = (x / g, y / g);
     let mut out: Vec<(usize, usize)> = Vec::new();
@@ -157,18 +220,23 @@ pub fn levels(x: usize, y: usize) -> Vec<(usize, usize)> {
         out.pop();
         out.push((x, y));
     }
-    out
+    let aligned =
+        periods.is_some_and(|(px, py)| out.iter().all(|&(lx, ly)| lx.is_multiple_of(px) && ly.is_multiple_of(py)));
+    Levels { sizes: out, aligned }
 }
 
 /// The critical Mach number of `cfg` on its basis, and its convergence
-/// report from the coarser levels [`LEVELS`] at the same x:y ratio (each
-/// level keeps `modes.retained` where it is smaller than the level's basis).
+/// report from the coarser [`levels`] at the same x:y ratio (each level
+/// keeps `modes.retained` where it is smaller than the level's basis), with
+/// the truncation effect of `retained` measured by doubling it on the
+/// requested basis.
 pub fn critical_mach_converged(cfg: &Config) -> Result<(FlutterResult, FlutterConvergence)> {
     let (x, y) = (cfg.modes.x, cfg.modes.y);
-    let sizes = levels(x, y);
+    let periods = crate::alignment::basis_periods(cfg);
+    let lv = levels(x, y, periods);
     let mut sequence = Vec::new();
     let mut finest = None;
-    for &(lx, ly) in &sizes {
+    for &(lx, ly) in &lv.sizes {
         let mut c = cfg.clone();
         c.modes.x = lx;
         c.modes.y = ly;
@@ -185,27 +253,50 @@ pub fn critical_mach_converged(cfg: &Config) -> Result<(FlutterResult, FlutterCo
     if result.status != FlutterStatus::Flutter {
         sequence.clear();
     }
+    let mut retained_check = None;
+    if let (Some(k), FlutterStatus::Flutter) = (cfg.modes.retained.filter(|&k| k < x * y), result.status) {
+        let doubled = (2 * k).min(x * y);
+        let mut c = cfg.clone();
+        c.modes.retained = Some(doubled);
+        let r2 = c.validate()?.system()?.critical_mach()?;
+        if let Some(m) = r2.critical_mach.filter(|_| r2.status == FlutterStatus::Flutter) {
+            retained_check = Some(RetainedCheck { retained: k, doubled, critical_mach: m });
+        }
+    }
     let ms: Vec<f64> = sequence.iter().map(|s| s.0 .0 as f64).collect();
     let vs: Vec<f64> = sequence.iter().map(|s| s.1).collect();
     let extrapolation = extrapolate(&ms, &vs);
-    Ok((result, FlutterConvergence { sequence, extrapolation }))
+    Ok((result, FlutterConvergence { sequence, extrapolation, periods, aligned: lv.aligned, retained_check }))
 }
 
 /// Growth factor of the basis between attempts of [`critical_mach_to_target`].
 pub const GROWTH: f64 = 1.25;
 
-/// Grow the basis from `cfg`'s (x, y) by [`GROWTH`] at the same ratio until
+/// The next basis of [`critical_mach_to_target`]: at least [`GROWTH`] times
+/// (x, y), a whole number of aligned units when (x, y) is one.
+pub fn grown(x: usize, y: usize, periods: Option<(usize, usize)>) -> (usize, usize) {
+    match aligned_unit(x, y, periods) {
+        Some(((ux, uy), n)) => {
+            let n2 = (((n as f64) * GROWTH).ceil() as usize).max(n + 1);
+            (n2 * ux, n2 * uy)
+        }
+        None => (((x as f64) * GROWTH).ceil() as usize, ((y as f64) * GROWTH).ceil() as usize),
+    }
+}
+
+/// Grow the basis from `cfg`'s (x, y) by [`grown`] at the same ratio until
 /// the extrapolated critical Mach number's estimated relative error meets
 /// `modes.target` (or the next basis would pass [`MAX_MODES`]); without a
 /// target, [`critical_mach_converged`] on the basis as given. Returns the
 /// last attempt's result and report.
 pub fn critical_mach_to_target(cfg: &Config) -> Result<(FlutterResult, FlutterConvergence)> {
     let Some(target) = cfg.modes.target else { return critical_mach_converged(cfg) };
+    let periods = crate::alignment::basis_periods(cfg);
     let mut c = cfg.clone();
     loop {
         let (r, conv) = critical_mach_converged(&c)?;
         let met = conv.extrapolation.is_some_and(|e| e.error <= target.relative_error * e.limit.abs());
-        let (nx, ny) = (((c.modes.x as f64) * GROWTH).ceil() as usize, ((c.modes.y as f64) * GROWTH).ceil() as usize);
+        let (nx, ny) = grown(c.modes.x, c.modes.y, periods);
         if met || r.status != FlutterStatus::Flutter || nx * ny > MAX_MODES {
             return Ok((r, conv));
         }
@@ -220,9 +311,26 @@ mod tests {
 
     #[test]
     fn levels_keep_the_ratio() {
-        assert_eq!(levels(30, 12), vec![(10, 4), (15, 6), (25, 10), (30, 12)]);
-        assert_eq!(levels(40, 16), vec![(10, 4), (20, 8), (30, 12), (40, 16)]);
-        assert_eq!(levels(10, 1), vec![(3, 1), (5, 1), (8, 1), (10, 1)]);
+        let plain = |x, y| levels(x, y, None).sizes;
+        assert_eq!(plain(30, 12), vec![(10, 4), (15, 6), (25, 10), (30, 12)]);
+        assert_eq!(plain(40, 16), vec![(10, 4), (20, 8), (30, 12), (40, 16)]);
+        assert_eq!(plain(10, 1), vec![(3, 1), (5, 1), (8, 1), (10, 1)]);
+    }
+
+    #[test]
+    fn levels_keep_the_patch_phase_when_they_can() {
+        // The built-in plate's periods (6, 4): 48 x 16 is four units of 12 x 4.
+        let l = levels(48, 16, Some((6, 4)));
+        assert_eq!(l, Levels { sizes: vec![(12, 4), (24, 8), (36, 12), (48, 16)], aligned: true });
+        // 96 x 32: eight units, levels at 2, 4, 6, 8.
+        assert_eq!(levels(96, 32, Some((6, 4))).sizes, vec![(24, 8), (48, 16), (72, 24), (96, 32)]);
+        // 40 x 16 is no whole number of aligned units: the plain levels, flagged.
+        let l = levels(40, 16, Some((6, 4)));
+        assert_eq!(l.sizes, levels(40, 16, None).sizes);
+        assert!(!l.aligned);
+        // Growth keeps whole units.
+        assert_eq!(grown(48, 16, Some((6, 4))), (60, 20));
+        assert_eq!(grown(40, 16, Some((6, 4))), (50, 20));
     }
 
     #[test]

@@ -31,6 +31,7 @@
 //! ```
 
 pub mod aero;
+pub mod alignment;
 pub mod assembly;
 pub mod basis;
 pub mod blocks;

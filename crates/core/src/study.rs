@@ -15,6 +15,7 @@
 //! `(i / prod_{l>k} n_l) mod n_k`.
 
 use crate::config::{parse_value, Config};
+use crate::convergence::{critical_mach_to_target, FlutterConvergence};
 use crate::eigen::NaturalMode;
 use crate::error::{Error, Result};
 use crate::flutter::FlutterResult;
@@ -158,6 +159,10 @@ pub struct PointResult {
     pub frequencies: Option<Vec<NaturalMode>>,
     /// Lowest Mach number searched (the paper plots Ma_c <= mach_min as mach_min).
     pub mach_min: f64,
+    /// The critical Mach number's convergence report
+    /// ([`crate::convergence::critical_mach_to_target`]), when the study asks
+    /// for one ([`Study::with_convergence`]) and the flutter search runs.
+    pub convergence: Option<FlutterConvergence>,
 }
 
 /// One finished point of a study.
@@ -182,6 +187,12 @@ pub struct Study {
     pub compute: Compute,
     /// Worker threads (`None`: rayon's default, one per core).
     pub threads: Option<usize>,
+    /// Attach a convergence report to each critical Mach number (the
+    /// coarser basis levels at the same x:y ratio, the extrapolated value and
+    /// its estimated error; `modes.target` is honoured). Off after
+    /// [`Study::new`]; it multiplies the cost of a point by about the number
+    /// of levels.
+    pub convergence: bool,
 }
 
 impl Study {
@@ -217,7 +228,13 @@ impl Study {
         if let Some(t) = threads.filter(|&t| t > MAX_THREADS) {
             return Err(Error::invalid("threads", t, format!("must not exceed {MAX_THREADS}")));
         }
-        Ok(Study { base, axes, compute, threads })
+        Ok(Study { base, axes, compute, threads, convergence: false })
+    }
+
+    /// This study with convergence reports on (`true`) or off.
+    pub fn with_convergence(mut self, on: bool) -> Study {
+        self.convergence = on;
+        self
     }
 
     /// Number of points (the product of the axes' lengths; 1 with no axes).
@@ -255,10 +272,22 @@ impl Study {
         let outcome = self.config_at(index).and_then(|cfg| {
             let model = cfg.validate()?;
             let mach_min = model.search.mach_min;
+            if self.convergence && self.compute.flutter() {
+                let (flutter, conv) = critical_mach_to_target(&cfg)?;
+                let frequencies = if self.compute.frequencies() {
+                    // On the basis the flutter result used (grown to a target, if any).
+                    let mut c = cfg.clone();
+                    (c.modes.x, c.modes.y) = flutter.modes;
+                    Some(c.validate()?.system()?.natural_modes())
+                } else {
+                    None
+                };
+                return Ok(PointResult { flutter: Some(flutter), frequencies, mach_min, convergence: Some(conv) });
+            }
             let sys = model.system()?;
             let flutter = if self.compute.flutter() { Some(sys.critical_mach()?) } else { None };
             let frequencies = if self.compute.frequencies() { Some(sys.natural_modes()) } else { None };
-            Ok(PointResult { flutter, frequencies, mach_min })
+            Ok(PointResult { flutter, frequencies, mach_min, convergence: None })
         });
         StudyPoint { index, values: self.values_at(index), outcome }
     }
@@ -376,5 +405,30 @@ mod tests {
         // More GPL, stiffer plate.
         let f = |i: usize| seen[i].outcome.as_ref().unwrap().frequencies.as_ref().unwrap()[0].omega;
         assert!(f(2) > f(0));
+    }
+
+    #[test]
+    fn convergence_reports_ride_on_each_point() {
+        // 12 x 4 with the patch: one aligned unit of the periods (6, 4), so
+        // the plain levels 3x1 ... 12x4.
+        let mut base = small();
+        (base.modes.x, base.modes.y) = (12, 4);
+        let axes = vec![Axis::parse("gpl.pattern=X,O").unwrap()];
+        let s = Study::new(base, axes, Compute::Both, Some(2)).unwrap().with_convergence(true);
+        let seen = Mutex::new(Vec::new());
+        s.run(|p| seen.lock().unwrap().push(p)).unwrap();
+        for p in seen.into_inner().unwrap() {
+            let r = p.outcome.unwrap();
+            let (direct, conv) = crate::convergence::critical_mach_converged(&s.config_at(p.index).unwrap()).unwrap();
+            assert_eq!(r.flutter.as_ref(), Some(&direct));
+            assert_eq!(r.convergence.as_ref(), Some(&conv));
+            assert!(conv.sequence.len() >= 3 && conv.extrapolation.is_some(), "{conv:?}");
+            assert_eq!(r.frequencies.unwrap().len(), 48);
+        }
+        // Off by default: no report, same result.
+        let plain = Study::new(small(), vec![Axis::parse("gpl.pattern=X").unwrap()], Compute::CriticalMach, None)
+            .unwrap()
+            .point(0);
+        assert_eq!(plain.outcome.unwrap().convergence, None);
     }
 }

@@ -18,7 +18,7 @@ use std::sync::Arc;
 /// piezoelectric patch and feedback, first-order piston theory.
 ///
 /// ``Model()`` is the built-in case (the paper's Section 4.3 plate: X-GPL,
-/// g = 0.6 %, centred PZT-4 patch, no gains, sea-level air, 40 x 16 sine
+/// g = 0.6 %, centred PZT-4 patch, no gains, sea-level air, 48 x 16 sine
 /// modes reduced to 40 structural modes). Other cases come from
 /// ``Model.from_toml``, ``Model.from_toml_str``, ``Model.from_dict``,
 /// ``aeroplate.preset`` and ``Model.with_``. Keys are the TOML keys of a
@@ -194,8 +194,20 @@ impl PyModel {
     }
 
     /// Search ``[analysis.mach_min, analysis.mach_max]`` for the critical
-    /// flutter Mach number (the core's scan, hump guard and bisection).
-    fn critical_mach(&self, py: Python<'_>) -> PyResult<PyFlutterResult> {
+    /// flutter Mach number (the core's scan, hump guards and ITP
+    /// refinement). With ``convergence=True`` (the default, as the CLI's
+    /// ``flutter``) the result carries its convergence report in the basis
+    /// size (``FlutterResult.convergence``, ``.extrapolated_mach``,
+    /// ``.estimated_error``; the basis grown to ``modes.target`` when the
+    /// case sets one), at the cost of a search per coarser level;
+    /// ``convergence=False`` runs one search on the basis as given.
+    #[pyo3(signature = (*, convergence=true))]
+    fn critical_mach(&self, py: Python<'_>, convergence: bool) -> PyResult<PyFlutterResult> {
+        if convergence {
+            let cfg = self.config().clone();
+            let (r, c) = py.detach(move || aeroplate::convergence::critical_mach_to_target(&cfg)).py_err(py)?;
+            return Ok(PyFlutterResult::with_report(&r, Some(&c)));
+        }
         let sys = Arc::clone(&self.system);
         let r = py.detach(move || sys.critical_mach()).py_err(py)?;
         Ok(PyFlutterResult::from_core(&r))

@@ -2,6 +2,7 @@
 //! results, with numpy arrays for the columns.
 
 use crate::convert::vec_f64;
+use aeroplate::convergence::{Extrapolation, FlutterConvergence, RetainedCheck};
 use aeroplate::{FlutterResult, FlutterStatus, NaturalMode};
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -143,9 +144,14 @@ pub struct PyFlutterResult {
     coalescing_modes: Option<ModePair>,
     modes: (usize, usize),
     eigen_solves: usize,
+    convergence: Option<FlutterConvergence>,
 }
 
 impl PyFlutterResult {
+    /// From the core's result and, when computed, its convergence report.
+    pub fn with_report(r: &FlutterResult, c: Option<&FlutterConvergence>) -> Self {
+        PyFlutterResult { convergence: c.cloned(), ..Self::from_core(r) }
+    }
     /// From the core's result.
     pub fn from_core(r: &FlutterResult) -> Self {
         PyFlutterResult {
@@ -157,7 +163,12 @@ impl PyFlutterResult {
             coalescing_modes: r.coalescing_modes.map(|m| (m[0], m[1])),
             modes: r.modes,
             eigen_solves: r.eigen_solves,
+            convergence: None,
         }
+    }
+    /// The extrapolated Ma_c and its estimated error, when a report is attached.
+    pub fn extrapolation(&self) -> Option<Extrapolation> {
+        self.convergence.as_ref().and_then(|c| c.extrapolation)
     }
     /// Ma_c, if any.
     pub fn critical_mach_value(&self) -> Option<f64> {
@@ -182,7 +193,8 @@ impl PyFlutterResult {
     /// Build a result from its fields (what unpickling calls).
     #[new]
     #[pyo3(signature = (status, critical_mach=None, flutter_frequency_hz=None, critical_lambda=None,
-                        critical_eigenvalue=None, coalescing_modes=None, modes=(0, 0), eigen_solves=0))]
+                        critical_eigenvalue=None, coalescing_modes=None, modes=(0, 0), eigen_solves=0,
+                        convergence=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         status: String,
@@ -193,6 +205,7 @@ impl PyFlutterResult {
         coalescing_modes: Option<ModePair>,
         modes: (usize, usize),
         eigen_solves: usize,
+        convergence: Option<PyRef<'_, PyConvergence>>,
     ) -> PyResult<Self> {
         if !status_names().contains(&status.as_str()) {
             return Err(pyo3::exceptions::PyValueError::new_err(format!(
@@ -209,6 +222,7 @@ impl PyFlutterResult {
             coalescing_modes,
             modes,
             eigen_solves,
+            convergence: convergence.map(|c| c.conv.clone()),
         })
     }
 
@@ -258,6 +272,25 @@ impl PyFlutterResult {
     fn is_flutter(&self) -> bool {
         self.status == FlutterStatus::Flutter.as_str()
     }
+    /// How converged ``critical_mach`` is in the size of the sine basis (the
+    /// coarser levels, the extrapolated value, its estimated error, the
+    /// fitted order, the ``retained`` check), or None when not computed
+    /// (``critical_mach(convergence=False)``).
+    #[getter]
+    fn convergence(&self) -> Option<PyConvergence> {
+        let c = self.convergence.as_ref()?;
+        Some(PyConvergence { result: PyFlutterResult { convergence: None, ..self.clone() }, conv: c.clone() })
+    }
+    /// The extrapolated critical Mach number (the converged estimate), or None.
+    #[getter]
+    fn extrapolated_mach(&self) -> Option<f64> {
+        self.extrapolation().map(|e| e.limit)
+    }
+    /// Estimated error of ``extrapolated_mach``, or None.
+    #[getter]
+    fn estimated_error(&self) -> Option<f64> {
+        self.extrapolation().map(|e| e.error)
+    }
 
     /// The result as a dict with the keys of the CLI's ``flutter --format
     /// json`` (without its ``mach_range``); ``coalescing_modes`` as lists.
@@ -284,6 +317,9 @@ impl PyFlutterResult {
         if let Some(((a, b), (c, d))) = self.coalescing_modes {
             s += &format!(", coalescing_modes=(({a}, {b}), ({c}, {d}))");
         }
+        if let Some(e) = self.extrapolation() {
+            s += &format!(", extrapolated_mach={:.6} +- {:.2e}", e.limit, e.error);
+        }
         s + ")"
     }
 
@@ -306,6 +342,7 @@ impl PyFlutterResult {
             s.coalescing_modes,
             s.modes,
             s.eigen_solves,
+            s.convergence(),
         );
         Ok((py.get_type::<PyFlutterResult>().into_any(), args.into_pyobject(py)?))
     }
@@ -464,34 +501,15 @@ type Level = ((usize, usize), f64);
 #[derive(Debug, Clone, PartialEq)]
 pub struct PyConvergence {
     result: PyFlutterResult,
-    sequence: Vec<Level>,
-    extrapolated: Option<f64>,
-    estimated_error: Option<f64>,
-    order: Option<f64>,
+    conv: FlutterConvergence,
 }
+
+type RetainedTuple = (usize, usize, f64);
 
 impl PyConvergence {
     /// From the core's pair.
-    pub fn from_core(r: &FlutterResult, c: &aeroplate::convergence::FlutterConvergence) -> Self {
-        PyConvergence {
-            result: PyFlutterResult::from_core(r),
-            sequence: c.sequence.clone(),
-            extrapolated: c.extrapolation.map(|e| e.limit),
-            estimated_error: c.extrapolation.map(|e| e.error),
-            order: c.extrapolation.and_then(|e| e.order),
-        }
-    }
-
-    fn core(&self) -> aeroplate::convergence::FlutterConvergence {
-        aeroplate::convergence::FlutterConvergence {
-            sequence: self.sequence.clone(),
-            extrapolation: match (self.extrapolated, self.estimated_error) {
-                (Some(limit), Some(error)) => {
-                    Some(aeroplate::convergence::Extrapolation { limit, order: self.order, error })
-                }
-                _ => None,
-            },
-        }
+    pub fn from_core(r: &FlutterResult, c: &FlutterConvergence) -> Self {
+        PyConvergence { result: PyFlutterResult::from_core(r), conv: c.clone() }
     }
 }
 
@@ -499,15 +517,28 @@ impl PyConvergence {
 impl PyConvergence {
     /// Build from its fields (what unpickling calls).
     #[new]
-    #[pyo3(signature = (result, sequence, extrapolated=None, estimated_error=None, order=None))]
+    #[pyo3(signature = (result, sequence, extrapolated=None, estimated_error=None, order=None, periods=None, aligned=false, retained_check=None))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         result: &Bound<'_, PyFlutterResult>,
         sequence: Vec<Level>,
         extrapolated: Option<f64>,
         estimated_error: Option<f64>,
         order: Option<f64>,
+        periods: Option<(usize, usize)>,
+        aligned: bool,
+        retained_check: Option<RetainedTuple>,
     ) -> Self {
-        PyConvergence { result: result.get().clone(), sequence, extrapolated, estimated_error, order }
+        let extrapolation = match (extrapolated, estimated_error) {
+            (Some(limit), Some(error)) => Some(Extrapolation { limit, order, error }),
+            _ => None,
+        };
+        let retained_check =
+            retained_check.map(|(retained, doubled, critical_mach)| RetainedCheck { retained, doubled, critical_mach });
+        PyConvergence {
+            result: result.get().clone(),
+            conv: FlutterConvergence { sequence, extrapolation, periods, aligned, retained_check },
+        }
     }
 
     /// The flutter result on the requested (or target-grown) basis.
@@ -518,40 +549,61 @@ impl PyConvergence {
     /// ``((x, y), Ma_c)`` of each basis level, coarsest first.
     #[getter]
     fn sequence(&self) -> Vec<Level> {
-        self.sequence.clone()
+        self.conv.sequence.clone()
     }
     /// The extrapolated limit of Ma_c as the basis grows, or None.
     #[getter]
     fn extrapolated(&self) -> Option<f64> {
-        self.extrapolated
+        self.conv.extrapolation.map(|e| e.limit)
     }
     /// Estimated error of ``extrapolated``, or None.
     #[getter]
     fn estimated_error(&self) -> Option<f64> {
-        self.estimated_error
+        self.conv.extrapolation.map(|e| e.error)
     }
     /// Fitted convergence order p, or None.
     #[getter]
     fn order(&self) -> Option<f64> {
-        self.order
+        self.conv.extrapolation.and_then(|e| e.order)
+    }
+    /// ``(x, y)`` periods of the basis in the patch edges' sine phase, or None.
+    #[getter]
+    fn periods(&self) -> Option<(usize, usize)> {
+        self.conv.periods
+    }
+    /// Whether every level is a whole multiple of ``periods`` (a smooth sequence).
+    #[getter]
+    fn aligned(&self) -> bool {
+        self.conv.aligned
+    }
+    /// ``(retained, doubled, Ma_c with doubled)``: the truncation check of
+    /// ``modes.retained``, or None without a reduction.
+    #[getter]
+    fn retained_check(&self) -> Option<RetainedTuple> {
+        self.conv.retained_check.map(|c| (c.retained, c.doubled, c.critical_mach))
+    }
+    /// Relative change |Ma(2k) - Ma(k)| / Ma(k) when the retained modes are doubled, or None.
+    #[getter]
+    fn retained_effect(&self) -> Option<f64> {
+        self.conv.retained_effect()
     }
     /// ``((x, y), Ma_c)`` at the next smaller basis, or None.
     #[getter]
     fn previous(&self) -> Option<Level> {
-        self.core().previous()
+        self.conv.previous()
     }
     /// Estimated relative error |v - L| / L of the requested basis's value, or None.
     #[getter]
     fn relative_error_of_value(&self) -> Option<f64> {
-        self.core().relative_error_of_value()
+        self.conv.relative_error_of_value()
     }
 
     fn __repr__(&self) -> String {
-        let e = match (self.extrapolated, self.estimated_error) {
-            (Some(l), Some(err)) => format!(", extrapolated={l:.6} +- {err:.2e}"),
-            _ => String::new(),
+        let e = match self.conv.extrapolation {
+            Some(x) => format!(", extrapolated={:.6} +- {:.2e}", x.limit, x.error),
+            None => String::new(),
         };
-        format!("Convergence({} levels{e}; {})", self.sequence.len(), self.result.__repr__())
+        format!("Convergence({} levels{e}; {})", self.conv.sequence.len(), self.result.__repr__())
     }
 
     fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
@@ -565,7 +617,16 @@ impl PyConvergence {
         let py = slf.py();
         let s = slf.get();
         let r = Bound::new(py, s.result.clone())?;
-        let args = (r, s.sequence.clone(), s.extrapolated, s.estimated_error, s.order);
+        let args = (
+            r,
+            s.sequence(),
+            s.extrapolated(),
+            s.estimated_error(),
+            s.order(),
+            s.periods(),
+            s.aligned(),
+            s.retained_check(),
+        );
         Ok((py.get_type::<PyConvergence>().into_any(), args.into_pyobject(py)?))
     }
 }

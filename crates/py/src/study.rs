@@ -101,25 +101,31 @@ fn axes_of(d: &Bound<'_, PyDict>) -> PyResult<Vec<Axis>> {
 /// a list of dicts ``{key: value}`` (exactly those points, e.g. Monte Carlo
 /// draws). Keys are the dotted keys of ``Model.with_``. ``compute`` is
 /// ``"critical_mach"`` (default), ``"frequencies"`` or ``"both"``;
-/// ``threads`` defaults to one per core.
+/// ``threads`` defaults to one per core. With ``convergence=True`` (the
+/// default, as the CLI's ``study``) each critical Mach number carries its
+/// convergence report (``StudyResult.extrapolated_mach``,
+/// ``.estimated_error``, ``FlutterResult.convergence``), at the cost of a
+/// search per coarser basis level; ``convergence=False`` runs one search per
+/// point on the basis as given.
 ///
 /// An unknown key raises ``ConfigError`` at once. A point whose value the
 /// core refuses, or whose analysis fails, does not stop the others: it gets
 /// status ``"error"`` and its message in ``StudyResult.errors``.
 #[pyfunction]
-#[pyo3(signature = (model, grid, *, compute="critical_mach", threads=None))]
+#[pyo3(signature = (model, grid, *, compute="critical_mach", threads=None, convergence=true))]
 pub fn study(
     py: Python<'_>,
     model: &Bound<'_, PyModel>,
     grid: &Bound<'_, PyAny>,
     compute: &str,
     threads: Option<usize>,
+    convergence: bool,
 ) -> PyResult<PyStudyResult> {
     let base = model.get().config().clone();
     let what = compute_of(compute).py_err(py)?;
     let (studies, shape, points): (Vec<Study>, Vec<usize>, Vec<Point>) = if let Ok(d) = grid.cast::<PyDict>() {
         let axes = axes_of(d)?;
-        let s = Study::new(base, axes, what, threads).py_err(py)?;
+        let s = Study::new(base, axes, what, threads).py_err(py)?.with_convergence(convergence);
         let shape = s.axes.iter().map(|a| a.values.len()).collect();
         let points = (0..s.len()).map(|i| s.axes.iter().map(|a| a.key.clone()).zip(s.values_at(i)).collect()).collect();
         (vec![s], shape, points)
@@ -132,7 +138,7 @@ pub fn study(
             })?;
             let p = read_overrides(d)?;
             let axes = p.iter().map(|(k, v)| Axis { key: k.clone(), values: vec![v.clone()] }).collect();
-            studies.push(Study::new(base.clone(), axes, what, threads).py_err(py)?);
+            studies.push(Study::new(base.clone(), axes, what, threads).py_err(py)?.with_convergence(convergence));
             points.push(p);
         }
         let n = points.len();
@@ -160,7 +166,7 @@ struct Entry {
 impl Entry {
     fn from_core(r: PointResult) -> Self {
         Entry {
-            flutter: r.flutter.as_ref().map(PyFlutterResult::from_core),
+            flutter: r.flutter.as_ref().map(|f| PyFlutterResult::with_report(f, r.convergence.as_ref())),
             frequencies: r.frequencies.as_deref().map(PyNaturalModes::from_core),
         }
     }
@@ -258,6 +264,16 @@ impl PyStudyResult {
     #[getter]
     fn flutter_frequency_hz<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         vec_f64(py, &self.column(|r| r.flutter_frequency_value()))
+    }
+    /// Extrapolated (converged) Ma_c of each point (NaN without a report).
+    #[getter]
+    fn extrapolated_mach<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vec_f64(py, &self.column(|r| r.extrapolation().map(|e| e.limit)))
+    }
+    /// Estimated error of ``extrapolated_mach`` (NaN without a report).
+    #[getter]
+    fn estimated_error<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vec_f64(py, &self.column(|r| r.extrapolation().map(|e| e.error)))
     }
 
     /// Status of each point: ``flutter``, ``below_range``, ``none_in_range``,
