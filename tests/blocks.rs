@@ -21,7 +21,9 @@ fn centred_patch_splits_even_and_odd_j_and_keeps_the_spectrum() {
         assert_eq!(b.len(), 16);
     }
     for mach in [2.0, 5.0, 8.6] {
-        let full = sys.eigenvalues(mach).unwrap();
+        // The blocks go through crate::hqr (eigenvalues only); the reference
+        // is faer's full 64 x 64 solve (the path with eigenvectors).
+        let full = sorted(sys.spectrum(mach, true).unwrap().values);
         let split = sorted(blocks.eigenvalues(&sys, mach).unwrap());
         assert_eq!(full.len(), split.len());
         for (a, b) in full.iter().zip(&split) {
@@ -53,5 +55,29 @@ fn small_matrix_eigenvalues_agree_between_the_two_solvers() {
                 assert!((x - y).norm() < 1e-10 * x.norm().max(1.0), "{mx}x{my} Ma {mach}: {x} vs {y}");
             }
         }
+    }
+}
+
+#[test]
+fn the_critical_mode_of_one_block_is_the_full_solves() {
+    // The flutter-mode description solves only the block holding the least
+    // stable eigenvalue; against the full 64 x 64 solve with eigenvectors.
+    let sys = paper_plate(8, 4, None).validate().unwrap().system().unwrap();
+    let blocks = Blocks::find(&sys);
+    for mach in [3.0, 8.6] {
+        let (lam, q) = blocks.critical_mode(&sys, mach).unwrap().unwrap();
+        let sp = sys.spectrum(mach, true).unwrap();
+        let i = (0..sp.values.len())
+            .filter(|&i| sp.values[i].im >= 0.0)
+            .max_by(|&a, &b| sp.values[a].re.total_cmp(&sp.values[b].re))
+            .unwrap();
+        assert!((sp.values[i] - lam).norm() < 1e-9 * lam.norm(), "Ma {mach}: {} vs {lam}", sp.values[i]);
+        let v = sp.vectors.unwrap();
+        let y: Vec<aeroplate::c64> = (0..v.nrows()).map(|k| v[(k, i)]).collect();
+        let full = sys.modal_of_state(&y);
+        // Parallel: |<q, full>| = |q| |full|.
+        let dot: aeroplate::c64 = q.iter().zip(&full).map(|(a, b)| a.conj() * b).sum();
+        let n = |x: &[aeroplate::c64]| x.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+        assert!((dot.norm() / (n(&q) * n(&full)) - 1.0).abs() < 1e-9, "Ma {mach}");
     }
 }

@@ -100,4 +100,34 @@ impl Blocks {
         }
         Ok(out)
     }
+
+    /// The least stable eigenvalue (Im >= 0, largest real part, 1/s) at
+    /// `mach` and its mode in modal coordinates (length `sys.dof()`, zero
+    /// outside its block): eigenvalues of every block, then eigenvectors of
+    /// the one block that holds it. `None` when no eigenvalue has Im >= 0.
+    pub fn critical_mode(&self, sys: &AeroelasticSystem, mach: f64) -> Result<Option<(c64, Vec<c64>)>> {
+        let mut best: Option<(usize, f64)> = None;
+        for b in 0..self.members.len() {
+            let (v, _) = real_eigen(self.state_matrix(sys, b, mach).as_ref(), false)?;
+            let g = v.iter().filter(|z| z.im >= 0.0).map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
+            if g > f64::NEG_INFINITY && best.is_none_or(|(_, gb)| g > gb) {
+                best = Some((b, g));
+            }
+        }
+        let Some((b, _)) = best else { return Ok(None) };
+        let (values, vectors) = real_eigen(self.state_matrix(sys, b, mach).as_ref(), true)?;
+        let Some(vectors) = vectors else { return Ok(None) };
+        let Some(i) =
+            (0..values.len()).filter(|&i| values[i].im >= 0.0).max_by(|&x, &y| values[x].re.total_cmp(&values[y].re))
+        else {
+            return Ok(None);
+        };
+        let idx = &self.members[b];
+        let mut y = vec![c64::new(0.0, 0.0); 2 * sys.dof()];
+        for (k, &m) in idx.iter().enumerate() {
+            y[m] = vectors[(k, i)];
+            y[sys.dof() + m] = vectors[(idx.len() + k, i)];
+        }
+        Ok(Some((values[i] * sys.time_scale(), sys.modal_of_state(&y))))
+    }
 }

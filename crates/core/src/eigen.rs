@@ -53,20 +53,20 @@ pub fn symmetric_eigen(a: MatRef<'_, f64>) -> Result<(Vec<f64>, Mat<f64>)> {
     Ok(((0..n).map(|i| s[i]).collect(), u))
 }
 
-/// Largest order for which eigenvalues alone are computed by nalgebra's
-/// unblocked Francis double-shift QR (Schur form) rather than faer's blocked
-/// solver: measured on aeroplate's state matrices, nalgebra is 2.1x faster
-/// at n = 32, 1.3x at 64, 1.4x at 100, even at 128 and slower above
-/// (the eigenvalues agree to 1e-14 relative).
+/// Largest order for which eigenvalues alone are computed by the
+/// vector-free Francis double-shift QR of [`crate::hqr`] rather than faer's
+/// blocked solver. Measured on aeroplate's state matrices (one run each):
+/// nalgebra's Schur form was 2.1x faster than faer at n = 32, 1.3x at 64,
+/// 1.4x at 100, even at 128 and slower above; [`crate::hqr`] is 1.5x
+/// faster than nalgebra's Schur form at n = 32 (it skips the Schur vectors).
+/// The eigenvalues agree to 1e-14 relative.
 pub const SMALL_EIGEN: usize = 100;
 
-/// Eigenvalues of a small real matrix by nalgebra's Schur decomposition;
-/// `None` if its QR iteration does not converge in 100 n sweeps.
+/// Eigenvalues of a small real matrix by [`crate::hqr`]; `None` if its QR
+/// iteration does not converge (the caller then uses faer).
 fn small_eigenvalues(a: MatRef<'_, f64>) -> Option<Vec<c64>> {
-    let n = a.nrows();
-    let m = nalgebra::DMatrix::from_fn(n, n, |i, j| a[(i, j)]);
-    let schur = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, 100 * n.max(1))?;
-    Some(schur.complex_eigenvalues().iter().map(|z| c64::new(z.re, z.im)).collect())
+    let v = crate::hqr::eigenvalues(a.nrows(), |i, j| a[(i, j)])?;
+    Some(v.into_iter().map(|(re, im)| c64::new(re, im)).collect())
 }
 
 /// Eigenvalues (and optionally right eigenvectors) of a real square matrix.

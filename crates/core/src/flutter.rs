@@ -83,14 +83,17 @@ impl AeroelasticSystem {
         let modes = (self.model.basis.mx, self.model.basis.my);
         let n = report.evaluations;
         Ok(match report.outcome {
-            Outcome::BelowRange => self.describe(FlutterStatus::BelowRange, None, s.mach_min, n, modes),
-            Outcome::NoneInRange => self.describe(FlutterStatus::NoneInRange, None, s.mach_max, n, modes),
-            Outcome::Crossing { lo, hi } => self.describe(FlutterStatus::Flutter, Some(0.5 * (lo + hi)), hi, n, modes),
+            Outcome::BelowRange => self.describe(&blocks, FlutterStatus::BelowRange, None, s.mach_min, n, modes),
+            Outcome::NoneInRange => self.describe(&blocks, FlutterStatus::NoneInRange, None, s.mach_max, n, modes),
+            Outcome::Crossing { lo, hi } => {
+                self.describe(&blocks, FlutterStatus::Flutter, Some(0.5 * (lo + hi)), hi, n, modes)
+            }
         })
     }
 
     fn describe(
         &self,
+        blocks: &Blocks,
         status: FlutterStatus,
         mach: Option<f64>,
         at: f64,
@@ -113,25 +116,17 @@ impl AeroelasticSystem {
         if let Some(m) = mach {
             r.critical_lambda = Some(self.piston(m).zeta * self.model.length().powi(3) / self.model.d11());
         }
-        if let Ok(sp) = self.spectrum(at, true) {
-            let best = (0..sp.values.len())
-                .filter(|&i| sp.values[i].im >= 0.0)
-                .max_by(|&a, &b| sp.values[a].re.total_cmp(&sp.values[b].re));
-            if let (Some(i), Some(v)) = (best, sp.vectors.as_ref()) {
-                let lam = sp.values[i];
-                r.critical_eigenvalue = Some(lam);
-                r.flutter_frequency_hz = Some(lam.im / (2.0 * PI));
-                let y: Vec<c64> = (0..v.nrows()).map(|k| v[(k, i)]).collect();
-                let q = self.modal_of_state(&y);
-                let w = &self.modes.omega;
-                let mut energy: Vec<(f64, usize)> =
-                    q.iter().enumerate().map(|(k, z)| (z.norm_sqr() * (w[k] * w[k] + lam.norm_sqr()), k)).collect();
-                energy.sort_by(|a, b| b.0.total_cmp(&a.0));
-                if energy.len() >= 2 {
-                    let (a, b) = (self.modes.labels[energy[0].1], self.modes.labels[energy[1].1]);
-                    // Lower-frequency mode first.
-                    r.coalescing_modes = Some(if energy[0].1 < energy[1].1 { [a, b] } else { [b, a] });
-                }
+        if let Ok(Some((lam, q))) = blocks.critical_mode(self, at) {
+            r.critical_eigenvalue = Some(lam);
+            r.flutter_frequency_hz = Some(lam.im / (2.0 * PI));
+            let w = &self.modes.omega;
+            let mut energy: Vec<(f64, usize)> =
+                q.iter().enumerate().map(|(k, z)| (z.norm_sqr() * (w[k] * w[k] + lam.norm_sqr()), k)).collect();
+            energy.sort_by(|a, b| b.0.total_cmp(&a.0));
+            if energy.len() >= 2 {
+                let (a, b) = (self.modes.labels[energy[0].1], self.modes.labels[energy[1].1]);
+                // Lower-frequency mode first.
+                r.coalescing_modes = Some(if energy[0].1 < energy[1].1 { [a, b] } else { [b, a] });
             }
         }
         r

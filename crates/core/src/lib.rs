@@ -41,6 +41,7 @@ pub mod convergence;
 pub mod eigen;
 pub mod error;
 pub mod flutter;
+pub mod hqr;
 pub mod integrals;
 pub mod laminate;
 pub mod material;

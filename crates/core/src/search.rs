@@ -7,7 +7,7 @@
 //!    step that adapts to how well the last two samples predicted the next
 //!    (halved when the linear prediction of g misses by more than a quarter
 //!    of the stability margin, doubled when it is within 5 %), never above
-//!    `mach_step` nor below `mach_step / 64`. When g rises, the step is also
+//!    `mach_step` (the first step) nor below `mach_step / 64`. When g rises, the step is also
 //!    capped at 1.2 times the secant's predicted distance to g = 0: the scan
 //!    lands just past a predicted crossing, so the bracket it finds is short.
 //! 2. **Branch guard.** At every new sample each eigenvalue (upper half
@@ -143,7 +143,7 @@ pub fn first_crossing(spectrum: impl FnMut(f64) -> Result<Vec<c64>>, s: &SearchS
         return Ok(SearchReport { outcome: Outcome::BelowRange, evaluations: ev.evaluations });
     }
     let h_min = s.mach_step / 64.0;
-    let mut h = s.mach_step / 4.0;
+    let mut h = s.mach_step;
     let mut hist: Vec<Sample> = vec![first];
     let bracket = loop {
         let cur = &hist[hist.len() - 1];
@@ -304,7 +304,9 @@ mod tests {
     fn smooth_crossing_found_to_tolerance_in_few_evaluations() {
         let r = first_crossing(smooth(4.321), &settings()).unwrap();
         let Outcome::Crossing { lo, hi } = r.outcome else { panic!("{r:?}") };
-        assert!(hi - lo <= 1e-6 && lo <= 4.321 + 1e-9 && hi >= 4.321 - 1e-9, "{lo} {hi}");
+        // g crosses the threshold 1e-9 at 4.321 + 1e-9 / 0.8: the bracket holds it.
+        let exact = 4.321 + 1e-9 / 0.8;
+        assert!(hi - lo <= 1e-6 && lo <= exact + 1e-12 && hi >= exact - 1e-12, "{lo} {hi}");
         assert!(r.evaluations < 30, "{}", r.evaluations);
     }
 
