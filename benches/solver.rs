@@ -3,7 +3,7 @@
 //! Each benchmark's name says what it measures. Run: `cargo bench --bench solver`.
 
 use aeroplate::blocks::Blocks;
-use aeroplate::eigen::real_eigen;
+use aeroplate::eigen::{faer_eigen, real_eigen};
 use aeroplate::Config;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
@@ -30,8 +30,12 @@ fn eigen_solve(c: &mut Criterion) {
     for (mx, my) in [(8, 4), (10, 10), (20, 20)] {
         let sys = paper(mx, my).validate().unwrap().system().unwrap();
         let a = sys.state_matrix(3.0);
-        g.bench_with_input(BenchmarkId::new("N", mx * my), &a, |b, a| {
+        // aeroplate's solver (hqr up to a 100 x 100 matrix, faer above) and faer's alone.
+        g.bench_with_input(BenchmarkId::new("aeroplate real_eigen, N", mx * my), &a, |b, a| {
             b.iter(|| black_box(real_eigen(a.as_ref(), false).unwrap()))
+        });
+        g.bench_with_input(BenchmarkId::new("faer evd_real, N", mx * my), &a, |b, a| {
+            b.iter(|| black_box(faer_eigen(a.as_ref(), false).unwrap()))
         });
     }
     g.finish();

@@ -8,12 +8,15 @@
 //! eig_compare eig [--repeat R] FILE...
 //!     FILE: an n x n real matrix, raw little-endian f64, row-major (what
 //!     numpy's `A.astype('<f8').tofile(FILE)` writes). Times faer's dense
-//!     eigenvalues-only solve (aeroplate::eigen::real_eigen, sequential) and
-//!     writes the eigenvalues to FILE.eig (re, im pairs, f64 LE).
+//!     eigenvalues-only solve (aeroplate::eigen::faer_eigen, sequential) and
+//!     aeroplate's own (aeroplate::eigen::real_eigen: crate::hqr up to
+//!     n = 100, faer above), and writes faer's eigenvalues to FILE.eig
+//!     (re, im pairs, f64 LE).
 //! eig_compare search CONFIG.toml [--set KEY=VALUE]... [--repeat R] [--mach M] [--dump FILE]
 //!     Times, in this one process: assembly (Model::system), the critical
 //!     Mach search (AeroelasticSystem::critical_mach, as the CLI runs it),
-//!     one dense solve of the full 2N x 2N state matrix at Mach M (default 3),
+//!     one dense solve of the full 2N x 2N state matrix at Mach M (default 3)
+//!     by faer and by aeroplate's real_eigen,
 //!     one block-by-block spectrum evaluation and one full spectrum with
 //!     eigenvectors (what the search spends once to describe the flutter mode).
 //!     --dump writes that state matrix (scaled, as aeroplate solves it) to
@@ -26,7 +29,7 @@
 //! way by compare.py.
 
 use aeroplate::blocks::Blocks;
-use aeroplate::eigen::real_eigen;
+use aeroplate::eigen::{faer_eigen, real_eigen};
 use aeroplate::Config;
 use faer::Mat;
 use std::hint::black_box;
@@ -95,19 +98,27 @@ fn eig_mode(args: &[String]) -> Result<String, String> {
             .map(|c| f64::from_le_bytes([c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7]]))
             .collect();
         let a = Mat::<f64>::from_fn(n, n, |i, j| vals[i * n + j]);
-        let (ev, _) = real_eigen(a.as_ref(), false).map_err(|e| e.to_string())?;
+        let (ev, _) = faer_eigen(a.as_ref(), false).map_err(|e| e.to_string())?;
         let mut out = Vec::with_capacity(16 * ev.len());
         for z in &ev {
             out.extend_from_slice(&z.re.to_le_bytes());
             out.extend_from_slice(&z.im.to_le_bytes());
         }
         std::fs::write(format!("{f}.eig"), out).map_err(|e| format!("{f}.eig: {e}"))?;
-        let (tmin, tmed) = time(repeat, || real_eigen(a.as_ref(), false));
+        let (tmin, tmed) = time(repeat, || faer_eigen(a.as_ref(), false));
+        let (amin, amed) = time(repeat, || real_eigen(a.as_ref(), false));
         rows.push(format!(
-            "{{\"file\":{:?},\"n\":{n},\"repeat\":{repeat},\"seconds_min\":{},\"seconds_median\":{}}}",
+            concat!(
+                "{{\"file\":{:?},\"n\":{},\"repeat\":{},\"seconds_min\":{},\"seconds_median\":{},",
+                "\"aeroplate_seconds_min\":{},\"aeroplate_seconds_median\":{}}}"
+            ),
             f,
+            n,
+            repeat,
             json_num(tmin),
-            json_num(tmed)
+            json_num(tmed),
+            json_num(amin),
+            json_num(amed)
         ));
     }
     Ok(format!("{{\"faer_eigvals\":[{}]}}", rows.join(",")))
@@ -147,7 +158,8 @@ fn search_mode(args: &[String]) -> Result<String, String> {
     }
     let t_asm = time(repeat, || model.system());
     let t_search = time(repeat, || sys.critical_mach());
-    let t_dense = time(repeat, || real_eigen(a.as_ref(), false));
+    let t_dense = time(repeat, || faer_eigen(a.as_ref(), false));
+    let t_dense_ap = time(repeat, || real_eigen(a.as_ref(), false));
     let t_blocks = time(repeat, || blocks.eigenvalues(&sys, mach));
     let t_vectors = time(repeat, || sys.spectrum(mach, true));
     let sizes: Vec<String> = blocks.members.iter().map(|m| (2 * m.len()).to_string()).collect();
@@ -156,7 +168,8 @@ fn search_mode(args: &[String]) -> Result<String, String> {
             "{{\"critical_mach\":{},\"critical_lambda\":{},\"eigen_solves\":{},\"status\":{:?},",
             "\"state_size\":{},\"block_state_sizes\":[{}],\"repeat\":{},",
             "\"assembly_seconds\":[{},{}],\"search_seconds\":[{},{}],",
-            "\"dense_solve_seconds\":[{},{}],\"block_spectrum_seconds\":[{},{}],",
+            "\"dense_solve_seconds\":[{},{}],\"aeroplate_dense_solve_seconds\":[{},{}],",
+            "\"block_spectrum_seconds\":[{},{}],",
             "\"spectrum_with_vectors_seconds\":[{},{}]}}"
         ),
         res.critical_mach.map_or("null".into(), json_num),
@@ -172,6 +185,8 @@ fn search_mode(args: &[String]) -> Result<String, String> {
         json_num(t_search.1),
         json_num(t_dense.0),
         json_num(t_dense.1),
+        json_num(t_dense_ap.0),
+        json_num(t_dense_ap.1),
         json_num(t_blocks.0),
         json_num(t_blocks.1),
         json_num(t_vectors.0),

@@ -130,7 +130,8 @@ class Aeroplate:
         self.exe, self.example = exe, example
 
     def flutter(self, config, sets):
-        cmd = [str(self.exe), "flutter", str(config)] + sum((["--set", s] for s in sets), []) + ["--format", "json"]
+        cmd = ([str(self.exe), "flutter", str(config)] + sum((["--set", s] for s in sets), [])
+               + ["--no-convergence", "--format", "json"])
         t0 = time.perf_counter()
         out = json.loads(run(cmd))
         out["process_seconds"] = time.perf_counter() - t0
@@ -141,7 +142,8 @@ class Aeroplate:
         (T(k points) - T(1 point)) / (k - 1), each the min over `repeat` runs."""
         def once(n):
             cmd = ([str(self.exe), "study", str(config)] + sum((["--set", s] for s in sets), [])
-                   + ["--vary", f"{vary_key}=" + ",".join([value] * n), "--threads", "1", "--format", "json"])
+                   + ["--vary", f"{vary_key}=" + ",".join([value] * n), "--threads", "1", "--no-convergence",
+                      "--format", "json"])
             return lambda: run(cmd)
         t1, _ = tmin(once(1), repeat)
         tk, out = tmin(once(k), repeat)
@@ -229,27 +231,34 @@ def part_a(ap, quick, report):
                    f"{r['study']['per_point'] * 1e3:.2f} ms | "
                    f"{fmt(ip and ip['search_seconds'][0] * 1e3, '.2f')} ms |")
     out += ["", "| pattern | speed-up vs numpy_ref (study per point) | speed-up (in-process search)"
-            " | aeroplate search / one faer dense solve (64 x 64, same model) | search / one numpy eigvals of aeroplate's"
-            " state matrix (1 thread) | numpy eigvals of numpy_ref's 64 x 64, 1 thread / default threads | faer dense 64 x 64 | faer by blocks"
-            " | solves x faer by blocks (share of the search) |",
-            "|---|---|---|---|---|---|---|---|---|"]
+            " | aeroplate search / one faer dense solve (64 x 64, same model) | search / one aeroplate dense solve"
+            " (real_eigen: hqr, 64 x 64) | search / one numpy eigvals of aeroplate's"
+            " state matrix (1 thread) | numpy eigvals of numpy_ref's 64 x 64, 1 thread / default threads | faer dense 64 x 64"
+            " | aeroplate dense 64 x 64 | aeroplate by blocks (hqr)"
+            " | solves x by blocks (share of the search) |",
+            "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         ip = r["inprocess"]
         sp_study = r["numpy_search_s"] / r["study"]["per_point"] if r["study"]["per_point"] > 0 else None
         if ip:
             srch, dense, blk = ip["search_seconds"][0], ip["dense_solve_seconds"][0], ip["block_spectrum_seconds"][0]
+            dense_ap = ip["aeroplate_dense_solve_seconds"][0]
             t_same = r["numpy_eig_s_aeroplate_matrix"] or r["numpy_eig_s_1thread"]
             r["ratios"] = {"speedup_study": sp_study, "speedup_inprocess": r["numpy_search_s"] / srch,
-                           "search_over_faer_dense": srch / dense, "search_over_numpy_eig": srch / t_same}
+                           "search_over_faer_dense": srch / dense, "search_over_aeroplate_dense": srch / dense_ap,
+                           "search_over_numpy_eig": srch / t_same}
             out.append(f"| {r['pattern']} | {sp_study:.0f}x | {r['numpy_search_s'] / srch:.0f}x | {srch / dense:.1f} | "
+                       f"{srch / dense_ap:.1f} | "
                        f"{srch / t_same:.1f} ({t_same * 1e3:.3f} ms) | {r['numpy_eig_s_1thread'] * 1e3:.3f} / "
-                       f"{r['numpy_eig_s_default'] * 1e3:.3f} ms | {dense * 1e3:.3f} ms | {blk * 1e3:.3f} ms "
+                       f"{r['numpy_eig_s_default'] * 1e3:.3f} ms | {dense * 1e3:.3f} ms | {dense_ap * 1e3:.3f} ms | "
+                       f"{blk * 1e3:.3f} ms "
                        f"({'+'.join(map(str, ip['block_state_sizes']))}) | "
                        f"{ip['eigen_solves'] * blk * 1e3:.2f} ms ({ip['eigen_solves'] * blk / srch:.0%}) |")
         else:
             r["ratios"] = {"speedup_study": sp_study}
-            out.append(f"| {r['pattern']} | {sp_study:.0f}x | n/a (no eig_compare) | n/a | n/a | "
-                       f"{r['numpy_eig_s_1thread'] * 1e3:.3f} / {r['numpy_eig_s_default'] * 1e3:.3f} ms | n/a | n/a | n/a |")
+            out.append(f"| {r['pattern']} | {sp_study:.0f}x | n/a (no eig_compare) | n/a | n/a | n/a | "
+                       f"{r['numpy_eig_s_1thread'] * 1e3:.3f} / {r['numpy_eig_s_default'] * 1e3:.3f} ms "
+                       "| n/a | n/a | n/a | n/a |")
     out.append("")
     out.append("numpy_ref s/point: search only (grid + bisection, assembly excluded), BLAS limited to 1 thread "
                "(threadpoolctl) like aeroplate; with the BLAS default threads: "
@@ -412,6 +421,7 @@ def part_c(ap, quick, report):
         # interleaved rounds (faer, then numpy 1 thread, then numpy default), min over rounds
         rounds = 1 if quick else 3
         faer_t = [float("inf")] * len(cases)
+        ap_t = [float("inf")] * len(cases)
         np1 = [float("inf")] * len(cases)
         npd = [float("inf")] * len(cases)
         rust = None
@@ -420,6 +430,7 @@ def part_c(ap, quick, report):
             for i, c in enumerate(cases):
                 if rust:
                     faer_t[i] = min(faer_t[i], rust["faer_eigvals"][i]["seconds_min"])
+                    ap_t[i] = min(ap_t[i], rust["faer_eigvals"][i]["aeroplate_seconds_min"])
                 with limit_threads(1):
                     np1[i] = min(np1[i], numpy_eig_time(c[4], reps))
                 if k == 0 and not quick:  # default threads: one round (oversubscribed, slow when loaded)
@@ -430,6 +441,7 @@ def part_c(ap, quick, report):
                    "max_abs_entry": float(np.abs(A).max())}
             if rust:
                 row["faer_s"] = faer_t[i]
+                row["aeroplate_s"] = ap_t[i]
                 ef = np.fromfile(str(f) + ".eig", dtype="<f8").reshape(-1, 2)
                 ef = ef[:, 0] + 1j * ef[:, 1]
                 en = np.linalg.eigvals(A)
@@ -441,12 +453,15 @@ def part_c(ap, quick, report):
     out = ["## (c) One dense eigenvalues-only solve of the same state matrices (paper plate, patch, Ma = 3)\n",
            "Each matrix is solved by both libraries: numpy_ref's state matrix (physical time, as numpy_ref "
            "solves it) and aeroplate's (time scaled by omega_1, as aeroplate solves it). numpy.linalg.eigvals "
-           "is LAPACK dgeev (balances the matrix first); faer 0.24's `evd_real` (aeroplate::eigen::real_eigen, "
-           "no vectors, `Par::Seq`) has no balancing step.\n",
+           "is LAPACK dgeev (balances the matrix first); faer 0.24's `evd_real` (aeroplate::eigen::faer_eigen, "
+           "no vectors, `Par::Seq`) has no balancing step. aeroplate's own eigenvalues-only solve "
+           "(aeroplate::eigen::real_eigen) is crate::hqr (Hessenberg + vector-free Francis QR) up to a "
+           "100 x 100 state matrix and faer above, so it equals faer's from N = 100 on.\n",
            "| N (modes) | matrix (max abs entry) | state | numpy eigvals, 1 thread | numpy eigvals, default threads "
-           "| faer (sequential) | faer / numpy (1 thread) | faer / numpy (default) "
+           "| faer (sequential) | faer / numpy (1 thread) | faer / numpy (default) | aeroplate real_eigen "
+           "| aeroplate / numpy (1 thread) "
            "| max abs(lambda_faer - lambda_numpy) / max abs(lambda) |",
-           "|---|---|---|---|---|---|---|---|---|"]
+           "|---|---|---|---|---|---|---|---|---|---|---|"]
     for r in rows:
         fs = r.get("faer_s")
         out.append(f"| {r['N']} ({r['modes']}) | {r['matrix']} ({r['max_abs_entry']:.1e}) | {r['state']} x {r['state']} | "
@@ -454,6 +469,8 @@ def part_c(ap, quick, report):
                    f"{fmt(r['numpy_default_s'] and r['numpy_default_s'] * 1e3, '.3f')} ms | "
                    f"{fmt(fs and fs * 1e3, '.3f')} ms | {fmt(fs and fs / r['numpy_1thread_s'], '.2f')} | "
                    f"{fmt(fs and r['numpy_default_s'] and fs / r['numpy_default_s'], '.2f')} | "
+                   f"{fmt(r.get('aeroplate_s') and r['aeroplate_s'] * 1e3, '.3f')} ms | "
+                   f"{fmt(r.get('aeroplate_s') and r['aeroplate_s'] / r['numpy_1thread_s'], '.2f')} | "
                    f"{fmt(r.get('max_rel_diff'), '.1e')} |")
     return "\n".join(out)
 
@@ -473,9 +490,11 @@ def targets(report):
                    + ", ".join(f"{k}: {v:.0f}x in-process ({st[k]:.0f}x end-to-end study)" for k, v in sp.items())
                    + "; |Ma_numpy - Ma_aeroplate| = " + ", ".join(f"{r['diff']:.1e}" for r in a)
                    + f" | {verdict(min(sp.values()) >= 100)} |")
-        dd = {r["pattern"]: r["ratios"]["search_over_faer_dense"] for r in a}
-        out.append("| search <= 15 dense solves' worth (search time / one faer dense solve of the same 64 x 64 model) | "
-                   + ", ".join(f"{k}: {v:.1f}" for k, v in dd.items()) + f" | {verdict(max(dd.values()) <= 15)} |")
+        for key, what in (("search_over_faer_dense", "one faer dense solve"),
+                          ("search_over_aeroplate_dense", "one aeroplate dense solve (hqr)")):
+            dd = {r["pattern"]: r["ratios"][key] for r in a}
+            out.append(f"| search <= 15 dense solves' worth (search time / {what} of the same 64 x 64 model) | "
+                       + ", ".join(f"{k}: {v:.1f}" for k, v in dd.items()) + f" | {verdict(max(dd.values()) <= 15)} |")
     c = report.get("c")
     if c and all("faer_s" in r for r in c):
         for label in ("numpy_ref", "aeroplate"):
@@ -486,6 +505,12 @@ def targets(report):
             out.append(f"| faer's dense eigvals within 1.5x of numpy's LAPACK (1 BLAS thread, faer sequential), "
                        f"N = 32, 100, 400, on {label}'s state matrices | "
                        + ", ".join(f"N={r['N']}: {x:.2f}" for r, x in zip(cc, rat)) + f" | {verdict(max(rat) <= 1.5)} |")
+            if all(r.get("aeroplate_s") for r in cc):
+                rat = [r["aeroplate_s"] / r["numpy_1thread_s"] for r in cc]
+                out.append(f"| aeroplate's dense eigvals (real_eigen: hqr up to a 100 x 100 state matrix, faer above) within 1.5x of "
+                           f"numpy's LAPACK, on {label}'s state matrices | "
+                           + ", ".join(f"N={r['N']}: {x:.2f}" for r, x in zip(cc, rat))
+                           + f" | {verdict(max(rat) <= 1.5)} |")
     b = report.get("b")
     if b:
         vals = [("aeroplate", b["aeroplate"]["lambda"]), ("numpy_ref", b["numpy_ref"]["lambda"])]
