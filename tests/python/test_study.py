@@ -33,6 +33,19 @@ def test_grid_order_shape_and_values(small: aeroplate.Model) -> None:
     assert np.isfinite(s.flutter_frequency_hz).all()
 
 
+def test_convergence_reports_per_point(small: aeroplate.Model) -> None:
+    s = aeroplate.study(small, {"gpl.pattern": ["X", "O"]})
+    for point, r, ext, err in zip(s.points, s.results, s.extrapolated_mach, s.estimated_error):
+        alone = small.with_(**point).critical_mach()
+        assert r is not None and r.convergence == alone.convergence
+        assert ext == alone.extrapolated_mach and err == alone.estimated_error
+        assert np.isfinite(ext) and err >= 0
+    plain = aeroplate.study(small, {"gpl.pattern": ["X", "O"]}, convergence=False)
+    assert np.isnan(plain.extrapolated_mach).all() and np.isnan(plain.estimated_error).all()
+    np.testing.assert_array_equal(plain.critical_mach, s.critical_mach)
+    assert all(r is not None and r.convergence is None for r in plain.results)
+
+
 def test_list_of_points(small: aeroplate.Model) -> None:
     pts = [{"control.kd": 1e5}, {"control.kd": 2e5, "control.ka": 0.3}, {"gpl.weight_fraction": -1.0}]
     s = aeroplate.study(small, pts)
