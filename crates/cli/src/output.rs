@@ -9,6 +9,11 @@ use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
 fn io_error(key: &str, path: &Path, e: io::Error) -> CliError {
+    if e.kind() == io::ErrorKind::BrokenPipe && key == "stdout" {
+        // The reader closed the pipe (`aeroplate study ... | head`): what it
+        // wanted has been written; stop quietly, as Unix tools do.
+        std::process::exit(0);
+    }
     CliError::from(Error::invalid(key, path.display(), format!("cannot write: {e}")))
 }
 

@@ -353,3 +353,27 @@ fn reproduce_writes_every_file_it_announces() {
     assert!((epoxy[5].parse::<f64>().unwrap() - 0.0584).abs() < 5e-5, "{epoxy:?}");
     assert_eq!(epoxy[7], "0.0584");
 }
+
+#[test]
+fn a_reader_closing_the_pipe_ends_the_run_quietly() {
+    // `aeroplate study ... | head -1`: once the reader is gone, no error message, status 0.
+    use std::io::{BufRead, BufReader};
+    use std::process::Stdio;
+    let exe = assert_cmd::cargo::cargo_bin("aeroplate");
+    let mut child = std::process::Command::new(exe)
+        .arg("study")
+        .args(SMALL)
+        .args(["--vary", "gpl.weight_fraction=0:0.01:0.000005", "--format", "csv", "--threads", "1"])
+        .args(["--no-convergence"])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap()).read_line(&mut first).unwrap();
+    assert!(first.starts_with("index,"), "{first}");
+    // The reader (and the pipe) is dropped here; the study has ~2000 rows (over 100 KB, more than a pipe holds) left to write.
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success(), "{:?}", out.status);
+    assert_eq!(String::from_utf8_lossy(&out.stderr), "");
+}

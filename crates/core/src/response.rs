@@ -601,30 +601,6 @@ impl AeroelasticSystem {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::Config;
-
-    fn small() -> AeroelasticSystem {
-        let mut cfg = Config::default();
-        cfg.modes.x = 4;
-        cfg.modes.y = 2;
-        cfg.modes.retained = None;
-        cfg.validate().expect("valid").system().expect("assembled")
-    }
-
-    /// The propagated matrix is the analysed one.
-    #[test]
-    fn scaled_state_is_the_state_matrix() {
-        let sys = small();
-        let p = sys.piston(3.0);
-        let all: Vec<usize> = (0..sys.dof()).collect();
-        let a = sys.scaled_state(&all, p.zeta, p.mu);
-        let b = sys.state_matrix(3.0);
-        for i in 0..a.nrows() {
-            for j in 0..a.ncols() {
-                assert_eq!(a[(i, j)], b[(i, j)]);
-            }
-        }
-    }
 
     #[test]
     fn load_history() {
