@@ -93,7 +93,7 @@ enum Command {
         #[arg(long, value_name = "FILE")]
         plot: Option<PathBuf>,
         /// Skip each point's convergence report (one search per point on the
-        /// basis as given, about 4 times faster).
+        /// basis as given, about 3 times faster).
         #[arg(long)]
         no_convergence: bool,
     },
