@@ -20,7 +20,7 @@ def main() -> None:
     if args.quick:
         grid["gpl.weight_fraction"] = grid["gpl.weight_fraction"][::5]
     m = model("fig4", args.quick)
-    s = aeroplate.study(m, grid, threads=args.threads)
+    s = aeroplate.study(m, grid, threads=args.threads, convergence=False)  # the figure plots Ma_c on its basis
     mach_min = m.to_dict()["analysis"]["mach_min"]
     ma_c = np.where(np.array(s.status) == "below_range", mach_min, s.critical_mach).reshape(s.shape)
     g = np.array(grid["gpl.weight_fraction"])

@@ -29,7 +29,7 @@ def main() -> None:
     for col, series in enumerate(info["series"]):
         m = base.with_(**series["set"])
         sweep = m.sweep(machs)
-        flutter = m.critical_mach()
+        flutter = m.critical_mach(convergence=False)  # the flutter point of the swept model itself
         for b in range(min(BRANCHES, len(sweep))):
             label = "({}, {})".format(*sweep.labels[b])
             axes[0, col].plot(sweep.mach, sweep.values[:, b].real, label=label)

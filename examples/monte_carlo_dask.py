@@ -50,7 +50,8 @@ def draw(n: int, seed: int = 0) -> list[dict[str, float]]:
 
 def solve(model: aeroplate.Model, overrides: dict[str, float]) -> Optional[float]:
     """Critical Mach number of one draw (None if no flutter in the range)."""
-    return model.with_(**overrides).critical_mach().critical_mach
+    # One search per draw on the basis as given (a convergence report would triple the cost).
+    return model.with_(**overrides).critical_mach(convergence=False).critical_mach
 
 
 @dataclass
