@@ -24,3 +24,17 @@ fn all_modes_retained_is_the_full_model() {
     let full = ma(8, 4, None, "O");
     assert!((ma(8, 4, Some(32), "O") - full).abs() < 2e-6);
 }
+
+#[test]
+fn truncating_an_assembled_system_equals_assembling_with_fewer_modes() {
+    // What the convergence report's retained check relies on: one assembly
+    // with 2k modes serves the k-mode result too, bit for bit.
+    let direct = paper_plate(12, 4, Some(10)).validate().unwrap().system().unwrap();
+    let big = paper_plate(12, 4, Some(20)).validate().unwrap().system().unwrap();
+    let cut = big.truncated(10).unwrap();
+    assert_eq!(cut.dof(), 10);
+    assert_eq!(cut.modes.omega, direct.modes.omega);
+    assert_eq!(cut.modes.labels, direct.modes.labels);
+    assert_eq!(cut.critical_mach().unwrap(), direct.critical_mach().unwrap());
+    assert_eq!(cut.eigenvalues(3.0).unwrap(), direct.eigenvalues(3.0).unwrap());
+}

@@ -26,7 +26,8 @@ use crate::config::Config;
 /// Largest denominator Q searched for an edge position x_e / a = P / Q.
 pub const MAX_DENOMINATOR: usize = 60;
 
-fn gcd(a: usize, b: usize) -> usize {
+/// Greatest common divisor (gcd(a, 0) = a).
+pub(crate) fn gcd(a: usize, b: usize) -> usize {
     if b == 0 {
         a
     } else {

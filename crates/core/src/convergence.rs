@@ -23,6 +23,7 @@
 //! sequence converged to rounding gets order `None`, the finest value as the
 //! limit and the last difference as the error.
 
+use crate::alignment::{gcd, lcm};
 use crate::config::{Config, MAX_MODES};
 use crate::error::{Error, Result};
 use crate::flutter::{FlutterResult, FlutterStatus};
@@ -150,14 +151,6 @@ impl FlutterConvergence {
     }
 }
 
-fn gcd(a: usize, b: usize) -> usize {
-    if b == 0 {
-        a
-    } else {
-        gcd(b, a % b)
-    }
-}
-
 /// The basis levels of a convergence report.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Levels {
@@ -174,7 +167,7 @@ fn aligned_unit(x: usize, y: usize, periods: Option<(usize, usize)>) -> Option<(
     let (px, py) = periods?;
     let g = gcd(x, y).max(1);
     let (bx, by) = (x / g, y / g);
-    let k0 = crate::alignment::lcm(px / gcd(px, bx), py / gcd(py, by));
+    let k0 = lcm(px / gcd(px, bx), py / gcd(py, by));
     (k0 > 0 && g.is_multiple_of(k0)).then_some(((k0 * bx, k0 * by), g / k0))
 }
 
@@ -236,12 +229,25 @@ pub fn critical_mach_converged(cfg: &Config) -> Result<(FlutterResult, FlutterCo
     let lv = levels(x, y, periods);
     let mut sequence = Vec::new();
     let mut finest = None;
+    // The requested basis with twice its retained modes: assembled once,
+    // its lowest k modes give the result itself.
+    let check = cfg.modes.retained.filter(|&k| k < x * y).map(|k| (k, (2 * k).min(x * y)));
+    let mut doubled_system = None;
     for &(lx, ly) in &lv.sizes {
         let mut c = cfg.clone();
         c.modes.x = lx;
         c.modes.y = ly;
         c.modes.retained = cfg.modes.retained.filter(|&k| k < lx * ly);
-        let r = c.validate()?.system()?.critical_mach()?;
+        let r = match check.filter(|_| (lx, ly) == (x, y)) {
+            Some((k, doubled)) => {
+                c.modes.retained = Some(doubled);
+                let big = c.validate()?.system()?;
+                let r = big.truncated(k)?.critical_mach()?;
+                doubled_system = Some(big);
+                r
+            }
+            None => c.validate()?.system()?.critical_mach()?,
+        };
         if (lx, ly) == (x, y) {
             finest = Some(r.clone());
         }
@@ -254,11 +260,8 @@ pub fn critical_mach_converged(cfg: &Config) -> Result<(FlutterResult, FlutterCo
         sequence.clear();
     }
     let mut retained_check = None;
-    if let (Some(k), FlutterStatus::Flutter) = (cfg.modes.retained.filter(|&k| k < x * y), result.status) {
-        let doubled = (2 * k).min(x * y);
-        let mut c = cfg.clone();
-        c.modes.retained = Some(doubled);
-        let r2 = c.validate()?.system()?.critical_mach()?;
+    if let (Some((k, doubled)), Some(big), FlutterStatus::Flutter) = (check, &doubled_system, result.status) {
+        let r2 = big.critical_mach()?;
         if let Some(m) = r2.critical_mach.filter(|_| r2.status == FlutterStatus::Flutter) {
             retained_check = Some(RetainedCheck { retained: k, doubled, critical_mach: m });
         }

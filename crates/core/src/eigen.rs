@@ -73,25 +73,33 @@ fn small_eigenvalues(a: MatRef<'_, f64>) -> Option<Vec<c64>> {
 /// eigenvalues alone of an n <= [`SMALL_EIGEN`] matrix by [`crate::hqr`],
 /// everything else by faer ([`faer_eigen`]).
 pub fn real_eigen(a: MatRef<'_, f64>, vectors: bool) -> Result<(Vec<c64>, Option<Mat<c64>>)> {
-    if a.col_iter().any(|c| c.iter().any(|v| !v.is_finite())) {
-        return Err(Error::Solver("the state matrix holds a non-finite entry".into()));
-    }
+    check_finite(a)?;
     if !vectors && a.nrows() <= SMALL_EIGEN {
         if let Some(v) = small_eigenvalues(a) {
             return Ok((v, None));
         }
     }
-    faer_eigen(a, vectors)
+    dense_eigen(a, vectors)
+}
+
+fn check_finite(a: MatRef<'_, f64>) -> Result<()> {
+    if a.col_iter().any(|c| c.iter().any(|v| !v.is_finite())) {
+        return Err(Error::Solver("the state matrix holds a non-finite entry".into()));
+    }
+    Ok(())
 }
 
 /// Eigenvalues (and optionally right eigenvectors) of a real square matrix
 /// by faer's dense solver (`evd_real`, sequential), whatever its size; the
 /// complex eigenvectors are unpacked from faer's real pairs.
 pub fn faer_eigen(a: MatRef<'_, f64>, vectors: bool) -> Result<(Vec<c64>, Option<Mat<c64>>)> {
+    check_finite(a)?;
+    dense_eigen(a, vectors)
+}
+
+/// faer's solve of a matrix already checked finite.
+fn dense_eigen(a: MatRef<'_, f64>, vectors: bool) -> Result<(Vec<c64>, Option<Mat<c64>>)> {
     let n = a.nrows();
-    if a.col_iter().any(|c| c.iter().any(|v| !v.is_finite())) {
-        return Err(Error::Solver("the state matrix holds a non-finite entry".into()));
-    }
     let mut re = Diag::<f64>::zeros(n);
     let mut im = Diag::<f64>::zeros(n);
     let want = if vectors { ComputeEigenvectors::Yes } else { ComputeEigenvectors::No };

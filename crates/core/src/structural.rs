@@ -83,4 +83,16 @@ impl StructuralModes {
             .collect();
         Ok(StructuralModes { omega, phi, labels })
     }
+
+    /// The lowest `k` of these modes (all when `k` is not smaller): what
+    /// [`StructuralModes::compute`] returns with `retained = Some(k)`, since
+    /// both keep the same ascending list.
+    pub fn lowest(&self, k: usize) -> StructuralModes {
+        let k = k.min(self.omega.len());
+        StructuralModes {
+            omega: self.omega[..k].to_vec(),
+            phi: self.phi.subcols(0, k).to_owned(),
+            labels: self.labels[..k].to_vec(),
+        }
+    }
 }

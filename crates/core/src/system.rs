@@ -50,6 +50,20 @@ impl AeroelasticSystem {
     pub fn new(model: &Model) -> Result<Self> {
         let sine = SineMatrices::assemble(model);
         let modes = StructuralModes::compute(&sine, model.retained)?;
+        Self::from_parts(model.clone(), sine, modes)
+    }
+
+    /// This system reduced to its lowest `k` structural modes (`k` smaller
+    /// than [`Self::dof`]): the same system as assembling the model with
+    /// `modes.retained = k`, without assembling or solving the structure again.
+    pub fn truncated(&self, k: usize) -> Result<Self> {
+        let mut model = self.model.clone();
+        model.retained = Some(k);
+        Self::from_parts(model, self.sine.clone(), self.modes.lowest(k))
+    }
+
+    /// The projections of the sine matrices onto `modes`.
+    fn from_parts(model: Model, sine: SineMatrices, modes: StructuralModes) -> Result<Self> {
         let k = modes.omega.len();
         let phi = &modes.phi;
         let mut mt = project(phi, &sine.mp);
@@ -78,7 +92,7 @@ impl AeroelasticSystem {
         let ga = lu.solve(project(phi, &sine.ax));
         let gd = lu.solve(project(phi, &sine.ad));
         let omega_ref = modes.omega[0];
-        Ok(AeroelasticSystem { model: model.clone(), sine, modes, gk, ga, gd, omega_ref })
+        Ok(AeroelasticSystem { model, sine, modes, gk, ga, gd, omega_ref })
     }
 
     /// Number of generalised coordinates N.
