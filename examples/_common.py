@@ -29,6 +29,14 @@ def model(name: str, quick: bool) -> aeroplate.Model:
     return m.with_(**QUICK_MODES) if quick else m
 
 
+def study_grid(info: dict[str, Any], quick: bool) -> dict[str, Any]:
+    """The study grid of a preset (its `preset_info`); with --quick, every fifth weight fraction."""
+    grid = dict(info["grid"])
+    if quick:
+        grid["gpl.weight_fraction"] = grid["gpl.weight_fraction"][::5]
+    return grid
+
+
 def pyplot() -> Any:
     """matplotlib.pyplot on a file backend (matplotlib is optional for the package)."""
     try:

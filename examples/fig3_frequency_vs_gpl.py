@@ -9,15 +9,13 @@ from __future__ import annotations
 import numpy as np
 
 import aeroplate
-from _common import model, parser, pyplot, save
+from _common import model, parser, pyplot, save, study_grid
 
 
 def main() -> None:
     args = parser(__doc__, "fig3.png").parse_args()
     info = aeroplate.preset_info("fig3")
-    grid = dict(info["grid"])
-    if args.quick:
-        grid["gpl.weight_fraction"] = grid["gpl.weight_fraction"][::5]
+    grid = study_grid(info, args.quick)
     s = aeroplate.study(model("fig3", args.quick), grid, compute="frequencies", threads=args.threads)
     g = np.array(grid["gpl.weight_fraction"])
     patterns = grid["gpl.pattern"]

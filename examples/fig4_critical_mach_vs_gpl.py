@@ -10,15 +10,13 @@ from __future__ import annotations
 import numpy as np
 
 import aeroplate
-from _common import model, parser, pyplot, save
+from _common import model, parser, pyplot, save, study_grid
 
 
 def main() -> None:
     args = parser(__doc__, "fig4.png").parse_args()
     info = aeroplate.preset_info("fig4")
-    grid = dict(info["grid"])
-    if args.quick:
-        grid["gpl.weight_fraction"] = grid["gpl.weight_fraction"][::5]
+    grid = study_grid(info, args.quick)
     m = model("fig4", args.quick)
     s = aeroplate.study(m, grid, threads=args.threads, convergence=False)  # the figure plots Ma_c on its basis
     mach_min = m.to_dict()["analysis"]["mach_min"]
