@@ -32,6 +32,10 @@ def plain(v: Any) -> Any:
         return {str(k): plain(x) for k, x in v.items()}
     if isinstance(v, (np.floating, np.integer)):
         return v.item()
+    if hasattr(v, "to_dict"):
+        return plain(v.to_dict())
+    if hasattr(v, "to_list"):
+        return plain(v.to_list())
     return v
 
 
@@ -42,7 +46,7 @@ def sweep_data(s: Any) -> Dict[str, Any]:
         "frequency_hz": plain(s.frequency_hz),
         "labels": plain(s.labels),
         "start_mode": plain(s.start_mode),
-        "first_crossing": plain(s.first_crossing),
+        "first_crossing": plain(s.first_crossing()),
     }
 
 
