@@ -2,8 +2,8 @@
 //! solve of the state matrix, one critical-Mach search, a Fig. 4 study.
 //! Each benchmark's name says what it measures. Run: `cargo bench --bench solver`.
 
-use aeroplate::blocks::Blocks;
-use aeroplate::eigen::{faer_eigen, real_eigen};
+use aeroplate::linalg::eigen::{faer_eigen, real_eigen};
+use aeroplate::system::blocks::Blocks;
 use aeroplate::Config;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
@@ -61,7 +61,7 @@ fn search(c: &mut Criterion) {
 fn fig4_study(c: &mut Criterion) {
     // The paper's Fig. 4: 2 patterns x 26 weight fractions (0..1 %), the
     // critical Mach number of each, on the 8 x 4 plate; 1 thread vs 2.
-    use aeroplate::study::{Axis, Compute, Study};
+    use aeroplate::studies::study::{Axis, Compute, Study};
     let mut g = c.benchmark_group("Fig. 4 study/2 patterns x 26 weight fractions, 8x4 modes");
     g.sample_size(10);
     for threads in [1usize, 2] {

@@ -8,8 +8,8 @@
 //! eig_compare eig [--repeat R] FILE...
 //!     FILE: an n x n real matrix, raw little-endian f64, row-major (what
 //!     numpy's `A.astype('<f8').tofile(FILE)` writes). Times faer's dense
-//!     eigenvalues-only solve (aeroplate::eigen::faer_eigen, sequential) and
-//!     aeroplate's own (aeroplate::eigen::real_eigen: crate::hqr up to
+//!     eigenvalues-only solve (aeroplate::linalg::eigen::faer_eigen, sequential) and
+//!     aeroplate's own (aeroplate::linalg::eigen::real_eigen: crate::hqr up to
 //!     n = 100, faer above), and writes faer's eigenvalues to FILE.eig
 //!     (re, im pairs, f64 LE).
 //! eig_compare search CONFIG.toml [--set KEY=VALUE]... [--repeat R] [--mach M] [--dump FILE]
@@ -28,8 +28,8 @@
 //! one call (a batch lasts about 20 ms), in seconds; numpy is timed the same
 //! way by compare.py.
 
-use aeroplate::blocks::Blocks;
-use aeroplate::eigen::{faer_eigen, real_eigen};
+use aeroplate::linalg::eigen::{faer_eigen, real_eigen};
+use aeroplate::system::blocks::Blocks;
 use aeroplate::Config;
 use faer::Mat;
 use std::hint::black_box;

@@ -1,7 +1,7 @@
 //! Block decoupling found from the coupling pattern, checked against the
 //! full dense solve.
 
-use aeroplate::blocks::Blocks;
+use aeroplate::system::blocks::Blocks;
 use aeroplate_suite::paper_plate;
 
 fn sorted(mut v: Vec<aeroplate::c64>) -> Vec<aeroplate::c64> {
@@ -43,7 +43,7 @@ fn an_off_centre_patch_couples_everything() {
 fn small_matrix_eigenvalues_agree_between_the_two_solvers() {
     // Eigenvalues alone of small matrices come from nalgebra's Schur form,
     // with vectors from faer's solver: both must give the same spectrum.
-    use aeroplate::eigen::real_eigen;
+    use aeroplate::linalg::eigen::real_eigen;
     for (mx, my) in [(4, 2), (8, 4), (10, 5)] {
         let sys = paper_plate(mx, my, None).validate().unwrap().system().unwrap();
         for mach in [1.6, 4.0, 8.6] {

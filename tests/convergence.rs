@@ -1,7 +1,7 @@
 //! Convergence reports on real sequences: the paper plate (slow, ~1/m, the
 //! patch's doing) and the isotropic plate (fast).
 
-use aeroplate::convergence::critical_mach_converged;
+use aeroplate::studies::convergence::critical_mach_converged;
 use aeroplate_suite::{isotropic_plate, paper_plate};
 
 #[test]
@@ -39,7 +39,7 @@ fn isotropic_plate_reports_a_high_order_and_a_tiny_error() {
 
 #[test]
 fn a_target_grows_the_basis_until_met() {
-    use aeroplate::convergence::critical_mach_to_target;
+    use aeroplate::studies::convergence::critical_mach_to_target;
     // O-GPL from 20 x 8 (retained 40): the 4-level estimate at 20 x 8 is
     // looser than 1 %, so the basis grows; the final estimate meets it.
     let c = paper_plate(20, 8, Some(40))

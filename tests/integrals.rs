@@ -2,9 +2,9 @@
 //! Gauss-Legendre quadrature of the same integrand, over the whole plate and
 //! over an off-centre rectangle, for several mode pairs.
 
-use aeroplate::basis::{Rect, SineBasis};
-use aeroplate::integrals::{bending, convection, curvature_sum, gram, load};
-use aeroplate::patch::Patch;
+use aeroplate::discretization::sine::basis::{Rect, SineBasis};
+use aeroplate::discretization::sine::integrals::{bending, convection, curvature_sum, gram, load};
+use aeroplate::model::patch::Patch;
 use aeroplate_suite::integrate2;
 use std::f64::consts::PI;
 

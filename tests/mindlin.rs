@@ -3,8 +3,8 @@
 //! classical thick isotropic plate, the thin-plate limit, every closed form
 //! against quadrature, and the flutter search with theory = "mindlin".
 
-use aeroplate::basis::{Rect, SineBasis};
-use aeroplate::mindlin::{coordinate, mass, rotation_curvature_sum, stiffness, Field};
+use aeroplate::discretization::sine::basis::{Rect, SineBasis};
+use aeroplate::discretization::sine::mindlin::{coordinate, mass, rotation_curvature_sum, stiffness, Field};
 use aeroplate::{Config, Error, FlutterStatus, Pattern, SineMatrices, Theory};
 use aeroplate_suite::integrate2;
 use std::f64::consts::PI;
@@ -196,7 +196,7 @@ fn patched(theory: Theory) -> Config {
     c.modes.x = 6;
     c.modes.y = 3;
     c.modes.retained = None;
-    c.control = Some(aeroplate::config::ControlConfig { kd: 1.5e5, ka: 0.3, sensor: None });
+    c.control = Some(aeroplate::input::config::ControlConfig { kd: 1.5e5, ka: 0.3, sensor: None });
     c.analysis.theory = theory;
     c
 }
@@ -309,7 +309,7 @@ fn flutter_search_runs_with_mindlin_and_matches_kirchhoff_on_a_thin_plate() {
     for gains in [None, Some((1.5e5, 0.3))] {
         let with = |theory| {
             let mut c = patched(theory);
-            c.control = gains.map(|(kd, ka)| aeroplate::config::ControlConfig { kd, ka, sensor: None });
+            c.control = gains.map(|(kd, ka)| aeroplate::input::config::ControlConfig { kd, ka, sensor: None });
             if theory == Theory::Mindlin {
                 c.modes.retained = Some(c.modes.x * c.modes.y);
             }
@@ -342,7 +342,7 @@ fn acceleration_feedback_spills_over_into_thickness_shear_modes() {
     // Validation therefore refuses Mindlin + Ka without a bending-only
     // reduction; the model is built here with the reduction, then widened.
     let mut c = patched(Theory::Mindlin);
-    c.control = Some(aeroplate::config::ControlConfig { kd: 0.0, ka: 0.3, sensor: None });
+    c.control = Some(aeroplate::input::config::ControlConfig { kd: 0.0, ka: 0.3, sensor: None });
     assert_eq!(c.validate().err().and_then(|e| e.key().map(str::to_string)).as_deref(), Some("modes.retained"));
     c.modes.retained = Some(c.modes.x * c.modes.y);
     let mut m = c.validate().unwrap();
@@ -356,7 +356,7 @@ fn acceleration_feedback_spills_over_into_thickness_shear_modes() {
     let shear = (m.shear_correction * lam.a[(2, 2)] / lam.i2).sqrt();
     assert!(worst.re > 0.0 && worst.im.abs() > 0.5 * shear, "unstable at {worst:?}, shear scale {shear:e}");
     // Without the acceleration gain the same full model is stable at Ma_min.
-    c.control = Some(aeroplate::config::ControlConfig { kd: 1.5e5, ka: 0.0, sensor: None });
+    c.control = Some(aeroplate::input::config::ControlConfig { kd: 1.5e5, ka: 0.0, sensor: None });
     c.modes.retained = None;
     let sys = c.validate().unwrap().system().unwrap();
     assert_eq!(sys.critical_mach().unwrap().status, FlutterStatus::Flutter);

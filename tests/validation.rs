@@ -174,7 +174,7 @@ fn analyses_refuse_subsonic_or_non_finite_mach_numbers() {
 
 #[test]
 fn studies_refuse_absurd_thread_counts_and_empty_axes() {
-    use aeroplate::study::{Axis, Compute, Study};
+    use aeroplate::studies::study::{Axis, Compute, Study};
     let base = aeroplate_suite::paper_plate(4, 2, None);
     let axis = || vec![Axis::parse("control.kd=0,1e5").unwrap()];
     assert!(Study::new(base.clone(), axis(), Compute::CriticalMach, Some(1_000_000)).is_err());

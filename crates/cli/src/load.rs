@@ -49,7 +49,7 @@ pub fn config(path: Option<&Path>, preset: Option<&str>, sets: &[String]) -> Res
                 format!("give a case file ({}) or a preset, not both", p.display()),
             )))
         }
-        (None, Some(name)) => aeroplate::presets::preset(name)?.config,
+        (None, Some(name)) => aeroplate::input::presets::preset(name)?.config,
         (None, None) => Config::default(),
         (Some(p), None) => {
             let text = std::fs::read_to_string(p)

@@ -14,7 +14,7 @@ mod response;
 mod study;
 mod sweep;
 
-use aeroplate::study::{Axis, Compute, Study};
+use aeroplate::studies::study::{Axis, Compute, Study};
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -172,7 +172,7 @@ fn case_system(c: &CaseArgs) -> Result<aeroplate::AeroelasticSystem, load::CliEr
 fn mach_list(spec: Option<&str>, sys: &aeroplate::AeroelasticSystem) -> Result<Vec<f64>, load::CliError> {
     let s = sys.model.search;
     let spec = spec.map(str::to_string).unwrap_or_else(|| format!("{}:{}:0.01", s.mach_min, s.mach_max));
-    Ok(aeroplate::study::parse_range("--mach", &spec)?)
+    Ok(aeroplate::studies::study::parse_range("--mach", &spec)?)
 }
 
 fn run(cli: &Cli) -> Result<(), load::CliError> {
@@ -188,7 +188,7 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
                 return output::write_all(c.output.as_deref(), &report::flutter(&model, &r, None, c.format));
             }
             // The report's levels include the requested basis: no separate assembly of it.
-            let (r, conv) = aeroplate::convergence::critical_mach_to_target(&model.config)?;
+            let (r, conv) = aeroplate::studies::convergence::critical_mach_to_target(&model.config)?;
             output::write_all(c.output.as_deref(), &report::flutter(&model, &r, Some(&conv), c.format))
         }
         Command::Sweep { case, mach, branches, plot } => {
@@ -197,9 +197,13 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
             }
             let sys = case_system(case)?;
             let preset_range =
-                case.preset.as_deref().map(aeroplate::presets::preset).transpose()?.and_then(|p| match p.figure {
-                    aeroplate::presets::Figure::Sweep { mach, .. } => Some(format!("{}:{}:{}", mach.0, mach.1, mach.2)),
-                    _ => None,
+                case.preset.as_deref().map(aeroplate::input::presets::preset).transpose()?.and_then(|p| {
+                    match p.figure {
+                        aeroplate::input::presets::Figure::Sweep { mach, .. } => {
+                            Some(format!("{}:{}:{}", mach.0, mach.1, mach.2))
+                        }
+                        _ => None,
+                    }
                 });
             let machs = mach_list(mach.as_deref().or(preset_range.as_deref()), &sys)?;
             let d = sweep::compute(&sys, &machs)?;
@@ -232,13 +236,13 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
         Command::Preset { action } => match action {
             PresetAction::List => {
                 let mut s = String::new();
-                for p in aeroplate::presets::all() {
+                for p in aeroplate::input::presets::all() {
                     s.push_str(&format!("{:<10} {}\n", p.name, p.title));
                 }
                 output::write_all(None, &s)
             }
             PresetAction::Show { name, set } => {
-                let mut p = aeroplate::presets::preset(name)?;
+                let mut p = aeroplate::input::presets::preset(name)?;
                 p.config = load::apply(p.config, set)?;
                 output::write_all(None, &p.to_toml()?)
             }

@@ -2,7 +2,7 @@
 //! (the shapes other tools read are fixed here).
 
 use crate::Format;
-use aeroplate::convergence::FlutterConvergence;
+use aeroplate::studies::convergence::FlutterConvergence;
 use aeroplate::{AeroelasticSystem, FlutterResult, Model};
 use serde_json::json;
 use std::fmt::Write;

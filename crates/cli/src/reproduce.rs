@@ -19,8 +19,8 @@ use crate::plot::{self, Curve, Panel};
 use crate::response::{self, MachChoice};
 use crate::study as rows;
 use crate::sweep::{self, SweepData};
-use aeroplate::presets::{self, Figure, Series};
-use aeroplate::study::{Axis, Compute, Study, StudyPoint};
+use aeroplate::input::presets::{self, Figure, Series};
+use aeroplate::studies::study::{Axis, Compute, Study, StudyPoint};
 use aeroplate::{Config, FlutterResult, FlutterStatus};
 use rayon::prelude::*;
 use std::fmt::Write;
@@ -369,7 +369,7 @@ struct GainCase {
     flutter: FlutterResult,
     larger: FlutterResult,
     /// Extrapolation in the basis size from coarser levels of the larger basis.
-    extrapolated: Option<aeroplate::convergence::Extrapolation>,
+    extrapolated: Option<aeroplate::studies::convergence::Extrapolation>,
     sweep: Option<SweepData>,
 }
 
@@ -409,7 +409,8 @@ fn eigen_figures(w: &mut Written, md: &mut String, threads: Option<usize>, plan:
             .par_iter()
             .map(|(s, sys, c)| {
                 let flutter = sys.critical_mach()?;
-                let (larger, conv) = aeroplate::convergence::critical_mach_converged(&with_basis(c, plan.patch.1))?;
+                let (larger, conv) =
+                    aeroplate::studies::convergence::critical_mach_converged(&with_basis(c, plan.patch.1))?;
                 Ok(GainCase { series: s.clone(), flutter, larger, extrapolated: conv.extrapolation, sweep: None })
             })
             .collect::<aeroplate::Result<Vec<_>>>()
@@ -417,9 +418,11 @@ fn eigen_figures(w: &mut Written, md: &mut String, threads: Option<usize>, plan:
     let top = cases.iter().filter_map(|c| c.flutter.critical_mach).fold(range.1, |a, m| a.max(1.15 * m));
     // The plan's step (coarser than the presets' 0.01, to keep the run short).
     let step = range.2.max(plan.step);
-    let machs =
-        aeroplate::study::parse_range("--mach", &format!("{}:{}:{}", range.0, (top * 10.0).ceil() / 10.0, step))?;
-    let sweeps: Vec<aeroplate::tracking::BranchSweep> = pool.install(|| {
+    let machs = aeroplate::studies::study::parse_range(
+        "--mach",
+        &format!("{}:{}:{}", range.0, (top * 10.0).ceil() / 10.0, step),
+    )?;
+    let sweeps: Vec<aeroplate::analysis::tracking::BranchSweep> = pool.install(|| {
         systems.par_iter().map(|(_, sys, _)| sys.track_branches(&machs)).collect::<aeroplate::Result<Vec<_>>>()
     })?;
     for ((case, sweep), (_, sys, _)) in cases.iter_mut().zip(sweeps).zip(&systems) {

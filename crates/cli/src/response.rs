@@ -1,6 +1,6 @@
 //! `aeroplate response`: the aeroelastic time response at a fixed Mach
 //! number (the paper's Figs. 6, 7, 9, 10, 12, 13, 15), computed by the
-//! core's exact propagator ([`aeroplate::response`]), written as CSV (one
+//! core's exact propagator ([`aeroplate::analysis::response`]), written as CSV (one
 //! row per sample: time, a column per probe, the pressure, the voltage),
 //! JSON (`{"time": [...], "probes": [{"x", "y", "w"}], "voltage": [...],
 //! "peak_voltage": ...}`), a summary table, and a plot.
@@ -15,7 +15,7 @@ use crate::load::{self, CliError};
 use crate::output::{self, csv_field};
 use crate::plot::{self, Curve, Panel};
 use crate::{CaseArgs, Format};
-use aeroplate::presets::{self, Figure};
+use aeroplate::input::presets::{self, Figure};
 use aeroplate::{AeroelasticSystem, Config, Error, InitialState, Load, LoadShape, Response, ResponseSpec};
 use clap::ValueEnum;
 use serde_json::{json, Value};
@@ -58,7 +58,7 @@ pub struct ResponseArgs {
     #[arg(long, value_name = "P,Q", conflicts_with_all = ["initial_static", "initial_impulse"], help_heading = "Initial state")]
     initial_mode: Option<String>,
     /// Initial modal displacement of --initial-mode (m).
-    #[arg(allow_negative_numbers = true, long, default_value_t = aeroplate::response::DEFAULT_AMPLITUDE, help_heading = "Initial state")]
+    #[arg(allow_negative_numbers = true, long, default_value_t = aeroplate::analysis::response::DEFAULT_AMPLITUDE, help_heading = "Initial state")]
     amplitude: f64,
     /// Initial state: the static deflection under this uniform pressure (Pa), released at t = 0.
     #[arg(

@@ -10,7 +10,7 @@ use crate::load::CliError;
 use crate::output::{csv_field, Stream};
 use crate::plot::{Curve, Panel};
 use crate::Format;
-use aeroplate::study::{Study, StudyPoint};
+use aeroplate::studies::study::{Study, StudyPoint};
 use aeroplate::FlutterStatus;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::{json, Value};

@@ -5,7 +5,7 @@
 use crate::output::csv_field;
 use crate::plot::{Curve, Mark, Panel};
 use crate::Format;
-use aeroplate::tracking::BranchSweep;
+use aeroplate::analysis::tracking::BranchSweep;
 use aeroplate::{AeroelasticSystem, FlutterResult};
 use serde_json::json;
 use std::f64::consts::PI;

@@ -278,15 +278,15 @@ fn set_preset_and_config_errors() {
 #[test]
 fn presets_list_show_and_run() {
     let list = run_ok(&["preset", "list"]);
-    for name in aeroplate::presets::NAMES {
+    for name in aeroplate::input::presets::NAMES {
         assert!(list.lines().any(|l| l.starts_with(name)), "{name} not listed");
     }
     let shown = run_ok(&["preset", "show", "fig4"]);
-    assert_eq!(Config::from_toml_str(&shown).unwrap(), aeroplate::presets::preset("fig4").unwrap().config);
+    assert_eq!(Config::from_toml_str(&shown).unwrap(), aeroplate::input::presets::preset("fig4").unwrap().config);
     assert!(shown.contains("--vary gpl.weight_fraction="));
     // --preset runs the case: Table 1's plate, X-GPL at g = 1 %.
     let j: Value = serde_json::from_str(&run_ok(&["frequencies", "--preset", "table1", "--format", "json"])).unwrap();
-    let direct = aeroplate::presets::preset("table1").unwrap().config.validate().unwrap().system().unwrap();
+    let direct = aeroplate::input::presets::preset("table1").unwrap().config.validate().unwrap().system().unwrap();
     assert!(close(j["modes"][0]["omega_bar"].as_f64().unwrap(), direct.natural_modes()[0].omega_bar));
 }
 

@@ -1,7 +1,7 @@
 //! The convergence report of `aeroplate flutter`: its JSON fields agree with
 //! the core's `critical_mach_converged` on the same case.
 
-use aeroplate::convergence::critical_mach_converged;
+use aeroplate::studies::convergence::critical_mach_converged;
 use assert_cmd::Command;
 use serde_json::Value;
 

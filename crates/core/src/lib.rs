@@ -30,47 +30,28 @@
 //! # Ok::<(), aeroplate::Error>(())
 //! ```
 
-pub mod aero;
-pub mod alignment;
-pub mod assembly;
-pub mod basis;
-pub mod blocks;
-pub mod config;
-pub mod control;
-pub mod convergence;
-pub mod eigen;
+pub mod analysis;
+pub mod discretization;
 pub mod error;
-pub mod flutter;
-pub mod hqr;
-pub mod integrals;
-pub mod laminate;
-pub mod material;
-pub mod mindlin;
+pub mod input;
+pub mod linalg;
 pub mod model;
-pub mod patch;
-pub mod presets;
-pub mod propagator;
-pub mod response;
-pub mod search;
-pub mod structural;
-pub mod study;
+pub mod studies;
 pub mod system;
-pub mod tracking;
-mod validate;
 
-pub use aero::Piston;
-pub use assembly::SineMatrices;
-pub use basis::{Rect, SineBasis};
-pub use config::{Config, Theory};
-pub use eigen::{NaturalMode, Spectrum};
+pub use analysis::flutter::{FlutterResult, FlutterStatus};
+pub use analysis::response::{InitialState, Load, LoadShape, ProbeResponse, Response, ResponseSpec};
+pub use discretization::sine::basis::{Rect, SineBasis};
+pub use discretization::sine::kirchhoff::SineMatrices;
 pub use error::{Error, Result};
 pub use faer::c64;
-pub use flutter::{FlutterResult, FlutterStatus};
-pub use laminate::Laminate;
-pub use material::Pattern;
+pub use input::config::{Config, Theory};
+pub use linalg::eigen::{NaturalMode, Spectrum};
+pub use model::laminate::Laminate;
+pub use model::material::Pattern;
+pub use model::piston::Piston;
 pub use model::Model;
-pub use response::{InitialState, Load, LoadShape, ProbeResponse, Response, ResponseSpec};
-pub use system::AeroelasticSystem;
+pub use system::aeroelastic::AeroelasticSystem;
 
 impl Model {
     /// Assemble this model's aeroelastic system (once; any Mach number after).

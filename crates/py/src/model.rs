@@ -205,7 +205,8 @@ impl PyModel {
     fn critical_mach(&self, py: Python<'_>, convergence: bool) -> PyResult<PyFlutterResult> {
         if convergence {
             let cfg = self.config().clone();
-            let (r, c) = py.detach(move || aeroplate::convergence::critical_mach_to_target(&cfg)).py_err(py)?;
+            let (r, c) =
+                py.detach(move || aeroplate::studies::convergence::critical_mach_to_target(&cfg)).py_err(py)?;
             return Ok(PyFlutterResult::with_report(&r, Some(&c)));
         }
         let sys = Arc::clone(&self.system);
@@ -219,7 +220,7 @@ impl PyModel {
     /// ``flutter`` reports.
     fn critical_mach_converged(&self, py: Python<'_>) -> PyResult<PyConvergence> {
         let cfg = self.config().clone();
-        let (r, c) = py.detach(move || aeroplate::convergence::critical_mach_to_target(&cfg)).py_err(py)?;
+        let (r, c) = py.detach(move || aeroplate::studies::convergence::critical_mach_to_target(&cfg)).py_err(py)?;
         Ok(PyConvergence::from_core(&r, &c))
     }
 

@@ -1,10 +1,10 @@
-//! The paper's cases by name (the core's [`aeroplate::presets`]).
+//! The paper's cases by name (the core's [`aeroplate::input::presets`]).
 
 use crate::convert::from_toml;
 use crate::error::IntoPyResult;
 use crate::model::PyModel;
-use aeroplate::config::parse_value;
-use aeroplate::presets::{self, Figure, Series};
+use aeroplate::input::config::parse_value;
+use aeroplate::input::presets::{self, Figure, Series};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -68,7 +68,7 @@ pub fn preset_info<'py>(py: Python<'py>, name: &str) -> PyResult<Bound<'py, PyDi
             d.set_item("vary", vary.clone())?;
             let grid = PyDict::new(py);
             for spec in vary {
-                let axis = aeroplate::study::Axis::parse(spec).py_err(py)?;
+                let axis = aeroplate::studies::study::Axis::parse(spec).py_err(py)?;
                 let values = PyList::empty(py);
                 for v in &axis.values {
                     values.append(from_toml(py, v)?)?;

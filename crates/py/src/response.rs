@@ -1,5 +1,5 @@
 //! `Model.response`: the time response at a fixed Mach number (the core's
-//! exact propagator, [`aeroplate::response`]).
+//! exact propagator, [`aeroplate::analysis::response`]).
 
 use crate::convert::{to_toml, vec_f64};
 use crate::error::to_py_err;
@@ -75,7 +75,7 @@ pub fn initial_of(d: Option<&Bound<'_, PyDict>>) -> Result<InitialState, Error> 
         }
     }
     let amplitude = get("amplitude").map(|a| num("initial", "amplitude", a)).transpose()?;
-    Ok(InitialState::Mode { p, q, amplitude: amplitude.unwrap_or(aeroplate::response::DEFAULT_AMPLITUDE) })
+    Ok(InitialState::Mode { p, q, amplitude: amplitude.unwrap_or(aeroplate::analysis::response::DEFAULT_AMPLITUDE) })
 }
 
 /// Read `load=` (None: no load).

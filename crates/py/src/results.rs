@@ -2,7 +2,7 @@
 //! results, with numpy arrays for the columns.
 
 use crate::convert::vec_f64;
-use aeroplate::convergence::{Extrapolation, FlutterConvergence, RetainedCheck};
+use aeroplate::studies::convergence::{Extrapolation, FlutterConvergence, RetainedCheck};
 use aeroplate::{FlutterResult, FlutterStatus, NaturalMode};
 use numpy::PyArray1;
 use pyo3::prelude::*;
@@ -370,7 +370,7 @@ pub struct PySweep {
 
 impl PySweep {
     /// From the core's tracked sweep.
-    pub fn from_core(s: &aeroplate::tracking::BranchSweep) -> Self {
+    pub fn from_core(s: &aeroplate::analysis::tracking::BranchSweep) -> Self {
         PySweep {
             mach: s.mach.clone(),
             values: s

@@ -1,12 +1,12 @@
 //! `aeroplate.study`: many variants of one model, solved in parallel on
 //! native threads with the GIL released, by the core's
-//! [`aeroplate::study::Study`].
+//! [`aeroplate::studies::study::Study`].
 
 use crate::convert::{from_toml, to_toml, vec_f64};
 use crate::error::{to_py_err, IntoPyResult};
 use crate::model::{read_overrides, PyModel};
 use crate::results::{PyFlutterResult, PyNaturalModes};
-use aeroplate::study::{Axis, Compute, PointResult, Study, StudyPoint};
+use aeroplate::studies::study::{Axis, Compute, PointResult, Study, StudyPoint};
 use aeroplate::Error;
 use numpy::PyArray1;
 use pyo3::prelude::*;

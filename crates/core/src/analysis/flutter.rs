@@ -1,19 +1,19 @@
 //! The critical flutter Mach number: the smallest Ma in [mach_min, mach_max]
 //! at which some Re(lambda) turns positive (MODEL.md section 6).
 //!
-//! The search itself is [`crate::search::first_crossing`] (its guarantees
+//! The search itself is [`crate::analysis::search::first_crossing`] (its guarantees
 //! and limits are written there), run on the block-diagonal spectrum of
-//! [`crate::blocks::Blocks`].
+//! [`crate::system::blocks::Blocks`].
 //!
 //! A point counts as unstable when max Re(lambda) > 1e-9 omega_1: far above
 //! rounding in the scaled state matrix (about 1e-13 omega_1) and far below
 //! any physical damping, so an undamped (neutral) spectrum does not read as
 //! flutter.
 
-use crate::blocks::Blocks;
+use crate::analysis::search::{first_crossing, Outcome, SearchSettings};
 use crate::error::Result;
-use crate::search::{first_crossing, Outcome, SearchSettings};
-use crate::system::AeroelasticSystem;
+use crate::system::aeroelastic::AeroelasticSystem;
+use crate::system::blocks::Blocks;
 use faer::c64;
 use std::f64::consts::PI;
 

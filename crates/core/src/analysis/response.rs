@@ -14,7 +14,7 @@
 //! (e = [sin, cos] of (Omega_l (t - t_on) + phase), q = P e_0) for a harmonic
 //! load. The augmented system z = [y; e], z' = [[A, b P c^T], [0, S]] z, is
 //! then linear, autonomous and exact for every load offered, and it is
-//! propagated by the matrix exponential ([`crate::propagator::expm`]) over
+//! propagated by the matrix exponential ([`crate::linalg::expm::expm`]) over
 //! each sample step. Where the load switches on or off between two samples
 //! (a step's or pulse's start, a pulse's end), the step is split there and e
 //! is reset. Every sample is therefore exact to rounding, whatever the
@@ -58,11 +58,11 @@
 //! # Ok::<(), aeroplate::Error>(())
 //! ```
 
+use crate::analysis::flutter::FlutterStatus;
 use crate::error::{Error, Result};
-use crate::flutter::FlutterStatus;
-use crate::propagator::expm;
-use crate::system::AeroelasticSystem;
-use crate::validate::{finite, positive};
+use crate::input::validate::{finite, positive};
+use crate::linalg::expm::expm;
+use crate::system::aeroelastic::AeroelasticSystem;
 use faer::prelude::*;
 use faer::{Col, Mat};
 use std::f64::consts::PI;

@@ -27,7 +27,7 @@
 //! merge).
 
 use crate::error::{Error, Result};
-use crate::system::AeroelasticSystem;
+use crate::system::aeroelastic::AeroelasticSystem;
 use faer::c64;
 
 /// One tracked branch: the eigenvalue of one physical mode along the sweep.
@@ -282,8 +282,12 @@ mod tests {
     fn branches_stay_continuous_across_a_near_crossing() {
         let plain = Config { patch: None, control: None, ..Config::default() };
         let mut coupled = plain.clone();
-        coupled.patch =
-            Some(crate::config::PatchConfig { x: [0.1, 0.25], y: [0.05, 0.17], thickness: 1e-7, ..Default::default() });
+        coupled.patch = Some(crate::input::config::PatchConfig {
+            x: [0.1, 0.25],
+            y: [0.05, 0.17],
+            thickness: 1e-7,
+            ..Default::default()
+        });
         let machs: Vec<f64> = (0..=100).map(|i| 1.5 + 0.1 * i as f64).collect();
         let track = |mut c: Config| {
             (c.modes.x, c.modes.y, c.modes.retained) = (6, 3, None);

@@ -7,7 +7,7 @@
 //! the paper's Section 4.3 plate (MODEL.md section 8) with its patch.
 
 use crate::error::{Error, Result};
-use crate::material::Pattern;
+use crate::model::material::Pattern;
 use serde::{Deserialize, Serialize};
 
 /// `[plate]`: geometry and layering of the base plate.
@@ -265,7 +265,7 @@ impl Default for AnalysisConfig {
 /// Sine basis and retained structural modes of the built-in case: 48 x 16
 /// sine modes reduced to their lowest 40 structural modes. 48 x 16 is four
 /// whole units of the patch edges' phase periods (6, 4)
-/// ([`crate::alignment`]), so its convergence levels 12 x 4 ... 48 x 16
+/// ([`crate::discretization::sine::alignment`]), so its convergence levels 12 x 4 ... 48 x 16
 /// form a smooth sequence: Ma_c = 8.0066, extrapolated 7.912 +- 0.015
 /// (0.19 %, fitted order 1.14; 72 x 24 extrapolates to 7.910 +- 0.008);
 /// doubling the retained modes moves it by 0.0012 %, and the unreduced

@@ -12,8 +12,8 @@
 //! | fig5, fig8, fig11, fig14 | Figs. 5, 8, 11, 14 | Mach sweeps, one series per gain set |
 //! | fig6, fig7, fig9, fig10, fig12, fig13, fig15 | the time-response figures | fixed Mach numbers (3.08 below, 3.09 at the paper's flutter point) and, since the computed flutter point differs from the paper's, the same fractions of the computed Ma_c |
 
-use crate::config::{Config, ControlConfig, ModesConfig, PatchConfig, PlateConfig};
 use crate::error::{Error, Result};
+use crate::input::config::{Config, ControlConfig, ModesConfig, PatchConfig, PlateConfig};
 
 /// One curve or column of a figure: a label and the keys it sets on the preset's config.
 #[derive(Debug, Clone, PartialEq)]

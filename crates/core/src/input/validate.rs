@@ -1,13 +1,13 @@
 //! Input checks: every rule on a [`Config`], each failing with the key, the
 //! value and the reason. [`Config::validate`] is the only way to a [`Model`].
 
-use crate::basis::{Rect, SineBasis};
-use crate::config::{Config, Theory, MAX_MODES};
+use crate::discretization::sine::basis::{Rect, SineBasis};
 use crate::error::{Error, Result};
-use crate::laminate::Laminate;
-use crate::material::{Gpl, Isotropic, Pattern};
+use crate::input::config::{Config, Theory, MAX_MODES};
+use crate::model::laminate::Laminate;
+use crate::model::material::{Gpl, Isotropic, Pattern};
+use crate::model::patch::Patch;
 use crate::model::{Control, Flow, Model, Search};
-use crate::patch::Patch;
 
 /// `v` if finite, else an error naming `key`.
 pub(crate) fn finite(key: &str, v: f64) -> Result<f64> {

@@ -4,7 +4,7 @@
 //! sequentially (parallelism belongs to the studies, over points).
 
 use crate::error::{Error, Result};
-use crate::system::AeroelasticSystem;
+use crate::system::aeroelastic::AeroelasticSystem;
 use faer::diag::Diag;
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::evd::{
@@ -54,23 +54,23 @@ pub fn symmetric_eigen(a: MatRef<'_, f64>) -> Result<(Vec<f64>, Mat<f64>)> {
 }
 
 /// Largest order for which eigenvalues alone are computed by the
-/// vector-free Francis double-shift QR of [`crate::hqr`] rather than faer's
+/// vector-free Francis double-shift QR of [`crate::linalg::hqr`] rather than faer's
 /// blocked solver. Measured on aeroplate's state matrices (one run each):
 /// nalgebra's Schur form was 2.1x faster than faer at n = 32, 1.3x at 64,
-/// 1.4x at 100, even at 128 and slower above; [`crate::hqr`] is 1.5x
+/// 1.4x at 100, even at 128 and slower above; [`crate::linalg::hqr`] is 1.5x
 /// faster than nalgebra's Schur form at n = 32 (it skips the Schur vectors).
 /// The eigenvalues agree to 1e-14 relative.
 pub const SMALL_EIGEN: usize = 100;
 
-/// Eigenvalues of a small real matrix by [`crate::hqr`]; `None` if its QR
+/// Eigenvalues of a small real matrix by [`crate::linalg::hqr`]; `None` if its QR
 /// iteration does not converge (the caller then uses faer).
 fn small_eigenvalues(a: MatRef<'_, f64>) -> Option<Vec<c64>> {
-    let v = crate::hqr::eigenvalues(a.nrows(), |i, j| a[(i, j)])?;
+    let v = crate::linalg::hqr::eigenvalues(a.nrows(), |i, j| a[(i, j)])?;
     Some(v.into_iter().map(|(re, im)| c64::new(re, im)).collect())
 }
 
 /// Eigenvalues (and optionally right eigenvectors) of a real square matrix:
-/// eigenvalues alone of an n <= [`SMALL_EIGEN`] matrix by [`crate::hqr`],
+/// eigenvalues alone of an n <= [`SMALL_EIGEN`] matrix by [`crate::linalg::hqr`],
 /// everything else by faer ([`faer_eigen`]).
 pub fn real_eigen(a: MatRef<'_, f64>, vectors: bool) -> Result<(Vec<c64>, Option<Mat<c64>>)> {
     check_finite(a)?;

@@ -1,7 +1,7 @@
 //! Through-thickness integrals of the layered plate: the A, B, D stiffness
 //! matrices and the inertias I0, I2 (MODEL.md section 1).
 
-use crate::material::{halpin_tsai, volume_fraction, Gpl, Isotropic, Pattern};
+use crate::model::material::{halpin_tsai, volume_fraction, Gpl, Isotropic, Pattern};
 use nalgebra::Matrix3;
 
 /// Stiffness and inertia resultants of a laminate of isotropic layers.

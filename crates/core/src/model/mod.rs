@@ -1,10 +1,16 @@
 //! The validated model: what [`crate::Config::validate`] returns and every
 //! analysis takes. Holding a `Model` means every input passed its checks.
 
-use crate::basis::{Rect, SineBasis};
-use crate::config::{Config, Theory};
-use crate::laminate::Laminate;
-use crate::patch::Patch;
+pub mod control;
+pub mod laminate;
+pub mod material;
+pub mod patch;
+pub mod piston;
+
+use crate::discretization::sine::basis::{Rect, SineBasis};
+use crate::input::config::{Config, Theory};
+use crate::model::laminate::Laminate;
+use crate::model::patch::Patch;
 
 /// Feedback law V0 = kd w(x0, y0) - ka w_tt(x0, y0) (MODEL.md section 5).
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -2,8 +2,8 @@
 //! plate's mid-plane and its electromechanical coupling vector K2
 //! (MODEL.md section 3, the paper's Appendix A without its stray 1/2).
 
-use crate::basis::{Rect, SineBasis};
-use crate::integrals::{bending, curvature_sum, gram};
+use crate::discretization::sine::basis::{Rect, SineBasis};
+use crate::discretization::sine::integrals::{bending, curvature_sum, gram};
 use faer::Mat;
 
 /// A piezoelectric patch on the top face, h/2 <= z <= h/2 + h_p.

@@ -23,10 +23,10 @@
 //! sequence converged to rounding gets order `None`, the finest value as the
 //! limit and the last difference as the error.
 
-use crate::alignment::{gcd, lcm};
-use crate::config::{Config, MAX_MODES};
+use crate::analysis::flutter::{FlutterResult, FlutterStatus};
+use crate::discretization::sine::alignment::{gcd, lcm};
 use crate::error::{Error, Result};
-use crate::flutter::{FlutterResult, FlutterStatus};
+use crate::input::config::{Config, MAX_MODES};
 
 /// Scale factors of the basis levels, relative to the requested (x, y).
 pub const LEVELS: [f64; 4] = [0.25, 0.5, 0.75, 1.0];
@@ -109,7 +109,7 @@ pub struct FlutterConvergence {
     /// The extrapolation, when the sequence allows one.
     pub extrapolation: Option<Extrapolation>,
     /// The (x, y) periods of the basis in the patch edges' sine phase
-    /// ([`crate::alignment`]), when the edges have them.
+    /// ([`crate::discretization::sine::alignment`]), when the edges have them.
     pub periods: Option<(usize, usize)>,
     /// Whether every level is a multiple of those periods (a smooth
     /// sequence); when not, the levels can oscillate about their trend.
@@ -172,7 +172,7 @@ fn aligned_unit(x: usize, y: usize, periods: Option<(usize, usize)>) -> Option<(
 }
 
 /// The basis levels for a requested (x, y) with the basis `periods`
-/// ([`crate::alignment::basis_periods`]). When (x, y) holds n >= 3 aligned
+/// ([`crate::discretization::sine::alignment::basis_periods`]). When (x, y) holds n >= 3 aligned
 /// units, the levels are round(n s) units for s in [`LEVELS`] (so each level
 /// has exactly the x:y ratio and the patch edges' phase). Otherwise they are
 /// multiples k (x/g, y/g) of the reduced ratio (g = gcd(x, y)) with
@@ -225,7 +225,7 @@ pub fn levels(x: usize, y: usize, periods: Option<(usize, usize)>) -> Levels {
 /// requested basis.
 pub fn critical_mach_converged(cfg: &Config) -> Result<(FlutterResult, FlutterConvergence)> {
     let (x, y) = (cfg.modes.x, cfg.modes.y);
-    let periods = crate::alignment::basis_periods(cfg);
+    let periods = crate::discretization::sine::alignment::basis_periods(cfg);
     let lv = levels(x, y, periods);
     let mut sequence = Vec::new();
     let mut finest = None;
@@ -294,7 +294,7 @@ pub fn grown(x: usize, y: usize, periods: Option<(usize, usize)>) -> (usize, usi
 /// last attempt's result and report.
 pub fn critical_mach_to_target(cfg: &Config) -> Result<(FlutterResult, FlutterConvergence)> {
     let Some(target) = cfg.modes.target else { return critical_mach_converged(cfg) };
-    let periods = crate::alignment::basis_periods(cfg);
+    let periods = crate::discretization::sine::alignment::basis_periods(cfg);
     let mut c = cfg.clone();
     loop {
         let (r, conv) = critical_mach_converged(&c)?;

@@ -14,11 +14,11 @@
 //! the axes are given), so point `i` has axis `k` at index
 //! `(i / prod_{l>k} n_l) mod n_k`.
 
-use crate::config::{parse_value, Config};
-use crate::convergence::{critical_mach_to_target, FlutterConvergence};
-use crate::eigen::NaturalMode;
+use crate::analysis::flutter::FlutterResult;
 use crate::error::{Error, Result};
-use crate::flutter::FlutterResult;
+use crate::input::config::{parse_value, Config};
+use crate::linalg::eigen::NaturalMode;
+use crate::studies::convergence::{critical_mach_to_target, FlutterConvergence};
 use rayon::prelude::*;
 
 /// Largest worker-thread count a study accepts.
@@ -160,7 +160,7 @@ pub struct PointResult {
     /// Lowest Mach number searched (the paper plots Ma_c <= mach_min as mach_min).
     pub mach_min: f64,
     /// The critical Mach number's convergence report
-    /// ([`crate::convergence::critical_mach_to_target`]), when the study asks
+    /// ([`crate::studies::convergence::critical_mach_to_target`]), when the study asks
     /// for one ([`Study::with_convergence`]) and the flutter search runs.
     pub convergence: Option<FlutterConvergence>,
 }
@@ -419,7 +419,8 @@ mod tests {
         s.run(|p| seen.lock().unwrap().push(p)).unwrap();
         for p in seen.into_inner().unwrap() {
             let r = p.outcome.unwrap();
-            let (direct, conv) = crate::convergence::critical_mach_converged(&s.config_at(p.index).unwrap()).unwrap();
+            let (direct, conv) =
+                crate::studies::convergence::critical_mach_converged(&s.config_at(p.index).unwrap()).unwrap();
             assert_eq!(r.flutter.as_ref(), Some(&direct));
             assert_eq!(r.convergence.as_ref(), Some(&conv));
             assert!(conv.sequence.len() >= 3 && conv.extrapolation.is_some(), "{conv:?}");

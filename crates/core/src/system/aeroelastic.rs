@@ -13,11 +13,11 @@
 //! (a modal reduction of a large sine basis): the analyses then work on a
 //! 2k-state system whatever the basis size.
 
-use crate::aero::Piston;
-use crate::assembly::SineMatrices;
+use crate::discretization::sine::kirchhoff::SineMatrices;
 use crate::error::{Error, Result};
+use crate::model::piston::Piston;
 use crate::model::Model;
-use crate::structural::StructuralModes;
+use crate::system::structural::StructuralModes;
 use faer::prelude::*;
 use faer::Mat;
 

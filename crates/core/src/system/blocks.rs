@@ -11,9 +11,9 @@
 //! per block. Dropped entries below 1e-12 move eigenvalues by rounding-level
 //! amounts only.
 
-use crate::eigen::real_eigen;
 use crate::error::Result;
-use crate::system::AeroelasticSystem;
+use crate::linalg::eigen::real_eigen;
+use crate::system::aeroelastic::AeroelasticSystem;
 use faer::{c64, Mat};
 
 /// Relative size below which a modal coupling entry counts as zero.

@@ -4,9 +4,9 @@
 //! self-adjoint eigen-decomposition), block by block where the model
 //! decouples.
 
-use crate::assembly::SineMatrices;
-use crate::blocks::{max_abs, partition, COUPLING_TOLERANCE};
+use crate::discretization::sine::kirchhoff::SineMatrices;
 use crate::error::{Error, Result};
+use crate::system::blocks::{max_abs, partition, COUPLING_TOLERANCE};
 use faer::{Mat, Side};
 
 /// The structural modes: frequencies ascending, M-orthonormal shapes.
@@ -47,7 +47,7 @@ impl StructuralModes {
             // Symmetrise against rounding before the self-adjoint solver.
             let sm = Mat::from_fn(nb, nb, |i, j| 0.5 * (sm[(i, j)] + sm[(j, i)]));
             // QR, not divide and conquer: see `eigen::symmetric_eigen`.
-            let (values, vectors) = crate::eigen::symmetric_eigen(sm.as_ref())?;
+            let (values, vectors) = crate::linalg::eigen::symmetric_eigen(sm.as_ref())?;
             let shapes = linv.transpose() * &vectors;
             for c in 0..nb {
                 let w2 = values[c];

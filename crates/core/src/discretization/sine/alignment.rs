@@ -21,7 +21,7 @@
 //! ignored; a point with no fraction P / Q, Q <= [`MAX_DENOMINATOR`], has no
 //! period.
 
-use crate::config::Config;
+use crate::input::config::Config;
 
 /// Largest denominator Q searched for an edge position x_e / a = P / Q.
 pub const MAX_DENOMINATOR: usize = 60;

@@ -2,10 +2,10 @@
 //! (MODEL.md sections 2-5): done once per model; a Mach number only scales
 //! Ax by zeta and Ad by mu.
 
-use crate::basis::SineBasis;
-use crate::config::Theory;
-use crate::control::{active_mass, active_stiffness};
-use crate::integrals::{bending, convection, gram, load};
+use crate::discretization::sine::basis::SineBasis;
+use crate::discretization::sine::integrals::{bending, convection, gram, load};
+use crate::input::config::Theory;
+use crate::model::control::{active_mass, active_stiffness};
 use crate::model::Model;
 use faer::Mat;
 
@@ -62,10 +62,10 @@ impl SineMatrices {
     }
 
     /// Assemble every Mach-independent matrix of `model` in closed form, by
-    /// the model's plate theory (Mindlin: [`crate::mindlin::assemble`]).
+    /// the model's plate theory (Mindlin: [`crate::discretization::sine::mindlin::assemble`]).
     pub fn assemble(model: &Model) -> Self {
         if model.theory == Theory::Mindlin {
-            return crate::mindlin::assemble(model);
+            return crate::discretization::sine::mindlin::assemble(model);
         }
         let basis = model.basis;
         let n = basis.len();

@@ -23,7 +23,7 @@
 //! ```
 //!
 //! Every integral is a product of the 1-D integrals
-//! [`crate::integrals::ss`] and [`crate::integrals::cc`].
+//! [`crate::discretization::sine::integrals::ss`] and [`crate::discretization::sine::integrals::cc`].
 //!
 //! The patch (top face, h/2 <= z <= h/2 + h_p, neutral plane not shifted,
 //! as in the Kirchhoff model) follows the same kinematics: bending Z3 c_ij on
@@ -41,10 +41,10 @@
 //! on w: with phi = -grad w this is the Kirchhoff K2 of MODEL.md section 3.
 //! Piston-theory loads, the pressure load and the sensor act on w only.
 
-use crate::assembly::SineMatrices;
-use crate::basis::{Rect, SineBasis};
-use crate::control::{active_mass, active_stiffness};
-use crate::integrals::{convection, gram, load, s1, Tables};
+use crate::discretization::sine::basis::{Rect, SineBasis};
+use crate::discretization::sine::integrals::{convection, gram, load, s1, Tables};
+use crate::discretization::sine::kirchhoff::SineMatrices;
+use crate::model::control::{active_mass, active_stiffness};
 use crate::model::Model;
 use faer::Mat;
 

@@ -1,0 +1,7 @@
+//! The analyses of an assembled system: spectra, the critical-Mach search,
+//! branch tracking over Mach and the time response.
+
+pub mod flutter;
+pub mod response;
+pub mod search;
+pub mod tracking;

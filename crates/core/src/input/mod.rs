@@ -1,0 +1,6 @@
+//! Input: the case as read (TOML, serde), its overrides, its validation
+//! into a [`crate::Model`], and the paper's cases built in.
+
+pub mod config;
+pub mod presets;
+pub(crate) mod validate;
