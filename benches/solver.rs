@@ -67,7 +67,7 @@ fn fig4_study(c: &mut Criterion) {
     for threads in [1usize, 2] {
         let axes =
             vec![Axis::parse("gpl.weight_fraction=0.0:0.01:0.0004").unwrap(), Axis::parse("gpl.pattern=X,O").unwrap()];
-        let study = Study::new(paper(8, 4), axes, Compute::CriticalMach, Some(threads)).unwrap();
+        let study = Study::new(&paper(8, 4).validate().unwrap(), axes, Compute::CriticalMach, Some(threads)).unwrap();
         g.bench_function(BenchmarkId::new("threads", threads), |b| {
             b.iter(|| study.run(|p| drop(black_box(p))).unwrap())
         });

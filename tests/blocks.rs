@@ -16,8 +16,8 @@ fn centred_patch_splits_even_and_odd_j_and_keeps_the_spectrum() {
     // The patch and sensor are centred in y: odd-j and even-j modes never couple.
     assert_eq!(blocks.members.len(), 2, "{:?}", blocks.members);
     for b in &blocks.members {
-        let parity = sys.modes.labels[b[0]].1 % 2;
-        assert!(b.iter().all(|&i| sys.modes.labels[i].1 % 2 == parity));
+        let parity = sys.modes().labels[b[0]].1 % 2;
+        assert!(b.iter().all(|&i| sys.modes().labels[i].1 % 2 == parity));
         assert_eq!(b.len(), 16);
     }
     for mach in [2.0, 5.0, 8.6] {

@@ -8,7 +8,7 @@ use aeroplate_suite::{isotropic_plate, paper_plate};
 fn paper_plate_converges_at_first_order_and_extrapolates() {
     // O-GPL, 40 x 16 reduced to 40 modes: levels 10x4, 20x8, 30x12, 40x16.
     let c = paper_plate(40, 16, Some(40)).with_value("gpl.pattern", "O").unwrap();
-    let (r, conv) = critical_mach_converged(&c).unwrap();
+    let (r, conv) = critical_mach_converged(&c.validate().unwrap()).unwrap();
     assert_eq!(conv.sequence.len(), 4);
     let e = conv.extrapolation.unwrap();
     let p = e.order.unwrap();
@@ -30,7 +30,7 @@ fn isotropic_plate_reports_a_high_order_and_a_tiny_error() {
     let mut c = isotropic_plate(0.3, 0.006, 20, 1, false);
     c.analysis.mach_max = 60.0;
     c.analysis.tolerance = 1e-9;
-    let (_, conv) = critical_mach_converged(&c).unwrap();
+    let (_, conv) = critical_mach_converged(&c.validate().unwrap()).unwrap();
     let e = conv.extrapolation.unwrap();
     assert!(e.order.is_none_or(|p| p > 3.0), "{e:?}");
     assert!(e.error / e.limit < 2e-4, "{e:?}");
@@ -47,7 +47,7 @@ fn a_target_grows_the_basis_until_met() {
         .unwrap()
         .with_value("modes.target", "{ relative_error = 0.01 }")
         .unwrap();
-    let (r, conv) = critical_mach_to_target(&c).unwrap();
+    let (r, conv) = critical_mach_to_target(&c.validate().unwrap()).unwrap();
     let e = conv.extrapolation.unwrap();
     assert!(e.error <= 0.01 * e.limit, "{conv:?}");
     assert!(r.modes.0 > 20, "{:?}", r.modes);
@@ -60,7 +60,7 @@ fn the_built_in_case_runs_converged_on_phase_aligned_levels() {
     // 48 x 16 -> 40 is four units of the patch edges' periods (6, 4): the
     // levels 12x4, 24x8, 36x12, 48x16 keep the edges' sine phase.
     let c = aeroplate::Config::default();
-    let (r, conv) = critical_mach_converged(&c).unwrap();
+    let (r, conv) = critical_mach_converged(&c.validate().unwrap()).unwrap();
     assert!(conv.aligned, "{conv:?}");
     assert_eq!(conv.periods, Some((6, 4)));
     assert_eq!(conv.sequence.iter().map(|s| s.0).collect::<Vec<_>>(), vec![(12, 4), (24, 8), (36, 12), (48, 16)]);
@@ -92,10 +92,10 @@ fn the_built_in_case_runs_converged_on_phase_aligned_levels() {
 
 #[test]
 fn unaligned_levels_are_flagged_and_a_full_basis_has_no_retained_check() {
-    let (_, conv) = critical_mach_converged(&paper_plate(40, 16, Some(40))).unwrap();
+    let (_, conv) = critical_mach_converged(&(paper_plate(40, 16, Some(40))).validate().unwrap()).unwrap();
     assert!(!conv.aligned);
     assert!(conv.retained_check.is_some());
-    let (_, conv) = critical_mach_converged(&paper_plate(12, 4, None)).unwrap();
+    let (_, conv) = critical_mach_converged(&(paper_plate(12, 4, None)).validate().unwrap()).unwrap();
     assert_eq!(conv.retained_check, None);
     assert_eq!(conv.retained_effect(), None);
 }

@@ -2,9 +2,10 @@
 //! Gauss-Legendre quadrature of the same integrand, over the whole plate and
 //! over an off-centre rectangle, for several mode pairs.
 
-use aeroplate::discretization::sine::basis::{Rect, SineBasis};
 use aeroplate::discretization::sine::integrals::{bending, convection, curvature_sum, gram, load};
+use aeroplate::discretization::sine::kirchhoff::{patch_coupling, patch_mass, patch_stiffness};
 use aeroplate::model::patch::Patch;
+use aeroplate::{Rect, SineBasis};
 use aeroplate_suite::integrate2;
 use std::f64::consts::PI;
 
@@ -116,7 +117,7 @@ fn patch_matrices_are_the_second_variations() {
     let z2 = ((h / 2.0 + 0.001f64).powi(2) - (h / 2.0f64).powi(2)) / 2.0;
     let z3 = ((h / 2.0 + 0.001f64).powi(3) - (h / 2.0f64).powi(3)) / 3.0;
     assert!((patch.z2(h) - z2).abs() < 1e-18 && (patch.z3(h) - z3).abs() < 1e-20);
-    let (m, k, k2) = (patch.mass(&b), patch.stiffness(&b, h), patch.coupling(&b, h));
+    let (m, k, k2) = (patch_mass(&patch, &b), patch_stiffness(&patch, &b, h), patch_coupling(&patch, &b, h));
     let r = patch.rect;
     for (p, q) in pairs(&b) {
         let ((i, j), (kk, l)) = (b.label(p), b.label(q));

@@ -3,9 +3,9 @@
 //! classical thick isotropic plate, the thin-plate limit, every closed form
 //! against quadrature, and the flutter search with theory = "mindlin".
 
-use aeroplate::discretization::sine::basis::{Rect, SineBasis};
 use aeroplate::discretization::sine::mindlin::{coordinate, mass, rotation_curvature_sum, stiffness, Field};
-use aeroplate::{Config, Error, FlutterStatus, Pattern, SineMatrices, Theory};
+use aeroplate::{Config, Error, FlutterStatus, Pattern, Theory};
+use aeroplate::{Rect, SineBasis};
 use aeroplate_suite::integrate2;
 use std::f64::consts::PI;
 
@@ -209,9 +209,11 @@ fn kirchhoff_constraint_recovers_the_kirchhoff_matrices() {
     // (plate and patch), K2^T R = K2_K, R^T Ax R = Ax_K, w0 R = w0_K.
     let mut cm = patched(Theory::Mindlin);
     cm.modes.retained = Some(cm.modes.x * cm.modes.y);
-    let mm = SineMatrices::assemble(&cm.validate().unwrap());
-    let kk = SineMatrices::assemble(&patched(Theory::Kirchhoff).validate().unwrap());
-    let b = mm.basis;
+    let (mm, kk, b) = {
+        let (m, k) = (cm.validate().unwrap(), patched(Theory::Kirchhoff).validate().unwrap());
+        let b = SineBasis { a: m.length(), b: m.width(), mx: cm.modes.x, my: cm.modes.y };
+        (m.discretization().assemble(m.structure()), k.discretization().assemble(k.structure()), b)
+    };
     let n = b.len();
     let r = |c: usize, col: usize| -> f64 {
         let (f, m) = coordinate(&b, c);
@@ -274,10 +276,10 @@ fn fundamental_of_a_large_mindlin_basis_against_inverse_iteration() {
     c.control = None;
     c.analysis.theory = Theory::Mindlin;
     let sys = c.validate().unwrap().system().unwrap();
-    let (k, m) = (&sys.sine.k, &sys.sine.m);
+    let (k, m) = (&sys.assembled().k, &sys.assembled().m);
     let n = k.nrows();
     let lu = k.partial_piv_lu();
-    let mut x = faer::Mat::from_fn(n, 1, |i, _| if sys.sine.is_w[i] { 1.0 / (1.0 + i as f64) } else { 0.0 });
+    let mut x = faer::Mat::from_fn(n, 1, |i, _| if sys.assembled().is_w[i] { 1.0 / (1.0 + i as f64) } else { 0.0 });
     let mut omega = 0.0;
     for _ in 0..100 {
         let y = faer::prelude::Solve::solve(&lu, m * &x);
@@ -345,15 +347,14 @@ fn acceleration_feedback_spills_over_into_thickness_shear_modes() {
     c.control = Some(aeroplate::input::config::ControlConfig { kd: 0.0, ka: 0.3, sensor: None });
     assert_eq!(c.validate().err().and_then(|e| e.key().map(str::to_string)).as_deref(), Some("modes.retained"));
     c.modes.retained = Some(c.modes.x * c.modes.y);
-    let mut m = c.validate().unwrap();
+    let m = c.validate().unwrap();
     assert_eq!(m.system().unwrap().critical_mach().unwrap().status, FlutterStatus::Flutter);
-    m.retained = None;
-    let sys = m.system().unwrap();
+    let sys = m.with_discretization(m.discretization_arc(), None).system().unwrap();
     assert_eq!(sys.critical_mach().unwrap().status, FlutterStatus::BelowRange);
     let ev = sys.eigenvalues(1.5).unwrap();
     let worst = ev.iter().max_by(|a, b| a.re.total_cmp(&b.re)).unwrap();
-    let lam = &m.laminate;
-    let shear = (m.shear_correction * lam.a[(2, 2)] / lam.i2).sqrt();
+    let lam = m.laminate();
+    let shear = (m.structure().shear_correction * lam.a[(2, 2)] / lam.i2).sqrt();
     assert!(worst.re > 0.0 && worst.im.abs() > 0.5 * shear, "unstable at {worst:?}, shear scale {shear:e}");
     // Without the acceleration gain the same full model is stable at Ma_min.
     c.control = Some(aeroplate::input::config::ControlConfig { kd: 1.5e5, ka: 0.0, sensor: None });
@@ -408,7 +409,7 @@ fn theory_and_shear_correction_are_inputs() {
     let c = Config::from_toml_str("[analysis]\ntheory = \"mindlin\"\nshear_correction = 0.8\n").unwrap();
     assert_eq!(c.analysis.theory, Theory::Mindlin);
     let m = c.validate().unwrap();
-    assert_eq!((m.theory, m.shear_correction), (Theory::Mindlin, 0.8));
+    assert_eq!((m.theory(), m.structure().shear_correction), (Theory::Mindlin, 0.8));
     assert_eq!(Config::default().analysis.theory, Theory::Kirchhoff);
     assert!((Config::default().analysis.shear_correction - 5.0 / 6.0).abs() < 1e-15);
     assert!(Config::from_toml_str("[analysis]\ntheory = \"reissner\"\n").is_err());

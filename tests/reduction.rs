@@ -33,8 +33,8 @@ fn truncating_an_assembled_system_equals_assembling_with_fewer_modes() {
     let big = paper_plate(12, 4, Some(20)).validate().unwrap().system().unwrap();
     let cut = big.truncated(10).unwrap();
     assert_eq!(cut.dof(), 10);
-    assert_eq!(cut.modes.omega, direct.modes.omega);
-    assert_eq!(cut.modes.labels, direct.modes.labels);
+    assert_eq!(cut.modes().omega, direct.modes().omega);
+    assert_eq!(cut.modes().labels, direct.modes().labels);
     assert_eq!(cut.critical_mach().unwrap(), direct.critical_mach().unwrap());
     assert_eq!(cut.eigenvalues(3.0).unwrap(), direct.eigenvalues(3.0).unwrap());
 }

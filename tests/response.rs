@@ -36,7 +36,7 @@ impl SecondOrder {
     fn new(sys: &AeroelasticSystem, mach: f64) -> Self {
         let (m, c, k) = sys.matrices(mach).unwrap();
         let lu = m.partial_piv_lu();
-        let f = Col::from_fn(sys.sine.dof(), |i| sys.sine.f[i]);
+        let f = Col::from_fn(sys.assembled().dof(), |i| sys.assembled().f[i]);
         SecondOrder { kt: lu.solve(&k), ct: lu.solve(&c), ft: lu.solve(&f) }
     }
 
@@ -105,8 +105,8 @@ fn agrees_with_rk4_to_1e6() {
     assert!((steps as f64 * h - duration).abs() < 1e-15 && steps / every == samples - 1);
     let probes = vec![[0.3, 0.2], [0.15, 0.1]];
     let eq = SecondOrder::new(&sys, mach);
-    let nb = sys.sine.dof();
-    let i11 = sys.sine.basis.index(1, 1);
+    let nb = sys.assembled().dof();
+    let i11 = sys.assembled().w_coordinate(1, 1).unwrap();
     let r0 = Col::from_fn(nb, |i| if i == i11 { 1e-3 } else { 0.0 });
     let loads = [
         None,
@@ -115,7 +115,7 @@ fn agrees_with_rk4_to_1e6() {
         Some(Load { shape: LoadShape::Pulse { duration: 0.0078 }, pressure: -500.0, start: 0.0123 }),
         Some(Load { shape: LoadShape::Harmonic { frequency_hz: 137.0, phase: 0.4 }, pressure: 200.0, start: 0.0 }),
     ];
-    let w0 = sys.sine.w0.clone();
+    let w0 = sys.assembled().w0.clone();
     for load in loads {
         let mut spec = ResponseSpec::new(mach, duration, samples);
         spec.probes = probes.clone();
@@ -130,7 +130,7 @@ fn agrees_with_rk4_to_1e6() {
         };
         let reference = rk4(&eq, r0.clone(), Col::zeros(nb), h, steps, every, q);
         for (p, pr) in probes.iter().zip(&resp.probes) {
-            let row = sys.sine.w_row(p[0], p[1]);
+            let row = sys.w_row(p[0], p[1]);
             let w_ref: Vec<f64> = reference.iter().map(|(r, _)| dot(&row, r)).collect();
             let d = rel_diff(&pr.w, &w_ref);
             println!("load {:?}, probe {p:?}: w relative difference {d:.2e}", load.map(|l| l.shape));
@@ -164,16 +164,16 @@ fn reduced_model_agrees_with_rk4_of_the_galerkin_equations() {
     (c.kd, c.ka) = (5.0e4, 0.1);
     let sys = cfg.validate().expect("valid").system().expect("assembled");
     let mach = 4.0;
-    let phi = &sys.modes.phi;
+    let phi = &sys.modes().phi;
     let (m, cm, k) = sys.matrices(mach).unwrap();
     let (mr, cr, kr) = (phi.transpose() * &m * phi, phi.transpose() * &cm * phi, phi.transpose() * &k * phi);
-    let nb = sys.sine.dof();
-    let f = Col::from_fn(nb, |i| sys.sine.f[i]);
+    let nb = sys.assembled().dof();
+    let f = Col::from_fn(nb, |i| sys.assembled().f[i]);
     let lu = mr.partial_piv_lu();
     let eq = SecondOrder { kt: lu.solve(&kr), ct: lu.solve(&cr), ft: lu.solve(phi.transpose() * &f) };
-    let i21 = sys.sine.basis.index(2, 1);
+    let i21 = sys.assembled().w_coordinate(2, 1).unwrap();
     let r0 = Col::from_fn(nb, |i| if i == i21 { 5e-4 } else { 0.0 });
-    let q0 = phi.transpose() * (&sys.sine.m * &r0);
+    let q0 = phi.transpose() * (&sys.assembled().m * &r0);
     let load = Load { shape: LoadShape::Harmonic { frequency_hz: 90.0, phase: 1.0 }, pressure: 150.0, start: 0.004 };
     // The harmonic switches on at 0.004 s, a step boundary of RK4 (h = 2e-6 s).
     let reference =
@@ -183,7 +183,7 @@ fn reduced_model_agrees_with_rk4_of_the_galerkin_equations() {
     spec.load = Some(load);
     spec.probes = vec![[0.2, 0.13]];
     let resp = sys.response(&spec).expect("response");
-    let row = sys.sine.w_row(0.2, 0.13);
+    let row = sys.w_row(0.2, 0.13);
     let row_q: Vec<f64> = (0..8).map(|j| (0..nb).map(|i| row[i] * phi[(i, j)]).sum()).collect();
     let w_ref: Vec<f64> = reference.iter().map(|(q, _)| dot(&row_q, q)).collect();
     let d = rel_diff(&resp.probes[0].w, &w_ref);
@@ -261,7 +261,7 @@ fn growth_rate_is_the_leading_eigenvalue() {
 #[test]
 fn energy_is_conserved_in_vacuo() {
     let sys = plate(0.0, 0.0);
-    let nb = sys.sine.dof();
+    let nb = sys.assembled().dof();
     let mut spec = ResponseSpec::new(0.0, 0.4, 4001);
     spec.aerodynamics = false;
     spec.initial = InitialState::Coordinates {
@@ -271,7 +271,7 @@ fn energy_is_conserved_in_vacuo() {
     let resp = sys.response(&spec).expect("response");
     assert_eq!(resp.mach, None);
     let (r, v) = (resp.coordinates.as_ref().expect("r"), resp.velocities.as_ref().expect("r_t"));
-    let (m, k) = (&sys.sine.m, &sys.sine.k);
+    let (m, k) = (&sys.assembled().m, &sys.assembled().k);
     let energy = |s: usize| {
         let rc = Col::from_fn(nb, |i| r[i][s]);
         let vc = Col::from_fn(nb, |i| v[i][s]);
@@ -298,16 +298,16 @@ fn static_deflection_is_an_equilibrium() {
     spec.load = Some(Load { shape: LoadShape::Step, pressure: p, start: 0.0 });
     let resp = sys.response(&spec).expect("response");
     let (_, _, k) = sys.matrices(mach).unwrap();
-    let f = Col::from_fn(sys.sine.dof(), |i| sys.sine.f[i] * p);
+    let f = Col::from_fn(sys.assembled().dof(), |i| sys.assembled().f[i] * p);
     let r = k.partial_piv_lu().solve(&f);
     let [x, y] = [0.3, 0.2];
-    let w_static = dot(&sys.sine.w_row(x, y), &r);
+    let w_static = dot(&sys.w_row(x, y), &r);
     assert!(w_static > 0.0);
     for w in &resp.probes[0].w {
         assert!((w - w_static).abs() < 1e-9 * w_static, "w = {w}, static {w_static}");
     }
     // The voltage holds Kd w(x0, y0) of the static deflection.
-    let v_static = 1.0e5 * dot(&sys.sine.w0, &r);
+    let v_static = 1.0e5 * dot(&sys.assembled().w0, &r);
     let v = resp.voltage.expect("voltage");
     assert!(v.iter().all(|x| (x - v_static).abs() < 1e-8 * v_static.abs()));
 }
@@ -358,7 +358,7 @@ fn harmonic_load_reaches_the_frequency_response() {
     let resp = sys.response(&spec).expect("response");
     let (m, c, k) = sys.matrices(mach).unwrap();
     let om = 2.0 * PI * f_hz;
-    let nb = sys.sine.dof();
+    let nb = sys.assembled().dof();
     // Real 2n x 2n form of (K - om^2 M + i om C) (x + i y) = F.
     let a = Mat::from_fn(2 * nb, 2 * nb, |i, j| {
         let (bi, bj) = (i % nb, j % nb);
@@ -370,9 +370,9 @@ fn harmonic_load_reaches_the_frequency_response() {
             (false, true) => im,
         }
     });
-    let rhs = Col::from_fn(2 * nb, |i| if i < nb { sys.sine.f[i] * p } else { 0.0 });
+    let rhs = Col::from_fn(2 * nb, |i| if i < nb { sys.assembled().f[i] * p } else { 0.0 });
     let x = a.partial_piv_lu().solve(&rhs);
-    let row = sys.sine.w_row(0.3, 0.2);
+    let row = sys.w_row(0.3, 0.2);
     let (wr, wi) = ((0..nb).map(|i| row[i] * x[i]).sum::<f64>(), (0..nb).map(|i| row[i] * x[nb + i]).sum::<f64>());
     let amp = wr.hypot(wi);
     // The last 0.2 s: 12 periods of the load.

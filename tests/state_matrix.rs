@@ -12,7 +12,7 @@ fn state_eigenpairs_solve_the_physical_quadratic_problem() {
     // Full 6 x 3 basis (no truncation), with the patch and both gains.
     let c = paper_plate(6, 3, None).with_value("control.kd", "2e5").unwrap().with_value("control.ka", "0.1").unwrap();
     let sys = c.validate().unwrap().system().unwrap();
-    let phi = &sys.modes.phi;
+    let phi = &sys.modes().phi;
     for mach in [2.0, 6.0] {
         let (m, cm, k) = sys.matrices(mach).unwrap();
         let norm = |a: &faer::Mat<f64>| a.norm_l2();

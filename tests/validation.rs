@@ -123,7 +123,7 @@ fn bounded_mode_counts() {
     rejects("modes.retained", "0");
     // At or above the basis size: the whole basis.
     let m = Config::default().with_value("modes.retained", "100000").unwrap().validate().unwrap();
-    assert_eq!(m.retained, None);
+    assert_eq!(m.retained(), None);
 }
 
 #[test]
@@ -177,8 +177,11 @@ fn studies_refuse_absurd_thread_counts_and_empty_axes() {
     use aeroplate::studies::study::{Axis, Compute, Study};
     let base = aeroplate_suite::paper_plate(4, 2, None);
     let axis = || vec![Axis::parse("control.kd=0,1e5").unwrap()];
-    assert!(Study::new(base.clone(), axis(), Compute::CriticalMach, Some(1_000_000)).is_err());
-    assert!(Study::new(base.clone(), axis(), Compute::CriticalMach, Some(0)).is_err());
+    assert!(Study::new(&base.clone().validate().unwrap(), axis(), Compute::CriticalMach, Some(1_000_000)).is_err());
+    assert!(Study::new(&base.clone().validate().unwrap(), axis(), Compute::CriticalMach, Some(0)).is_err());
     let empty = vec![Axis { key: "control.kd".into(), values: vec![] }];
-    assert!(matches!(Study::new(base, empty, Compute::CriticalMach, None), Err(Error::InvalidParameter { .. })));
+    assert!(matches!(
+        Study::new(&base.validate().unwrap(), empty, Compute::CriticalMach, None),
+        Err(Error::InvalidParameter { .. })
+    ));
 }

@@ -170,7 +170,7 @@ fn case_system(c: &CaseArgs) -> Result<aeroplate::AeroelasticSystem, load::CliEr
 }
 
 fn mach_list(spec: Option<&str>, sys: &aeroplate::AeroelasticSystem) -> Result<Vec<f64>, load::CliError> {
-    let s = sys.model.search;
+    let s = sys.model().search();
     let spec = spec.map(str::to_string).unwrap_or_else(|| format!("{}:{}:0.01", s.mach_min, s.mach_max));
     Ok(aeroplate::studies::study::parse_range("--mach", &spec)?)
 }
@@ -188,7 +188,7 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
                 return output::write_all(c.output.as_deref(), &report::flutter(&model, &r, None, c.format));
             }
             // The report's levels include the requested basis: no separate assembly of it.
-            let (r, conv) = aeroplate::studies::convergence::critical_mach_to_target(&model.config)?;
+            let (r, conv) = aeroplate::studies::convergence::critical_mach_to_target(&model)?;
             output::write_all(c.output.as_deref(), &report::flutter(&model, &r, Some(&conv), c.format))
         }
         Command::Sweep { case, mach, branches, plot } => {
@@ -224,7 +224,7 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
                 ComputeArg::Frequencies => Compute::Frequencies,
                 ComputeArg::Both => Compute::Both,
             };
-            let study = Study::new(base, axes, compute, *threads)?.with_convergence(!no_convergence);
+            let study = Study::new(&base.validate()?, axes, compute, *threads)?.with_convergence(!no_convergence);
             let out = output::Stream::open(case.output.as_deref())?;
             let points = study::run(&study, case.format, out)?;
             if let Some(p) = plot {

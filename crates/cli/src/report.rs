@@ -26,8 +26,8 @@ pub fn frequencies(sys: &AeroelasticSystem, format: Format) -> String {
             s
         }
         Format::Table => {
-            let b = sys.model.basis;
-            let mut s = format!("natural frequencies ({} x {} sine modes, no flow)\n", b.mx, b.my);
+            let (mx, my) = sys.model().discretization().size();
+            let mut s = format!("natural frequencies ({mx} x {my} sine modes, no flow)\n");
             let _ = writeln!(
                 s,
                 "{:>4} {:>3} {:>3} {:>14} {:>14} {:>10}",
@@ -89,7 +89,7 @@ pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergenc
                 "status": r.status.as_str(),
                 "modes": [r.modes.0, r.modes.1],
                 "eigen_solves": r.eigen_solves,
-                "mach_range": [model.search.mach_min, model.search.mach_max],
+                "mach_range": [model.search().mach_min, model.search().mach_max],
                 "convergence": convergence_json(conv),
             })
         ),
@@ -115,7 +115,7 @@ pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergenc
             )
         }
         Format::Table => {
-            let s = model.search;
+            let s = model.search();
             let mut out = format!(
                 "flutter search, Mach {} to {} ({} x {} sine modes, {} eigen-solves)\n",
                 s.mach_min, s.mach_max, r.modes.0, r.modes.1, r.eigen_solves

@@ -255,7 +255,7 @@ fn table1(w: &mut Written, md: &mut String, plan: &Plan) -> Result<(), CliError>
 
 fn run_study(cfg: &Config, vary: &[String], threads: Option<usize>) -> Result<(Study, Vec<StudyPoint>), CliError> {
     let axes = vary.iter().map(|v| Axis::parse(v)).collect::<aeroplate::Result<Vec<_>>>()?;
-    let study = Study::new(cfg.clone(), axes, Compute::Both, threads)?;
+    let study = Study::new(&cfg.validate()?, axes, Compute::Both, threads)?;
     let points = std::sync::Mutex::new(Vec::new());
     study.run(|p| {
         if let Ok(mut v) = points.lock() {
@@ -410,7 +410,7 @@ fn eigen_figures(w: &mut Written, md: &mut String, threads: Option<usize>, plan:
             .map(|(s, sys, c)| {
                 let flutter = sys.critical_mach()?;
                 let (larger, conv) =
-                    aeroplate::studies::convergence::critical_mach_converged(&with_basis(c, plan.patch.1))?;
+                    aeroplate::studies::convergence::critical_mach_converged(&with_basis(c, plan.patch.1).validate()?)?;
                 Ok(GainCase { series: s.clone(), flutter, larger, extrapolated: conv.extrapolation, sweep: None })
             })
             .collect::<aeroplate::Result<Vec<_>>>()
@@ -426,8 +426,8 @@ fn eigen_figures(w: &mut Written, md: &mut String, threads: Option<usize>, plan:
         systems.par_iter().map(|(_, sys, _)| sys.track_branches(&machs)).collect::<aeroplate::Result<Vec<_>>>()
     })?;
     for ((case, sweep), (_, sys, _)) in cases.iter_mut().zip(sweeps).zip(&systems) {
-        let b = sys.model.basis;
-        case.sweep = Some(SweepData { sweep, flutter: case.flutter.clone(), modes: (b.mx, b.my, sys.dof()) });
+        let (mx, my) = sys.model().discretization().size();
+        case.sweep = Some(SweepData { sweep, flutter: case.flutter.clone(), modes: (mx, my, sys.dof()) });
     }
     for p in &figures {
         let Figure::Sweep { series, .. } = &p.figure else { continue };

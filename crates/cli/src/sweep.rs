@@ -26,18 +26,16 @@ pub struct SweepData {
 /// Track the branches over `machs` and search the same range for flutter.
 pub fn compute(sys: &AeroelasticSystem, machs: &[f64]) -> aeroplate::Result<SweepData> {
     let sweep = sys.track_branches(machs)?;
-    let mut model = sys.model.clone();
+    let mut search = sys.model().search();
     let lo = machs.iter().copied().fold(f64::INFINITY, f64::min);
     let hi = machs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    model.search.mach_min = lo;
-    model.search.mach_max = hi.max(lo + model.search.tolerance);
-    model.search.tolerance = model.search.tolerance.max(1e-6);
+    search.mach_min = lo;
+    search.mach_max = hi.max(lo + search.tolerance);
+    search.tolerance = search.tolerance.max(1e-6);
     // Same assembled matrices; only the search range differs.
-    let mut ranged = sys.clone();
-    ranged.model = model;
-    let flutter = ranged.critical_mach()?;
-    let b = sys.model.basis;
-    Ok(SweepData { sweep, flutter, modes: (b.mx, b.my, sys.dof()) })
+    let flutter = sys.critical_mach_with(&search)?;
+    let (mx, my) = sys.model().discretization().size();
+    Ok(SweepData { sweep, flutter, modes: (mx, my, sys.dof()) })
 }
 
 /// CSV header of a sweep, with an optional leading `series` column.

@@ -18,7 +18,7 @@ fn flutter_json_carries_the_convergence_report() {
         .unwrap()
         .with_value("modes.y", "8")
         .unwrap();
-    let (r, conv) = critical_mach_converged(&cfg).unwrap();
+    let (r, conv) = critical_mach_converged(&cfg.validate().unwrap()).unwrap();
     assert_eq!(j["critical_mach"].as_f64().unwrap(), r.critical_mach.unwrap());
     let e = conv.extrapolation.unwrap();
     assert_eq!(c["extrapolated"].as_f64().unwrap(), e.limit);
@@ -42,7 +42,7 @@ fn flutter_json_reports_alignment_and_the_retained_check() {
     let out = Command::cargo_bin("aeroplate").unwrap().args(["flutter", "--format", "json"]).assert().success();
     let j: Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
     let c = &j["convergence"];
-    let (_, conv) = critical_mach_converged(&aeroplate::Config::default()).unwrap();
+    let (_, conv) = critical_mach_converged(&(aeroplate::Config::default()).validate().unwrap()).unwrap();
     assert_eq!(c["aligned"], Value::Bool(true));
     assert_eq!(c["periods"], serde_json::json!([6, 4]));
     let k = conv.retained_check.unwrap();
@@ -70,7 +70,7 @@ fn study_rows_carry_the_convergence_columns() {
             .unwrap()
             .with_value("gpl.pattern", f[col("gpl.pattern")])
             .unwrap();
-        let (r, conv) = critical_mach_converged(&cfg).unwrap();
+        let (r, conv) = critical_mach_converged(&cfg.validate().unwrap()).unwrap();
         let e = conv.extrapolation.unwrap();
         assert_eq!(f[col("critical_mach")].parse::<f64>().unwrap(), r.critical_mach.unwrap());
         assert_eq!(f[col("extrapolated_mach")].parse::<f64>().unwrap(), e.limit);

@@ -41,12 +41,13 @@ pub mod system;
 
 pub use analysis::flutter::{FlutterResult, FlutterStatus};
 pub use analysis::response::{InitialState, Load, LoadShape, ProbeResponse, Response, ResponseSpec};
-pub use discretization::sine::basis::{Rect, SineBasis};
-pub use discretization::sine::kirchhoff::SineMatrices;
+pub use analysis::spectrum::{NaturalMode, Spectrum};
+pub use discretization::sine::basis::SineBasis;
+pub use discretization::{Discretization, Matrices};
 pub use error::{Error, Result};
 pub use faer::c64;
 pub use input::config::{Config, Theory};
-pub use linalg::eigen::{NaturalMode, Spectrum};
+pub use model::geometry::Rect;
 pub use model::laminate::Laminate;
 pub use model::material::Pattern;
 pub use model::piston::Piston;

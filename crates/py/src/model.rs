@@ -40,7 +40,7 @@ impl PyModel {
 
     /// The configuration this model was built from.
     pub fn config(&self) -> &Config {
-        &self.system.model.config
+        self.system.model().config()
     }
 
     /// The assembled system (shared, read-only).
@@ -166,7 +166,7 @@ impl PyModel {
     /// Sine modes of the basis, (x, y).
     #[getter]
     fn modes(&self) -> (usize, usize) {
-        (self.system.model.basis.mx, self.system.model.basis.my)
+        self.system.model().discretization().size()
     }
 
     /// The structure's natural modes (plate + patch; no flow, no control).
@@ -204,9 +204,9 @@ impl PyModel {
     #[pyo3(signature = (*, convergence=true))]
     fn critical_mach(&self, py: Python<'_>, convergence: bool) -> PyResult<PyFlutterResult> {
         if convergence {
-            let cfg = self.config().clone();
+            let sys = Arc::clone(&self.system);
             let (r, c) =
-                py.detach(move || aeroplate::studies::convergence::critical_mach_to_target(&cfg)).py_err(py)?;
+                py.detach(move || aeroplate::studies::convergence::critical_mach_to_target(sys.model())).py_err(py)?;
             return Ok(PyFlutterResult::with_report(&r, Some(&c)));
         }
         let sys = Arc::clone(&self.system);
@@ -219,8 +219,9 @@ impl PyModel {
     /// until the estimated relative error meets it): what the CLI's
     /// ``flutter`` reports.
     fn critical_mach_converged(&self, py: Python<'_>) -> PyResult<PyConvergence> {
-        let cfg = self.config().clone();
-        let (r, c) = py.detach(move || aeroplate::studies::convergence::critical_mach_to_target(&cfg)).py_err(py)?;
+        let sys = Arc::clone(&self.system);
+        let (r, c) =
+            py.detach(move || aeroplate::studies::convergence::critical_mach_to_target(sys.model())).py_err(py)?;
         Ok(PyConvergence::from_core(&r, &c))
     }
 
@@ -279,7 +280,7 @@ impl PyModel {
     fn matrices<'py>(&self, py: Python<'py>, mach: f64) -> PyResult<Bound<'py, PyDict>> {
         let sys = Arc::clone(&self.system);
         let (m, c, k) = py.detach(move || sys.matrices(mach)).py_err(py)?;
-        let s = &self.system.sine;
+        let s = self.system.assembled();
         let p = self.system.piston(mach);
         let d = PyDict::new(py);
         d.set_item("M", mat(py, &m))?;
@@ -302,7 +303,7 @@ impl PyModel {
     /// The (p, q) half-wave labels of the sine basis's coordinates, in the
     /// order of the rows of ``matrices()``.
     fn labels(&self) -> Vec<(usize, usize)> {
-        self.system.sine.labels.clone()
+        self.system.assembled().labels.clone()
     }
 
     fn __repr__(&self) -> String {

@@ -121,11 +121,11 @@ pub fn study(
     threads: Option<usize>,
     convergence: bool,
 ) -> PyResult<PyStudyResult> {
-    let base = model.get().config().clone();
+    let base = model.get().system().model().clone();
     let what = compute_of(compute).py_err(py)?;
     let (studies, shape, points): (Vec<Study>, Vec<usize>, Vec<Point>) = if let Ok(d) = grid.cast::<PyDict>() {
         let axes = axes_of(d)?;
-        let s = Study::new(base, axes, what, threads).py_err(py)?.with_convergence(convergence);
+        let s = Study::new(&base, axes, what, threads).py_err(py)?.with_convergence(convergence);
         let shape = s.axes.iter().map(|a| a.values.len()).collect();
         let points = (0..s.len()).map(|i| s.axes.iter().map(|a| a.key.clone()).zip(s.values_at(i)).collect()).collect();
         (vec![s], shape, points)
@@ -138,7 +138,7 @@ pub fn study(
             })?;
             let p = read_overrides(d)?;
             let axes = p.iter().map(|(k, v)| Axis { key: k.clone(), values: vec![v.clone()] }).collect();
-            studies.push(Study::new(base.clone(), axes, what, threads).py_err(py)?.with_convergence(convergence));
+            studies.push(Study::new(&base, axes, what, threads).py_err(py)?.with_convergence(convergence));
             points.push(p);
         }
         let n = points.len();

@@ -12,6 +12,7 @@
 
 use crate::analysis::search::{first_crossing, Outcome, SearchSettings};
 use crate::error::Result;
+use crate::model::Search;
 use crate::system::aeroelastic::AeroelasticSystem;
 use crate::system::blocks::Blocks;
 use faer::c64;
@@ -60,7 +61,7 @@ pub struct FlutterResult {
     /// The two structural modes (dominant (p, q) labels) that carry most of
     /// the flutter mode's energy: the pair that coalesces.
     pub coalescing_modes: Option<[(usize, usize); 2]>,
-    /// Sine modes used, (x, y).
+    /// Size of the discretization used, (x, y) (the sine basis: half-waves).
     pub modes: (usize, usize),
     /// Number of spectrum evaluations the search spent (each one dense
     /// eigenvalue solve per independent block).
@@ -68,9 +69,16 @@ pub struct FlutterResult {
 }
 
 impl AeroelasticSystem {
-    /// Search [mach_min, mach_max] for the critical flutter Mach number.
+    /// Search the model's `[analysis]` range [mach_min, mach_max] for the
+    /// critical flutter Mach number.
     pub fn critical_mach(&self) -> Result<FlutterResult> {
-        let s = self.model.search;
+        self.critical_mach_with(&self.model().search())
+    }
+
+    /// Search [mach_min, mach_max] of `s` for the critical flutter Mach
+    /// number (the model's other settings unchanged).
+    pub fn critical_mach_with(&self, s: &Search) -> Result<FlutterResult> {
+        let s = *s;
         let settings = SearchSettings {
             mach_min: s.mach_min,
             mach_max: s.mach_max,
@@ -80,7 +88,7 @@ impl AeroelasticSystem {
         };
         let blocks = Blocks::find(self);
         let report = first_crossing(|m| blocks.eigenvalues(self, m), &settings)?;
-        let modes = (self.model.basis.mx, self.model.basis.my);
+        let modes = self.model().discretization().size();
         let n = report.evaluations;
         Ok(match report.outcome {
             Outcome::BelowRange => self.describe(&blocks, FlutterStatus::BelowRange, None, s.mach_min, n, modes),
@@ -114,17 +122,17 @@ impl AeroelasticSystem {
             return r;
         }
         if let Some(m) = mach {
-            r.critical_lambda = Some(self.piston(m).zeta * self.model.length().powi(3) / self.model.d11());
+            r.critical_lambda = Some(self.piston(m).zeta * self.model().length().powi(3) / self.model().d11());
         }
         if let Ok(Some((lam, q))) = blocks.critical_mode(self, at) {
             r.critical_eigenvalue = Some(lam);
             r.flutter_frequency_hz = Some(lam.im / (2.0 * PI));
-            let w = &self.modes.omega;
+            let w = &self.modes().omega;
             let mut energy: Vec<(f64, usize)> =
                 q.iter().enumerate().map(|(k, z)| (z.norm_sqr() * (w[k] * w[k] + lam.norm_sqr()), k)).collect();
             energy.sort_by(|a, b| b.0.total_cmp(&a.0));
             if energy.len() >= 2 {
-                let (a, b) = (self.modes.labels[energy[0].1], self.modes.labels[energy[1].1]);
+                let (a, b) = (self.modes().labels[energy[0].1], self.modes().labels[energy[1].1]);
                 // Lower-frequency mode first.
                 r.coalescing_modes = Some(if energy[0].1 < energy[1].1 { [a, b] } else { [b, a] });
             }

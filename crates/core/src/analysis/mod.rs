@@ -4,4 +4,5 @@
 pub mod flutter;
 pub mod response;
 pub mod search;
+pub mod spectrum;
 pub mod tracking;

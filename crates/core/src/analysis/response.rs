@@ -298,7 +298,7 @@ impl AeroelasticSystem {
         positive("mach_ratio", ratio)?;
         let r = self.critical_mach()?;
         let Some(mc) = r.critical_mach.filter(|_| r.status == FlutterStatus::Flutter) else {
-            let s = self.model.search;
+            let s = self.model().search();
             return Err(Error::invalid(
                 "mach_ratio",
                 ratio,
@@ -324,23 +324,23 @@ impl AeroelasticSystem {
     /// Modal load vector (I + Phi^T Mp Phi)^-1 Phi^T F: q_tt per unit uniform pressure.
     fn modal_load(&self) -> Col<f64> {
         let n = self.dof();
-        let phi = &self.modes.phi;
-        let mut mt = phi.transpose() * &self.sine.mp * phi;
+        let phi = &self.modes().phi;
+        let mut mt = phi.transpose() * &self.assembled().mp * phi;
         for i in 0..n {
             mt[(i, i)] += 1.0;
         }
-        let f = Col::from_fn(self.sine.dof(), |i| self.sine.f[i]);
+        let f = Col::from_fn(self.assembled().dof(), |i| self.assembled().f[i]);
         mt.partial_piv_lu().solve(phi.transpose() * f)
     }
 
     /// Scaled initial state y0 = [Omega q0; q_t0].
     fn initial_state(&self, init: &InitialState, zeta: f64, gf: &Col<f64>) -> Result<Col<f64>> {
         let n = self.dof();
-        let nb = self.sine.dof();
-        let w = &self.modes.omega;
+        let nb = self.assembled().dof();
+        let w = &self.modes().omega;
         let project = |r: &[f64]| -> Col<f64> {
             let r = Col::from_fn(nb, |i| r[i]);
-            self.modes.phi.transpose() * (&self.sine.m * r)
+            self.modes().phi.transpose() * (&self.assembled().m * r)
         };
         let from = |q: Col<f64>, qt: Col<f64>| Col::from_fn(2 * n, |i| if i < n { w[i] * q[i] } else { qt[i - n] });
         match init {
@@ -361,13 +361,12 @@ impl AeroelasticSystem {
             }
             InitialState::Mode { p, q, amplitude } => {
                 finite("initial.amplitude", *amplitude)?;
-                let b = self.sine.basis;
-                let idx = (0..nb).find(|&i| self.sine.is_w[i] && self.sine.labels[i] == (*p, *q));
-                let Some(idx) = idx else {
+                let Some(idx) = self.assembled().w_coordinate(*p, *q) else {
+                    let (mx, my) = self.model().discretization().size();
                     return Err(Error::invalid(
                         "initial.mode",
                         format!("({p}, {q})"),
-                        format!("is not in the sine basis (1..={} along x, 1..={} along y)", b.mx, b.my),
+                        format!("is not in the sine basis (1..={mx} along x, 1..={my} along y)"),
                     ));
                 };
                 let mut r = vec![0.0; nb];
@@ -414,7 +413,7 @@ impl AeroelasticSystem {
         if ns < 2 {
             return Err(Error::invalid("samples", ns, "at least 2 samples (t = 0 and t = duration) are needed"));
         }
-        let (a, b) = (self.model.length(), self.model.width());
+        let (a, b) = (self.model().length(), self.model().width());
         let probes: Vec<[f64; 2]> = if spec.probes.is_empty() { vec![[a / 2.0, b / 2.0]] } else { spec.probes.clone() };
         for p in &probes {
             let shown = format!("({}, {})", p[0], p[1]);
@@ -428,7 +427,7 @@ impl AeroelasticSystem {
         if let Some(l) = &spec.load {
             l.check()?;
         }
-        let nb = self.sine.dof();
+        let nb = self.assembled().dof();
         let per_sample = 3 + probes.len() + if spec.coordinates { 2 * nb } else { 0 };
         if ns.saturating_mul(per_sample) > MAX_RESPONSE_VALUES {
             return Err(Error::invalid(
@@ -482,20 +481,20 @@ impl AeroelasticSystem {
         }
 
         // ---- output rows
-        let phi = &self.modes.phi;
-        let w = &self.modes.omega;
+        let phi = &self.modes().phi;
+        let w = &self.modes().omega;
         let row_of = |pt: [f64; 2]| -> Vec<f64> {
-            let row = self.sine.w_row(pt[0], pt[1]);
+            let row = self.w_row(pt[0], pt[1]);
             let wr = Col::from_fn(nb, |i| row[i]);
             let wr = phi.transpose() * wr;
             (0..n).map(|i| wr[i] / w[i]).collect()
         };
         let probe_rows: Vec<Vec<f64>> = probes.iter().map(|&p| row_of(p)).collect();
-        let voltage_row: Option<Vec<f64>> = self.model.patch.as_ref().map(|_| match &self.model.control {
+        let voltage_row: Option<Vec<f64>> = self.model().patch().map(|_| match self.model().control() {
             None => vec![0.0; d],
             Some(c) => {
                 // V0 = Kd w0^T Phi q - Ka w0^T Phi q_tt, q_tt = omega_1 (aug z)[n..2n].
-                let phi0 = phi.transpose() * Col::from_fn(nb, |i| self.sine.w0[i]);
+                let phi0 = phi.transpose() * Col::from_fn(nb, |i| self.assembled().w0[i]);
                 (0..d)
                     .map(|j| {
                         let disp = if j < n { c.kd * phi0[j] / w[j] } else { 0.0 };
@@ -591,7 +590,7 @@ impl AeroelasticSystem {
             pressure: out_p,
             voltage: out_v,
             peak_voltage,
-            labels: self.sine.labels.clone(),
+            labels: self.assembled().labels.clone(),
             coordinates: out_r,
             velocities: out_rt,
         })

@@ -124,7 +124,7 @@ impl AeroelasticSystem {
         let n = self.dof();
         let omega_1 = self.time_scale();
         let mut branches: Vec<Branch> = (0..n)
-            .map(|k| Branch { start_mode: k, label: self.modes.labels[k], values: Vec::with_capacity(machs.len()) })
+            .map(|k| Branch { start_mode: k, label: self.modes().labels[k], values: Vec::with_capacity(machs.len()) })
             .collect();
         // Reference shapes: the structural modes themselves.
         let mut shapes: Vec<Vec<c64>> =
@@ -135,7 +135,7 @@ impl AeroelasticSystem {
                 .map(|i| {
                     let b = &branches[i].values;
                     let pred = match step {
-                        0 => c64::new(0.0, self.modes.omega[i]),
+                        0 => c64::new(0.0, self.modes().omega[i]),
                         1 => b[0],
                         _ => b[step - 1] * 2.0 - b[step - 2],
                     };
@@ -244,7 +244,7 @@ mod tests {
         // (3,2) and (4,1) cross near 9.8; (1,1) and (2,1) flutter at 5.8.
         let machs: Vec<f64> = (0..=100).map(|i| 1.5 + 0.1 * i as f64).collect();
         let sweep = sys.track_branches(&machs).unwrap();
-        let fam = |k: usize| sys.modes.labels[k].1;
+        let fam = |k: usize| sys.modes().labels[k].1;
         let mut crossings = 0;
         for (a, ba) in sweep.branches.iter().enumerate() {
             for bb in &sweep.branches[a + 1..] {
@@ -319,7 +319,7 @@ mod tests {
         let sweep = sys.track_branches(&machs).unwrap();
         assert_eq!(sweep.branches[0].label, (1, 1));
         for b in &sweep.branches {
-            let w = sys.modes.omega[b.start_mode];
+            let w = sys.modes().omega[b.start_mode];
             // At Mach 1.5 the flow shifts frequencies by under 10 %.
             assert!((b.values[0].im - w).abs() < 0.1 * w, "{:?}", b.label);
         }

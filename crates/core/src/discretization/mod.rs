@@ -1,5 +1,61 @@
-//! Discretizations: the Mach-independent matrices of a model in some set
-//! of generalised coordinates. The sine basis (Kirchhoff and Mindlin) is
-//! the paper's.
+//! Discretizations: the rule that turns a [`Structure`] into the
+//! Mach-independent [`Matrices`] of some set of generalised coordinates,
+//! and the sequence of coarser discretizations behind a convergence
+//! report. Everything from the structural modes up consumes a
+//! discretization through [`Discretization`] alone. The sine basis
+//! (Kirchhoff and Mindlin) is the paper's.
 
+pub mod matrices;
 pub mod sine;
+
+pub use matrices::Matrices;
+
+use crate::model::structure::Structure;
+use std::fmt::Debug;
+use std::sync::Arc;
+
+/// A discretization of the plate (MODEL.md section 6: the matrices of the
+/// semi-discrete equations of motion in its coordinates).
+pub trait Discretization: Debug + Send + Sync {
+    /// A short name for reports, e.g. `"sine"`.
+    fn name(&self) -> &'static str;
+    /// Its size along x and y as reports show it (the sine basis: the
+    /// numbers of half-waves).
+    fn size(&self) -> (usize, usize);
+    /// Number of generalised coordinates it gives `structure`.
+    fn dof(&self, structure: &Structure) -> usize;
+    /// Values at (x, y) of its w shape functions, in the order of the w
+    /// coordinates of [`Matrices`].
+    fn w_values(&self, x: f64, y: f64) -> Vec<f64>;
+    /// Assemble every Mach-independent matrix of `structure`.
+    fn assemble(&self, structure: &Structure) -> Matrices;
+    /// The refinement sequence of a convergence report: coarser
+    /// discretizations of `structure` ending with this one.
+    fn refinement(&self, structure: &Structure) -> Refinement;
+    /// The next larger discretization when a convergence target is not
+    /// met; `None` past the discretization's size limit.
+    fn grown(&self, structure: &Structure) -> Option<Arc<dyn Discretization>>;
+}
+
+/// One level of a refinement sequence.
+#[derive(Debug, Clone)]
+pub struct Level {
+    /// Its size as reports show it.
+    pub size: (usize, usize),
+    /// The size measure m of the convergence law v(m) = L + C m^-p.
+    pub measure: f64,
+    /// The discretization of this level.
+    pub discretization: Arc<dyn Discretization>,
+}
+
+/// A refinement sequence, coarsest first, the discretization itself last.
+#[derive(Debug, Clone)]
+pub struct Refinement {
+    /// The levels.
+    pub levels: Vec<Level>,
+    /// The (x, y) periods of the levels in the sine phase of the patch
+    /// edges, where the discretization has them.
+    pub periods: Option<(usize, usize)>,
+    /// Whether every level keeps that phase (a smooth sequence).
+    pub aligned: bool,
+}

@@ -1,13 +1,18 @@
 //! Input checks: every rule on a [`Config`], each failing with the key, the
 //! value and the reason. [`Config::validate`] is the only way to a [`Model`].
 
-use crate::discretization::sine::basis::{Rect, SineBasis};
+use crate::discretization::sine::basis::SineBasis;
+use crate::discretization::Discretization;
 use crate::error::{Error, Result};
 use crate::input::config::{Config, Theory, MAX_MODES};
+use crate::model::control::Control;
+use crate::model::geometry::Rect;
 use crate::model::laminate::Laminate;
 use crate::model::material::{Gpl, Isotropic, Pattern};
 use crate::model::patch::Patch;
-use crate::model::{Control, Flow, Model, Search};
+use crate::model::structure::Structure;
+use crate::model::{Flow, Model, Search};
+use std::sync::Arc;
 
 /// `v` if finite, else an error naming `key`.
 pub(crate) fn finite(key: &str, v: f64) -> Result<f64> {
@@ -243,20 +248,24 @@ impl Config {
             }
         }
 
-        Ok(Model {
-            config: self.clone(),
+        let structure = Structure {
             plate: Rect::plate(a, b),
             thickness: h,
             laminate,
             patch,
             control,
-            flow,
-            basis: SineBasis { a, b, mx: md.x, my: md.y },
-            search: Search { mach_min, mach_max, mach_step, tolerance },
-            // (Mindlin has 3 coordinates per sine mode: w, phi_x, phi_y.)
-            retained: md.retained.filter(|&k| k < md.x * md.y * if an.theory == Theory::Mindlin { 3 } else { 1 }),
             theory: an.theory,
             shear_correction,
-        })
+        };
+        let basis = SineBasis { a, b, mx: md.x, my: md.y };
+        let dof = basis.dof(&structure);
+        Ok(Model::new(
+            self.clone(),
+            structure,
+            flow,
+            Arc::new(basis),
+            Search { mach_min, mach_max, mach_step, tolerance },
+            md.retained.filter(|&k| k < dof),
+        ))
     }
 }

@@ -8,6 +8,17 @@
 
 use faer::Mat;
 
+/// Feedback law V0 = kd w(x0, y0) - ka w_tt(x0, y0) (MODEL.md section 5).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Control {
+    /// Displacement gain Kd (V/m).
+    pub kd: f64,
+    /// Acceleration gain Ka (V s^2/m).
+    pub ka: f64,
+    /// Collocated sensor/actuator point (x0, y0) (m).
+    pub sensor: [f64; 2],
+}
+
 /// Outer product u v^T scaled by s.
 fn rank_one(s: f64, u: &[f64], v: &[f64]) -> Mat<f64> {
     Mat::from_fn(u.len(), v.len(), |i, j| s * u[i] * v[j])

@@ -1,27 +1,23 @@
 //! The validated model: what [`crate::Config::validate`] returns and every
-//! analysis takes. Holding a `Model` means every input passed its checks.
+//! analysis takes. Holding a `Model` means every input passed its checks;
+//! its fields are private, so it cannot be changed into one that did not.
 
 pub mod control;
+pub mod geometry;
 pub mod laminate;
 pub mod material;
 pub mod patch;
 pub mod piston;
+pub mod structure;
 
-use crate::discretization::sine::basis::{Rect, SineBasis};
+use crate::discretization::Discretization;
 use crate::input::config::{Config, Theory};
+use crate::model::control::Control;
+use crate::model::geometry::Rect;
 use crate::model::laminate::Laminate;
 use crate::model::patch::Patch;
-
-/// Feedback law V0 = kd w(x0, y0) - ka w_tt(x0, y0) (MODEL.md section 5).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Control {
-    /// Displacement gain Kd (V/m).
-    pub kd: f64,
-    /// Acceleration gain Ka (V s^2/m).
-    pub ka: f64,
-    /// Collocated sensor/actuator point (x0, y0) (m).
-    pub sensor: [f64; 2],
-}
+use crate::model::structure::Structure;
+use std::sync::Arc;
 
 /// The air of first-order piston theory.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -34,7 +30,7 @@ pub struct Flow {
     pub aerodynamic_damping: bool,
 }
 
-/// Settings of the critical-Mach search.
+/// Settings of the critical-Mach search (`[analysis]`).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Search {
     /// Lowest Mach number searched.
@@ -47,51 +43,116 @@ pub struct Search {
     pub tolerance: f64,
 }
 
-/// A validated case: plate, laminate, patch, control, flow and basis.
-#[derive(Debug, Clone, PartialEq)]
+/// A validated case: structure, flow, discretization and search settings.
+#[derive(Debug, Clone)]
 pub struct Model {
-    /// The configuration it was built from (validated).
-    pub config: Config,
-    /// The plate's extent [0, a] x [0, b].
-    pub plate: Rect,
-    /// Plate thickness h (m).
-    pub thickness: f64,
-    /// Laminate resultants of the base plate.
-    pub laminate: Laminate,
-    /// The piezoelectric patch, if any.
-    pub patch: Option<Patch>,
-    /// The feedback law, if a patch carries one.
-    pub control: Option<Control>,
-    /// The air.
-    pub flow: Flow,
-    /// The sine basis.
-    pub basis: SineBasis,
-    /// The flutter-search settings.
-    pub search: Search,
-    /// Structural modes kept in the aeroelastic analyses (all when `None`).
-    pub retained: Option<usize>,
-    /// Plate theory of the structural model.
-    pub theory: Theory,
-    /// Shear correction factor kappa (Mindlin only).
-    pub shear_correction: f64,
+    config: Config,
+    structure: Structure,
+    flow: Flow,
+    discretization: Arc<dyn Discretization>,
+    search: Search,
+    retained: Option<usize>,
+}
+
+impl PartialEq for Model {
+    /// Two models are equal when they come from equal configurations and
+    /// use discretizations of the same name and size.
+    fn eq(&self, other: &Self) -> bool {
+        self.config == other.config
+            && self.structure == other.structure
+            && self.retained == other.retained
+            && self.discretization.name() == other.discretization.name()
+            && self.discretization.size() == other.discretization.size()
+    }
 }
 
 impl Model {
+    /// Build a model from validated parts (the validation's last step).
+    pub(crate) fn new(
+        config: Config,
+        structure: Structure,
+        flow: Flow,
+        discretization: Arc<dyn Discretization>,
+        search: Search,
+        retained: Option<usize>,
+    ) -> Self {
+        Model { config, structure, flow, discretization, search, retained }
+    }
+
+    /// This model on another discretization of the same structure (a
+    /// coarser level of a convergence report, or a user's own basis), with
+    /// `retained` structural modes kept (all when `None`).
+    pub fn with_discretization(&self, discretization: Arc<dyn Discretization>, retained: Option<usize>) -> Model {
+        Model { discretization, retained, ..self.clone() }
+    }
+
+    /// The configuration it was built from (validated).
+    pub fn config(&self) -> &Config {
+        &self.config
+    }
+    /// The structure: plate, laminate, patch, control, theory.
+    pub fn structure(&self) -> &Structure {
+        &self.structure
+    }
+    /// The plate's extent [0, a] x [0, b].
+    pub fn plate(&self) -> &Rect {
+        &self.structure.plate
+    }
+    /// Plate thickness h (m).
+    pub fn thickness(&self) -> f64 {
+        self.structure.thickness
+    }
+    /// Laminate resultants of the base plate.
+    pub fn laminate(&self) -> &Laminate {
+        &self.structure.laminate
+    }
+    /// The piezoelectric patch, if any.
+    pub fn patch(&self) -> Option<&Patch> {
+        self.structure.patch.as_ref()
+    }
+    /// The feedback law, if a patch carries one.
+    pub fn control(&self) -> Option<&Control> {
+        self.structure.control.as_ref()
+    }
+    /// Plate theory of the structural model.
+    pub fn theory(&self) -> Theory {
+        self.structure.theory
+    }
+    /// The air.
+    pub fn flow(&self) -> &Flow {
+        &self.flow
+    }
+    /// The discretization the analyses assemble.
+    pub fn discretization(&self) -> &dyn Discretization {
+        self.discretization.as_ref()
+    }
+    /// The discretization, shared.
+    pub fn discretization_arc(&self) -> Arc<dyn Discretization> {
+        self.discretization.clone()
+    }
+    /// The flutter-search settings of `[analysis]`.
+    pub fn search(&self) -> Search {
+        self.search
+    }
+    /// Structural modes kept in the aeroelastic analyses (all when `None`).
+    pub fn retained(&self) -> Option<usize> {
+        self.retained
+    }
     /// Plate length a along the flow (m).
     pub fn length(&self) -> f64 {
-        self.plate.x[1]
+        self.structure.length()
     }
     /// Plate width b (m).
     pub fn width(&self) -> f64 {
-        self.plate.y[1]
+        self.structure.width()
     }
     /// Bending stiffness D11 of the base plate (N m), the scale of lambda = zeta a^3 / D11.
     pub fn d11(&self) -> f64 {
-        self.laminate.d[(0, 0)]
+        self.structure.laminate.d[(0, 0)]
     }
     /// omega_bar = omega h sqrt(rho_M / E_M), the paper's dimensionless frequency.
     pub fn omega_bar(&self, omega: f64) -> f64 {
         let m = &self.config.matrix;
-        omega * self.thickness * (m.density / m.youngs_modulus).sqrt()
+        omega * self.structure.thickness * (m.density / m.youngs_modulus).sqrt()
     }
 }

@@ -1,4 +1,4 @@
-//! How converged a result is in the size of the sine basis.
+//! How converged a result is in the size of its discretization.
 //!
 //! The sine series converges slowly once a stiff patch is bonded: the
 //! curvature jumps at the patch edges and the critical Mach number's error
@@ -24,12 +24,8 @@
 //! limit and the last difference as the error.
 
 use crate::analysis::flutter::{FlutterResult, FlutterStatus};
-use crate::discretization::sine::alignment::{gcd, lcm};
 use crate::error::{Error, Result};
-use crate::input::config::{Config, MAX_MODES};
-
-/// Scale factors of the basis levels, relative to the requested (x, y).
-pub const LEVELS: [f64; 4] = [0.25, 0.5, 0.75, 1.0];
+use crate::model::Model;
 
 /// A fitted extrapolation of a sequence v(m).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -151,113 +147,49 @@ impl FlutterConvergence {
     }
 }
 
-/// The basis levels of a convergence report.
-#[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Levels {
-    /// (x, y) of each level, coarsest first, the requested basis last.
-    pub sizes: Vec<(usize, usize)>,
-    /// Every level is a multiple of the basis periods.
-    pub aligned: bool,
-}
-
-/// The aligned unit of (x, y): the smallest k0 (bx, by), with (bx, by) the
-/// reduced x:y ratio, whose components are multiples of `periods`, and how
-/// many units (x, y) holds; `None` when (x, y) is not a whole number of units.
-fn aligned_unit(x: usize, y: usize, periods: Option<(usize, usize)>) -> Option<((usize, usize), usize)> {
-    let (px, py) = periods?;
-    let g = gcd(x, y).max(1);
-    let (bx, by) = (x / g, y / g);
-    let k0 = lcm(px / gcd(px, bx), py / gcd(py, by));
-    (k0 > 0 && g.is_multiple_of(k0)).then_some(((k0 * bx, k0 * by), g / k0))
-}
-
-/// The basis levels for a requested (x, y) with the basis `periods`
-/// ([`crate::discretization::sine::alignment::basis_periods`]). When (x, y) holds n >= 3 aligned
-/// units, the levels are round(n s) units for s in [`LEVELS`] (so each level
-/// has exactly the x:y ratio and the patch edges' phase). Otherwise they are
-/// multiples k (x/g, y/g) of the reduced ratio (g = gcd(x, y)) with
-/// k = round(g s), and when g is too small for three distinct levels, x and
-/// y scaled and rounded separately; `aligned` says which.
-pub fn levels(x: usize, y: usize, periods: Option<(usize, usize)>) -> Levels {
-    if let Some(((ux, uy), n)) = aligned_unit(x, y, periods).filter(|u| u.1 >= 3) {
-        let mut sizes: Vec<(usize, usize)> = Vec::new();
-        for s in LEVELS {
-            let k = ((n as f64) * s).round().max(1.0) as usize;
-            if sizes.last().is_none_or(|p| p.0 < k * ux) {
-                sizes.push((k * ux, k * uy));
-            }
-        }
-        if sizes.len() >= 3 {
-            return Levels { sizes, aligned: true };
-        }
-    }
-    let g = gcd(x, y).max(1);
-    let (bx, by) = (x / g, y / g);
-    let mut out: Vec<(usize, usize)> = Vec::new();
-    for s in LEVELS {
-        let k = ((g as f64) * s).round().max(1.0) as usize;
-        if out.last().is_none_or(|p| p.0 < k * bx) {
-            out.push((k * bx, k * by));
-        }
-    }
-    if out.len() < 3 {
-        out.clear();
-        for s in LEVELS {
-            let l = (((x as f64) * s).round().max(2.0) as usize, ((y as f64) * s).round().max(1.0) as usize);
-            if out.last().is_none_or(|p| p.0 < l.0) {
-                out.push(l);
-            }
-        }
-    }
-    if out.last() != Some(&(x, y)) {
-        out.pop();
-        out.push((x, y));
-    }
-    let aligned =
-        periods.is_some_and(|(px, py)| out.iter().all(|&(lx, ly)| lx.is_multiple_of(px) && ly.is_multiple_of(py)));
-    Levels { sizes: out, aligned }
-}
-
-/// The critical Mach number of `cfg` on its basis, and its convergence
-/// report from the coarser [`levels`] at the same x:y ratio (each level
-/// keeps `modes.retained` where it is smaller than the level's basis), with
-/// the truncation effect of `retained` measured by doubling it on the
-/// requested basis.
-pub fn critical_mach_converged(cfg: &Config) -> Result<(FlutterResult, FlutterConvergence)> {
-    let (x, y) = (cfg.modes.x, cfg.modes.y);
-    let periods = crate::discretization::sine::alignment::basis_periods(cfg);
-    let lv = levels(x, y, periods);
+/// The critical Mach number of `model` on its discretization, and its
+/// convergence report over the discretization's refinement sequence
+/// ([`crate::Discretization::refinement`]; each level keeps `modes.retained` where
+/// it is smaller than the level's coordinates), with the truncation effect
+/// of `retained` measured by doubling it on the requested discretization.
+pub fn critical_mach_converged(model: &Model) -> Result<(FlutterResult, FlutterConvergence)> {
+    let disc = model.discretization();
+    let structure = model.structure();
+    let refinement = disc.refinement(structure);
+    let size = disc.size();
+    let dof = disc.dof(structure);
     let mut sequence = Vec::new();
+    let mut measures = Vec::new();
     let mut finest = None;
-    // The requested basis with twice its retained modes: assembled once,
-    // its lowest k modes give the result itself.
-    let check = cfg.modes.retained.filter(|&k| k < x * y).map(|k| (k, (2 * k).min(x * y)));
+    // The requested discretization with twice its retained modes: assembled
+    // once, its lowest k modes give the result itself.
+    let check = model.retained().filter(|&k| k < dof).map(|k| (k, (2 * k).min(dof)));
     let mut doubled_system = None;
-    for &(lx, ly) in &lv.sizes {
-        let mut c = cfg.clone();
-        c.modes.x = lx;
-        c.modes.y = ly;
-        c.modes.retained = cfg.modes.retained.filter(|&k| k < lx * ly);
-        let r = match check.filter(|_| (lx, ly) == (x, y)) {
+    for level in &refinement.levels {
+        let level_dof = level.discretization.dof(structure);
+        let retained = model.retained().filter(|&k| k < level_dof);
+        let is_finest = level.size == size;
+        let r = match check.filter(|_| is_finest) {
             Some((k, doubled)) => {
-                c.modes.retained = Some(doubled);
-                let big = c.validate()?.system()?;
+                let big = model.with_discretization(level.discretization.clone(), Some(doubled)).system()?;
                 let r = big.truncated(k)?.critical_mach()?;
                 doubled_system = Some(big);
                 r
             }
-            None => c.validate()?.system()?.critical_mach()?,
+            None => model.with_discretization(level.discretization.clone(), retained).system()?.critical_mach()?,
         };
-        if (lx, ly) == (x, y) {
+        if is_finest {
             finest = Some(r.clone());
         }
         if let (FlutterStatus::Flutter, Some(m)) = (r.status, r.critical_mach) {
-            sequence.push(((lx, ly), m));
+            sequence.push((level.size, m));
+            measures.push(level.measure);
         }
     }
     let result = finest.ok_or_else(|| Error::Solver("the requested basis was not computed".into()))?;
     if result.status != FlutterStatus::Flutter {
         sequence.clear();
+        measures.clear();
     }
     let mut retained_check = None;
     if let (Some((k, doubled)), Some(big), FlutterStatus::Flutter) = (check, &doubled_system, result.status) {
@@ -266,75 +198,37 @@ pub fn critical_mach_converged(cfg: &Config) -> Result<(FlutterResult, FlutterCo
             retained_check = Some(RetainedCheck { retained: k, doubled, critical_mach: m });
         }
     }
-    let ms: Vec<f64> = sequence.iter().map(|s| s.0 .0 as f64).collect();
     let vs: Vec<f64> = sequence.iter().map(|s| s.1).collect();
-    let extrapolation = extrapolate(&ms, &vs);
-    Ok((result, FlutterConvergence { sequence, extrapolation, periods, aligned: lv.aligned, retained_check }))
+    let extrapolation = extrapolate(&measures, &vs);
+    let (periods, aligned) = (refinement.periods, refinement.aligned);
+    Ok((result, FlutterConvergence { sequence, extrapolation, periods, aligned, retained_check }))
 }
 
-/// Growth factor of the basis between attempts of [`critical_mach_to_target`].
-pub const GROWTH: f64 = 1.25;
-
-/// The next basis of [`critical_mach_to_target`]: at least [`GROWTH`] times
-/// (x, y), a whole number of aligned units when (x, y) is one.
-pub fn grown(x: usize, y: usize, periods: Option<(usize, usize)>) -> (usize, usize) {
-    match aligned_unit(x, y, periods) {
-        Some(((ux, uy), n)) => {
-            let n2 = (((n as f64) * GROWTH).ceil() as usize).max(n + 1);
-            (n2 * ux, n2 * uy)
-        }
-        None => (((x as f64) * GROWTH).ceil() as usize, ((y as f64) * GROWTH).ceil() as usize),
-    }
-}
-
-/// Grow the basis from `cfg`'s (x, y) by [`grown`] at the same ratio until
-/// the extrapolated critical Mach number's estimated relative error meets
-/// `modes.target` (or the next basis would pass [`MAX_MODES`]); without a
-/// target, [`critical_mach_converged`] on the basis as given. Returns the
-/// last attempt's result and report.
-pub fn critical_mach_to_target(cfg: &Config) -> Result<(FlutterResult, FlutterConvergence)> {
-    let Some(target) = cfg.modes.target else { return critical_mach_converged(cfg) };
-    let periods = crate::discretization::sine::alignment::basis_periods(cfg);
-    let mut c = cfg.clone();
+/// Grow the discretization of `model` ([`crate::Discretization::grown`]) until the
+/// extrapolated critical Mach number's estimated relative error meets
+/// `modes.target` (or the discretization reaches its size limit); without a
+/// target, [`critical_mach_converged`] on the discretization as given.
+/// Returns the last attempt's result and report.
+pub fn critical_mach_to_target(model: &Model) -> Result<(FlutterResult, FlutterConvergence)> {
+    let Some(target) = model.config().modes.target else { return critical_mach_converged(model) };
+    let mut m = model.clone();
     loop {
-        let (r, conv) = critical_mach_converged(&c)?;
+        let (r, conv) = critical_mach_converged(&m)?;
         let met = conv.extrapolation.is_some_and(|e| e.error <= target.relative_error * e.limit.abs());
-        let (nx, ny) = grown(c.modes.x, c.modes.y, periods);
-        if met || r.status != FlutterStatus::Flutter || nx * ny > MAX_MODES {
-            return Ok((r, conv));
+        let next = m.discretization().grown(m.structure());
+        match next {
+            Some(d) if !met && r.status == FlutterStatus::Flutter => {
+                let retained = m.retained();
+                m = m.with_discretization(d, retained);
+            }
+            _ => return Ok((r, conv)),
         }
-        c.modes.x = nx;
-        c.modes.y = ny;
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn levels_keep_the_ratio() {
-        let plain = |x, y| levels(x, y, None).sizes;
-        assert_eq!(plain(30, 12), vec![(10, 4), (15, 6), (25, 10), (30, 12)]);
-        assert_eq!(plain(40, 16), vec![(10, 4), (20, 8), (30, 12), (40, 16)]);
-        assert_eq!(plain(10, 1), vec![(3, 1), (5, 1), (8, 1), (10, 1)]);
-    }
-
-    #[test]
-    fn levels_keep_the_patch_phase_when_they_can() {
-        // The built-in plate's periods (6, 4): 48 x 16 is four units of 12 x 4.
-        let l = levels(48, 16, Some((6, 4)));
-        assert_eq!(l, Levels { sizes: vec![(12, 4), (24, 8), (36, 12), (48, 16)], aligned: true });
-        // 96 x 32: eight units, levels at 2, 4, 6, 8.
-        assert_eq!(levels(96, 32, Some((6, 4))).sizes, vec![(24, 8), (48, 16), (72, 24), (96, 32)]);
-        // 40 x 16 is no whole number of aligned units: the plain levels, flagged.
-        let l = levels(40, 16, Some((6, 4)));
-        assert_eq!(l.sizes, levels(40, 16, None).sizes);
-        assert!(!l.aligned);
-        // Growth keeps whole units.
-        assert_eq!(grown(48, 16, Some((6, 4))), (60, 20));
-        assert_eq!(grown(40, 16, Some((6, 4))), (50, 20));
-    }
 
     #[test]
     fn manufactured_first_order_sequence() {

@@ -15,9 +15,10 @@
 //! `(i / prod_{l>k} n_l) mod n_k`.
 
 use crate::analysis::flutter::FlutterResult;
+use crate::analysis::spectrum::NaturalMode;
 use crate::error::{Error, Result};
 use crate::input::config::{parse_value, Config};
-use crate::linalg::eigen::NaturalMode;
+use crate::model::Model;
 use crate::studies::convergence::{critical_mach_to_target, FlutterConvergence};
 use rayon::prelude::*;
 
@@ -199,7 +200,8 @@ impl Study {
     /// Build a study, checking that every axis names a key the config has
     /// (by setting its first value on `base`) and that the product is not
     /// larger than [`MAX_POINTS`]. Values a key rejects are reported per point.
-    pub fn new(base: Config, axes: Vec<Axis>, compute: Compute, threads: Option<usize>) -> Result<Study> {
+    pub fn new(base: &Model, axes: Vec<Axis>, compute: Compute, threads: Option<usize>) -> Result<Study> {
+        let base = base.config().clone();
         let mut total: usize = 1;
         for a in &axes {
             let Some(first) = a.values.first() else {
@@ -271,9 +273,9 @@ impl Study {
     pub fn point(&self, index: usize) -> StudyPoint {
         let outcome = self.config_at(index).and_then(|cfg| {
             let model = cfg.validate()?;
-            let mach_min = model.search.mach_min;
+            let mach_min = model.search().mach_min;
             if self.convergence && self.compute.flutter() {
-                let (flutter, conv) = critical_mach_to_target(&cfg)?;
+                let (flutter, conv) = critical_mach_to_target(&model)?;
                 let frequencies = if self.compute.frequencies() {
                     // On the basis the flutter result used (grown to a target, if any).
                     let mut c = cfg.clone();
@@ -365,7 +367,7 @@ mod tests {
     fn product_order_first_axis_slowest() {
         let axes =
             vec![Axis::parse("gpl.pattern=X,O").unwrap(), Axis::parse("gpl.weight_fraction=0,0.005,0.01").unwrap()];
-        let s = Study::new(small(), axes, Compute::Frequencies, Some(2)).unwrap();
+        let s = Study::new(&small().validate().unwrap(), axes, Compute::Frequencies, Some(2)).unwrap();
         assert_eq!(s.len(), 6);
         let v = s.values_at(4);
         assert_eq!(v[0].as_str(), Some("O"));
@@ -377,9 +379,13 @@ mod tests {
 
     #[test]
     fn unknown_key_is_refused_before_running() {
-        let e = Study::new(small(), vec![Axis::parse("gpl.weight=0,1").unwrap()], Compute::Both, None).unwrap_err();
+        let e =
+            Study::new(&small().validate().unwrap(), vec![Axis::parse("gpl.weight=0,1").unwrap()], Compute::Both, None)
+                .unwrap_err();
         assert!(e.is_input_error() && e.to_string().contains("gpl.weight"), "{e}");
-        let e = Study::new(small(), vec![Axis::parse("nosuch.key=0,1").unwrap()], Compute::Both, None).unwrap_err();
+        let e =
+            Study::new(&small().validate().unwrap(), vec![Axis::parse("nosuch.key=0,1").unwrap()], Compute::Both, None)
+                .unwrap_err();
         assert!(e.to_string().contains("nosuch"), "{e}");
     }
 
@@ -387,7 +393,7 @@ mod tests {
     fn every_point_reported_once_and_a_bad_point_is_an_error_row() {
         // g = -0.01 is refused by validation; the other points still run.
         let axes = vec![Axis::parse("gpl.weight_fraction=0,-0.01,0.01").unwrap()];
-        let s = Study::new(small(), axes, Compute::Both, Some(2)).unwrap();
+        let s = Study::new(&small().validate().unwrap(), axes, Compute::Both, Some(2)).unwrap();
         let seen = Mutex::new(Vec::new());
         s.run(|p| seen.lock().unwrap().push(p)).unwrap();
         let mut seen = seen.into_inner().unwrap();
@@ -414,22 +420,29 @@ mod tests {
         let mut base = small();
         (base.modes.x, base.modes.y) = (12, 4);
         let axes = vec![Axis::parse("gpl.pattern=X,O").unwrap()];
-        let s = Study::new(base, axes, Compute::Both, Some(2)).unwrap().with_convergence(true);
+        let s = Study::new(&base.validate().unwrap(), axes, Compute::Both, Some(2)).unwrap().with_convergence(true);
         let seen = Mutex::new(Vec::new());
         s.run(|p| seen.lock().unwrap().push(p)).unwrap();
         for p in seen.into_inner().unwrap() {
             let r = p.outcome.unwrap();
-            let (direct, conv) =
-                crate::studies::convergence::critical_mach_converged(&s.config_at(p.index).unwrap()).unwrap();
+            let (direct, conv) = crate::studies::convergence::critical_mach_converged(
+                &s.config_at(p.index).unwrap().validate().unwrap(),
+            )
+            .unwrap();
             assert_eq!(r.flutter.as_ref(), Some(&direct));
             assert_eq!(r.convergence.as_ref(), Some(&conv));
             assert!(conv.sequence.len() >= 3 && conv.extrapolation.is_some(), "{conv:?}");
             assert_eq!(r.frequencies.unwrap().len(), 48);
         }
         // Off by default: no report, same result.
-        let plain = Study::new(small(), vec![Axis::parse("gpl.pattern=X").unwrap()], Compute::CriticalMach, None)
-            .unwrap()
-            .point(0);
+        let plain = Study::new(
+            &small().validate().unwrap(),
+            vec![Axis::parse("gpl.pattern=X").unwrap()],
+            Compute::CriticalMach,
+            None,
+        )
+        .unwrap()
+        .point(0);
         assert_eq!(plain.outcome.unwrap().convergence, None);
     }
 }

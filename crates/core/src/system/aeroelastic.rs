@@ -13,7 +13,7 @@
 //! (a modal reduction of a large sine basis): the analyses then work on a
 //! 2k-state system whatever the basis size.
 
-use crate::discretization::sine::kirchhoff::SineMatrices;
+use crate::discretization::Matrices;
 use crate::error::{Error, Result};
 use crate::model::piston::Piston;
 use crate::model::Model;
@@ -25,11 +25,11 @@ use faer::Mat;
 #[derive(Debug, Clone)]
 pub struct AeroelasticSystem {
     /// The validated model.
-    pub model: Model,
-    /// The Mach-independent matrices in the sine basis.
-    pub sine: SineMatrices,
+    model: Model,
+    /// The Mach-independent matrices of the model's discretization.
+    matrices: Matrices,
     /// The structural modes used as coordinates.
-    pub modes: StructuralModes,
+    modes: StructuralModes,
     /// (I + Phi^T Mp Phi)^-1 (Omega^2 + Phi^T Kp Phi).
     gk: Mat<f64>,
     /// (I + Phi^T Mp Phi)^-1 Phi^T Ax Phi.
@@ -45,25 +45,44 @@ fn project(phi: &Mat<f64>, a: &Mat<f64>) -> Mat<f64> {
 }
 
 impl AeroelasticSystem {
-    /// Assemble `model` once: the sine-basis matrices, the structural modes
-    /// and their projections.
+    /// Assemble `model` once: its discretization's matrices, the structural
+    /// modes and their projections.
     pub fn new(model: &Model) -> Result<Self> {
-        let sine = SineMatrices::assemble(model);
-        let modes = StructuralModes::compute(&sine, model.retained)?;
-        Self::from_parts(model.clone(), sine, modes)
+        let matrices = model.discretization().assemble(model.structure());
+        let modes = StructuralModes::compute(&matrices, model.retained())?;
+        Self::from_parts(model.clone(), matrices, modes)
+    }
+
+    /// The validated model.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// The Mach-independent matrices of the model's discretization.
+    pub fn assembled(&self) -> &Matrices {
+        &self.matrices
+    }
+
+    /// The structural modes used as coordinates.
+    pub fn modes(&self) -> &StructuralModes {
+        &self.modes
+    }
+
+    /// The row that maps the discretization's coordinates to w(x, y).
+    pub fn w_row(&self, x: f64, y: f64) -> Vec<f64> {
+        self.matrices.w_row(&self.model.discretization().w_values(x, y))
     }
 
     /// This system reduced to its lowest `k` structural modes (`k` smaller
     /// than [`Self::dof`]): the same system as assembling the model with
     /// `modes.retained = k`, without assembling or solving the structure again.
     pub fn truncated(&self, k: usize) -> Result<Self> {
-        let mut model = self.model.clone();
-        model.retained = Some(k);
-        Self::from_parts(model, self.sine.clone(), self.modes.lowest(k))
+        let model = self.model.with_discretization(self.model.discretization_arc(), Some(k));
+        Self::from_parts(model, self.matrices.clone(), self.modes.lowest(k))
     }
 
-    /// The projections of the sine matrices onto `modes`.
-    fn from_parts(model: Model, sine: SineMatrices, modes: StructuralModes) -> Result<Self> {
+    /// The projections of the discretization's matrices onto `modes`.
+    fn from_parts(model: Model, sine: Matrices, modes: StructuralModes) -> Result<Self> {
         let k = modes.omega.len();
         let phi = &modes.phi;
         let mut mt = project(phi, &sine.mp);
@@ -74,7 +93,7 @@ impl AeroelasticSystem {
         for i in 0..k {
             kt[(i, i)] += modes.omega[i] * modes.omega[i];
         }
-        if let Some(c) = &model.control {
+        if let Some(c) = model.control() {
             // det(I + u v^T) = 1 + v^T u for the rank-one active mass.
             let u = phi.transpose() * faer::Col::from_fn(sine.k2.len(), |i| sine.k2[i]);
             let v = phi.transpose() * faer::Col::from_fn(sine.w0.len(), |i| sine.w0[i]);
@@ -92,7 +111,7 @@ impl AeroelasticSystem {
         let ga = lu.solve(project(phi, &sine.ax));
         let gd = lu.solve(project(phi, &sine.ad));
         let omega_ref = modes.omega[0];
-        Ok(AeroelasticSystem { model, sine, modes, gk, ga, gd, omega_ref })
+        Ok(AeroelasticSystem { model, matrices: sine, modes, gk, ga, gd, omega_ref })
     }
 
     /// Number of generalised coordinates N.
@@ -107,7 +126,7 @@ impl AeroelasticSystem {
 
     /// Piston-theory coefficients at `mach`.
     pub fn piston(&self, mach: f64) -> Piston {
-        Piston::new(&self.model.flow, mach)
+        Piston::new(self.model.flow(), mach)
     }
 
     /// The 2N x 2N real state matrix at `mach`, in the scaled coordinates
@@ -145,11 +164,11 @@ impl AeroelasticSystem {
     }
 
     /// Map a state eigenvector y = [Omega q; q_t] to the displacement
-    /// amplitudes r0 in the sine basis.
+    /// amplitudes r0 in the discretization's coordinates.
     pub fn displacement_of_state(&self, y: &[faer::c64]) -> Vec<faer::c64> {
         let n = self.dof();
         let q: Vec<faer::c64> = (0..n).map(|i| y[i] / self.modes.omega[i]).collect();
-        let nb = self.sine.dof();
+        let nb = self.matrices.dof();
         (0..nb).map(|r| (0..n).map(|i| q[i] * self.modes.phi[(r, i)]).sum()).collect()
     }
 
@@ -177,12 +196,12 @@ impl AeroelasticSystem {
         Ok(())
     }
 
-    /// The physical matrices at `mach` in the sine basis: mass M + Mp,
+    /// The physical matrices at `mach` in the discretization's coordinates: mass M + Mp,
     /// damping mu Ad, stiffness K + Kp + zeta Ax.
     pub fn matrices(&self, mach: f64) -> Result<(Mat<f64>, Mat<f64>, Mat<f64>)> {
         Self::check_mach(mach)?;
         let p = self.piston(mach);
-        let s = &self.sine;
+        let s = &self.matrices;
         Ok((&s.m + &s.mp, &s.ad * p.mu, &s.k + &s.kp + &s.ax * p.zeta))
     }
 }

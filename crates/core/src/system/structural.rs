@@ -4,7 +4,7 @@
 //! self-adjoint eigen-decomposition), block by block where the model
 //! decouples.
 
-use crate::discretization::sine::kirchhoff::SineMatrices;
+use crate::discretization::Matrices;
 use crate::error::{Error, Result};
 use crate::system::blocks::{max_abs, partition, COUPLING_TOLERANCE};
 use faer::{Mat, Side};
@@ -24,7 +24,7 @@ pub struct StructuralModes {
 impl StructuralModes {
     /// Solve the structural eigenproblem of `mats`; keep the lowest
     /// `retained` modes (all when `None`).
-    pub fn compute(mats: &SineMatrices, retained: Option<usize>) -> Result<Self> {
+    pub fn compute(mats: &Matrices, retained: Option<usize>) -> Result<Self> {
         let n = mats.dof();
         // Independent blocks of the generalised coordinates (e.g. even and
         // odd j with a patch centred in y), from the coupling pattern of every

@@ -21,7 +21,7 @@
 //! ignored; a point with no fraction P / Q, Q <= [`MAX_DENOMINATOR`], has no
 //! period.
 
-use crate::input::config::Config;
+use crate::model::structure::Structure;
 
 /// Largest denominator Q searched for an edge position x_e / a = P / Q.
 pub const MAX_DENOMINATOR: usize = 60;
@@ -70,18 +70,17 @@ pub fn period(points: &[f64]) -> Option<usize> {
     Some(if mixed { 2 * q } else { q })
 }
 
-/// The (x, y) periods of `cfg`'s sine basis: the patch edges, and the
+/// The (x, y) periods of the sine basis of `s`: the patch edges, and the
 /// sensor point when a gain is nonzero; (1, 1) without a patch; `None` when
 /// an edge sits at no fraction with a small denominator.
-pub fn basis_periods(cfg: &Config) -> Option<(usize, usize)> {
-    let Some(p) = &cfg.patch else { return Some((1, 1)) };
-    let (a, b) = (cfg.plate.length, cfg.plate.width);
-    let mut xs = vec![p.x[0] / a, p.x[1] / a];
-    let mut ys = vec![p.y[0] / b, p.y[1] / b];
-    if let Some(c) = cfg.control.as_ref().filter(|c| c.kd != 0.0 || c.ka != 0.0) {
-        let s = c.sensor.unwrap_or([0.5 * (p.x[0] + p.x[1]), 0.5 * (p.y[0] + p.y[1])]);
-        xs.push(s[0] / a);
-        ys.push(s[1] / b);
+pub fn basis_periods(s: &Structure) -> Option<(usize, usize)> {
+    let Some(p) = &s.patch else { return Some((1, 1)) };
+    let (a, b) = (s.length(), s.width());
+    let mut xs = vec![p.rect.x[0] / a, p.rect.x[1] / a];
+    let mut ys = vec![p.rect.y[0] / b, p.rect.y[1] / b];
+    if let Some(c) = s.control.as_ref().filter(|c| c.kd != 0.0 || c.ka != 0.0) {
+        xs.push(c.sensor[0] / a);
+        ys.push(c.sensor[1] / b);
     }
     Some((period(&xs)?, period(&ys)?))
 }
@@ -89,6 +88,7 @@ pub fn basis_periods(cfg: &Config) -> Option<(usize, usize)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::input::config::Config;
 
     #[test]
     fn periods_of_simple_edges() {
@@ -106,11 +106,11 @@ mod tests {
 
     #[test]
     fn the_built_in_case() {
-        assert_eq!(basis_periods(&Config::default()), Some((6, 4)));
+        assert_eq!(basis_periods(Config::default().validate().unwrap().structure()), Some((6, 4)));
         // A gain brings in the centred sensor: x 1/2 = 3/6 (P = 2, 4, 3
         // mixed) -> 12, y 2/4 -> 8.
         let c = Config::default().with_value("control.kd", "1000").unwrap();
-        assert_eq!(basis_periods(&c), Some((12, 8)));
+        assert_eq!(basis_periods(c.validate().unwrap().structure()), Some((12, 8)));
     }
 
     #[test]

@@ -1,27 +1,7 @@
 //! The simply supported sine basis W_ij = sin(i pi x / a) sin(j pi y / b)
-//! (MODEL.md section 2) and the rectangles its integrals are taken over.
+//! (MODEL.md section 2).
 
 use std::f64::consts::PI;
-
-/// An axis-aligned rectangle [x1, x2] x [y1, y2] (m).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Rect {
-    /// Lower and upper x bounds.
-    pub x: [f64; 2],
-    /// Lower and upper y bounds.
-    pub y: [f64; 2],
-}
-
-impl Rect {
-    /// The whole plate [0, a] x [0, b].
-    pub fn plate(a: f64, b: f64) -> Self {
-        Rect { x: [0.0, a], y: [0.0, b] }
-    }
-    /// Centre of the rectangle.
-    pub fn centre(&self) -> [f64; 2] {
-        [(self.x[0] + self.x[1]) / 2.0, (self.y[0] + self.y[1]) / 2.0]
-    }
-}
 
 /// The sine modes of a simply supported a x b plate, `mx` along x (the flow)
 /// and `my` along y. Mode index `n = (i - 1) * my + (j - 1)`.

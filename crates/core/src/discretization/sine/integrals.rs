@@ -3,7 +3,8 @@
 //! integral is a product of the 1-D integrals below; there is no quadrature
 //! in the solver (the tests check each formula against Gauss quadrature).
 
-use crate::discretization::sine::basis::{Rect, SineBasis};
+use crate::discretization::sine::basis::SineBasis;
+use crate::model::geometry::Rect;
 use faer::Mat;
 use std::f64::consts::PI;
 

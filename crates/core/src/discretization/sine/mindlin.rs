@@ -41,11 +41,12 @@
 //! on w: with phi = -grad w this is the Kirchhoff K2 of MODEL.md section 3.
 //! Piston-theory loads, the pressure load and the sensor act on w only.
 
-use crate::discretization::sine::basis::{Rect, SineBasis};
+use crate::discretization::matrices::Matrices;
+use crate::discretization::sine::basis::SineBasis;
 use crate::discretization::sine::integrals::{convection, gram, load, s1, Tables};
-use crate::discretization::sine::kirchhoff::SineMatrices;
 use crate::model::control::{active_mass, active_stiffness};
-use crate::model::Model;
+use crate::model::geometry::Rect;
+use crate::model::structure::Structure;
 use faer::Mat;
 
 /// Which field a generalised coordinate belongs to.
@@ -164,20 +165,20 @@ fn on_w(a: &Mat<f64>) -> Mat<f64> {
 
 /// The base plate's section: laminate D, S = kappa A66 (A66 = sum_k G_k t_k,
 /// each layer's G = Q66), I0, I2.
-pub fn plate_section(model: &Model) -> Section {
-    let lam = &model.laminate;
+pub fn plate_section(s: &Structure) -> Section {
+    let lam = &s.laminate;
     let d = &lam.d;
     Section {
         d: [d[(0, 0)], d[(0, 1)], d[(1, 1)], d[(2, 2)]],
-        shear: model.shear_correction * lam.a[(2, 2)],
+        shear: s.shear_correction * lam.a[(2, 2)],
         i0: lam.i0,
         i2: lam.i2,
     }
 }
 
 /// Assemble every Mach-independent matrix of `model` by FSDT, in closed form.
-pub fn assemble(model: &Model) -> SineMatrices {
-    let basis = model.basis;
+pub fn assemble(model: &Structure, basis: &SineBasis) -> Matrices {
+    let basis = *basis;
     let n = basis.len();
     let plate = plate_section(model);
     let mut m = mass(&basis, &model.plate, plate.i0, plate.i2);
@@ -198,8 +199,7 @@ pub fn assemble(model: &Model) -> SineMatrices {
     f.resize(3 * n, 0.0);
     let labels: Vec<(usize, usize)> = (0..3 * n).map(|c| basis.label(coordinate(&basis, c).1)).collect();
     let is_w: Vec<bool> = (0..3 * n).map(|c| c < n).collect();
-    let mut mats = SineMatrices {
-        basis,
+    let mut mats = Matrices {
         mp: Mat::zeros(3 * n, 3 * n),
         kp: Mat::zeros(3 * n, 3 * n),
         m,
@@ -213,7 +213,7 @@ pub fn assemble(model: &Model) -> SineMatrices {
         is_w,
     };
     if let Some(c) = &model.control {
-        mats.w0 = mats.w_row(c.sensor[0], c.sensor[1]);
+        mats.w0 = mats.w_row(&basis.values_at(c.sensor[0], c.sensor[1]));
         mats.mp = active_mass(c.ka, &mats.k2, &mats.w0);
         mats.kp = active_stiffness(c.kd, &mats.k2, &mats.w0);
     }

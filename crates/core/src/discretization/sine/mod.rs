@@ -7,3 +7,60 @@ pub mod basis;
 pub mod integrals;
 pub mod kirchhoff;
 pub mod mindlin;
+pub mod refinement;
+
+use crate::discretization::{Discretization, Level, Matrices, Refinement};
+use crate::input::config::{Theory, MAX_MODES};
+use crate::model::structure::Structure;
+use basis::SineBasis;
+use std::sync::Arc;
+
+impl Discretization for SineBasis {
+    fn name(&self) -> &'static str {
+        "sine"
+    }
+
+    fn size(&self) -> (usize, usize) {
+        (self.mx, self.my)
+    }
+
+    /// mx my amplitudes of w (Kirchhoff); 3 mx my with the rotations (Mindlin).
+    fn dof(&self, structure: &Structure) -> usize {
+        self.len() * if structure.theory == Theory::Mindlin { 3 } else { 1 }
+    }
+
+    fn w_values(&self, x: f64, y: f64) -> Vec<f64> {
+        self.values_at(x, y)
+    }
+
+    /// Kirchhoff ([`kirchhoff::assemble`]) or Mindlin ([`mindlin::assemble`]).
+    fn assemble(&self, structure: &Structure) -> Matrices {
+        match structure.theory {
+            Theory::Kirchhoff => kirchhoff::assemble(structure, self),
+            Theory::Mindlin => mindlin::assemble(structure, self),
+        }
+    }
+
+    /// [`refinement::levels`] with the periods of [`alignment::basis_periods`];
+    /// the size measure is the number of x half-waves.
+    fn refinement(&self, structure: &Structure) -> Refinement {
+        let periods = alignment::basis_periods(structure);
+        let lv = refinement::levels(self.mx, self.my, periods);
+        let levels = lv
+            .sizes
+            .iter()
+            .map(|&(mx, my)| Level {
+                size: (mx, my),
+                measure: mx as f64,
+                discretization: Arc::new(SineBasis { mx, my, ..*self }) as Arc<dyn Discretization>,
+            })
+            .collect();
+        Refinement { levels, periods, aligned: lv.aligned }
+    }
+
+    /// [`refinement::grown`]; `None` past [`MAX_MODES`] modes.
+    fn grown(&self, structure: &Structure) -> Option<Arc<dyn Discretization>> {
+        let (mx, my) = refinement::grown(self.mx, self.my, alignment::basis_periods(structure));
+        (mx * my <= MAX_MODES).then(|| Arc::new(SineBasis { mx, my, ..*self }) as Arc<dyn Discretization>)
+    }
+}
