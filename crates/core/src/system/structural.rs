@@ -6,7 +6,7 @@
 
 use crate::discretization::Matrices;
 use crate::error::{Error, Result};
-use crate::system::blocks::{max_abs, partition, COUPLING_TOLERANCE};
+use crate::linalg::partition::{max_abs, partition, COUPLING_TOLERANCE};
 use faer::{Mat, Side};
 
 /// The structural modes: frequencies ascending, M-orthonormal shapes.
