@@ -2,6 +2,7 @@
 //! (the shapes other tools read are fixed here).
 
 use crate::Format;
+use aeroplate::analysis::flutter::FlutterReport;
 use aeroplate::studies::convergence::FlutterConvergence;
 use aeroplate::{AeroelasticSystem, FlutterResult, Model};
 use serde_json::json;
@@ -11,13 +12,7 @@ use std::fmt::Write;
 pub fn frequencies(sys: &AeroelasticSystem, format: Format) -> String {
     let modes = sys.natural_modes();
     match format {
-        Format::Json => {
-            let list: Vec<_> = modes
-                .iter()
-                .map(|m| json!({"p": m.p, "q": m.q, "omega": m.omega, "frequency_hz": m.frequency_hz, "omega_bar": m.omega_bar}))
-                .collect();
-            format!("{:#}\n", json!({ "modes": list }))
-        }
+        Format::Json => format!("{:#}\n", json!({ "modes": to_json(&modes) })),
         Format::Csv => {
             let mut s = String::from("index,p,q,omega,frequency_hz,omega_bar\n");
             for (i, m) in modes.iter().enumerate() {
@@ -53,46 +48,24 @@ pub fn frequencies(sys: &AeroelasticSystem, format: Format) -> String {
     }
 }
 
-/// The convergence report as JSON (null without one).
-pub fn convergence_json(conv: Option<&FlutterConvergence>) -> serde_json::Value {
-    let Some(c) = conv else { return serde_json::Value::Null };
-    let seq: Vec<_> = c.sequence.iter().map(|((x, y), v)| json!({"modes": [x, y], "critical_mach": v})).collect();
-    let e = c.extrapolation;
-    json!({
-        "sequence": seq,
-        "previous": c.previous().map(|((x, y), v)| json!({"modes": [x, y], "critical_mach": v})),
-        "extrapolated": e.map(|e| e.limit),
-        "estimated_error": e.map(|e| e.error),
-        "order": e.and_then(|e| e.order),
-        "relative_error_of_value": c.relative_error_of_value(),
-        "periods": c.periods.map(|(px, py)| [px, py]),
-        "aligned": c.aligned,
-        "retained_check": c.retained_check.map(|k| json!({
-            "retained": k.retained, "doubled": k.doubled, "critical_mach": k.critical_mach,
-        })),
-        "retained_effect": c.retained_effect(),
-    })
+/// Any serializable result as a JSON value (keys sorted, as printed).
+pub fn to_json<T: serde::Serialize + ?Sized>(v: &T) -> serde_json::Value {
+    serde_json::to_value(v).unwrap_or(serde_json::Value::Null)
 }
 
 /// The critical flutter point, with its convergence report when given.
 pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergence>, format: Format) -> String {
-    let pairs = r.coalescing_modes.map(|m| vec![[m[0].0, m[0].1], [m[1].0, m[1].1]]);
     let ext = conv.and_then(|c| c.extrapolation);
     match format {
-        Format::Json => format!(
-            "{:#}\n",
-            json!({
-                "critical_mach": r.critical_mach,
-                "flutter_frequency_hz": r.flutter_frequency_hz,
-                "critical_lambda": r.critical_lambda,
-                "coalescing_modes": pairs,
-                "status": r.status.as_str(),
-                "modes": [r.modes.0, r.modes.1],
-                "eigen_solves": r.eigen_solves,
-                "mach_range": [model.search().mach_min, model.search().mach_max],
-                "convergence": convergence_json(conv),
-            })
-        ),
+        Format::Json => {
+            let s = model.search();
+            let doc = FlutterReport {
+                result: r,
+                mach_range: [s.mach_min, s.mach_max],
+                convergence: conv.map(FlutterConvergence::report),
+            };
+            format!("{:#}\n", to_json(&doc))
+        }
         Format::Csv => {
             let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
             let pair = |i: usize| r.coalescing_modes.map(|m| format!("{},{}", m[i].0, m[i].1)).unwrap_or_default();

@@ -319,17 +319,7 @@ fn curve_name(r: &Run, multi: bool) -> String {
 }
 
 fn response_json(r: &Response) -> Value {
-    let probes: Vec<Value> = r.probes.iter().map(|p| json!({"x": p.x, "y": p.y, "w": p.w})).collect();
-    let mut v = json!({"mach": r.mach, "time": r.time, "probes": probes, "pressure": r.pressure});
-    if let (Some(volt), Some(peak)) = (&r.voltage, r.peak_voltage) {
-        v["voltage"] = json!(volt);
-        v["peak_voltage"] = json!(peak);
-    }
-    if let (Some(c), Some(vel)) = (&r.coordinates, &r.velocities) {
-        let labels: Vec<[usize; 2]> = r.labels.iter().map(|&(p, q)| [p, q]).collect();
-        v["coordinates"] = json!({"labels": labels, "r": c, "r_t": vel});
-    }
-    v
+    crate::report::to_json(r)
 }
 
 /// JSON of one run (the single-object shape) or several (`{"series": [...]}`).

@@ -10,15 +10,14 @@ use crate::load::CliError;
 use crate::output::{csv_field, Stream};
 use crate::plot::{Curve, Panel};
 use crate::Format;
-use aeroplate::studies::study::{Study, StudyPoint};
+use aeroplate::studies::study::{Study, StudyPoint, StudyRow, ROW_FREQUENCIES};
 use aeroplate::FlutterStatus;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use serde_json::{json, Value};
 use std::io::IsTerminal;
 use std::sync::Mutex;
 
-/// How many of the lowest natural frequencies a row reports.
-pub const FREQUENCIES: usize = 6;
+/// Natural frequencies a study row reports.
+pub const FREQUENCIES: usize = ROW_FREQUENCIES;
 
 /// The convergence columns of a critical-Mach study (CSV and table): the
 /// basis used, Ma_c at the next smaller level, the extrapolated Ma_c, its
@@ -33,10 +32,6 @@ pub fn value_text(v: &toml::Value) -> String {
         toml::Value::String(s) => s.clone(),
         other => other.to_string(),
     }
-}
-
-fn value_json(v: &toml::Value) -> Value {
-    serde_json::to_value(v).unwrap_or(Value::Null)
 }
 
 /// The header line of `format` (none for JSON Lines).
@@ -62,11 +57,8 @@ pub fn header(study: &Study, format: Format) -> String {
     }
 }
 
-fn status(p: &StudyPoint) -> &'static str {
-    match &p.outcome {
-        Err(_) => "error",
-        Ok(r) => r.flutter.as_ref().map(|f| f.status.as_str()).unwrap_or("ok"),
-    }
+fn status<'a>(study: &'a Study, p: &'a StudyPoint) -> &'static str {
+    StudyRow { study, point: p }.status()
 }
 
 /// One row of `format` for a finished point.
@@ -77,40 +69,13 @@ pub fn row(study: &Study, p: &StudyPoint, format: Format) -> String {
     let conv = ok.and_then(|r| r.convergence.as_ref());
     let error = p.outcome.as_ref().err().map(|e| e.to_string());
     if format == Format::Json {
-        let mut obj = serde_json::Map::new();
-        obj.insert("index".into(), json!(p.index));
-        for (a, v) in study.axes.iter().zip(&p.values) {
-            obj.insert(a.key.clone(), value_json(v));
-        }
-        obj.insert("status".into(), json!(status(p)));
-        if study.compute.flutter() {
-            obj.insert("critical_mach".into(), json!(flutter.and_then(|f| f.critical_mach)));
-            obj.insert("flutter_frequency_hz".into(), json!(flutter.and_then(|f| f.flutter_frequency_hz)));
-            if study.convergence {
-                obj.insert("basis".into(), json!(flutter.map(|f| [f.modes.0, f.modes.1])));
-                obj.insert("convergence".into(), crate::report::convergence_json(conv));
-            }
-        }
-        if study.compute.frequencies() {
-            let list: Vec<_> = freqs
-                .map(|m| {
-                    m.iter()
-                        .take(FREQUENCIES)
-                        .map(|m| json!({"p": m.p, "q": m.q, "frequency_hz": m.frequency_hz, "omega_bar": m.omega_bar}))
-                        .collect()
-                })
-                .unwrap_or_default();
-            obj.insert("modes".into(), Value::Array(list));
-        }
-        if let Some(e) = &error {
-            obj.insert("error".into(), json!(e));
-        }
-        return serde_json::to_string(&Value::Object(obj)).unwrap_or_default() + "\n";
+        let row = crate::report::to_json(&StudyRow { study, point: p });
+        return serde_json::to_string(&row).unwrap_or_default() + "\n";
     }
     let opt = |v: Option<f64>| v.map(|v| format!("{v}")).unwrap_or_default();
     let mut cols: Vec<String> = vec![p.index.to_string()];
     cols.extend(p.values.iter().map(value_text));
-    cols.push(status(p).into());
+    cols.push(status(study, p).into());
     if study.compute.flutter() {
         cols.push(opt(flutter.and_then(|f| f.critical_mach)));
         cols.push(opt(flutter.and_then(|f| f.flutter_frequency_hz)));

@@ -7,7 +7,6 @@ use crate::plot::{Curve, Mark, Panel};
 use crate::Format;
 use aeroplate::analysis::tracking::BranchSweep;
 use aeroplate::{AeroelasticSystem, FlutterResult};
-use serde_json::json;
 use std::f64::consts::PI;
 use std::fmt::Write;
 
@@ -62,33 +61,23 @@ pub fn render(d: &SweepData, format: Format, shown: usize) -> String {
     match format {
         Format::Csv => csv_header(false) + &csv_rows(d, None, usize::MAX),
         Format::Json => {
-            let branches: Vec<_> = d
-                .sweep
-                .branches
-                .iter()
-                .enumerate()
-                .map(|(i, b)| {
-                    json!({
-                        "branch": i,
-                        "p": b.label.0,
-                        "q": b.label.1,
-                        "real": b.values.iter().map(|v| v.re).collect::<Vec<_>>(),
-                        "imag": b.values.iter().map(|v| v.im).collect::<Vec<_>>(),
-                        "frequency_hz": b.values.iter().map(|v| v.im / (2.0 * PI)).collect::<Vec<_>>(),
-                    })
-                })
-                .collect();
-            format!(
-                "{:#}\n",
-                json!({
-                    "mach": d.sweep.mach,
-                    "branches": branches,
-                    "critical_mach": d.flutter.critical_mach,
-                    "status": d.flutter.status.as_str(),
-                    "modes": [d.modes.0, d.modes.1],
-                    "retained": d.modes.2,
-                })
-            )
+            #[derive(serde::Serialize)]
+            struct Doc<'a> {
+                #[serde(flatten)]
+                sweep: &'a aeroplate::analysis::tracking::BranchSweep,
+                critical_mach: Option<f64>,
+                status: aeroplate::FlutterStatus,
+                modes: (usize, usize),
+                retained: usize,
+            }
+            let doc = Doc {
+                sweep: &d.sweep,
+                critical_mach: d.flutter.critical_mach,
+                status: d.flutter.status,
+                modes: (d.modes.0, d.modes.1),
+                retained: d.modes.2,
+            };
+            format!("{:#}\n", crate::report::to_json(&doc))
         }
         Format::Table => {
             let n = shown.min(d.sweep.branches.len());

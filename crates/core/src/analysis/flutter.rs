@@ -16,13 +16,15 @@ use crate::model::Search;
 use crate::system::aeroelastic::AeroelasticSystem;
 use crate::system::blocks::Blocks;
 use faer::c64;
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
 /// Relative threshold on max Re(lambda) / omega_1 above which a point is unstable.
 pub const INSTABILITY_THRESHOLD: f64 = 1e-9;
 
-/// What the search found.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// What the search found (serialized as [`FlutterStatus::as_str`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum FlutterStatus {
     /// A crossing inside (mach_min, mach_max].
     Flutter,
@@ -43,8 +45,10 @@ impl FlutterStatus {
     }
 }
 
-/// The critical point and what describes it.
-#[derive(Debug, Clone, PartialEq)]
+/// The critical point and what describes it. Serialized with the keys of
+/// `aeroplate flutter --format json` and Python's `FlutterResult.to_dict()`
+/// (the eigenvalue, a complex number, is left out).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FlutterResult {
     /// What the search found.
     pub status: FlutterStatus,
@@ -57,6 +61,7 @@ pub struct FlutterResult {
     pub critical_lambda: Option<f64>,
     /// The critical eigenvalue lambda_c (1/s), Im >= 0 (for `BelowRange`: the
     /// least stable eigenvalue at mach_min).
+    #[serde(skip)]
     pub critical_eigenvalue: Option<c64>,
     /// The two structural modes (dominant (p, q) labels) that carry most of
     /// the flutter mode's energy: the pair that coalesces.
@@ -66,6 +71,19 @@ pub struct FlutterResult {
     /// Number of spectrum evaluations the search spent (each one dense
     /// eigenvalue solve per independent block).
     pub eigen_solves: usize,
+}
+
+/// The JSON document of `aeroplate flutter`: the result's keys, the
+/// searched range and the convergence report (null without one).
+#[derive(Debug, Clone, Serialize)]
+pub struct FlutterReport<'a> {
+    /// The search's result.
+    #[serde(flatten)]
+    pub result: &'a FlutterResult,
+    /// [mach_min, mach_max] searched.
+    pub mach_range: [f64; 2],
+    /// The convergence report, when computed.
+    pub convergence: Option<crate::studies::convergence::ConvergenceReport>,
 }
 
 impl AeroelasticSystem {

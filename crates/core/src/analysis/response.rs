@@ -188,7 +188,7 @@ impl ResponseSpec {
 }
 
 /// w(x, y, t) at one probe point.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct ProbeResponse {
     /// x (m).
     pub x: f64,
@@ -220,6 +220,34 @@ pub struct Response {
     pub coordinates: Option<Vec<Vec<f64>>>,
     /// r_t,i(t_k), indexed `[coordinate][sample]` (m/s), when asked for.
     pub velocities: Option<Vec<Vec<f64>>>,
+}
+
+/// The record's JSON form (`aeroplate response --format json`): `mach`,
+/// `time`, `probes` ({x, y, w}), `pressure`; with a patch `voltage` and
+/// `peak_voltage`; with the coordinates kept, `coordinates` = {labels, r, r_t}.
+impl serde::Serialize for Response {
+    fn serialize<S: serde::Serializer>(&self, ser: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        #[derive(serde::Serialize)]
+        struct Coordinates<'a> {
+            labels: &'a [(usize, usize)],
+            r: &'a [Vec<f64>],
+            r_t: &'a [Vec<f64>],
+        }
+        let mut map = ser.serialize_map(None)?;
+        map.serialize_entry("mach", &self.mach)?;
+        map.serialize_entry("time", &self.time)?;
+        map.serialize_entry("probes", &self.probes)?;
+        map.serialize_entry("pressure", &self.pressure)?;
+        if let (Some(volt), Some(peak)) = (&self.voltage, self.peak_voltage) {
+            map.serialize_entry("voltage", volt)?;
+            map.serialize_entry("peak_voltage", &peak)?;
+        }
+        if let (Some(r), Some(r_t)) = (&self.coordinates, &self.velocities) {
+            map.serialize_entry("coordinates", &Coordinates { labels: &self.labels, r, r_t })?;
+        }
+        map.end()
+    }
 }
 
 impl Load {

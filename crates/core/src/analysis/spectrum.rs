@@ -6,10 +6,12 @@ use crate::error::Result;
 use crate::linalg::eigen::real_eigen;
 use crate::system::aeroelastic::AeroelasticSystem;
 use faer::{c64, Mat};
+use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-/// One natural mode of the structure.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// One natural mode of the structure (serialized with the keys of
+/// `aeroplate frequencies --format json`).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct NaturalMode {
     /// Dominant sine half-wave numbers (p along x, q along y).
     pub p: usize,

@@ -41,8 +41,26 @@ pub struct Branch {
     pub values: Vec<c64>,
 }
 
-/// The tracked eigenvalues over a Mach sweep.
-#[derive(Debug, Clone, PartialEq)]
+/// The JSON form of a branch: `branch` (its structural mode's index),
+/// `p`, `q`, and per Mach number `real`, `imag` (1/s) and `frequency_hz`.
+impl serde::Serialize for Branch {
+    fn serialize<S: serde::Serializer>(&self, ser: S) -> std::result::Result<S::Ok, S::Error> {
+        use serde::ser::SerializeMap;
+        let part = |f: fn(&c64) -> f64| self.values.iter().map(f).collect::<Vec<f64>>();
+        let mut map = ser.serialize_map(Some(6))?;
+        map.serialize_entry("branch", &self.start_mode)?;
+        map.serialize_entry("p", &self.label.0)?;
+        map.serialize_entry("q", &self.label.1)?;
+        map.serialize_entry("real", &part(|v| v.re))?;
+        map.serialize_entry("imag", &part(|v| v.im))?;
+        map.serialize_entry("frequency_hz", &part(|v| v.im / (2.0 * std::f64::consts::PI)))?;
+        map.end()
+    }
+}
+
+/// The tracked eigenvalues over a Mach sweep (serialized as `mach` and
+/// `branches`).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct BranchSweep {
     /// The Mach numbers, in the order given.
     pub mach: Vec<f64>,

@@ -26,9 +26,10 @@
 use crate::analysis::flutter::{FlutterResult, FlutterStatus};
 use crate::error::{Error, Result};
 use crate::model::Model;
+use serde::{Deserialize, Serialize};
 
 /// A fitted extrapolation of a sequence v(m).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Extrapolation {
     /// The extrapolated limit L.
     pub limit: f64,
@@ -96,8 +97,10 @@ pub fn extrapolate(m: &[f64], values: &[f64]) -> Option<Extrapolation> {
     }
 }
 
-/// The convergence report of a critical Mach number.
-#[derive(Debug, Clone, PartialEq)]
+/// The convergence report of a critical Mach number, as computed (its
+/// serde form keeps these fields, for pickling); what the CLI's JSON and
+/// Python's `to_dict()` show is [`FlutterConvergence::report`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FlutterConvergence {
     /// (x, y) sine modes and Ma_c of each level, coarsest first; the last is
     /// the requested basis.
@@ -118,7 +121,7 @@ pub struct FlutterConvergence {
 }
 
 /// Ma_c of the requested basis with twice the retained structural modes.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RetainedCheck {
     /// Structural modes retained in the result.
     pub retained: usize,
@@ -128,7 +131,61 @@ pub struct RetainedCheck {
     pub critical_mach: f64,
 }
 
+/// One level of a convergence sequence as reports show it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LevelValue {
+    /// The discretization's size (x, y) at this level.
+    pub modes: (usize, usize),
+    /// Ma_c at this level.
+    pub critical_mach: f64,
+}
+
+/// The convergence report as the CLI's JSON (`convergence`) and Python's
+/// `Convergence.to_dict()` show it: the sequence, the previous level, the
+/// extrapolation and the derived error measures.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ConvergenceReport {
+    /// Every level, coarsest first.
+    pub sequence: Vec<LevelValue>,
+    /// The next smaller level.
+    pub previous: Option<LevelValue>,
+    /// The extrapolated limit L.
+    pub extrapolated: Option<f64>,
+    /// Its estimated error.
+    pub estimated_error: Option<f64>,
+    /// The fitted order p.
+    pub order: Option<f64>,
+    /// |v - L| / L of the requested discretization's value.
+    pub relative_error_of_value: Option<f64>,
+    /// The levels' phase periods.
+    pub periods: Option<(usize, usize)>,
+    /// Whether every level keeps the phase.
+    pub aligned: bool,
+    /// Ma_c with twice the retained modes.
+    pub retained_check: Option<RetainedCheck>,
+    /// |Ma(2k) - Ma(k)| / Ma(k).
+    pub retained_effect: Option<f64>,
+}
+
 impl FlutterConvergence {
+    /// The report as shown to users ([`ConvergenceReport`]).
+    pub fn report(&self) -> ConvergenceReport {
+        let level = |&(modes, critical_mach): &((usize, usize), f64)| LevelValue { modes, critical_mach };
+        let e = self.extrapolation;
+        ConvergenceReport {
+            sequence: self.sequence.iter().map(level).collect(),
+            previous: self.sequence.iter().rev().nth(1).map(level),
+            extrapolated: e.map(|e| e.limit),
+            estimated_error: e.map(|e| e.error),
+            order: e.and_then(|e| e.order),
+            relative_error_of_value: self.relative_error_of_value(),
+            periods: self.periods,
+            aligned: self.aligned,
+            retained_check: self.retained_check,
+            retained_effect: self.retained_effect(),
+        }
+    }
+
     /// Ma_c at the next smaller basis.
     pub fn previous(&self) -> Option<((usize, usize), f64)> {
         self.sequence.iter().rev().nth(1).copied()
