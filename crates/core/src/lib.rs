@@ -52,6 +52,8 @@ pub mod presets;
 pub mod propagator;
 pub mod response;
 pub mod search;
+#[doc(hidden)]
+pub mod spline;
 pub mod structural;
 pub mod study;
 pub mod system;

@@ -1,0 +1,332 @@
+//! Sparse assembly of the Mach-independent matrices in the spline space
+//! (MODEL.md sections 2-5, 10, 11; Mindlin as crates/core/src/mindlin.rs).
+//!
+//! Every matrix is a second variation sum_ab C_ab int_R eps_a(W_p) eps_b(W_q) dA
+//! of strain components eps that are combinations of derivatives of the
+//! fields; over a rectangle R with constant C (the plate, or the patch,
+//! whose edges are breakpoints) each product of derivatives of
+//! X_i(x) Y_j(y) and X_k(x) Y_l(y) is the product of the 1-D integrals
+//! [`Gram`] along x and y. Energies (kappa and gamma per field kinematics):
+//!
+//! ```text
+//! Kirchhoff: kappa = (w_xx, w_yy, 2 w_xy),  U = 1/2 int kappa^T D kappa,  T = 1/2 int I0 w_t^2
+//! Mindlin:   kappa = (phx_x, phy_y, phx_y + phy_x), gamma = (w_x + phx, w_y + phy)
+//!            U = 1/2 int [kappa^T D kappa + S gamma^T gamma],  T = 1/2 int [I0 w_t^2 + I2 (phx_t^2 + phy_t^2)]
+//! ```
+//!
+//! with the laminate's full D (D16, D26 included) and S = kappa A66 on the
+//! plate; on the patch (top face, neutral plane not shifted)
+//! D_p = Z3 [[c11, c12, 0], [c12, c11, 0], [0, 0, c66]], mass rho_p h_p, and
+//! for Mindlin rotary inertia rho_p Z3 and shear kappa c66 h_p.
+
+use super::edges::Edges;
+use super::integrals::Gram;
+use super::knots::SplineSpec;
+use super::space::{Field, SplineSpace};
+use crate::config::Theory;
+use crate::error::{Error, Result};
+use crate::model::Model;
+use faer::sparse::{SparseColMat, Triplet};
+
+/// Where a term's section constant applies.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Region {
+    /// The whole plate [0, a] x [0, b].
+    Plate,
+    /// The patch's footprint.
+    Patch,
+}
+
+/// One term coef int_R d^(dx[0], dy[0]) X_i Y_j  d^(dx[1], dy[1]) X_k Y_l dA of
+/// the (row field, column field) block.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Term {
+    /// Field of the row (test) function.
+    pub row: Field,
+    /// Field of the column (trial) function.
+    pub col: Field,
+    /// Constant factor.
+    pub coef: f64,
+    /// Region of integration.
+    pub region: Region,
+    /// x-derivative orders of the row and the column function.
+    pub dx: [usize; 2],
+    /// y-derivative orders of the row and the column function.
+    pub dy: [usize; 2],
+}
+
+/// A strain component: sum of coef * d^(dx, dy) field.
+pub type Strain = Vec<(f64, Field, usize, usize)>;
+
+/// The terms of sum_ab c[a][b] int_R eps_a(W_p) eps_b(W_q) dA.
+pub fn quadratic(strains: &[Strain], c: &[Vec<f64>], region: Region) -> Vec<Term> {
+    let mut out = Vec::new();
+    for (a, ea) in strains.iter().enumerate() {
+        for (b, eb) in strains.iter().enumerate() {
+            if c[a][b] == 0.0 {
+                continue;
+            }
+            for &(ca, fa, ax, ay) in ea {
+                for &(cb, fb, bx, by) in eb {
+                    out.push(Term { row: fa, col: fb, coef: c[a][b] * ca * cb, region, dx: [ax, bx], dy: [ay, by] });
+                }
+            }
+        }
+    }
+    out
+}
+
+/// The 1-D integrals along x and y over the plate and over the patch.
+#[derive(Debug, Clone)]
+pub struct Tables {
+    /// Along x: plate, then patch (if any).
+    pub x: Vec<Gram>,
+    /// Along y: plate, then patch (if any).
+    pub y: Vec<Gram>,
+}
+
+impl Tables {
+    /// The integrals of `space`'s axis bases over the plate and `patch`.
+    pub fn new(space: &SplineSpace, patch: Option<&crate::basis::Rect>) -> Self {
+        let [a, b] = space.size;
+        let mut x = vec![Gram::new(&space.bx, 0.0, a)];
+        let mut y = vec![Gram::new(&space.by, 0.0, b)];
+        if let Some(r) = patch {
+            x.push(Gram::new(&space.bx, r.x[0], r.x[1]));
+            y.push(Gram::new(&space.by, r.y[0], r.y[1]));
+        }
+        Tables { x, y }
+    }
+
+    fn region(&self, r: Region) -> usize {
+        match r {
+            Region::Plate => 0,
+            Region::Patch => 1,
+        }
+    }
+}
+
+/// The sparse matrix sum over `terms` (dof x dof), entry by entry over the
+/// band |i - k| <= p, |j - l| <= p of each block.
+pub fn assemble_terms(space: &SplineSpace, tables: &Tables, terms: &[Term]) -> SparseColMat<usize, f64> {
+    let n = space.dof();
+    let p = space.spec.degree;
+    let mut trip: Vec<Triplet<usize, usize, f64>> = Vec::new();
+    for rf in &space.fields {
+        for cf in &space.fields {
+            let ts: Vec<_> = terms
+                .iter()
+                .filter(|t| t.row == rf.field && t.col == cf.field)
+                .map(|t| {
+                    let r = tables.region(t.region);
+                    (t.coef, &tables.x[r].g[t.dx[0]][t.dx[1]], &tables.y[r].g[t.dy[0]][t.dy[1]])
+                })
+                .collect();
+            if ts.is_empty() {
+                continue;
+            }
+            let mut cx = vec![0.0; ts.len()];
+            for i in rf.x.clone() {
+                for k in cf.x.start.max(i.saturating_sub(p))..cf.x.end.min(i + p + 1) {
+                    for (c, t) in cx.iter_mut().zip(&ts) {
+                        *c = t.0 * t.1[(i, k)];
+                    }
+                    if cx.iter().all(|&c| c == 0.0) {
+                        continue;
+                    }
+                    for j in rf.y.clone() {
+                        for l in cf.y.start.max(j.saturating_sub(p))..cf.y.end.min(j + p + 1) {
+                            let v: f64 = cx.iter().zip(&ts).map(|(c, t)| c * t.2[(j, l)]).sum();
+                            if v != 0.0 {
+                                trip.push(Triplet::new(rf.index(i, j), cf.index(k, l), v));
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
+    SparseColMat::try_new_from_triplets(n, n, &trip).expect("indices in range")
+}
+
+/// The matrices of (M + Mp) r_tt + mu Ad r_t + (K + Kp + zeta Ax) r = F q
+/// in the spline space (coordinate order: [`super::space`]).
+#[derive(Debug, Clone)]
+pub struct SplineMatrices {
+    /// The space they are written in.
+    pub space: SplineSpace,
+    /// Mass M (I0 on w, I2 on rotations, + the patch's), symmetric.
+    pub m: SparseColMat<usize, f64>,
+    /// Stiffness K (plate bending with D16, D26, + patch bending Z3 c on its
+    /// footprint; Mindlin: + transverse shear), symmetric.
+    pub k: SparseColMat<usize, f64>,
+    /// Aerodynamic stiffness shape Ax_pq = int_A W_p dW_q/dx dA (not symmetric).
+    pub ax: SparseColMat<usize, f64>,
+    /// Yawed-flow shape Ay_pq = int_A W_p dW_q/dy dA (MODEL.md section 12).
+    pub ay: SparseColMat<usize, f64>,
+    /// Aerodynamic damping shape Ad_pq = int_A W_p W_q dA.
+    pub ad: SparseColMat<usize, f64>,
+    /// Electromechanical coupling vector K2 (zero without a patch).
+    pub k2: Vec<f64>,
+    /// Uniform-pressure load vector F_p = int_A W_p dA.
+    pub f: Vec<f64>,
+    /// Sensor row W(x0, y0) (zero without control).
+    pub w0: Vec<f64>,
+    /// Active stiffness Kp = Kd K2 W0^T (empty without control; not symmetric).
+    pub kp: SparseColMat<usize, f64>,
+    /// Active mass Mp = -Ka K2 W0^T (empty without control; not symmetric).
+    pub mp: SparseColMat<usize, f64>,
+    /// Whether each coordinate is a w amplitude.
+    pub is_w: Vec<bool>,
+    /// The 1-D integrals (for [`SplineMatrices::geometric_stiffness`]).
+    pub tables: Tables,
+}
+
+/// Rank-one s u v^T as a sparse matrix (only nonzero products stored).
+pub fn rank_one(s: f64, u: &[f64], v: &[f64]) -> SparseColMat<usize, f64> {
+    let mut trip = Vec::new();
+    for (i, &a) in u.iter().enumerate().filter(|x| *x.1 != 0.0) {
+        for (j, &b) in v.iter().enumerate().filter(|x| *x.1 != 0.0) {
+            trip.push(Triplet::new(i, j, s * a * b));
+        }
+    }
+    SparseColMat::try_new_from_triplets(u.len(), v.len(), &trip).expect("indices in range")
+}
+
+fn w(c: f64, dx: usize, dy: usize) -> (f64, Field, usize, usize) {
+    (c, Field::W, dx, dy)
+}
+
+fn scaled(c: &[[f64; 3]; 3], s: f64) -> Vec<Vec<f64>> {
+    c.iter().map(|r| r.iter().map(|v| v * s).collect()).collect()
+}
+
+impl SplineMatrices {
+    /// Number of coordinates.
+    pub fn dof(&self) -> usize {
+        self.space.dof()
+    }
+
+    /// w(x, y) per coordinate (zero on rotation coordinates).
+    pub fn w_row(&self, x: f64, y: f64) -> Vec<f64> {
+        self.space.w_row(x, y)
+    }
+
+    /// Assemble every Mach-independent matrix of `model` (its plate, laminate,
+    /// patch, control, theory and shear correction; not its sine basis) in
+    /// the spline space of `spec` with edge conditions `edges`.
+    pub fn assemble(model: &Model, edges: Edges, spec: SplineSpec) -> Result<Self> {
+        let (a, b) = (model.length(), model.width());
+        let patch = model.patch.as_ref();
+        if let Some(p) = patch {
+            let r = &p.rect;
+            if r.x[0] < 0.0 || r.x[1] > a || r.y[0] < 0.0 || r.y[1] > b || r.x[0] >= r.x[1] || r.y[0] >= r.y[1] {
+                return Err(Error::invalid(
+                    "patch.x",
+                    format!("{:?} x {:?}", r.x, r.y),
+                    "the patch must lie on the plate",
+                ));
+            }
+        }
+        let space = SplineSpace::new(a, b, patch.map(|p| &p.rect), model.theory, edges, spec)?;
+        let tables = Tables::new(&space, patch.map(|p| &p.rect));
+        let lam = &model.laminate;
+        let d: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| lam.d[(i, j)]));
+        let (mut kt, mut mt) = (Vec::new(), Vec::new());
+        let h = model.thickness;
+        match model.theory {
+            Theory::Kirchhoff => {
+                let kappa: Vec<Strain> = vec![vec![w(1.0, 2, 0)], vec![w(1.0, 0, 2)], vec![w(2.0, 1, 1)]];
+                kt.extend(quadratic(&kappa, &scaled(&d, 1.0), Region::Plate));
+                mt.extend(quadratic(&[vec![w(1.0, 0, 0)]], &[vec![lam.i0]], Region::Plate));
+                if let Some(p) = patch {
+                    let c = [[p.c11, p.c12, 0.0], [p.c12, p.c11, 0.0], [0.0, 0.0, p.c66]];
+                    kt.extend(quadratic(&kappa, &scaled(&c, p.z3(h)), Region::Patch));
+                    mt.extend(quadratic(&[vec![w(1.0, 0, 0)]], &[vec![p.density * p.thickness]], Region::Patch));
+                }
+            }
+            Theory::Mindlin => {
+                let (px, py) = (Field::PhiX, Field::PhiY);
+                let kappa: Vec<Strain> =
+                    vec![vec![(1.0, px, 1, 0)], vec![(1.0, py, 0, 1)], vec![(1.0, px, 0, 1), (1.0, py, 1, 0)]];
+                let gamma: Vec<Strain> = vec![vec![w(1.0, 1, 0), (1.0, px, 0, 0)], vec![w(1.0, 0, 1), (1.0, py, 0, 0)]];
+                let fields: Vec<Strain> = vec![vec![w(1.0, 0, 0)], vec![(1.0, px, 0, 0)], vec![(1.0, py, 0, 0)]];
+                let diag3 = |a: f64, b: f64| vec![vec![a, 0.0, 0.0], vec![0.0, b, 0.0], vec![0.0, 0.0, b]];
+                let diag2 = |s: f64| vec![vec![s, 0.0], vec![0.0, s]];
+                let s = model.shear_correction * lam.a[(2, 2)];
+                kt.extend(quadratic(&kappa, &scaled(&d, 1.0), Region::Plate));
+                kt.extend(quadratic(&gamma, &diag2(s), Region::Plate));
+                mt.extend(quadratic(&fields, &diag3(lam.i0, lam.i2), Region::Plate));
+                if let Some(p) = patch {
+                    let z3 = p.z3(h);
+                    let c = [[p.c11, p.c12, 0.0], [p.c12, p.c11, 0.0], [0.0, 0.0, p.c66]];
+                    kt.extend(quadratic(&kappa, &scaled(&c, z3), Region::Patch));
+                    kt.extend(quadratic(&gamma, &diag2(model.shear_correction * p.c66 * p.thickness), Region::Patch));
+                    mt.extend(quadratic(&fields, &diag3(p.density * p.thickness, p.density * z3), Region::Patch));
+                }
+            }
+        }
+        let k = assemble_terms(&space, &tables, &kt);
+        let m = assemble_terms(&space, &tables, &mt);
+        let on_w = |dx: [usize; 2], dy: [usize; 2]| {
+            let t = Term { row: Field::W, col: Field::W, coef: 1.0, region: Region::Plate, dx, dy };
+            assemble_terms(&space, &tables, &[t])
+        };
+        let ax = on_w([0, 1], [0, 0]);
+        let ay = on_w([0, 0], [0, 1]);
+        let ad = on_w([0, 0], [0, 0]);
+        let n = space.dof();
+        // Vectors: products of 1-D moments, per coordinate.
+        let moment = |region: usize, field: Field, ax: usize, ay: usize| -> Vec<f64> {
+            let mut v = vec![0.0; n];
+            if let Some(fs) = space.field(field) {
+                let (gx, gy) = (&tables.x[region], &tables.y[region]);
+                for i in fs.x.clone() {
+                    for j in fs.y.clone() {
+                        v[fs.index(i, j)] = gx.m[ax][i] * gy.m[ay][j];
+                    }
+                }
+            }
+            v
+        };
+        let f = moment(0, Field::W, 0, 0);
+        let mut k2 = vec![0.0; n];
+        if let Some(p) = patch {
+            match model.theory {
+                // K2 = e31 / h_p Z2 int_patch (W_xx + W_yy) dA (MODEL.md section 3).
+                Theory::Kirchhoff => {
+                    let s = p.e31 / p.thickness * p.z2(h);
+                    let (a, b) = (moment(1, Field::W, 2, 0), moment(1, Field::W, 0, 2));
+                    k2 = a.iter().zip(&b).map(|(a, b)| s * (a + b)).collect();
+                }
+                // K2 = -e31 / h_p Z2 int_patch (phx_x + phy_y) dA (mindlin.rs).
+                Theory::Mindlin => {
+                    let s = -p.e31 / p.thickness * p.z2(h);
+                    let (a, b) = (moment(1, Field::PhiX, 1, 0), moment(1, Field::PhiY, 0, 1));
+                    k2 = a.iter().zip(&b).map(|(a, b)| s * (a + b)).collect();
+                }
+            }
+        }
+        let (w0, kp, mp) = match &model.control {
+            Some(c) => {
+                let w0 = space.w_row(c.sensor[0], c.sensor[1]);
+                let (kp, mp) = (rank_one(c.kd, &k2, &w0), rank_one(-c.ka, &k2, &w0));
+                (w0, kp, mp)
+            }
+            None => {
+                (vec![0.0; n], rank_one(0.0, &vec![0.0; n], &vec![0.0; n]), rank_one(0.0, &vec![0.0; n], &vec![0.0; n]))
+            }
+        };
+        let is_w = space.is_w();
+        Ok(SplineMatrices { space, m, k, ax, ay, ad, k2, f, w0, kp, mp, is_w, tables })
+    }
+
+    /// Geometric stiffness on the w block (MODEL.md section 11; N tension
+    /// positive, uniform over the plate):
+    /// Kg = int [Nx W_x W_x^T + Ny W_y W_y^T + Nxy (W_x W_y^T + W_y W_x^T)] dA.
+    pub fn geometric_stiffness(&self, nx: f64, ny: f64, nxy: f64) -> SparseColMat<usize, f64> {
+        let grad: Vec<Strain> = vec![vec![w(1.0, 1, 0)], vec![w(1.0, 0, 1)]];
+        let terms = quadratic(&grad, &[vec![nx, nxy], vec![nxy, ny]], Region::Plate);
+        assemble_terms(&self.space, &self.tables, &terms)
+    }
+}

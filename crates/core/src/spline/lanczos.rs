@@ -1,0 +1,289 @@
+//! The lowest modes of K phi = omega^2 M phi for large sparse K, M: block
+//! shift-invert Krylov (Lanczos with full reorthogonalisation) on a sparse
+//! Cholesky factorisation of K - sigma M, then Rayleigh-Ritz on (K, M).
+//!
+//! The Krylov space span{V, T V, T^2 V, ...} of T = (K - sigma M)^-1 M from
+//! a random block V (size `block`, so eigenvalues of multiplicity up to
+//! `block` are all found) is built M-orthonormal by classical Gram-Schmidt
+//! applied twice. Its Ritz pairs (the eigenpairs of Q^T K Q, Q^T M Q = I)
+//! are accepted when every one of the lowest k has the relative residual
+//! ||K phi - omega^2 M phi|| / ||K phi|| below the tolerance. The only
+//! work on the big matrices is sparse: one factorisation, then one solve
+//! and two products per Krylov vector.
+
+use crate::error::{Error, Result};
+use faer::linalg::solvers::Solve;
+use faer::sparse::{SparseColMat, Triplet};
+use faer::{Mat, Side};
+
+/// Settings of [`lowest_modes`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LanczosOptions {
+    /// Shift sigma (< lowest eigenvalue); `None`: -1e-3 min_i K_ii / M_ii
+    /// (a negative shift, so K - sigma M is positive definite even with
+    /// rigid-body modes).
+    pub shift: Option<f64>,
+    /// Block size (largest multiplicity found with certainty).
+    pub block: usize,
+    /// Target relative residual of each accepted pair.
+    pub tolerance: f64,
+    /// Largest Krylov dimension; `None`: min(N, 8 k + 80).
+    pub max_dim: Option<usize>,
+    /// Seed of the random start block.
+    pub seed: u64,
+}
+
+impl Default for LanczosOptions {
+    /// Default shift, block 3, tolerance 1e-10, seed 1.
+    fn default() -> Self {
+        LanczosOptions { shift: None, block: 3, tolerance: 1e-10, max_dim: None, seed: 1 }
+    }
+}
+
+/// Eigenpairs of K phi = omega^2 M phi, ascending.
+#[derive(Debug, Clone)]
+pub struct Eigenpairs {
+    /// Eigenvalues omega^2, ascending.
+    pub values: Vec<f64>,
+    /// Eigenvectors as columns, Phi^T M Phi = I; the largest-magnitude entry
+    /// of each is positive.
+    pub vectors: Mat<f64>,
+    /// ||K phi - omega^2 M phi|| / ||K phi|| of each pair.
+    pub residuals: Vec<f64>,
+    /// Dimension of the Krylov space used (N for the dense solve).
+    pub dimension: usize,
+}
+
+/// y = A x for a sparse column-major A.
+pub fn spmv(a: &SparseColMat<usize, f64>, x: &[f64], y: &mut [f64]) {
+    y.iter_mut().for_each(|v| *v = 0.0);
+    let (cp, ri, val) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
+    for (j, &xj) in x.iter().enumerate() {
+        if xj == 0.0 {
+            continue;
+        }
+        for t in cp[j]..cp[j + 1] {
+            y[ri[t]] += val[t] * xj;
+        }
+    }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+fn norm(a: &[f64]) -> f64 {
+    dot(a, a).sqrt()
+}
+
+/// ||K x - lambda M x|| / ||K x||.
+pub fn relative_residual(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>, lambda: f64, x: &[f64]) -> f64 {
+    let n = x.len();
+    let (mut kx, mut mx) = (vec![0.0; n], vec![0.0; n]);
+    spmv(k, x, &mut kx);
+    spmv(m, x, &mut mx);
+    let r: Vec<f64> = kx.iter().zip(&mx).map(|(a, b)| a - lambda * b).collect();
+    norm(&r) / norm(&kx)
+}
+
+/// A deterministic pseudo-random vector in [-1, 1]^n (splitmix64).
+fn random(n: usize, state: &mut u64) -> Vec<f64> {
+    (0..n)
+        .map(|_| {
+            *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+            let mut z = *state;
+            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+            z ^= z >> 31;
+            (z >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        })
+        .collect()
+}
+
+/// K - sigma M, as one sparse matrix.
+fn shifted(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>, sigma: f64) -> SparseColMat<usize, f64> {
+    let n = k.nrows();
+    let mut trip: Vec<Triplet<usize, usize, f64>> = Vec::with_capacity(k.val().len() + m.val().len());
+    for (a, s) in [(k, 1.0), (m, -sigma)] {
+        let (cp, ri, val) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
+        for j in 0..n {
+            for t in cp[j]..cp[j + 1] {
+                trip.push(Triplet::new(ri[t], j, s * val[t]));
+            }
+        }
+    }
+    SparseColMat::try_new_from_triplets(n, n, &trip).expect("indices in range")
+}
+
+fn diagonal(a: &SparseColMat<usize, f64>) -> Vec<f64> {
+    let (cp, ri, val) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
+    (0..a.ncols()).map(|j| (cp[j]..cp[j + 1]).filter(|&t| ri[t] == j).map(|t| val[t]).sum()).collect()
+}
+
+/// Flip each column so that its largest-magnitude entry is positive.
+fn fix_signs(v: &mut Mat<f64>) {
+    for c in 0..v.ncols() {
+        let mut best = 0.0f64;
+        for r in 0..v.nrows() {
+            if v[(r, c)].abs() > best.abs() {
+                best = v[(r, c)];
+            }
+        }
+        if best < 0.0 {
+            for r in 0..v.nrows() {
+                v[(r, c)] = -v[(r, c)];
+            }
+        }
+    }
+}
+
+/// The lowest `count` eigenpairs of K phi = omega^2 M phi (K, M symmetric,
+/// M positive definite, K - sigma M positive definite) by block
+/// shift-invert Krylov and Rayleigh-Ritz (module docs). Returns the pairs
+/// reached when every residual meets `opts.tolerance`, or when the Krylov
+/// dimension reaches its cap (then the residuals say how far they are).
+pub fn lowest_modes(
+    k: &SparseColMat<usize, f64>,
+    m: &SparseColMat<usize, f64>,
+    count: usize,
+    opts: &LanczosOptions,
+) -> Result<Eigenpairs> {
+    let n = k.nrows();
+    if count == 0 || count > n {
+        return Err(Error::Solver(format!("asked for {count} modes of a {n}-coordinate problem")));
+    }
+    let (dk, dm) = (diagonal(k), diagonal(m));
+    let sigma = opts.shift.unwrap_or_else(|| {
+        -1e-3 * dk.iter().zip(&dm).filter(|(_, &m)| m > 0.0).map(|(k, m)| k / m).fold(f64::INFINITY, f64::min)
+    });
+    let llt = shifted(k, m, sigma)
+        .sp_cholesky(Side::Lower)
+        .map_err(|e| Error::Solver(format!("K - sigma M (sigma = {sigma:e}) is not positive definite ({e:?})")))?;
+    let block = opts.block.clamp(1, n);
+    let cap = opts.max_dim.unwrap_or(8 * count + 80).clamp(count.min(n), n);
+    let mut state = opts.seed;
+    // The Krylov basis Q and its images M Q, K Q, column by column.
+    let (mut q, mut mq, mut kq) = (Vec::<Vec<f64>>::new(), Vec::<Vec<f64>>::new(), Vec::<Vec<f64>>::new());
+    let mut next: Vec<Vec<f64>> = (0..block).map(|_| random(n, &mut state)).collect();
+    let mut last_rr = 0;
+    // Lower triangle of Q^T K Q, one row per Krylov vector.
+    let mut hrows: Vec<Vec<f64>> = Vec::new();
+    loop {
+        let mut added = Vec::new();
+        for v0 in next.drain(..) {
+            if q.len() >= cap {
+                break;
+            }
+            let mut v = v0;
+            let mut mv = vec![0.0; n];
+            let mut ok = false;
+            for attempt in 0..3 {
+                spmv(m, &v, &mut mv);
+                let before = dot(&v, &mv).sqrt();
+                for _ in 0..2 {
+                    // v -= Q (MQ^T v), twice (classical Gram-Schmidt, reorthogonalised).
+                    let c: Vec<f64> = mq.iter().map(|mqj| dot(mqj, &v)).collect();
+                    for (qj, cj) in q.iter().zip(&c) {
+                        v.iter_mut().zip(qj).for_each(|(a, b)| *a -= cj * b);
+                    }
+                }
+                spmv(m, &v, &mut mv);
+                let after = dot(&v, &mv).sqrt();
+                if after > 1e-8 * before && after.is_finite() {
+                    v.iter_mut().for_each(|a| *a /= after);
+                    mv.iter_mut().for_each(|a| *a /= after);
+                    ok = true;
+                    break;
+                }
+                // Invariant subspace (or a dependent block): restart with a random vector.
+                let _ = attempt;
+                v = random(n, &mut state);
+            }
+            if !ok {
+                continue;
+            }
+            let mut kv = vec![0.0; n];
+            spmv(k, &v, &mut kv);
+            q.push(v);
+            mq.push(mv);
+            kq.push(kv);
+            let i = q.len() - 1;
+            hrows.push((0..=i).map(|j| 0.5 * (dot(&q[i], &kq[j]) + dot(&q[j], &kq[i]))).collect());
+            added.push(q.len() - 1);
+        }
+        let dim = q.len();
+        let done = dim >= cap || added.is_empty();
+        if dim >= count && (dim - last_rr >= block || done) {
+            last_rr = dim;
+            let pairs = rayleigh_ritz(&q, &mq, &kq, &hrows, count)?;
+            if done || pairs.residuals.iter().all(|&r| r <= opts.tolerance) {
+                return Ok(pairs);
+            }
+        }
+        // Next block: T applied to the vectors just added.
+        let mut rhs = Mat::<f64>::from_fn(n, added.len(), |r, c| mq[added[c]][r]);
+        llt.solve_in_place(rhs.as_mut());
+        next = (0..added.len()).map(|c| (0..n).map(|r| rhs[(r, c)]).collect()).collect();
+    }
+}
+
+/// Ritz pairs of (K, M) in the M-orthonormal basis q (with M q, K q and
+/// the lower triangle `hrows` of Q^T K Q).
+fn rayleigh_ritz(
+    q: &[Vec<f64>],
+    mq: &[Vec<f64>],
+    kq: &[Vec<f64>],
+    hrows: &[Vec<f64>],
+    count: usize,
+) -> Result<Eigenpairs> {
+    let (dim, n) = (q.len(), q[0].len());
+    let h = Mat::<f64>::from_fn(dim, dim, |i, j| if j <= i { hrows[i][j] } else { hrows[j][i] });
+    let (values, y) = crate::eigen::symmetric_eigen(h.as_ref())?;
+    let mut vectors = Mat::<f64>::zeros(n, count);
+    let mut residuals = Vec::with_capacity(count);
+    for c in 0..count {
+        let (mut x, mut kx, mut mx) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        for j in 0..dim {
+            let s = y[(j, c)];
+            for r in 0..n {
+                x[r] += s * q[j][r];
+                kx[r] += s * kq[j][r];
+                mx[r] += s * mq[j][r];
+            }
+        }
+        let scale = 1.0 / dot(&x, &mx).sqrt();
+        let lambda = values[c];
+        let res: Vec<f64> = kx.iter().zip(&mx).map(|(a, b)| a - lambda * b).collect();
+        residuals.push(norm(&res) / norm(&kx));
+        for r in 0..n {
+            vectors[(r, c)] = x[r] * scale;
+        }
+    }
+    fix_signs(&mut vectors);
+    Ok(Eigenpairs { values: values[..count].to_vec(), vectors, residuals, dimension: dim })
+}
+
+/// The lowest `count` eigenpairs by a dense solve (M = L L^T,
+/// L^-1 K L^-T by [`crate::eigen::symmetric_eigen`], as
+/// crates/core/src/structural.rs): the O(N^3) reference for small problems.
+pub fn dense_modes(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>, count: usize) -> Result<Eigenpairs> {
+    let n = k.nrows();
+    let (kd, md) = (k.to_dense(), m.to_dense());
+    let llt =
+        md.llt(Side::Lower).map_err(|e| Error::Solver(format!("the mass matrix is not positive definite ({e:?})")))?;
+    let mut linv = Mat::<f64>::identity(n, n);
+    llt.L().solve_lower_triangular_in_place(linv.as_mut());
+    let s = &linv * &kd * linv.transpose();
+    let s = Mat::from_fn(n, n, |i, j| 0.5 * (s[(i, j)] + s[(j, i)]));
+    let (values, u) = crate::eigen::symmetric_eigen(s.as_ref())?;
+    let count = count.min(n);
+    let mut vectors = (linv.transpose() * u.subcols(0, count)).to_owned();
+    fix_signs(&mut vectors);
+    let residuals = (0..count)
+        .map(|c| {
+            let x: Vec<f64> = (0..n).map(|r| vectors[(r, c)]).collect();
+            relative_residual(k, m, values[c], &x)
+        })
+        .collect();
+    Ok(Eigenpairs { values: values[..count].to_vec(), vectors, residuals, dimension: n })
+}
