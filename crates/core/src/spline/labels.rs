@@ -70,6 +70,8 @@ pub struct SplineModes {
     pub labels: Vec<(usize, usize)>,
     /// ||K phi - omega^2 M phi|| / ||K phi|| of each.
     pub residuals: Vec<f64>,
+    /// The rounding floor of each residual ([`Eigenpairs::floors`]).
+    pub floors: Vec<f64>,
 }
 
 impl SplineModes {
@@ -82,6 +84,7 @@ impl SplineModes {
             phi: pairs.vectors,
             labels,
             residuals: pairs.residuals,
+            floors: pairs.floors,
         }
     }
 }

@@ -6,13 +6,16 @@
 //! a random block V (size `block`, so eigenvalues of multiplicity up to
 //! `block` are all found) is built M-orthonormal by classical Gram-Schmidt
 //! applied twice. Its Ritz pairs (the eigenpairs of Q^T K Q, Q^T M Q = I)
-//! are accepted when every one of the lowest k has the relative residual
-//! ||K phi - omega^2 M phi|| / ||K phi|| below the tolerance. The only
+//! are polished by one more shift-invert step and a Rayleigh-Ritz step in
+//! their own span, then accepted when every one of the lowest k has the
+//! relative residual ||K phi - omega^2 M phi|| / ||K phi|| below the
+//! tolerance (or within 10 times its rounding floor). The only
 //! work on the big matrices is sparse: one factorisation, then one solve
 //! and two products per Krylov vector.
 
 use crate::error::{Error, Result};
 use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::Llt;
 use faer::sparse::{SparseColMat, Triplet};
 use faer::{Mat, Side};
 
@@ -25,7 +28,8 @@ pub struct LanczosOptions {
     pub shift: Option<f64>,
     /// Block size (largest multiplicity found with certainty).
     pub block: usize,
-    /// Target relative residual of each accepted pair.
+    /// Target relative residual of each accepted pair (a pair is also
+    /// accepted within 10 times its rounding floor, [`Eigenpairs::floors`]).
     pub tolerance: f64,
     /// Largest Krylov dimension; `None`: min(N, 8 k + 80).
     pub max_dim: Option<usize>,
@@ -50,6 +54,10 @@ pub struct Eigenpairs {
     pub vectors: Mat<f64>,
     /// ||K phi - omega^2 M phi|| / ||K phi|| of each pair.
     pub residuals: Vec<f64>,
+    /// The rounding floor of that residual, eps || |K| |phi| || / ||K phi||:
+    /// what the entrywise rounding of phi alone leaves (large on strongly
+    /// graded meshes, whose K spans many orders of magnitude).
+    pub floors: Vec<f64>,
     /// Dimension of the Krylov space used (N for the dense solve).
     pub dimension: usize,
 }
@@ -74,6 +82,20 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 fn norm(a: &[f64]) -> f64 {
     dot(a, a).sqrt()
+}
+
+/// eps || |K| |x| || / ||K x||: the rounding floor of [`relative_residual`].
+pub fn residual_floor(k: &SparseColMat<usize, f64>, x: &[f64]) -> f64 {
+    let n = x.len();
+    let (mut kx, mut ka) = (vec![0.0; n], vec![0.0; n]);
+    spmv(k, x, &mut kx);
+    let (cp, ri, val) = (k.symbolic().col_ptr(), k.symbolic().row_idx(), k.val());
+    for (j, &xj) in x.iter().enumerate() {
+        for t in cp[j]..cp[j + 1] {
+            ka[ri[t]] += (val[t] * xj).abs();
+        }
+    }
+    f64::EPSILON * norm(&ka) / norm(&kx)
 }
 
 /// ||K x - lambda M x|| / ||K x||.
@@ -165,7 +187,8 @@ pub fn lowest_modes(
     // The Krylov basis Q and its images M Q, K Q, column by column.
     let (mut q, mut mq, mut kq) = (Vec::<Vec<f64>>::new(), Vec::<Vec<f64>>::new(), Vec::<Vec<f64>>::new());
     let mut next: Vec<Vec<f64>> = (0..block).map(|_| random(n, &mut state)).collect();
-    let mut last_rr = 0;
+    let mut next_check = 0;
+    let (mut previous, mut stalls) = (None, 0);
     // Lower triangle of Q^T K Q, one row per Krylov vector.
     let mut hrows: Vec<Vec<f64>> = Vec::new();
     loop {
@@ -213,12 +236,20 @@ pub fn lowest_modes(
         }
         let dim = q.len();
         let done = dim >= cap || added.is_empty();
-        if dim >= count && (dim - last_rr >= block || done) {
-            last_rr = dim;
-            let pairs = rayleigh_ritz(&q, &mq, &kq, &hrows, count)?;
-            if done || pairs.residuals.iter().all(|&r| r <= opts.tolerance) {
-                return Ok(pairs);
+        if dim >= count && (dim >= next_check || done) {
+            next_check = dim + block.max(dim / 4);
+            let ritz = ritz_vectors(&q, &hrows, count)?;
+            let pairs = polish(k, m, &llt, &ritz)?;
+            let accepted = pairs.residuals.iter().zip(&pairs.floors).all(|(&r, &f)| r <= opts.tolerance.max(10.0 * f));
+            // Converged to rounding: the values no longer move.
+            let still = previous
+                .as_ref()
+                .is_some_and(|p: &Vec<f64>| p.iter().zip(&pairs.values).all(|(a, b)| (a - b).abs() <= 1e-14 * b.abs()));
+            if done || accepted || (still && stalls >= 1) {
+                return Ok(Eigenpairs { dimension: dim, ..pairs });
             }
+            stalls = if still { stalls + 1 } else { 0 };
+            previous = Some(pairs.values);
         }
         // Next block: T applied to the vectors just added.
         let mut rhs = Mat::<f64>::from_fn(n, added.len(), |r, c| mq[added[c]][r]);
@@ -227,45 +258,103 @@ pub fn lowest_modes(
     }
 }
 
-/// Ritz pairs of (K, M) in the M-orthonormal basis q (with M q, K q and
-/// the lower triangle `hrows` of Q^T K Q).
-fn rayleigh_ritz(
-    q: &[Vec<f64>],
-    mq: &[Vec<f64>],
-    kq: &[Vec<f64>],
-    hrows: &[Vec<f64>],
-    count: usize,
-) -> Result<Eigenpairs> {
+/// The lowest `count` Ritz vectors Q y of (K, M) in the M-orthonormal
+/// basis q, from the lower triangle `hrows` of Q^T K Q.
+fn ritz_vectors(q: &[Vec<f64>], hrows: &[Vec<f64>], count: usize) -> Result<Vec<Vec<f64>>> {
     let (dim, n) = (q.len(), q[0].len());
     let h = Mat::<f64>::from_fn(dim, dim, |i, j| if j <= i { hrows[i][j] } else { hrows[j][i] });
-    let (values, y) = crate::eigen::symmetric_eigen(h.as_ref())?;
-    let mut vectors = Mat::<f64>::zeros(n, count);
-    let mut residuals = Vec::with_capacity(count);
+    let (_, y) = crate::eigen::symmetric_eigen(h.as_ref())?;
+    Ok((0..count)
+        .map(|c| {
+            let mut x = vec![0.0; n];
+            for (j, qj) in q.iter().enumerate() {
+                let s = y[(j, c)];
+                x.iter_mut().zip(qj).for_each(|(a, b)| *a += s * b);
+            }
+            x
+        })
+        .collect())
+}
+
+/// One shift-invert step X' = (K - sigma M)^-1 M X on the Ritz vectors,
+/// then Rayleigh-Ritz in span X'. The Krylov vectors carry rounding noise
+/// in the stiff (high) modes that Rayleigh-Ritz on K cannot remove (it
+/// moves the Rayleigh quotient only quadratically); the solve damps it by
+/// (lambda_1 - sigma)/(lambda_j - sigma), bringing the residuals to their
+/// rounding floor.
+fn polish(
+    k: &SparseColMat<usize, f64>,
+    m: &SparseColMat<usize, f64>,
+    llt: &Llt<usize, f64>,
+    xs: &[Vec<f64>],
+) -> Result<Eigenpairs> {
+    let (count, n) = (xs.len(), xs[0].len());
+    let mut rhs = Mat::<f64>::zeros(n, count);
+    let mut mx = vec![0.0; n];
+    for (c, x) in xs.iter().enumerate() {
+        spmv(m, x, &mut mx);
+        for r in 0..n {
+            rhs[(r, c)] = mx[r];
+        }
+    }
+    llt.solve_in_place(rhs.as_mut());
+    // M-orthonormalise the polished block (classical Gram-Schmidt, twice).
+    let (mut p, mut mp, mut kp) = (Vec::<Vec<f64>>::new(), Vec::<Vec<f64>>::new(), Vec::<Vec<f64>>::new());
     for c in 0..count {
-        let (mut x, mut kx, mut mx) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        for j in 0..dim {
-            let s = y[(j, c)];
-            for r in 0..n {
-                x[r] += s * q[j][r];
-                kx[r] += s * kq[j][r];
-                mx[r] += s * mq[j][r];
+        let mut v: Vec<f64> = (0..n).map(|r| rhs[(r, c)]).collect();
+        for _ in 0..2 {
+            let cs: Vec<f64> = mp.iter().map(|mj| dot(mj, &v)).collect();
+            for (pj, cj) in p.iter().zip(&cs) {
+                v.iter_mut().zip(pj).for_each(|(a, b)| *a -= cj * b);
             }
         }
-        let scale = 1.0 / dot(&x, &mx).sqrt();
-        let lambda = values[c];
+        let mut mv = vec![0.0; n];
+        spmv(m, &v, &mut mv);
+        let nv = dot(&v, &mv).sqrt();
+        if !(nv > 0.0 && nv.is_finite()) {
+            return Err(Error::Solver("the polished Ritz block is rank deficient".into()));
+        }
+        v.iter_mut().for_each(|a| *a /= nv);
+        mv.iter_mut().for_each(|a| *a /= nv);
+        let mut kv = vec![0.0; n];
+        spmv(k, &v, &mut kv);
+        p.push(v);
+        mp.push(mv);
+        kp.push(kv);
+    }
+    let h = Mat::<f64>::from_fn(count, count, |i, j| 0.5 * (dot(&p[i], &kp[j]) + dot(&p[j], &kp[i])));
+    let (_, y) = crate::eigen::symmetric_eigen(h.as_ref())?;
+    let mut vectors = Mat::<f64>::zeros(n, count);
+    let (mut values, mut residuals, mut floors) = (vec![], vec![], vec![]);
+    for c in 0..count {
+        let (mut x, mut kx, mut mx) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+        for j in 0..count {
+            let s = y[(j, c)];
+            for r in 0..n {
+                x[r] += s * p[j][r];
+                kx[r] += s * kp[j][r];
+                mx[r] += s * mp[j][r];
+            }
+        }
+        // The Rayleigh quotient of the vector (as [`dense_modes`]).
+        let lambda = dot(&x, &kx) / dot(&x, &mx);
         let res: Vec<f64> = kx.iter().zip(&mx).map(|(a, b)| a - lambda * b).collect();
         residuals.push(norm(&res) / norm(&kx));
+        floors.push(residual_floor(k, &x));
+        values.push(lambda);
+        let scale = 1.0 / dot(&x, &mx).sqrt();
         for r in 0..n {
             vectors[(r, c)] = x[r] * scale;
         }
     }
     fix_signs(&mut vectors);
-    Ok(Eigenpairs { values: values[..count].to_vec(), vectors, residuals, dimension: dim })
+    Ok(Eigenpairs { values, vectors, residuals, floors, dimension: 0 })
 }
 
 /// The lowest `count` eigenpairs by a dense solve (M = L L^T,
 /// L^-1 K L^-T by [`crate::eigen::symmetric_eigen`], as
-/// crates/core/src/structural.rs): the O(N^3) reference for small problems.
+/// crates/core/src/structural.rs), values refined as Rayleigh quotients:
+/// the O(N^3) reference for small problems.
 pub fn dense_modes(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>, count: usize) -> Result<Eigenpairs> {
     let n = k.nrows();
     let (kd, md) = (k.to_dense(), m.to_dense());
@@ -275,15 +364,24 @@ pub fn dense_modes(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>, c
     llt.L().solve_lower_triangular_in_place(linv.as_mut());
     let s = &linv * &kd * linv.transpose();
     let s = Mat::from_fn(n, n, |i, j| 0.5 * (s[(i, j)] + s[(j, i)]));
-    let (values, u) = crate::eigen::symmetric_eigen(s.as_ref())?;
+    let (_, u) = crate::eigen::symmetric_eigen(s.as_ref())?;
     let count = count.min(n);
     let mut vectors = (linv.transpose() * u.subcols(0, count)).to_owned();
     fix_signs(&mut vectors);
-    let residuals = (0..count)
-        .map(|c| {
-            let x: Vec<f64> = (0..n).map(|r| vectors[(r, c)]).collect();
-            relative_residual(k, m, values[c], &x)
+    let cols: Vec<Vec<f64>> = (0..count).map(|c| (0..n).map(|r| vectors[(r, c)]).collect()).collect();
+    // Rayleigh quotients x^T K x / x^T M x of the computed vectors: their
+    // error is quadratic in the vectors' (the transformed problem loses
+    // digits when M is graded, e.g. Mindlin's small I2).
+    let values: Vec<f64> = cols
+        .iter()
+        .map(|x| {
+            let (mut kx, mut mx) = (vec![0.0; n], vec![0.0; n]);
+            spmv(k, x, &mut kx);
+            spmv(m, x, &mut mx);
+            dot(x, &kx) / dot(x, &mx)
         })
         .collect();
-    Ok(Eigenpairs { values: values[..count].to_vec(), vectors, residuals, dimension: n })
+    let residuals = cols.iter().zip(&values).map(|(x, &l)| relative_residual(k, m, l, x)).collect();
+    let floors = cols.iter().map(|x| residual_floor(k, x)).collect();
+    Ok(Eigenpairs { values: values[..count].to_vec(), vectors, residuals, floors, dimension: n })
 }

@@ -1,0 +1,452 @@
+//! The tensor-product B-spline discretization (crates/core/src/spline,
+//! docs/spline.md) against closed forms, the classical tables, the sine
+//! basis and a dense eigen-solve.
+
+use aeroplate::spline::lanczos::{dense_modes, lowest_modes, LanczosOptions};
+use aeroplate::spline::{Edges, SplineMatrices, SplineSpec};
+use aeroplate::{Config, Model, Pattern, Theory};
+use aeroplate_suite::isotropic_plate;
+use std::f64::consts::PI;
+use std::time::Instant;
+
+/// An isotropic square plate a = 1 m, h = 0.01 m, nu given, no patch.
+fn iso_square(nu: f64) -> Model {
+    let mut c = isotropic_plate(1.0, 0.01, 4, 4, true);
+    c.matrix.poisson_ratio = nu;
+    c.validate().unwrap()
+}
+
+/// sqrt(D / (rho h)) of a homogeneous model.
+fn plate_speed(m: &Model) -> f64 {
+    (m.laminate.d[(0, 0)] / m.laminate.i0).sqrt()
+}
+
+fn spec(degree: usize, spans: usize) -> SplineSpec {
+    SplineSpec { degree, spans, levels: 0, grading: 0.25 }
+}
+
+/// Omega = omega a^2 sqrt(rho h / D) of the lowest `k` modes.
+fn leissa(edges: &str, k: usize, s: SplineSpec) -> Vec<f64> {
+    let m = iso_square(0.3);
+    let mats = SplineMatrices::assemble(&m, edges.parse().unwrap(), s).unwrap();
+    let modes = mats.modes(k, &LanczosOptions::default()).unwrap();
+    modes.omega.iter().map(|w| w / plate_speed(&m)).collect()
+}
+
+/// The Table 1 plate (MODEL.md section 8), pure epoxy, no patch (tests/mindlin.rs).
+fn table1(theory: Theory) -> Config {
+    let mut c = Config::default();
+    c.plate.length = 0.45;
+    c.plate.width = 0.45;
+    c.plate.thickness = 0.045;
+    c.plate.layers = 10;
+    c.gpl.weight_fraction = 0.0;
+    c.gpl.pattern = Pattern::X;
+    c.patch = None;
+    c.control = None;
+    c.modes.x = 4;
+    c.modes.y = 4;
+    c.modes.retained = None;
+    c.analysis.theory = theory;
+    c
+}
+
+/// Closed form of the SSSS isotropic plate: omega_mn = pi^2 ((m/a)^2 + (n/b)^2)
+/// sqrt(D / (rho h)) (Leissa 1969, eq. 4.20), the lowest `k` with their (m, n).
+fn navier(a: f64, b: f64, k: usize) -> Vec<(f64, (usize, usize))> {
+    let mut v: Vec<(f64, (usize, usize))> = (1..12)
+        .flat_map(|m| (1..12).map(move |n| (m, n)))
+        .map(|(m, n)| (PI * PI * ((m as f64 / a).powi(2) + (n as f64 / b).powi(2)), (m, n)))
+        .collect();
+    v.sort_by(|x, y| x.0.total_cmp(&y.0));
+    v.truncate(k);
+    v
+}
+
+#[test]
+fn ssss_isotropic_plate_equals_the_closed_form() {
+    // The paper's 0.6 x 0.4 plate, isotropic epoxy, no patch (MODEL.md section 2).
+    let mut c = isotropic_plate(0.6, 0.006, 4, 4, true);
+    c.plate.width = 0.4;
+    let m = c.validate().unwrap();
+    let mats = SplineMatrices::assemble(&m, Edges::SSSS, spec(5, 40)).unwrap();
+    let modes = mats.modes(8, &LanczosOptions::default()).unwrap();
+    let exact = navier(0.6, 0.4, 8);
+    for (i, (w, (ex, pq))) in modes.omega.iter().zip(&exact).enumerate() {
+        let rel = w / (ex * plate_speed(&m)) - 1.0;
+        assert!(rel.abs() < 1e-10, "mode {i} {pq:?}: relative error {rel:e}");
+        assert_eq!(modes.labels[i], *pq, "mode {i}");
+        assert!(modes.residuals[i] < 1e-8, "mode {i}: residual {:e}", modes.residuals[i]);
+    }
+}
+
+/// |ours - printed| within half a unit of the printed last digit (`slack`
+/// units where a table's Ritz value is known to sit above the converged one).
+fn to_printed_digits(name: &str, ours: &[f64], printed: &[f64], slack: &[f64]) {
+    for (i, ((o, p), s)) in ours.iter().zip(printed).zip(slack).enumerate() {
+        assert!((o - p).abs() <= s * 0.5e-3, "{name} mode {}: {o:.5} vs printed {p}", i + 1);
+    }
+}
+
+#[test]
+fn leissa_square_plates_to_the_printed_digits() {
+    // Omega = omega a^2 sqrt(rho h / D), nu = 0.3 (Leissa 1969, NASA SP-160,
+    // Tables 4.23, 4.35, 4.50; the converged digits as in Bardell 1992, J.
+    // Sound Vib. 151(2)). Edges x = 0, y = 0, x = a, y = b.
+    to_printed_digits("CCCC", &leissa("CCCC", 4, spec(5, 24)), &[35.985, 73.394, 73.394, 108.217], &[1.0; 4]);
+    // C on the two adjacent edges x = 0 and y = 0. Mode 2 converges to
+    // 60.53848 (unchanged from 24 to 64 spans): the table's 60.539 is a Ritz
+    // upper bound 5.2e-4 above it, just outside half a unit.
+    to_printed_digits("CCSS", &leissa("CCSS", 2, spec(5, 24)), &[27.054, 60.539], &[1.0, 1.1]);
+    to_printed_digits("SFSF", &leissa("SFSF", 4, spec(5, 24)), &[9.631, 16.135, 36.726, 38.945], &[1.0; 4]);
+    // The cantilever's clamped-free corners are singular: 48 spans.
+    to_printed_digits("CFFF", &leissa("CFFF", 4, spec(5, 48)), &[3.471, 8.506, 21.284, 27.199], &[1.0; 4]);
+    // The same plates turned over give the same numbers.
+    let a = leissa("SSCC", 2, spec(5, 24));
+    let b = leissa("CCSS", 2, spec(5, 24));
+    assert!(a.iter().zip(&b).all(|(x, y)| (x / y - 1.0).abs() < 1e-10));
+}
+
+#[test]
+fn mindlin_splines_reproduce_song_and_the_thick_plate() {
+    // Song, Kitipornchai, Yang 2017 (Compos. Struct. 159), Table 1 pure epoxy
+    // row, FSDT, kappa = 5/6, rotary inertia (tests/mindlin.rs, data/table1.csv).
+    let m = table1(Theory::Mindlin).validate().unwrap();
+    let mats = SplineMatrices::assemble(&m, Edges::SSSS, spec(4, 12)).unwrap();
+    let modes = mats.modes(8, &LanczosOptions::default()).unwrap();
+    let song = [((1, 1), 0.0584), ((2, 1), 0.1391), ((2, 2), 0.2132), ((3, 1), 0.2595), ((3, 2), 0.3251)];
+    for (pq, s) in song {
+        let i = modes.labels.iter().position(|&l| l == pq).expect("mode present");
+        let o = m.omega_bar(modes.omega[i]);
+        assert_eq!(format!("{o:.4}"), format!("{s:.4}"), "mode {pq:?}: {o:.6}");
+    }
+    // Mindlin's thick isotropic SS square, a/h = 10, nu = 0.3, kappa = 5/6:
+    // omega a^2 sqrt(rho h / D) / pi^2 = 1.9317 (Mindlin, Schacknow, Deresiewicz 1956).
+    let mut c = isotropic_plate(1.0, 0.1, 4, 4, true);
+    c.matrix.poisson_ratio = 0.3;
+    c.analysis.theory = Theory::Mindlin;
+    let m = c.validate().unwrap();
+    let mats = SplineMatrices::assemble(&m, Edges::SSSS, spec(4, 12)).unwrap();
+    let modes = mats.modes(1, &LanczosOptions::default()).unwrap();
+    let lam = modes.omega[0] / plate_speed(&m) / (PI * PI);
+    assert!((lam - 1.9317).abs() < 0.5e-4, "frequency parameter {lam:.6} vs 1.9317");
+}
+
+#[test]
+fn lanczos_equals_the_dense_solve() {
+    // The built-in case (patch, Kirchhoff) and its Mindlin twin on small
+    // graded spaces: the lowest 12 by both solvers, to 1e-10.
+    for theory in [Theory::Kirchhoff, Theory::Mindlin] {
+        let mut c = Config::default();
+        c.analysis.theory = theory;
+        c.control = None;
+        let m = c.validate().unwrap();
+        let s = SplineSpec { degree: 4, spans: 6, levels: 1, grading: 0.5 };
+        let mats = SplineMatrices::assemble(&m, "CFSS".parse().unwrap(), s).unwrap();
+        let k = 12;
+        let dense = dense_modes(&mats.k, &mats.m, k).unwrap();
+        let sparse = lowest_modes(&mats.k, &mats.m, k, &LanczosOptions::default()).unwrap();
+        assert!(sparse.dimension < mats.dof(), "{} of {}", sparse.dimension, mats.dof());
+        for i in 0..k {
+            let (a, b) = (sparse.values[i], dense.values[i]);
+            assert!((a / b - 1.0).abs() < 1e-10, "{theory:?} mode {i}: {a} vs {b}");
+            assert!(sparse.residuals[i] < 1e-8, "{theory:?} mode {i}: residual {:e}", sparse.residuals[i]);
+            // Same shapes up to sign (simple eigenvalues here): |phi_s^T M phi_d| = 1.
+            let (x, y): (Vec<f64>, Vec<f64>) =
+                (0..mats.dof()).map(|r| (sparse.vectors[(r, i)], dense.vectors[(r, i)])).unzip();
+            let mut my = vec![0.0; y.len()];
+            aeroplate::spline::lanczos::spmv(&mats.m, &y, &mut my);
+            let c: f64 = x.iter().zip(&my).map(|(a, b)| a * b).sum();
+            assert!((c.abs() - 1.0).abs() < 1e-8, "{theory:?} mode {i}: overlap {c}");
+        }
+    }
+}
+
+#[test]
+fn lanczos_on_ten_thousand_coordinates() {
+    // About 10^4 coordinates, lowest 20 modes, against Navier's closed forms.
+    // Kirchhoff, 9604 coordinates (degree 4, 96 spans). (A residual cannot go
+    // below its rounding floor eps || |K| |phi| || / ||K phi||, ~4e-10 here and
+    // growing like spans^3: the solver's polishing step reaches a few floors.)
+    let mut c = isotropic_plate(0.6, 0.006, 4, 4, true);
+    c.plate.width = 0.4;
+    let m = c.validate().unwrap();
+    let t = Instant::now();
+    let mats = SplineMatrices::assemble(&m, Edges::SSSS, spec(4, 96)).unwrap();
+    assert_eq!(mats.dof(), 98 * 98);
+    let modes = mats.modes(20, &LanczosOptions::default()).unwrap();
+    let exact = navier(0.6, 0.4, 20);
+    for (i, (w, (ex, pq))) in modes.omega.iter().zip(&exact).enumerate() {
+        let (r, f) = (modes.residuals[i], modes.floors[i]);
+        assert!(r < 1e-8, "mode {i}: residual {r:e}, floor {f:e}");
+        assert!((w / (ex * plate_speed(&m)) - 1.0).abs() < 1e-7, "mode {i}");
+        assert_eq!(modes.labels[i], *pq);
+    }
+    eprintln!(
+        "Kirchhoff 9604: {:.1}s, max residual {:.1e}",
+        t.elapsed().as_secs_f64(),
+        modes.residuals.iter().fold(0.0f64, |a, &b| a.max(b))
+    );
+    // Mindlin (a second-order system: a lower floor), 10324 coordinates, a/h = 10:
+    // every residual below 1e-8.
+    let mut c = isotropic_plate(1.0, 0.1, 4, 4, true);
+    c.matrix.poisson_ratio = 0.3;
+    c.analysis.theory = Theory::Mindlin;
+    let m = c.validate().unwrap();
+    let t = Instant::now();
+    let mats = SplineMatrices::assemble(&m, Edges::SSSS, spec(4, 56)).unwrap();
+    assert_eq!(mats.dof(), 58 * 58 + 2 * 60 * 58);
+    let modes = mats.modes(20, &LanczosOptions::default()).unwrap();
+    for (i, r) in modes.residuals.iter().enumerate() {
+        assert!(*r < 1e-8, "Mindlin mode {i}: residual {r:e}");
+    }
+    let lam = modes.omega[0] / plate_speed(&m) / (PI * PI);
+    assert!((lam - 1.9317).abs() < 0.5e-4, "frequency parameter {lam:.6} vs 1.9317");
+    eprintln!(
+        "Mindlin 10324: {:.1}s, max residual {:.1e}",
+        t.elapsed().as_secs_f64(),
+        modes.residuals.iter().fold(0.0f64, |a, &b| a.max(b))
+    );
+}
+
+/// x^T A y for a sparse A.
+fn form(a: &faer::sparse::SparseColMat<usize, f64>, x: &[f64], y: &[f64]) -> f64 {
+    let mut ay = vec![0.0; y.len()];
+    aeroplate::spline::lanczos::spmv(a, y, &mut ay);
+    x.iter().zip(&ay).map(|(a, b)| a * b).sum()
+}
+
+#[test]
+fn spline_and_sine_bases_share_the_physics() {
+    // The L2 projections c_n of the sine modes W_n = sin(i pi x/a) sin(j pi y/b)
+    // into a fine spline space carry the sine basis' matrices: c_m^T K c_n =
+    // K_mn (plate and patch bending, MODEL.md sections 2-3), M, Ax, Ad, K2, F and
+    // the sensor row, for Kirchhoff and Mindlin, with the built-in patch
+    // (off-centre here, and a sensor off the symmetry lines, so nothing
+    // vanishes by symmetry).
+    use aeroplate::spline::integrals::sine_moments;
+    for theory in [Theory::Kirchhoff, Theory::Mindlin] {
+        let mut c = Config::default();
+        c.analysis.theory = theory;
+        c.patch.as_mut().unwrap().x = [0.13, 0.29];
+        c.patch.as_mut().unwrap().y = [0.05, 0.21];
+        c.control = Some(aeroplate::config::ControlConfig { kd: 2.0e5, ka: 0.0, sensor: Some([0.17, 0.11]) });
+        c.modes.x = 3;
+        c.modes.y = 3;
+        c.modes.retained = None;
+        let m = c.validate().unwrap();
+        let sine = aeroplate::SineMatrices::assemble(&m);
+        let s = SplineSpec { degree: 5, spans: 24, levels: 1, grading: 0.5 };
+        let sp = SplineMatrices::assemble(&m, Edges::SSSS, s).unwrap();
+        let space = &sp.space;
+        let (sx, sy) = (sine_moments(&space.bx, 0.6, 3), sine_moments(&space.by, 0.4, 3));
+        // Project each field of each sine coordinate: w ~ sin sin, phi_x ~ cos sin,
+        // phi_y ~ sin cos (mindlin.rs). The cosines' moments by quadrature here.
+        let gram = |f: aeroplate::spline::Field| {
+            let fs = space.field(f).unwrap();
+            let t = aeroplate::spline::assembly::Term {
+                row: f,
+                col: f,
+                coef: 1.0,
+                region: aeroplate::spline::assembly::Region::Plate,
+                dx: [0, 0],
+                dy: [0, 0],
+            };
+            (fs.clone(), aeroplate::spline::assembly::assemble_terms(space, &sp.tables, &[t]))
+        };
+        let cos_moments = |basis: &aeroplate::spline::bspline::BSplineBasis, len: f64, k: usize| {
+            // Gauss per knot span (the functions are polynomials there).
+            let mut out = vec![0.0; basis.len()];
+            for (_, u0, u1) in basis.spans() {
+                for (x, w) in aeroplate_suite::rule(u0, u1, 1, 16) {
+                    let v = basis.all(x, 0);
+                    out.iter_mut().zip(&v).for_each(|(o, v)| *o += w * v * (k as f64 * PI * x / len).cos());
+                }
+            }
+            out
+        };
+        let n = sine.labels.len();
+        let mut proj = vec![vec![0.0; sp.dof()]; n];
+        for (cidx, p) in proj.iter_mut().enumerate() {
+            let (i, j) = sine.labels[cidx];
+            let field = if theory == Theory::Kirchhoff {
+                aeroplate::spline::Field::W
+            } else {
+                [aeroplate::spline::Field::W, aeroplate::spline::Field::PhiX, aeroplate::spline::Field::PhiY][cidx / 9]
+            };
+            let (fs, g) = gram(field);
+            let (mx, my): (Vec<f64>, Vec<f64>) = match field {
+                aeroplate::spline::Field::W => (
+                    (0..space.bx.len()).map(|r| sx[(i - 1, r)]).collect(),
+                    (0..space.by.len()).map(|r| sy[(j - 1, r)]).collect(),
+                ),
+                aeroplate::spline::Field::PhiX => {
+                    (cos_moments(&space.bx, 0.6, i), (0..space.by.len()).map(|r| sy[(j - 1, r)]).collect())
+                }
+                aeroplate::spline::Field::PhiY => {
+                    ((0..space.bx.len()).map(|r| sx[(i - 1, r)]).collect(), cos_moments(&space.by, 0.4, j))
+                }
+            };
+            let mut rhs = faer::Mat::<f64>::zeros(sp.dof(), 1);
+            for a in fs.x.clone() {
+                for b in fs.y.clone() {
+                    rhs[(fs.index(a, b), 0)] = mx[a] * my[b];
+                }
+            }
+            // The Gram of the block is singular outside it: add the identity there.
+            let mut trip = Vec::new();
+            for t in g.triplet_iter() {
+                trip.push(faer::sparse::Triplet::new(t.row, t.col, *t.val));
+            }
+            for r in (0..sp.dof()).filter(|&r| r < fs.offset || r >= fs.offset + fs.len()) {
+                trip.push(faer::sparse::Triplet::new(r, r, 1.0));
+            }
+            let g = faer::sparse::SparseColMat::<usize, f64>::try_new_from_triplets(sp.dof(), sp.dof(), &trip).unwrap();
+            use faer::linalg::solvers::Solve;
+            g.sp_cholesky(faer::Side::Lower).unwrap().solve_in_place(rhs.as_mut());
+            *p = (0..sp.dof()).map(|r| rhs[(r, 0)]).collect();
+        }
+        let check = |name: &str, a: &faer::sparse::SparseColMat<usize, f64>, b: &faer::Mat<f64>, tol: f64| {
+            for r in 0..n {
+                for c in 0..n {
+                    let scale = (b[(r, r)].abs() * b[(c, c)].abs()).sqrt().max(1e-300);
+                    let (x, y) = (form(a, &proj[r], &proj[c]), b[(r, c)]);
+                    assert!((x - y).abs() <= tol * scale, "{theory:?} {name}[{r},{c}]: spline {x:e} sine {y:e}");
+                }
+            }
+        };
+        check("M", &sp.m, &sine.m, 1e-9);
+        check("K", &sp.k, &sine.k, 1e-6);
+        check("Ad", &sp.ad, &sine.ad, 1e-9);
+        // Kp = Kd K2 W0^T is rank one: scale by its largest entry.
+        let kpmax =
+            (0..n).flat_map(|r| (0..n).map(move |c| (r, c))).map(|(r, c)| sine.kp[(r, c)].abs()).fold(0.0, f64::max);
+        for r in 0..n {
+            for c in 0..n {
+                let (x, y) = (form(&sp.kp, &proj[r], &proj[c]), sine.kp[(r, c)]);
+                assert!((x - y).abs() <= 1e-6 * kpmax, "{theory:?} Kp[{r},{c}]: {x:e} vs {y:e}");
+            }
+        }
+        // Ax is zero on its diagonal: scale by the M-sized sqrt(Ad_rr Ad_cc) pi / a.
+        for r in 0..n {
+            for c in 0..n {
+                if sine.is_w[r] && sine.is_w[c] {
+                    let scale = (sine.ad[(r, r)] * sine.ad[(c, c)]).sqrt() * PI / 0.6;
+                    let (x, y) = (form(&sp.ax, &proj[r], &proj[c]), sine.ax[(r, c)]);
+                    assert!((x - y).abs() <= 1e-8 * scale, "{theory:?} Ax[{r},{c}]: {x:e} vs {y:e}");
+                }
+            }
+        }
+        let dotv = |u: &[f64], v: &[f64]| u.iter().zip(v).map(|(a, b)| a * b).sum::<f64>();
+        let k2max = sine.k2.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        for r in 0..n {
+            let (x, y) = (dotv(&sp.k2, &proj[r]), sine.k2[r]);
+            assert!((x - y).abs() <= 1e-6 * k2max, "{theory:?} K2[{r}]: {x:e} vs {y:e}");
+            assert!((dotv(&sp.f, &proj[r]) - sine.f[r]).abs() <= 1e-9 * 0.24, "{theory:?} F[{r}]");
+            assert!(
+                (dotv(&sp.w0, &proj[r]) - sine.w0[r]).abs() <= 1e-7,
+                "{theory:?} W0[{r}]: {} vs {}",
+                dotv(&sp.w0, &proj[r]),
+                sine.w0[r]
+            );
+        }
+    }
+}
+
+#[test]
+#[ignore]
+fn explore() {
+    for p in [4, 5] {
+        for sp in [8, 16, 24, 32] {
+            let w = leissa("SSSS", 6, spec(p, sp));
+            let ex = [2.0, 5.0, 5.0, 8.0, 10.0, 10.0].map(|v: f64| v * PI * PI);
+            let e: Vec<f64> = w.iter().zip(ex).map(|(a, b)| (a / b - 1.0).abs().log10()).collect();
+            eprintln!("SSSS p{p} {sp}: {e:.2?}");
+        }
+    }
+    for e in ["CCSS", "CFFF"] {
+        for sp in [24, 48, 64] {
+            eprintln!("{e} {sp}: {:.5?}", leissa(e, 4, spec(5, sp)));
+        }
+    }
+    for sp in [8, 16] {
+        let m = table1(Theory::Mindlin).validate().unwrap();
+        let mats = SplineMatrices::assemble(&m, Edges::SSSS, spec(4, sp)).unwrap();
+        let modes = mats.modes(8, &LanczosOptions::default()).unwrap();
+        let wb: Vec<(f64, (usize, usize))> =
+            modes.omega.iter().zip(&modes.labels).map(|(&w, &l)| (m.omega_bar(w), l)).collect();
+        eprintln!("Song {sp}: {wb:.5?} res {:.1?}", modes.residuals.iter().map(|r| r.log10()).collect::<Vec<_>>());
+    }
+}
+
+#[test]
+#[ignore]
+fn explore_patch() {
+    let m = Config::default().validate().unwrap();
+    let run = |p: usize, sp: usize, lv: usize, g: f64| {
+        let t = Instant::now();
+        let mats =
+            SplineMatrices::assemble(&m, Edges::SSSS, SplineSpec { degree: p, spans: sp, levels: lv, grading: g })
+                .unwrap();
+        let ta = t.elapsed().as_secs_f64();
+        let modes = mats.modes(6, &LanczosOptions::default()).unwrap();
+        let tl = t.elapsed().as_secs_f64() - ta;
+        let mx = |v: &[f64]| v.iter().fold(0.0f64, |a, &b| a.max(b));
+        eprintln!(
+            "p{p} s{sp} l{lv} g{g}: dof {} w {:.5?} res {:.0e} floor {:.0e} ({ta:.2}s + {tl:.2}s)",
+            mats.dof(),
+            modes.omega,
+            mx(&modes.residuals),
+            mx(&modes.floors)
+        );
+    };
+    let plan: Vec<(usize, usize, usize, f64)> = std::env::var("PLAN")
+        .unwrap()
+        .split(';')
+        .map(|t| {
+            let v: Vec<&str> = t.split(',').collect();
+            (v[0].parse().unwrap(), v[1].parse().unwrap(), v[2].parse().unwrap(), v[3].parse().unwrap())
+        })
+        .collect();
+    for (p, sp, lv, g) in plan {
+        run(p, sp, lv, g);
+    }
+}
+
+#[test]
+#[ignore]
+fn explore_sine() {
+    for t in std::env::var("SINE").unwrap().split(';') {
+        let v: Vec<usize> = t.split('x').map(|s| s.parse().unwrap()).collect();
+        let mut model = Config::default().validate().unwrap();
+        model.basis.mx = v[0];
+        model.basis.my = v[1];
+        let t0 = Instant::now();
+        let mats = aeroplate::SineMatrices::assemble(&model);
+        let w = aeroplate::structural::StructuralModes::compute(&mats, Some(6)).unwrap().omega;
+        eprintln!("sine {}x{}: {w:.5?} ({:.1}s)", v[0], v[1], t0.elapsed().as_secs_f64());
+    }
+}
+
+#[test]
+#[ignore]
+fn explore_lanczos() {
+    let mut c = isotropic_plate(0.6, 0.006, 4, 4, true);
+    c.plate.width = 0.4;
+    let m = c.validate().unwrap();
+    let sp: usize = std::env::var("SPANS").map(|s| s.parse().unwrap()).unwrap_or(96);
+    let mats = SplineMatrices::assemble(&m, Edges::SSSS, spec(4, sp)).unwrap();
+    for (block, cap) in [(3, 240), (3, 400), (6, 400)] {
+        let t = Instant::now();
+        let o = LanczosOptions { block, max_dim: Some(cap), tolerance: 1e-14, ..Default::default() };
+        let p = lowest_modes(&mats.k, &mats.m, 20, &o).unwrap();
+        eprintln!(
+            "block {block} cap {cap}: dim {} {:.2}s res0 {:.1e} max {:.1e} floor0 {:.1e}",
+            p.dimension,
+            t.elapsed().as_secs_f64(),
+            p.residuals[0],
+            p.residuals.iter().fold(0.0f64, |a, &b| a.max(b)),
+            p.floors[0]
+        );
+    }
+}
