@@ -209,6 +209,70 @@ fn lanczos_on_ten_thousand_coordinates() {
     );
 }
 
+#[test]
+fn geometric_stiffness_buckles_at_the_classical_load() {
+    // SSSS isotropic plate under uniform compression Nx: N_cr = k pi^2 D / b^2,
+    // k = min_m (m b/a + a/(m b))^2 (MODEL.md section 11; Timoshenko & Gere
+    // 1961, section 9.2). K phi = s (-Kg) phi with Kg(Nx = -1).
+    for (a, b) in [(0.4, 0.4), (0.6, 0.4), (1.0, 0.4)] {
+        let mut c = isotropic_plate(a, 0.006, 4, 4, true);
+        c.plate.width = b;
+        let m = c.validate().unwrap();
+        let mats = SplineMatrices::assemble(&m, Edges::SSSS, spec(5, 24)).unwrap();
+        let kg = mats.geometric_stiffness(1.0, 0.0, 0.0);
+        let s = lowest_modes(&mats.k, &kg, 1, &LanczosOptions::default()).unwrap().values[0];
+        let k = (1..6).map(|m| (m as f64 * b / a + a / (m as f64 * b)).powi(2)).fold(f64::INFINITY, f64::min);
+        let exact = k * PI * PI * m.laminate.d[(0, 0)] / (b * b);
+        assert!((s / exact - 1.0).abs() < 1e-8, "a/b = {}: {s} vs {exact}", a / b);
+    }
+}
+
+#[test]
+fn patch_case_converges_below_the_sine_basis() {
+    // The built-in case (Config::default(): the paper's Section 4.3 plate and
+    // PZT patch, MODEL.md section 8). Its limit omega_1 = 597.5049 +- 0.0005
+    // rad/s is the Richardson extrapolation of docs/spline.md's sequences.
+    let limit = 597.5049;
+    let m = Config::default().validate().unwrap();
+    let solve = |s: SplineSpec| {
+        SplineMatrices::assemble(&m, Edges::SSSS, s).unwrap().modes(6, &LanczosOptions::default()).unwrap()
+    };
+    let def = solve(SplineSpec::default());
+    assert!((def.omega[0] / limit - 1.0).abs() < 3e-5, "default: {}", def.omega[0]);
+    assert_eq!(def.labels, vec![(1, 1), (2, 1), (1, 2), (3, 1), (2, 2), (3, 2)]);
+    // Uniform spans: the patch corners' singularity caps the order near 1.45 in h.
+    let e: Vec<f64> = [12, 24, 48].iter().map(|&n| solve(spec(4, n)).omega[0] / limit - 1.0).collect();
+    for w in e.windows(2) {
+        let order = (w[0] / w[1]).log2();
+        assert!(order > 1.3 && order < 1.6, "uniform order {order:.3} ({e:?})");
+    }
+    // Geometric grading toward the patch edges: each of the first two levels
+    // divides the error by more than 3.
+    let g: Vec<f64> = (0..3)
+        .map(|l| solve(SplineSpec { degree: 4, spans: 12, levels: l, grading: 0.25 }).omega[0] / limit - 1.0)
+        .collect();
+    assert!(g[0] / g[1] > 3.0 && g[1] / g[2] > 3.0, "levels: {g:?}");
+    // The sine basis: Rayleigh-Ritz upper bounds of the same functional
+    // (spline_and_sine_bases_share_the_physics), above the spline values, with
+    // the same labels, and errors against the spline limit that fall like
+    // a power of the modes (order ~1, a series whose w_xx jumps).
+    let mut es = Vec::new();
+    for (mx, my) in [(24, 8), (48, 16)] {
+        let mut c = Config::default();
+        c.modes.x = mx;
+        c.modes.y = my;
+        c.modes.retained = None;
+        let modes = c.validate().unwrap().system().unwrap().natural_modes();
+        for (i, n) in modes.iter().take(6).enumerate() {
+            assert!(n.omega > def.omega[i], "sine {mx}x{my} mode {i}");
+            assert_eq!((n.p, n.q), def.labels[i], "sine {mx}x{my} mode {i}");
+        }
+        es.push(modes[0].omega / limit - 1.0);
+    }
+    let order = (es[0] / es[1]).log2();
+    assert!(order > 0.9 && order < 1.3, "sine order {order:.3} ({es:?})");
+}
+
 /// x^T A y for a sparse A.
 fn form(a: &faer::sparse::SparseColMat<usize, f64>, x: &[f64], y: &[f64]) -> f64 {
     let mut ay = vec![0.0; y.len()];
@@ -339,83 +403,21 @@ fn spline_and_sine_bases_share_the_physics() {
         }
         let dotv = |u: &[f64], v: &[f64]| u.iter().zip(v).map(|(a, b)| a * b).sum::<f64>();
         let k2max = sine.k2.iter().fold(0.0f64, |a, b| a.max(b.abs()));
-        for r in 0..n {
-            let (x, y) = (dotv(&sp.k2, &proj[r]), sine.k2[r]);
+        for (r, pr) in proj.iter().enumerate() {
+            let (x, y) = (dotv(&sp.k2, pr), sine.k2[r]);
             assert!((x - y).abs() <= 1e-6 * k2max, "{theory:?} K2[{r}]: {x:e} vs {y:e}");
-            assert!((dotv(&sp.f, &proj[r]) - sine.f[r]).abs() <= 1e-9 * 0.24, "{theory:?} F[{r}]");
-            assert!(
-                (dotv(&sp.w0, &proj[r]) - sine.w0[r]).abs() <= 1e-7,
-                "{theory:?} W0[{r}]: {} vs {}",
-                dotv(&sp.w0, &proj[r]),
-                sine.w0[r]
-            );
+            assert!((dotv(&sp.f, pr) - sine.f[r]).abs() <= 1e-9 * 0.24, "{theory:?} F[{r}]");
+            let w = dotv(&sp.w0, pr);
+            assert!((w - sine.w0[r]).abs() <= 1e-7, "{theory:?} W0[{r}]: {w} vs {}", sine.w0[r]);
         }
     }
 }
 
+/// The sine basis at sizes past the configuration limit (docs/spline.md):
+/// `SINE="72x24;96x32" cargo test --test spline measure_sine -- --ignored --nocapture`.
 #[test]
 #[ignore]
-fn explore() {
-    for p in [4, 5] {
-        for sp in [8, 16, 24, 32] {
-            let w = leissa("SSSS", 6, spec(p, sp));
-            let ex = [2.0, 5.0, 5.0, 8.0, 10.0, 10.0].map(|v: f64| v * PI * PI);
-            let e: Vec<f64> = w.iter().zip(ex).map(|(a, b)| (a / b - 1.0).abs().log10()).collect();
-            eprintln!("SSSS p{p} {sp}: {e:.2?}");
-        }
-    }
-    for e in ["CCSS", "CFFF"] {
-        for sp in [24, 48, 64] {
-            eprintln!("{e} {sp}: {:.5?}", leissa(e, 4, spec(5, sp)));
-        }
-    }
-    for sp in [8, 16] {
-        let m = table1(Theory::Mindlin).validate().unwrap();
-        let mats = SplineMatrices::assemble(&m, Edges::SSSS, spec(4, sp)).unwrap();
-        let modes = mats.modes(8, &LanczosOptions::default()).unwrap();
-        let wb: Vec<(f64, (usize, usize))> =
-            modes.omega.iter().zip(&modes.labels).map(|(&w, &l)| (m.omega_bar(w), l)).collect();
-        eprintln!("Song {sp}: {wb:.5?} res {:.1?}", modes.residuals.iter().map(|r| r.log10()).collect::<Vec<_>>());
-    }
-}
-
-#[test]
-#[ignore]
-fn explore_patch() {
-    let m = Config::default().validate().unwrap();
-    let run = |p: usize, sp: usize, lv: usize, g: f64| {
-        let t = Instant::now();
-        let mats =
-            SplineMatrices::assemble(&m, Edges::SSSS, SplineSpec { degree: p, spans: sp, levels: lv, grading: g })
-                .unwrap();
-        let ta = t.elapsed().as_secs_f64();
-        let modes = mats.modes(6, &LanczosOptions::default()).unwrap();
-        let tl = t.elapsed().as_secs_f64() - ta;
-        let mx = |v: &[f64]| v.iter().fold(0.0f64, |a, &b| a.max(b));
-        eprintln!(
-            "p{p} s{sp} l{lv} g{g}: dof {} w {:.5?} res {:.0e} floor {:.0e} ({ta:.2}s + {tl:.2}s)",
-            mats.dof(),
-            modes.omega,
-            mx(&modes.residuals),
-            mx(&modes.floors)
-        );
-    };
-    let plan: Vec<(usize, usize, usize, f64)> = std::env::var("PLAN")
-        .unwrap()
-        .split(';')
-        .map(|t| {
-            let v: Vec<&str> = t.split(',').collect();
-            (v[0].parse().unwrap(), v[1].parse().unwrap(), v[2].parse().unwrap(), v[3].parse().unwrap())
-        })
-        .collect();
-    for (p, sp, lv, g) in plan {
-        run(p, sp, lv, g);
-    }
-}
-
-#[test]
-#[ignore]
-fn explore_sine() {
+fn measure_sine() {
     for t in std::env::var("SINE").unwrap().split(';') {
         let v: Vec<usize> = t.split('x').map(|s| s.parse().unwrap()).collect();
         let mut model = Config::default().validate().unwrap();
@@ -428,25 +430,63 @@ fn explore_sine() {
     }
 }
 
+/// The table of docs/spline.md: the built-in case's lowest six frequencies
+/// vs refinement (`cargo test --test spline measure_convergence -- --ignored --nocapture`).
 #[test]
 #[ignore]
-fn explore_lanczos() {
-    let mut c = isotropic_plate(0.6, 0.006, 4, 4, true);
-    c.plate.width = 0.4;
-    let m = c.validate().unwrap();
-    let sp: usize = std::env::var("SPANS").map(|s| s.parse().unwrap()).unwrap_or(96);
-    let mats = SplineMatrices::assemble(&m, Edges::SSSS, spec(4, sp)).unwrap();
-    for (block, cap) in [(3, 240), (3, 400), (6, 400)] {
+fn measure_convergence() {
+    let m = Config::default().validate().unwrap();
+    let solve = |s: SplineSpec| {
         let t = Instant::now();
-        let o = LanczosOptions { block, max_dim: Some(cap), tolerance: 1e-14, ..Default::default() };
-        let p = lowest_modes(&mats.k, &mats.m, 20, &o).unwrap();
-        eprintln!(
-            "block {block} cap {cap}: dim {} {:.2}s res0 {:.1e} max {:.1e} floor0 {:.1e}",
-            p.dimension,
-            t.elapsed().as_secs_f64(),
-            p.residuals[0],
-            p.residuals.iter().fold(0.0f64, |a, &b| a.max(b)),
-            p.floors[0]
-        );
+        let mats = SplineMatrices::assemble(&m, Edges::SSSS, s).unwrap();
+        let modes = mats.modes(6, &LanczosOptions::default()).unwrap();
+        (mats.dof(), modes.omega, t.elapsed().as_secs_f64(), modes.floors[0])
+    };
+    let reference = solve(SplineSpec { degree: 6, spans: 48, levels: 2, grading: 0.35 });
+    eprintln!("reference p6 s48 l2 g0.35: {:.5?}", reference.1);
+    let rows: Vec<(usize, usize, usize, f64)> = vec![
+        (4, 6, 0, 0.25),
+        (4, 12, 0, 0.25),
+        (4, 24, 0, 0.25),
+        (4, 48, 0, 0.25),
+        (4, 12, 1, 0.25),
+        (4, 12, 2, 0.25),
+        (4, 12, 3, 0.25),
+        (4, 12, 2, 0.5),
+        (4, 12, 2, 0.15),
+        (3, 12, 2, 0.25),
+        (5, 12, 2, 0.25),
+        (6, 12, 2, 0.25),
+        (4, 24, 2, 0.25),
+        (5, 24, 2, 0.25),
+        (5, 48, 2, 0.35),
+    ];
+    eprintln!("| p | spans | levels | sigma | dof | omega_1 | rel. err 1 | max rel. err 1-6 | floor | time (s) |");
+    for (p, s, l, g) in rows {
+        let (dof, w, t, f) = solve(SplineSpec { degree: p, spans: s, levels: l, grading: g });
+        let e1 = w[0] / reference.1[0] - 1.0;
+        let e6 = w.iter().zip(&reference.1).map(|(a, b)| (a / b - 1.0).abs()).fold(0.0, f64::max);
+        eprintln!("| {p} | {s} | {l} | {g} | {dof} | {:.5} | {e1:.1e} | {e6:.1e} | {f:.0e} | {t:.2} |", w[0]);
+    }
+}
+
+/// Lanczos against the dense solve of the same matrices (docs/spline.md).
+#[test]
+#[ignore]
+fn measure_timings() {
+    let m = Config::default().validate().unwrap();
+    eprintln!("| dof | Lanczos (s) | dense (s) | ratio | max rel. diff of 6 |");
+    for (p, s) in [(4, 8), (4, 16), (4, 24), (4, 36), (4, 48)] {
+        let mats =
+            SplineMatrices::assemble(&m, Edges::SSSS, SplineSpec { degree: p, spans: s, levels: 1, grading: 0.5 })
+                .unwrap();
+        let t = Instant::now();
+        let a = lowest_modes(&mats.k, &mats.m, 6, &LanczosOptions::default()).unwrap();
+        let tl = t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        let b = dense_modes(&mats.k, &mats.m, 6).unwrap();
+        let td = t.elapsed().as_secs_f64();
+        let d = a.values.iter().zip(&b.values).map(|(x, y)| (x / y - 1.0).abs()).fold(0.0, f64::max);
+        eprintln!("| {} | {tl:.3} | {td:.2} | {:.0} | {d:.0e} |", mats.dof(), td / tl);
     }
 }
