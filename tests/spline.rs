@@ -147,6 +147,17 @@ fn lanczos_equals_the_dense_solve() {
         let dense = dense_modes(&mats.k, &mats.m, k).unwrap();
         let sparse = lowest_modes(&mats.k, &mats.m, k, &LanczosOptions::default()).unwrap();
         assert!(sparse.dimension < mats.dof(), "{} of {}", sparse.dimension, mats.dof());
+        // Phi^T M Phi = I.
+        let cols: Vec<Vec<f64>> = (0..k).map(|c| (0..mats.dof()).map(|r| sparse.vectors[(r, c)]).collect()).collect();
+        for a in 0..k {
+            for b in 0..k {
+                let g = form(&mats.m, &cols[a], &cols[b]);
+                assert!(
+                    (g - if a == b { 1.0 } else { 0.0 }).abs() < 1e-12,
+                    "{theory:?} (Phi^T M Phi)[{a},{b}] = {g:e}"
+                );
+            }
+        }
         for i in 0..k {
             let (a, b) = (sparse.values[i], dense.values[i]);
             assert!((a / b - 1.0).abs() < 1e-10, "{theory:?} mode {i}: {a} vs {b}");
@@ -488,5 +499,38 @@ fn measure_timings() {
         let td = t.elapsed().as_secs_f64();
         let d = a.values.iter().zip(&b.values).map(|(x, y)| (x / y - 1.0).abs()).fold(0.0, f64::max);
         eprintln!("| {} | {tl:.3} | {td:.2} | {:.0} | {d:.0e} |", mats.dof(), td / tl);
+    }
+}
+
+/// Mindlin on the built-in case (a/h = 100): spline vs the sine basis
+/// (docs/spline.md).
+#[test]
+#[ignore]
+fn measure_mindlin() {
+    let mut c = Config::default();
+    c.analysis.theory = Theory::Mindlin;
+    let m = c.validate().unwrap();
+    for (p, s, l) in [(4, 12, 2), (4, 24, 2), (5, 24, 2), (6, 24, 2), (6, 48, 2)] {
+        let t = Instant::now();
+        let mats =
+            SplineMatrices::assemble(&m, Edges::SSSS, SplineSpec { degree: p, spans: s, levels: l, grading: 0.25 })
+                .unwrap();
+        let modes = mats.modes(6, &LanczosOptions::default()).unwrap();
+        eprintln!(
+            "spline p{p} s{s} l{l}: dof {} {:.4?} ({:.2}s) res {:.0e}",
+            mats.dof(),
+            modes.omega,
+            t.elapsed().as_secs_f64(),
+            modes.residuals.iter().fold(0.0f64, |a, &b| a.max(b))
+        );
+    }
+    for (mx, my) in [(24, 8), (48, 16)] {
+        let mut c = c.clone();
+        c.modes.x = mx;
+        c.modes.y = my;
+        c.modes.retained = None;
+        let w: Vec<f64> =
+            c.validate().unwrap().system().unwrap().natural_modes().iter().take(6).map(|n| n.omega).collect();
+        eprintln!("sine {mx}x{my}: {w:.4?}");
     }
 }

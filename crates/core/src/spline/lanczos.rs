@@ -162,8 +162,10 @@ fn fix_signs(v: &mut Mat<f64>) {
 /// The lowest `count` eigenpairs of K phi = omega^2 M phi (K, M symmetric,
 /// M positive definite, K - sigma M positive definite) by block
 /// shift-invert Krylov and Rayleigh-Ritz (module docs). Returns the pairs
-/// reached when every residual meets `opts.tolerance`, or when the Krylov
-/// dimension reaches its cap (then the residuals say how far they are).
+/// reached when every residual meets `opts.tolerance` (or 10 times its
+/// rounding floor), when the values stop moving (1e-14 relative over two
+/// checks), or when the Krylov dimension reaches its cap; the residuals
+/// say how far they are.
 pub fn lowest_modes(
     k: &SparseColMat<usize, f64>,
     m: &SparseColMat<usize, f64>,
