@@ -284,6 +284,25 @@ fn patch_case_converges_below_the_sine_basis() {
     assert!(order > 0.9 && order < 1.3, "sine order {order:.3} ({es:?})");
 }
 
+#[test]
+fn flutter_on_splines_meets_the_extrapolated_sine_value() {
+    // The built-in case's critical Mach number: the sine basis gives 8.0066 on
+    // 48 x 16 modes and extrapolates to 7.912 +- 0.015 (crates/core/src/config.rs,
+    // DEFAULT_MODES; 72 x 24 extrapolates to 7.910 +- 0.008). The default
+    // spline space reduced to the same 40 structural modes lands inside
+    // that band without any extrapolation.
+    let m = Config::default().validate().unwrap();
+    let mats = SplineMatrices::assemble(&m, Edges::SSSS, SplineSpec::default()).unwrap();
+    let modes = mats.modes(40, &LanczosOptions::default()).unwrap();
+    let sys = aeroplate::spline::flutter::SplineAeroelastic::new(&m, &mats, &modes).unwrap();
+    let ma = sys.critical_mach().unwrap().expect("flutter in range");
+    assert!((ma - 7.912).abs() < 0.015, "spline Ma_c = {ma}");
+    assert!((ma - 7.910).abs() < 0.008, "spline Ma_c = {ma}");
+    // Stable just below, unstable just above (max Re(lambda) changes sign).
+    let g = |mach: f64| sys.eigenvalues(mach).unwrap().iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
+    assert!(g(ma - 0.01) <= 1e-9 * modes.omega[0] && g(ma + 0.01) > 0.0);
+}
+
 /// x^T A y for a sparse A.
 fn form(a: &faer::sparse::SparseColMat<usize, f64>, x: &[f64], y: &[f64]) -> f64 {
     let mut ay = vec![0.0; y.len()];
@@ -533,4 +552,25 @@ fn measure_mindlin() {
             c.validate().unwrap().system().unwrap().natural_modes().iter().take(6).map(|n| n.omega).collect();
         eprintln!("sine {mx}x{my}: {w:.4?}");
     }
+}
+
+/// The built-in case's critical Mach number on the spline discretization
+/// (docs/spline.md).
+#[test]
+#[ignore]
+fn measure_flutter() {
+    let m = Config::default().validate().unwrap();
+    for (p, s, l, k) in [(4, 12, 2, 20), (4, 12, 2, 40), (4, 12, 2, 80), (4, 24, 2, 40), (5, 24, 2, 40), (4, 12, 0, 40)]
+    {
+        let t = Instant::now();
+        let spec = SplineSpec { degree: p, spans: s, levels: l, grading: 0.25 };
+        let mats = SplineMatrices::assemble(&m, Edges::SSSS, spec).unwrap();
+        let modes = mats.modes(k, &LanczosOptions::default()).unwrap();
+        let sys = aeroplate::spline::flutter::SplineAeroelastic::new(&m, &mats, &modes).unwrap();
+        let ma = sys.critical_mach().unwrap();
+        eprintln!("p{p} s{s} l{l} k{k}: dof {} Ma_c {ma:.5?} ({:.2}s)", mats.dof(), t.elapsed().as_secs_f64());
+    }
+    let t = Instant::now();
+    let sine = m.system().unwrap().critical_mach().unwrap();
+    eprintln!("sine 48x16 (40 retained): {:?} ({:.2}s)", sine.critical_mach, t.elapsed().as_secs_f64());
 }

@@ -19,10 +19,12 @@
 //! - [`assembly`]: the sparse matrices.
 //! - [`lanczos`]: the sparse eigen-solver (and a dense reference).
 //! - [`labels`]: (p, q) labels by sine projection, [`SplineModes`].
+//! - [`flutter`]: modal reduction and the critical Mach number.
 
 pub mod assembly;
 pub mod bspline;
 pub mod edges;
+pub mod flutter;
 pub mod integrals;
 pub mod knots;
 pub mod labels;
