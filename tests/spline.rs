@@ -101,6 +101,11 @@ fn leissa_square_plates_to_the_printed_digits() {
     to_printed_digits("SFSF", &leissa("SFSF", 4, spec(5, 24)), &[9.631, 16.135, 36.726, 38.945], &[1.0; 4]);
     // The cantilever's clamped-free corners are singular: 48 spans.
     to_printed_digits("CFFF", &leissa("CFFF", 4, spec(5, 48)), &[3.471, 8.506, 21.284, 27.199], &[1.0; 4]);
+    // FFFF: three rigid-body modes (omega = 0 up to rounding; the negative
+    // shift keeps K - sigma M positive definite), then Leissa's 13.468, 19.596, 24.270.
+    let f = leissa("FFFF", 6, spec(5, 24));
+    assert!(f[..3].iter().all(|w| w.abs() < 1e-3), "{f:?}");
+    to_printed_digits("FFFF", &f[3..], &[13.468, 19.596, 24.270], &[1.0; 3]);
     // The same plates turned over give the same numbers.
     let a = leissa("SSCC", 2, spec(5, 24));
     let b = leissa("CCSS", 2, spec(5, 24));

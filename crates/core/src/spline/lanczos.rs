@@ -387,3 +387,40 @@ pub fn dense_modes(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>, c
     let floors = cols.iter().map(|x| residual_floor(k, x)).collect();
     Ok(Eigenpairs { values: values[..count].to_vec(), vectors, residuals, floors, dimension: n })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn diagonal_pencil(k: &[f64]) -> (SparseColMat<usize, f64>, SparseColMat<usize, f64>) {
+        let n = k.len();
+        let kt: Vec<_> = k.iter().enumerate().map(|(i, &v)| Triplet::new(i, i, v)).collect();
+        // M = diag(1 + i/n), K scaled so the eigenvalues are k_i.
+        let mt: Vec<_> = (0..n).map(|i| Triplet::new(i, i, 1.0 + i as f64 / n as f64)).collect();
+        let kt: Vec<_> =
+            kt.into_iter().map(|t| Triplet::new(t.row, t.col, t.val * (1.0 + t.row as f64 / n as f64))).collect();
+        (
+            SparseColMat::try_new_from_triplets(n, n, &kt).unwrap(),
+            SparseColMat::try_new_from_triplets(n, n, &mt).unwrap(),
+        )
+    }
+
+    #[test]
+    fn finds_a_triple_eigenvalue_and_every_pair_of_a_small_problem() {
+        // Eigenvalues 1, 2, 2, 2, 3, 4, ... (in scrambled order): block 3 finds all copies.
+        let mut ev: Vec<f64> = vec![2.0, 7.0, 2.0, 1.0, 5.0, 2.0, 3.0];
+        ev.extend((8..60).map(|i| i as f64));
+        let (k, m) = diagonal_pencil(&ev);
+        let p = lowest_modes(&k, &m, 6, &LanczosOptions::default()).unwrap();
+        for (got, want) in p.values.iter().zip([1.0, 2.0, 2.0, 2.0, 3.0, 5.0]) {
+            assert!((got - want).abs() < 1e-12, "{:?}", p.values);
+        }
+        // All n pairs of a 5 x 5 problem.
+        let (k, m) = diagonal_pencil(&[5.0, 1.0, 4.0, 2.0, 3.0]);
+        let p = lowest_modes(&k, &m, 5, &LanczosOptions::default()).unwrap();
+        for (i, v) in p.values.iter().enumerate() {
+            assert!((v - (i + 1) as f64).abs() < 1e-12, "{:?}", p.values);
+        }
+        assert!(lowest_modes(&k, &m, 6, &LanczosOptions::default()).is_err());
+    }
+}
