@@ -433,6 +433,15 @@ fn spline_and_sine_bases_share_the_physics() {
                     let scale = (sine.ad[(r, r)] * sine.ad[(c, c)]).sqrt() * PI / 0.6;
                     let (x, y) = (form(&sp.ax, &proj[r], &proj[c]), sine.ax[(r, c)]);
                     assert!((x - y).abs() <= 1e-8 * scale, "{theory:?} Ax[{r},{c}]: {x:e} vs {y:e}");
+                    // Ay_rc = int W_r dW_c/dy dA (MODEL.md section 12), by quadrature.
+                    let ((i, j), (k, l)) = (sine.labels[r], sine.labels[c]);
+                    let (ai, bj, ak, bl) =
+                        (i as f64 * PI / 0.6, j as f64 * PI / 0.4, k as f64 * PI / 0.6, l as f64 * PI / 0.4);
+                    let ay = aeroplate_suite::integrate2([0.0, 0.6], [0.0, 0.4], |x, y| {
+                        (ai * x).sin() * (bj * y).sin() * (ak * x).sin() * bl * (bl * y).cos()
+                    });
+                    let x = form(&sp.ay, &proj[r], &proj[c]);
+                    assert!((x - ay).abs() <= 1e-8 * scale * 1.5, "{theory:?} Ay[{r},{c}]: {x:e} vs {ay:e}");
                 }
             }
         }
