@@ -308,6 +308,89 @@ fn flutter_on_splines_meets_the_extrapolated_sine_value() {
     assert!(g(ma - 0.01) <= 1e-9 * modes.omega[0] && g(ma + 0.01) > 0.0);
 }
 
+#[test]
+fn stiffness_and_mass_are_the_energies_with_d16_d26() {
+    // c^T K c = int kappa^T D kappa dA (+ patch Z3 c on its footprint) and
+    // c^T M c = int (I0 + rho_p h_p on the patch) w^2 dA for a random c, with
+    // D16, D26 != 0 (MODEL.md section 10) and CFSC edges; the integrals by
+    // Gauss quadrature per knot span from the B-spline values alone.
+    let mut m = Config::default().validate().unwrap();
+    let d = m.laminate.d;
+    m.laminate.d[(0, 2)] = 0.3 * d[(0, 0)];
+    m.laminate.d[(2, 0)] = 0.3 * d[(0, 0)];
+    m.laminate.d[(1, 2)] = -0.2 * d[(1, 1)];
+    m.laminate.d[(2, 1)] = -0.2 * d[(1, 1)];
+    let mats = SplineMatrices::assemble(
+        &m,
+        "CFSC".parse().unwrap(),
+        SplineSpec { degree: 4, spans: 5, levels: 1, grading: 0.4 },
+    )
+    .unwrap();
+    let sp = &mats.space;
+    let n = mats.dof();
+    let mut state = 7u64;
+    let c: Vec<f64> = (0..n)
+        .map(|_| {
+            state = state.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        })
+        .collect();
+    let patch = m.patch.unwrap();
+    let z3 = patch.z3(m.thickness);
+    let cp = [[patch.c11, patch.c12, 0.0], [patch.c12, patch.c11, 0.0], [0.0, 0.0, patch.c66]];
+    let (mut u, mut t) = (0.0, 0.0);
+    let w = &sp.fields[0];
+    for (_, x0, x1) in sp.bx.spans() {
+        for (_, y0, y1) in sp.by.spans() {
+            let on_patch = {
+                let (xm, ym) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));
+                xm > patch.rect.x[0] && xm < patch.rect.x[1] && ym > patch.rect.y[0] && ym < patch.rect.y[1]
+            };
+            for (x, wx) in aeroplate_suite::rule(x0, x1, 1, 6) {
+                let (vx, dx, ddx) = (sp.bx.all(x, 0), sp.bx.all(x, 1), sp.bx.all(x, 2));
+                for (y, wy) in aeroplate_suite::rule(y0, y1, 1, 6) {
+                    let (vy, dy, ddy) = (sp.by.all(y, 0), sp.by.all(y, 1), sp.by.all(y, 2));
+                    let (mut f, mut fxx, mut fyy, mut fxy) = (0.0, 0.0, 0.0, 0.0);
+                    for i in w.x.clone() {
+                        for j in w.y.clone() {
+                            let a = c[w.index(i, j)];
+                            f += a * vx[i] * vy[j];
+                            fxx += a * ddx[i] * vy[j];
+                            fyy += a * vx[i] * ddy[j];
+                            fxy += a * dx[i] * dy[j];
+                        }
+                    }
+                    let kappa = [fxx, fyy, 2.0 * fxy];
+                    let mut e = 0.0;
+                    for a in 0..3 {
+                        for b in 0..3 {
+                            let mut cab = m.laminate.d[(a, b)];
+                            if on_patch {
+                                cab += z3 * cp[a][b];
+                            }
+                            e += kappa[a] * cab * kappa[b];
+                        }
+                    }
+                    let rho = m.laminate.i0 + if on_patch { patch.density * patch.thickness } else { 0.0 };
+                    u += wx * wy * e;
+                    t += wx * wy * rho * f * f;
+                }
+            }
+        }
+    }
+    let (ku, mt) = (form(&mats.k, &c, &c), form(&mats.m, &c, &c));
+    assert!((ku / u - 1.0).abs() < 1e-12, "c^T K c = {ku:e}, energy {u:e}");
+    assert!((mt / t - 1.0).abs() < 1e-12, "c^T M c = {mt:e}, {t:e}");
+    // K stays symmetric with D16, D26.
+    let kd = mats.k.to_dense();
+    let asym = (0..n)
+        .flat_map(|r| (0..n).map(move |q| (r, q)))
+        .map(|(r, q)| (kd[(r, q)] - kd[(q, r)]).abs())
+        .fold(0.0, f64::max);
+    let big = (0..n).map(|r| kd[(r, r)].abs()).fold(0.0, f64::max);
+    assert!(asym <= 1e-13 * big);
+}
+
 /// x^T A y for a sparse A.
 fn form(a: &faer::sparse::SparseColMat<usize, f64>, x: &[f64], y: &[f64]) -> f64 {
     let mut ay = vec![0.0; y.len()];
