@@ -7,6 +7,7 @@
 
 pub mod matrices;
 pub mod sine;
+pub mod spline;
 
 pub use matrices::Matrices;
 
