@@ -144,9 +144,12 @@ fn unknown_keys_and_wrong_types_name_the_key() {
     let e = Config::from_toml_str("[plate]\nlength = \"long\"\n").unwrap_err();
     assert!(e.to_string().contains("length"), "{e}");
     match Config::default().with_value("plate.colour", "1") {
-        Err(Error::InvalidParameter { key, .. }) => assert_eq!(key, "plate.colour"),
+        Err(Error::UnknownKey { key, .. }) => assert_eq!(key, "plate.colour"),
         other => panic!("{other:?}"),
     }
+    // An unknown table is an unknown key too; a wrong type is not.
+    assert!(matches!(Config::default().with_value("plates.length", "1"), Err(Error::UnknownKey { .. })));
+    assert!(matches!(Config::default().with_value("plate.length", "\"x\""), Err(Error::InvalidParameter { .. })));
     assert!(Config::default().with_value("nonsense", "1").is_err());
 }
 

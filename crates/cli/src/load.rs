@@ -2,6 +2,7 @@
 //! then the core's validation. Errors keep the file name beside the core's
 //! key, value and reason.
 
+use aeroplate::input::overrides::Override;
 use aeroplate::{AeroelasticSystem, Config, Error, Model};
 use std::fmt;
 use std::path::Path;
@@ -61,14 +62,9 @@ pub fn config(path: Option<&Path>, preset: Option<&str>, sets: &[String]) -> Res
 }
 
 /// Apply `--set KEY=VALUE` overrides in order, with the file's checks.
-pub fn apply(mut cfg: Config, sets: &[String]) -> Result<Config, CliError> {
-    for s in sets {
-        let (k, v) = s
-            .split_once('=')
-            .ok_or_else(|| CliError::from(Error::invalid("--set", s, "expected KEY=VALUE, e.g. gpl.pattern=O")))?;
-        cfg = cfg.with_value(k.trim(), v.trim())?;
-    }
-    Ok(cfg)
+pub fn apply(cfg: Config, sets: &[String]) -> Result<Config, CliError> {
+    let overrides = sets.iter().map(|s| Override::parse(s)).collect::<aeroplate::Result<Vec<_>>>()?;
+    Ok(aeroplate::input::overrides::apply(&cfg, &overrides)?)
 }
 
 /// Read, override and validate (errors keep the file name).

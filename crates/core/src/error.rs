@@ -17,6 +17,17 @@ pub enum Error {
         /// Why it is refused.
         reason: String,
     },
+    /// A configuration key that no table of the case has (an override or a
+    /// study axis naming `table.field` that does not exist).
+    #[error("invalid `{key}` = {value}: {reason}")]
+    UnknownKey {
+        /// The dotted key as given.
+        key: String,
+        /// The value it was given.
+        value: String,
+        /// What is unknown (the table or the field), and what exists.
+        reason: String,
+    },
     /// The configuration text could not be parsed (syntax, unknown key, wrong type).
     #[error("{0}")]
     Parse(String),
@@ -37,8 +48,15 @@ impl Error {
 
     /// The configuration key this error names, if any.
     pub fn key(&self) -> Option<&str> {
+        self.parts().map(|p| p.0)
+    }
+
+    /// (key, value, reason) of an error that names a key.
+    pub fn parts(&self) -> Option<(&str, &str, &str)> {
         match self {
-            Error::InvalidParameter { key, .. } => Some(key),
+            Error::InvalidParameter { key, value, reason } | Error::UnknownKey { key, value, reason } => {
+                Some((key, value, reason))
+            }
             _ => None,
         }
     }
@@ -46,6 +64,6 @@ impl Error {
     /// True for errors caused by the input (bad configuration), false for
     /// numerical failures of an analysis.
     pub fn is_input_error(&self) -> bool {
-        matches!(self, Error::InvalidParameter { .. } | Error::Parse(_))
+        matches!(self, Error::InvalidParameter { .. } | Error::UnknownKey { .. } | Error::Parse(_))
     }
 }

@@ -35,11 +35,9 @@ pub fn to_py_err(py: Python<'_>, e: Error, context: Option<&str>) -> PyErr {
         return SolverError::new_err(msg);
     }
     let err = ConfigError::new_err(msg);
-    let (key, value, reason) = match &e {
-        Error::InvalidParameter { key, value, reason } => {
-            (Some(key.clone()), Some(value.clone()), Some(reason.clone()))
-        }
-        _ => (None, None, None),
+    let (key, value, reason) = match e.parts() {
+        Some((key, value, reason)) => (Some(key.to_string()), Some(value.to_string()), Some(reason.to_string())),
+        None => (None, None, None),
     };
     let v = err.value(py);
     // Setting attributes on a fresh exception instance cannot fail in

@@ -13,6 +13,7 @@
 //! | fig6, fig7, fig9, fig10, fig12, fig13, fig15 | the time-response figures | fixed Mach numbers (3.08 below, 3.09 at the paper's flutter point) and, since the computed flutter point differs from the paper's, the same fractions of the computed Ma_c |
 
 use crate::error::{Error, Result};
+use crate::input::overrides::{apply, parse_value, Override};
 use crate::input::config::{Config, ControlConfig, ModesConfig, PatchConfig, PlateConfig};
 
 /// One curve or column of a figure: a label and the keys it sets on the preset's config.
@@ -31,7 +32,8 @@ impl Series {
 
     /// The preset's config with this series' keys set.
     pub fn apply(&self, base: &Config) -> Result<Config> {
-        self.set.iter().try_fold(base.clone(), |c, (k, v)| c.with_value(k, v))
+        let overrides: Vec<Override> = self.set.iter().map(|(k, v)| Override::new(k, parse_value(v))).collect();
+        apply(base, &overrides)
     }
 }
 
@@ -113,7 +115,7 @@ fn section42() -> Config {
 /// Table 1's plate: Song et al.'s square plate (MODEL.md section 8), no patch.
 fn table1() -> Config {
     let mut c = section42();
-    c.plate = PlateConfig { length: 0.45, width: 0.45, thickness: 0.045, layers: 10 };
+    c.plate = PlateConfig { length: 0.45, width: 0.45, thickness: 0.045, layers: 10, ..PlateConfig::default() };
     c.gpl.weight_fraction = 0.01;
     // No patch: the sine modes are exact, one per (p, q); 6 x 6 holds the table's modes.
     c.modes = ModesConfig { x: 6, y: 6, retained: None, target: None };

@@ -17,7 +17,8 @@
 use crate::analysis::flutter::FlutterResult;
 use crate::analysis::spectrum::NaturalMode;
 use crate::error::{Error, Result};
-use crate::input::config::{parse_value, Config};
+use crate::input::config::Config;
+use crate::input::overrides::{apply, parse_value, Override};
 use crate::model::Model;
 use crate::studies::convergence::{critical_mach_to_target, FlutterConvergence};
 use rayon::prelude::*;
@@ -207,12 +208,11 @@ impl Study {
             let Some(first) = a.values.first() else {
                 return Err(Error::invalid(&a.key, "[]", "no values given"));
             };
-            if let Err(e) = base.with_toml_value(&a.key, first.clone()) {
+            if let Err(e) = apply(&base, &[Override::new(&a.key, first.clone())]) {
                 // An unknown key fails for every value: the study cannot run.
                 let unknown = match &e {
-                    Error::InvalidParameter { reason, .. } => {
-                        reason.contains("unknown") || reason.contains("table.field")
-                    }
+                    Error::UnknownKey { .. } => true,
+                    Error::InvalidParameter { reason, .. } => reason.contains("table.field"),
                     _ => true,
                 };
                 if unknown {
@@ -262,11 +262,9 @@ impl Study {
 
     /// The config of point `index`: the base with each axis value set.
     pub fn config_at(&self, index: usize) -> Result<Config> {
-        let mut cfg = self.base.clone();
-        for (a, v) in self.axes.iter().zip(self.values_at(index)) {
-            cfg = cfg.with_toml_value(&a.key, v)?;
-        }
-        Ok(cfg)
+        let overrides: Vec<Override> =
+            self.axes.iter().zip(self.values_at(index)).map(|(a, v)| Override::new(&a.key, v)).collect();
+        apply(&self.base, &overrides)
     }
 
     /// Compute point `index` (sequentially, in the calling thread).

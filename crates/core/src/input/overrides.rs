@@ -1,0 +1,80 @@
+//! Overrides: `key=value` changes applied to a [`Config`], the one way the
+//! CLI's `--set`, study axes, the presets' series and Python's `with_`
+//! change a case. Each key is set on the case's TOML tree and the tree is
+//! read back with the file's own checks, so an override is exactly a line
+//! of a file.
+
+use crate::error::{Error, Result};
+use crate::input::config::{Config, ControlConfig, PatchConfig};
+
+/// One dotted key and its value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Override {
+    /// `table.field`, e.g. `gpl.weight_fraction`.
+    pub key: String,
+    /// The value, as a TOML value.
+    pub value: toml::Value,
+}
+
+impl Override {
+    /// An override of `key` with `value`.
+    pub fn new(key: &str, value: toml::Value) -> Override {
+        Override { key: key.to_string(), value }
+    }
+
+    /// Read `KEY=VALUE` as given to `--set` (the value read by
+    /// [`parse_value`]); errors name `--set`.
+    pub fn parse(spec: &str) -> Result<Override> {
+        let (k, v) =
+            spec.split_once('=').ok_or_else(|| Error::invalid("--set", spec, "expected KEY=VALUE, e.g. gpl.pattern=O"))?;
+        Ok(Override::new(k.trim(), parse_value(v.trim())))
+    }
+}
+
+/// Read a command-line value as TOML: numbers, booleans, arrays; a bare
+/// word is a string.
+pub fn parse_value(value: &str) -> toml::Value {
+    let doc = format!("v = {value}");
+    match toml::from_str::<toml::Table>(&doc) {
+        Ok(mut t) => t.remove("v").unwrap_or_else(|| toml::Value::String(value.to_string())),
+        Err(_) => toml::Value::String(value.to_string()),
+    }
+}
+
+/// `cfg` with `overrides` applied in order. Setting a key of an absent
+/// optional table (`patch.*`, `control.*`) first creates that table with
+/// its defaults. A key that is not `table.field` of the case is
+/// [`Error::UnknownKey`]; a value of the wrong type or out of the key's
+/// domain is [`Error::InvalidParameter`] naming the key.
+pub fn apply(cfg: &Config, overrides: &[Override]) -> Result<Config> {
+    overrides.iter().try_fold(cfg.clone(), |c, o| set(c, &o.key, &o.value))
+}
+
+fn set(mut cfg: Config, key: &str, value: &toml::Value) -> Result<Config> {
+    let path: Vec<&str> = key.split('.').collect();
+    if path.len() != 2 || path.iter().any(|s| s.is_empty()) {
+        return Err(Error::invalid(key, value, "keys are written table.field, e.g. gpl.weight_fraction"));
+    }
+    match path[0] {
+        "patch" if cfg.patch.is_none() => cfg.patch = Some(PatchConfig::default()),
+        "control" if cfg.control.is_none() => cfg.control = Some(ControlConfig::default()),
+        _ => {}
+    }
+    let mut tree = toml::Value::try_from(&cfg).map_err(|e| Error::Parse(e.to_string()))?;
+    let unknown = |reason: String| Error::UnknownKey { key: key.to_string(), value: value.to_string(), reason };
+    let table = tree
+        .get_mut(path[0])
+        .and_then(|t| t.as_table_mut())
+        .ok_or_else(|| unknown(format!("unknown table `{}`", path[0])))?;
+    table.insert(path[1].to_string(), value.clone());
+    let text = toml::to_string(&tree).map_err(|e| Error::Parse(e.to_string()))?;
+    toml::from_str(&text).map_err(|e| {
+        let msg = e.message().trim_end().to_string();
+        // serde's deny_unknown_fields error: the only one that starts so.
+        if msg.starts_with("unknown field") {
+            unknown(msg)
+        } else {
+            Error::invalid(key, value, msg)
+        }
+    })
+}
