@@ -90,6 +90,7 @@ impl Discretization for ScaledSine {
             f,
             labels: (0..n).map(|c| (self.mode(c).0, self.mode(c).1)).collect(),
             is_w: vec![true; n],
+            sparse: None,
         }
     }
     fn refinement(&self, _: &Structure) -> Refinement {

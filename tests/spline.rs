@@ -296,16 +296,18 @@ fn flutter_on_splines_meets_the_extrapolated_sine_value() {
     // DEFAULT_MODES; 72 x 24 extrapolates to 7.910 +- 0.008). The default
     // spline space reduced to the same 40 structural modes lands inside
     // that band without any extrapolation.
-    let m = Config::default().validate().unwrap();
-    let mats = SplineMatrices::assemble(m.structure(), Edges::SSSS, SplineSpec::default()).unwrap();
-    let modes = mats.modes(40, &LanczosOptions::default()).unwrap();
-    let sys = aeroplate::discretization::spline::flutter::SplineAeroelastic::new(&m, &mats, &modes).unwrap();
-    let ma = sys.critical_mach().unwrap().expect("flutter in range");
+    // Through the real path: `[discretization] kind = "spline"` behind the
+    // Discretization trait (Lanczos modes, sparse projections).
+    let mut cfg = Config::default();
+    cfg.discretization.kind = aeroplate::input::discretization::Kind::Spline;
+    let sys = cfg.validate().unwrap().system().unwrap();
+    assert_eq!(sys.dof(), 40);
+    let ma = sys.critical_mach().unwrap().critical_mach.expect("flutter in range");
     assert!((ma - 7.912).abs() < 0.015, "spline Ma_c = {ma}");
     assert!((ma - 7.910).abs() < 0.008, "spline Ma_c = {ma}");
     // Stable just below, unstable just above (max Re(lambda) changes sign).
     let g = |mach: f64| sys.eigenvalues(mach).unwrap().iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
-    assert!(g(ma - 0.01) <= 1e-9 * modes.omega[0] && g(ma + 0.01) > 0.0);
+    assert!(g(ma - 0.01) <= 1e-9 * sys.modes().omega[0] && g(ma + 0.01) > 0.0);
 }
 
 #[test]
@@ -671,11 +673,11 @@ fn measure_flutter() {
     {
         let t = Instant::now();
         let spec = SplineSpec { degree: p, spans: s, levels: l, grading: 0.25 };
-        let mats = SplineMatrices::assemble(m.structure(), Edges::SSSS, spec).unwrap();
-        let modes = mats.modes(k, &LanczosOptions::default()).unwrap();
-        let sys = aeroplate::discretization::spline::flutter::SplineAeroelastic::new(&m, &mats, &modes).unwrap();
-        let ma = sys.critical_mach().unwrap();
-        eprintln!("p{p} s{s} l{l} k{k}: dof {} Ma_c {ma:.5?} ({:.2}s)", mats.dof(), t.elapsed().as_secs_f64());
+        let basis = aeroplate::discretization::spline::SplineBasis::new(m.structure(), Edges::SSSS, spec).unwrap();
+        let dof = aeroplate::Discretization::dof(&basis, m.structure());
+        let sys = m.with_discretization(std::sync::Arc::new(basis), Some(k)).system().unwrap();
+        let ma = sys.critical_mach().unwrap().critical_mach;
+        eprintln!("p{p} s{s} l{l} k{k}: dof {dof} Ma_c {ma:.5?} ({:.2}s)", t.elapsed().as_secs_f64());
     }
     let t = Instant::now();
     let sine = m.system().unwrap().critical_mach().unwrap();

@@ -353,7 +353,7 @@ impl AeroelasticSystem {
     fn modal_load(&self) -> Col<f64> {
         let n = self.dof();
         let phi = &self.modes().phi;
-        let mut mt = phi.transpose() * &self.assembled().mp * phi;
+        let mut mt = self.assembled().project(crate::discretization::matrices::Operator::Mp, phi);
         for i in 0..n {
             mt[(i, i)] += 1.0;
         }
@@ -367,8 +367,8 @@ impl AeroelasticSystem {
         let nb = self.assembled().dof();
         let w = &self.modes().omega;
         let project = |r: &[f64]| -> Col<f64> {
-            let r = Col::from_fn(nb, |i| r[i]);
-            self.modes().phi.transpose() * (&self.assembled().m * r)
+            let mr = self.assembled().mass_times(r);
+            self.modes().phi.transpose() * Col::from_fn(nb, |i| mr[i])
         };
         let from = |q: Col<f64>, qt: Col<f64>| Col::from_fn(2 * n, |i| if i < n { w[i] * q[i] } else { qt[i - n] });
         match init {
@@ -389,6 +389,19 @@ impl AeroelasticSystem {
             }
             InitialState::Mode { p, q, amplitude } => {
                 finite("initial.amplitude", *amplitude)?;
+                if self.assembled().sparse.is_some() {
+                    // A spline basis has no sine coordinates: the structural
+                    // mode labelled (p, q), mass-normalised, times the amplitude.
+                    let Some(k) = self.modes().labels.iter().position(|&l| l == (*p, *q)) else {
+                        return Err(Error::invalid(
+                            "initial.mode",
+                            format!("({p}, {q})"),
+                            "no retained structural mode of the spline basis has these half-wave counts",
+                        ));
+                    };
+                    let qv = Col::from_fn(n, |i| if i == k { *amplitude } else { 0.0 });
+                    return Ok(from(qv, Col::zeros(n)));
+                }
                 let Some(idx) = self.assembled().w_coordinate(*p, *q) else {
                     let (mx, my) = self.model().discretization().size();
                     return Err(Error::invalid(

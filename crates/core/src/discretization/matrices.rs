@@ -2,7 +2,11 @@
 //! what every stage from the structural modes up consumes, whichever basis
 //! produced them.
 
+use crate::discretization::spline::lanczos::spmv;
+use crate::discretization::spline::SplineMatrices;
+use faer::sparse::SparseColMat;
 use faer::Mat;
+use std::sync::Arc;
 
 /// The matrices of (M + Mp) r_tt + mu Ad r_t + (K + Kp + zeta Ax) r = F q
 /// in a discretization's generalised coordinates r, with what the
@@ -34,9 +38,103 @@ pub struct Matrices {
     /// Whether each generalised coordinate is a transverse-displacement (w)
     /// amplitude; a theory with rotations (Mindlin) marks those false.
     pub is_w: Vec<bool>,
+    /// The sparse matrices of a discretization that provides its own
+    /// structural modes and projections (the spline basis): the structural
+    /// modes then come from shift-invert Lanczos on them and every
+    /// projection Phi^T A Phi from sparse products; the dense fields above
+    /// may then be empty (0 x 0) for a large basis. `None` for the dense
+    /// path (the sine basis).
+    pub sparse: Option<Arc<SplineMatrices>>,
+}
+
+/// Which matrix of [`Matrices`] to project.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Operator {
+    /// M.
+    M,
+    /// K.
+    K,
+    /// Mp.
+    Mp,
+    /// Kp.
+    Kp,
+    /// Ax.
+    Ax,
+    /// Ad.
+    Ad,
+}
+
+/// Phi^T A Phi for a sparse A.
+fn project_sparse(a: &SparseColMat<usize, f64>, phi: &Mat<f64>) -> Mat<f64> {
+    let (n, k) = (phi.nrows(), phi.ncols());
+    let mut ap = Mat::<f64>::zeros(n, k);
+    let mut y = vec![0.0; n];
+    let mut x = vec![0.0; n];
+    for c in 0..k {
+        for (r, v) in x.iter_mut().enumerate() {
+            *v = phi[(r, c)];
+        }
+        spmv(a, &x, &mut y);
+        for (r, v) in y.iter().enumerate() {
+            ap[(r, c)] = *v;
+        }
+    }
+    phi.transpose() * ap
 }
 
 impl Matrices {
+    /// Whether the dense matrices are present (always on the dense path;
+    /// up to [`crate::discretization::spline::basis::DENSE_LIMIT`]
+    /// coordinates on the sparse one).
+    pub fn has_dense(&self) -> bool {
+        self.m.nrows() == self.dof()
+    }
+
+    /// Phi^T A Phi of the matrix `op`: a dense product, or sparse products
+    /// when [`Matrices::sparse`] is present.
+    pub fn project(&self, op: Operator, phi: &Mat<f64>) -> Mat<f64> {
+        match &self.sparse {
+            Some(s) => {
+                let a = match op {
+                    Operator::M => &s.m,
+                    Operator::K => &s.k,
+                    Operator::Mp => &s.mp,
+                    Operator::Kp => &s.kp,
+                    Operator::Ax => &s.ax,
+                    Operator::Ad => &s.ad,
+                };
+                project_sparse(a, phi)
+            }
+            None => {
+                let a = match op {
+                    Operator::M => &self.m,
+                    Operator::K => &self.k,
+                    Operator::Mp => &self.mp,
+                    Operator::Kp => &self.kp,
+                    Operator::Ax => &self.ax,
+                    Operator::Ad => &self.ad,
+                };
+                phi.transpose() * a * phi
+            }
+        }
+    }
+
+    /// M r.
+    pub fn mass_times(&self, r: &[f64]) -> Vec<f64> {
+        match &self.sparse {
+            Some(s) => {
+                let mut y = vec![0.0; r.len()];
+                spmv(&s.m, r, &mut y);
+                y
+            }
+            None => {
+                let c = faer::Col::from_fn(r.len(), |i| r[i]);
+                let y = &self.m * c;
+                (0..r.len()).map(|i| y[i]).collect()
+            }
+        }
+    }
+
     /// Number of generalised coordinates.
     pub fn dof(&self) -> usize {
         self.labels.len()

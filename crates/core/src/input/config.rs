@@ -7,6 +7,7 @@
 //! the paper's Section 4.3 plate (MODEL.md section 8) with its patch.
 
 use crate::error::{Error, Result};
+use crate::input::discretization::{default_edges, DiscretizationConfig};
 use crate::model::material::Pattern;
 use serde::{Deserialize, Serialize};
 
@@ -22,6 +23,15 @@ pub struct PlateConfig {
     pub thickness: f64,
     /// Number of equal layers N_L.
     pub layers: usize,
+    /// Edge conditions, four letters S (simply supported), C (clamped) or F
+    /// (free) for the edges x = 0, y = 0, x = a, y = b; the sine basis takes
+    /// only "SSSS".
+    #[serde(default = "crate::input::discretization::default_edges", skip_serializing_if = "is_ssss")]
+    pub edges: String,
+}
+
+fn is_ssss(e: &String) -> bool {
+    e == "SSSS"
 }
 
 /// `[matrix]`: the polymer.
@@ -194,11 +204,14 @@ pub struct Config {
     /// `[analysis]`.
     #[serde(default)]
     pub analysis: AnalysisConfig,
+    /// The basis (`[discretization]`, [`DiscretizationConfig`]).
+    #[serde(default)]
+    pub discretization: DiscretizationConfig,
 }
 
 impl Default for PlateConfig {
     fn default() -> Self {
-        PlateConfig { length: 0.6, width: 0.4, thickness: 0.006, layers: 10 }
+        PlateConfig { length: 0.6, width: 0.4, thickness: 0.006, layers: 10, edges: default_edges() }
     }
 }
 impl Default for MatrixConfig {
@@ -289,6 +302,7 @@ impl Default for Config {
             flow: FlowConfig::default(),
             modes: ModesConfig::default(),
             analysis: AnalysisConfig::default(),
+            discretization: DiscretizationConfig::default(),
         }
     }
 }

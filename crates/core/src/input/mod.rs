@@ -2,5 +2,6 @@
 //! into a [`crate::Model`], and the paper's cases built in.
 
 pub mod config;
+pub mod discretization;
 pub mod presets;
 pub(crate) mod validate;

@@ -2,9 +2,12 @@
 //! value and the reason. [`Config::validate`] is the only way to a [`Model`].
 
 use crate::discretization::sine::basis::SineBasis;
+use crate::discretization::spline::basis::{DEFAULT_RETAINED, MAX_SPLINE_DOF};
+use crate::discretization::spline::{Edge, Edges, SplineBasis};
 use crate::discretization::Discretization;
 use crate::error::{Error, Result};
 use crate::input::config::{Config, Theory, MAX_MODES};
+use crate::input::discretization::Kind;
 use crate::model::control::Control;
 use crate::model::geometry::Rect;
 use crate::model::laminate::Laminate;
@@ -257,15 +260,96 @@ impl Config {
             theory: an.theory,
             shear_correction,
         };
-        let basis = SineBasis { a, b, mx: md.x, my: md.y };
-        let dof = basis.dof(&structure);
+        let (basis, retained) = self.basis(&structure)?;
         Ok(Model::new(
             self.clone(),
             structure,
             flow,
-            Arc::new(basis),
+            basis,
             Search { mach_min, mach_max, mach_step, tolerance },
-            md.retained.filter(|&k| k < dof),
+            retained,
         ))
+    }
+
+    /// The discretization of `[discretization]` and `plate.edges`, with the
+    /// structural modes it keeps (`None`: all).
+    fn basis(&self, structure: &Structure) -> Result<(Arc<dyn Discretization>, Option<usize>)> {
+        let dc = &self.discretization;
+        let edges_text = &self.plate.edges;
+        let edges: Edges = edges_text.parse().map_err(|_| {
+            Error::invalid(
+                "plate.edges",
+                format!("\"{edges_text}\""),
+                "four letters S (simply supported), C (clamped) or F (free) for the edges x = 0, y = 0, x = a, y = b",
+            )
+        })?;
+        let md = &self.modes;
+        match dc.kind {
+            Kind::Sine => {
+                if edges != Edges([Edge::S; 4]) {
+                    return Err(Error::invalid(
+                        "plate.edges",
+                        format!("\"{edges_text}\""),
+                        "the sine basis is simply supported on every edge (\"SSSS\"); use [discretization] \
+                         kind = \"spline\" for clamped or free edges",
+                    ));
+                }
+                if dc.has_spline_keys() {
+                    let key = if dc.degree.is_some() {
+                        "discretization.degree"
+                    } else if dc.spans.is_some() {
+                        "discretization.spans"
+                    } else if dc.levels.is_some() {
+                        "discretization.levels"
+                    } else {
+                        "discretization.grading"
+                    };
+                    return Err(Error::invalid(key, "set", "applies to kind = \"spline\" only (kind is \"sine\")"));
+                }
+                let (a, b) = (structure.length(), structure.width());
+                let basis = SineBasis { a, b, mx: md.x, my: md.y };
+                let dof = basis.dof(structure);
+                Ok((Arc::new(basis), md.retained.filter(|&k| k < dof)))
+            }
+            Kind::Spline => {
+                let spec = dc.spec();
+                let min_degree = if structure.theory == Theory::Kirchhoff { 3 } else { 2 };
+                if spec.degree < min_degree || spec.degree > 10 {
+                    return Err(Error::invalid(
+                        "discretization.degree",
+                        spec.degree,
+                        format!("must lie in {min_degree}..=10 ({min_degree} or more: the plate theory's continuity)"),
+                    ));
+                }
+                if spec.spans < 2 || spec.spans > 400 {
+                    return Err(Error::invalid("discretization.spans", spec.spans, "must lie in 2..=400"));
+                }
+                if spec.levels > 12 {
+                    return Err(Error::invalid("discretization.levels", spec.levels, "must lie in 0..=12"));
+                }
+                let g = finite("discretization.grading", spec.grading)?;
+                if !(g > 0.0 && g < 1.0) {
+                    return Err(Error::invalid("discretization.grading", g, "must lie in (0, 1)"));
+                }
+                let basis = SplineBasis::new(structure, edges, spec).map_err(|e| match e {
+                    Error::InvalidParameter { value, reason, .. } => {
+                        Error::invalid("discretization.spans", value, reason)
+                    }
+                    e => e,
+                })?;
+                let dof = basis.dof(structure);
+                if dof > MAX_SPLINE_DOF {
+                    return Err(Error::invalid(
+                        "discretization.spans",
+                        spec.spans,
+                        format!("gives {dof} coordinates, above the limit of {MAX_SPLINE_DOF}"),
+                    ));
+                }
+                // Lanczos finds a few modes, never all: absent, modes.retained
+                // is DEFAULT_RETAINED on a spline basis.
+                let k = md.retained.unwrap_or(DEFAULT_RETAINED);
+                Ok((Arc::new(basis), Some(k).filter(|&k| k < dof)))
+            }
+        }
     }
 }

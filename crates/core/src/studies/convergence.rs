@@ -256,7 +256,16 @@ pub fn critical_mach_converged(model: &Model) -> Result<(FlutterResult, FlutterC
         }
     }
     let vs: Vec<f64> = sequence.iter().map(|s| s.1).collect();
-    let extrapolation = extrapolate(&measures, &vs);
+    let mut extrapolation = extrapolate(&measures, &vs);
+    // Every level keeps the same k modes: once the basis is converged below
+    // the retained-mode truncation the levels freeze at the truncated value
+    // and the sequence alone reports no error. The error bar covers that
+    // truncation (twice the doubling's change, the sum of a series of
+    // changes that at least halve) and the search tolerance.
+    if let (Some(e), Some(c), Some(&v)) = (extrapolation.as_mut(), retained_check, vs.last()) {
+        let truncation = 2.0 * (c.critical_mach - v).abs() + model.search().tolerance;
+        e.error = e.error.max(truncation);
+    }
     let (periods, aligned) = (refinement.periods, refinement.aligned);
     Ok((result, FlutterConvergence { sequence, extrapolation, periods, aligned, retained_check }))
 }

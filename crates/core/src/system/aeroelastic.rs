@@ -13,6 +13,8 @@
 //! (a modal reduction of a large sine basis): the analyses then work on a
 //! 2k-state system whatever the basis size.
 
+use crate::discretization::matrices::Operator;
+use crate::discretization::spline::basis::DENSE_LIMIT;
 use crate::discretization::Matrices;
 use crate::error::{Error, Result};
 use crate::model::piston::Piston;
@@ -38,10 +40,6 @@ pub struct AeroelasticSystem {
     gd: Mat<f64>,
     /// Time scale omega_1 (rad/s).
     omega_ref: f64,
-}
-
-fn project(phi: &Mat<f64>, a: &Mat<f64>) -> Mat<f64> {
-    phi.transpose() * a * phi
 }
 
 impl AeroelasticSystem {
@@ -85,11 +83,11 @@ impl AeroelasticSystem {
     fn from_parts(model: Model, sine: Matrices, modes: StructuralModes) -> Result<Self> {
         let k = modes.omega.len();
         let phi = &modes.phi;
-        let mut mt = project(phi, &sine.mp);
+        let mut mt = sine.project(Operator::Mp, phi);
         for i in 0..k {
             mt[(i, i)] += 1.0;
         }
-        let mut kt = project(phi, &sine.kp);
+        let mut kt = sine.project(Operator::Kp, phi);
         for i in 0..k {
             kt[(i, i)] += modes.omega[i] * modes.omega[i];
         }
@@ -108,8 +106,8 @@ impl AeroelasticSystem {
         }
         let lu = mt.partial_piv_lu();
         let gk = lu.solve(&kt);
-        let ga = lu.solve(project(phi, &sine.ax));
-        let gd = lu.solve(project(phi, &sine.ad));
+        let ga = lu.solve(sine.project(Operator::Ax, phi));
+        let gd = lu.solve(sine.project(Operator::Ad, phi));
         let omega_ref = modes.omega[0];
         Ok(AeroelasticSystem { model, matrices: sine, modes, gk, ga, gd, omega_ref })
     }
@@ -197,9 +195,22 @@ impl AeroelasticSystem {
     }
 
     /// The physical matrices at `mach` in the discretization's coordinates: mass M + Mp,
-    /// damping mu Ad, stiffness K + Kp + zeta Ax.
+    /// damping mu Ad, stiffness K + Kp + zeta Ax. A sparse (spline)
+    /// discretization above [`DENSE_LIMIT`] coordinates refuses them.
     pub fn matrices(&self, mach: f64) -> Result<(Mat<f64>, Mat<f64>, Mat<f64>)> {
         Self::check_mach(mach)?;
+        if !self.matrices.has_dense() {
+            return Err(Error::invalid(
+                "discretization.spans",
+                format!("{} coordinates", self.matrices.dof()),
+                format!(
+                    "the dense matrices of a {}-coordinate {} basis are not formed (limit {DENSE_LIMIT} coordinates); \
+                     use fewer spans or the sine basis",
+                    self.matrices.dof(),
+                    self.model.discretization().name()
+                ),
+            ));
+        }
         let p = self.piston(mach);
         let s = &self.matrices;
         Ok((&s.m + &s.mp, &s.ad * p.mu, &s.k + &s.kp + &s.ax * p.zeta))

@@ -4,10 +4,15 @@
 //! self-adjoint eigen-decomposition), block by block where the model
 //! decouples.
 
+use crate::discretization::spline::labels::labels;
+use crate::discretization::spline::{lowest_modes, LanczosOptions, SplineMatrices};
 use crate::discretization::Matrices;
 use crate::error::{Error, Result};
 use crate::linalg::partition::{max_abs, partition, COUPLING_TOLERANCE};
 use faer::{Mat, Side};
+
+/// Largest half-wave count a spline mode's label may show.
+pub const MAX_LABEL_WAVES: usize = 24;
 
 /// The structural modes: frequencies ascending, M-orthonormal shapes.
 #[derive(Debug, Clone)]
@@ -25,6 +30,9 @@ impl StructuralModes {
     /// Solve the structural eigenproblem of `mats`; keep the lowest
     /// `retained` modes (all when `None`).
     pub fn compute(mats: &Matrices, retained: Option<usize>) -> Result<Self> {
+        if let Some(s) = &mats.sparse {
+            return Self::sparse(s, retained);
+        }
         let n = mats.dof();
         // Independent blocks of the generalised coordinates (e.g. even and
         // odd j with a patch centred in y), from the coupling pattern of every
@@ -82,6 +90,27 @@ impl StructuralModes {
             })
             .collect();
         Ok(StructuralModes { omega, phi, labels })
+    }
+
+    /// The lowest `retained` (all when `None`) modes of a sparse
+    /// discretization by shift-invert block Lanczos
+    /// ([`crate::discretization::spline::lowest_modes`]), labelled by their
+    /// half-wave counts ([`crate::discretization::spline::labels::labels`]).
+    fn sparse(s: &SplineMatrices, retained: Option<usize>) -> Result<Self> {
+        let n = s.dof();
+        let count = retained.unwrap_or(n).min(n);
+        let pairs = lowest_modes(&s.k, &s.m, count, &LanczosOptions::default())?;
+        let mut omega = Vec::with_capacity(count);
+        for &w2 in &pairs.values {
+            if w2.is_nan() || w2 <= 0.0 {
+                return Err(Error::Solver(format!(
+                    "the stiffness matrix is not positive definite (omega^2 = {w2:e}): the edges leave a rigid-body mode"
+                )));
+            }
+            omega.push(w2.sqrt());
+        }
+        let labels = labels(&s.space, pairs.vectors.as_ref(), MAX_LABEL_WAVES);
+        Ok(StructuralModes { omega, phi: pairs.vectors, labels })
     }
 
     /// The lowest `k` of these modes (all when `k` is not smaller): what

@@ -54,6 +54,7 @@ pub fn assemble(s: &Structure, basis: &SineBasis) -> Matrices {
     Matrices {
         labels: (0..n).map(|i| basis.label(i)).collect(),
         is_w: vec![true; n],
+        sparse: None,
         ax: convection(&basis, &s.plate),
         f: load(&basis, &s.plate),
         m,

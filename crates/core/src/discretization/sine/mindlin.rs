@@ -211,6 +211,7 @@ pub fn assemble(model: &Structure, basis: &SineBasis) -> Matrices {
         f,
         labels,
         is_w,
+        sparse: None,
     };
     if let Some(c) = &model.control {
         mats.w0 = mats.w_row(&basis.values_at(c.sensor[0], c.sensor[1]));

@@ -19,12 +19,12 @@
 //! - [`assembly`]: the sparse matrices.
 //! - [`lanczos`]: the sparse eigen-solver (and a dense reference).
 //! - [`labels`]: (p, q) labels by sine projection, [`SplineModes`].
-//! - [`flutter`]: modal reduction and the critical Mach number.
+//! - [`basis`]: [`SplineBasis`], the spline behind [`crate::Discretization`].
 
 pub mod assembly;
+pub mod basis;
 pub mod bspline;
 pub mod edges;
-pub mod flutter;
 pub mod integrals;
 pub mod knots;
 pub mod labels;
@@ -33,6 +33,7 @@ pub mod quadrature;
 pub mod space;
 
 pub use assembly::SplineMatrices;
+pub use basis::SplineBasis;
 pub use edges::{Edge, Edges};
 pub use knots::SplineSpec;
 pub use labels::SplineModes;

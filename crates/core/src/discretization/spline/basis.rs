@@ -1,0 +1,157 @@
+//! The spline discretization behind [`Discretization`]: [`SplineBasis`]
+//! assembles the sparse [`SplineMatrices`] and hands them to the analyses
+//! inside [`Matrices::sparse`], so the structural modes come from
+//! shift-invert Lanczos and the modal projections from sparse products
+//! (no dense N x N matrix is formed or factored above [`DENSE_LIMIT`]).
+
+use super::assembly::SplineMatrices;
+use super::edges::Edges;
+use super::knots::SplineSpec;
+use super::space::{Field, SplineSpace};
+use crate::discretization::{Discretization, Level, Matrices, Refinement};
+use crate::error::Result;
+use crate::model::structure::Structure;
+use faer::Mat;
+use std::sync::Arc;
+
+/// Largest number of coordinates for which the spline's dense matrices are
+/// also kept in [`Matrices`] (Python `Model.matrices`, the physical
+/// matrices of [`crate::AeroelasticSystem::matrices`]); larger bases refuse them.
+pub const DENSE_LIMIT: usize = 1500;
+
+/// Largest number of coordinates a spline basis may grow to
+/// ([`Discretization::grown`], and the `[discretization]` check).
+pub const MAX_SPLINE_DOF: usize = 40_000;
+
+/// Default number of structural modes kept on a spline basis when
+/// `modes.retained` is absent.
+pub const DEFAULT_RETAINED: usize = 40;
+
+/// Tensor-product B-splines on an a x b plate with edge conditions `edges`
+/// and refinement `spec` (docs/spline.md).
+#[derive(Debug, Clone, PartialEq)]
+pub struct SplineBasis {
+    /// The space (knots, fields, edges) of the structure it was built for.
+    pub space: SplineSpace,
+}
+
+impl SplineBasis {
+    /// The basis of `structure` for `edges` and `spec` (errors name the
+    /// `discretization.*` key at fault).
+    pub fn new(structure: &Structure, edges: Edges, spec: SplineSpec) -> Result<Self> {
+        let (a, b) = (structure.length(), structure.width());
+        let rect = structure.patch.as_ref().map(|p| &p.rect);
+        let space = SplineSpace::new(a, b, rect, structure.theory, edges, spec)?;
+        Ok(SplineBasis { space })
+    }
+
+    /// The edge conditions.
+    pub fn edges(&self) -> Edges {
+        self.space.edges
+    }
+
+    /// The refinement spec.
+    pub fn spec(&self) -> SplineSpec {
+        self.space.spec
+    }
+
+    /// The same basis with `spans` base spans (the other settings kept).
+    pub fn with_spans(&self, structure: &Structure, spans: usize) -> Result<Self> {
+        SplineBasis::new(structure, self.edges(), SplineSpec { spans, ..self.spec() })
+    }
+
+    /// The span counts of a refinement sequence ending at `spans`:
+    /// spans/2, 2 spans/3, 5 spans/6, spans (distinct, at least 2).
+    pub fn refinement_spans(spans: usize) -> Vec<usize> {
+        let mut s: Vec<usize> =
+            [(1, 2), (2, 3), (5, 6), (1, 1)].iter().map(|&(n, d)| ((spans * n + d / 2) / d).max(2)).collect();
+        s.dedup();
+        s.retain(|&v| v <= spans);
+        s
+    }
+}
+
+fn dense(a: &faer::sparse::SparseColMat<usize, f64>) -> Mat<f64> {
+    a.to_dense()
+}
+
+impl Discretization for SplineBasis {
+    fn name(&self) -> &'static str {
+        "spline"
+    }
+
+    /// The numbers of w functions along x and y.
+    fn size(&self) -> (usize, usize) {
+        let w = self.space.field(Field::W).expect("every theory has w");
+        (w.x.len(), w.y.len())
+    }
+
+    fn dof(&self, _structure: &Structure) -> usize {
+        self.space.dof()
+    }
+
+    fn w_values(&self, x: f64, y: f64) -> Vec<f64> {
+        let n = self.space.fields[0].len();
+        let mut r = self.space.w_row(x, y);
+        r.truncate(n);
+        r
+    }
+
+    /// [`SplineMatrices::assemble`], carried sparse in [`Matrices::sparse`];
+    /// the dense fields are filled only up to [`DENSE_LIMIT`] coordinates
+    /// (empty 0 x 0 above). Coordinate labels are the functions' (i, j)
+    /// indices (1-based); mode labels come from half-wave counts.
+    fn assemble(&self, structure: &Structure) -> Matrices {
+        let s = SplineMatrices::assemble(structure, self.edges(), self.spec())
+            .expect("the spline space was checked when the basis was built");
+        let n = s.dof();
+        let labels = (0..n)
+            .map(|c| {
+                let (_, i, j) = s.space.coordinate(c);
+                (i + 1, j + 1)
+            })
+            .collect();
+        let small = n <= DENSE_LIMIT;
+        let d = |a: &faer::sparse::SparseColMat<usize, f64>| if small { dense(a) } else { Mat::zeros(0, 0) };
+        Matrices {
+            m: d(&s.m),
+            k: d(&s.k),
+            mp: d(&s.mp),
+            kp: d(&s.kp),
+            ax: d(&s.ax),
+            ad: d(&s.ad),
+            k2: s.k2.clone(),
+            w0: s.w0.clone(),
+            f: s.f.clone(),
+            labels,
+            is_w: s.is_w.clone(),
+            sparse: Some(Arc::new(s)),
+        }
+    }
+
+    /// The same basis at [`SplineBasis::refinement_spans`] base spans; the
+    /// size measure is the number of base spans. Every level has the patch
+    /// edges as breakpoints (aligned, no sine periods).
+    fn refinement(&self, structure: &Structure) -> Refinement {
+        let levels = Self::refinement_spans(self.spec().spans)
+            .into_iter()
+            .filter_map(|spans| {
+                let basis =
+                    if spans == self.spec().spans { self.clone() } else { self.with_spans(structure, spans).ok()? };
+                Some(Level {
+                    size: basis.size(),
+                    measure: spans as f64,
+                    discretization: Arc::new(basis) as Arc<dyn Discretization>,
+                })
+            })
+            .collect();
+        Refinement { levels, periods: None, aligned: true }
+    }
+
+    /// 3/2 the base spans; `None` past [`MAX_SPLINE_DOF`] coordinates.
+    fn grown(&self, structure: &Structure) -> Option<Arc<dyn Discretization>> {
+        let spans = (self.spec().spans * 3).div_ceil(2);
+        let next = self.with_spans(structure, spans).ok()?;
+        (next.space.dof() <= MAX_SPLINE_DOF).then(|| Arc::new(next) as Arc<dyn Discretization>)
+    }
+}
