@@ -22,6 +22,8 @@ fn spline(edges: &str) -> Vec<String> {
         "--set",
         "modes.retained=12",
         "--set",
+        "analysis.mach_max=40",
+        "--set",
         &format!("plate.edges={edges}"),
         "--format",
         "json",
@@ -58,7 +60,8 @@ fn flutter_with_a_convergence_report_on_each_edge_set() {
         let v = json(&["flutter"], edges);
         let conv = &v["convergence"];
         let seq = conv["sequence"].as_array().unwrap();
-        if v["status"] == "flutter" {
+        assert_eq!(v["status"], "flutter", "{edges}");
+        {
             let mc = v["critical_mach"].as_f64().unwrap();
             assert!(mc > 1.0, "{edges}: {v}");
             assert!(seq.len() >= 3, "{edges}: {conv}");
@@ -67,8 +70,6 @@ fn flutter_with_a_convergence_report_on_each_edge_set() {
             assert!(last[0].as_u64().unwrap() >= 6, "{edges}: {last}");
         }
     }
-    let v = json(&["flutter"], "CCCC");
-    assert_eq!(v["status"], "flutter");
 }
 
 #[test]
