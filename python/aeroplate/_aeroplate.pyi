@@ -43,14 +43,6 @@ class SolverError(RuntimeError):
 class NaturalModes:
     """The structure's natural modes, ascending in frequency."""
 
-    def __new__(
-        cls,
-        p: Sequence[int],
-        q: Sequence[int],
-        omega: Sequence[float],
-        frequency_hz: Sequence[float],
-        omega_bar: Sequence[float],
-    ) -> NaturalModes: ...
     @property
     def p(self) -> npt.NDArray[np.int64]: ...
     @property
@@ -70,18 +62,6 @@ class NaturalModes:
 class FlutterResult:
     """The critical flutter point found by the core's search."""
 
-    def __new__(
-        cls,
-        status: str,
-        critical_mach: Optional[float] = None,
-        flutter_frequency_hz: Optional[float] = None,
-        critical_lambda: Optional[float] = None,
-        critical_eigenvalue: Optional[complex] = None,
-        coalescing_modes: Optional[_ModePair] = None,
-        modes: tuple[int, int] = ...,
-        eigen_solves: int = 0,
-        convergence: Optional[Convergence] = None,
-    ) -> FlutterResult: ...
     @property
     def status(self) -> str: ...
     @property
@@ -114,17 +94,6 @@ class FlutterResult:
 class Convergence:
     """A critical Mach number with its convergence report in the basis size."""
 
-    def __new__(
-        cls,
-        result: FlutterResult,
-        sequence: Sequence[tuple[tuple[int, int], float]],
-        extrapolated: Optional[float] = None,
-        estimated_error: Optional[float] = None,
-        order: Optional[float] = None,
-        periods: Optional[tuple[int, int]] = None,
-        aligned: bool = False,
-        retained_check: Optional[tuple[int, int, float]] = None,
-    ) -> Convergence: ...
     @property
     def result(self) -> FlutterResult: ...
     @property
@@ -154,14 +123,6 @@ class Convergence:
 class Sweep:
     """Eigenvalue branches tracked over a Mach sweep."""
 
-    def __new__(
-        cls,
-        mach: Sequence[float],
-        values: Sequence[Sequence[complex]],
-        labels: Sequence[tuple[int, int]],
-        start_mode: Sequence[int],
-        crossing: Optional[tuple[float, int]] = None,
-    ) -> Sweep: ...
     @property
     def mach(self) -> npt.NDArray[np.float64]: ...
     @property
@@ -216,19 +177,6 @@ class StudyResult:
 class Response:
     """A time response at a fixed Mach number."""
 
-    def __new__(
-        cls,
-        mach: Optional[float],
-        time: Sequence[float],
-        probes: Sequence[tuple[float, float]],
-        w: Sequence[Sequence[float]],
-        pressure: Sequence[float],
-        voltage: Optional[Sequence[float]],
-        peak_voltage: Optional[float],
-        labels: Sequence[tuple[int, int]],
-        coordinates: Optional[Sequence[Sequence[float]]],
-        velocities: Optional[Sequence[Sequence[float]]],
-    ) -> Response: ...
     @property
     def mach(self) -> Optional[float]: ...
     @property

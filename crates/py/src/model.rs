@@ -171,7 +171,7 @@ impl PyModel {
 
     /// The structure's natural modes (plate + patch; no flow, no control).
     fn frequencies(&self) -> PyNaturalModes {
-        PyNaturalModes::from_core(&self.system.natural_modes())
+        PyNaturalModes(self.system.natural_modes())
     }
 
     /// The 2N complex eigenvalues lambda = eta + i omega (1/s) of the
@@ -190,7 +190,7 @@ impl PyModel {
     fn sweep(&self, py: Python<'_>, machs: Vec<f64>) -> PyResult<PySweep> {
         let sys = Arc::clone(&self.system);
         let s = py.detach(move || sys.track_branches(&machs)).py_err(py)?;
-        Ok(PySweep::from_core(&s))
+        Ok(PySweep::from_core(s))
     }
 
     /// Search ``[analysis.mach_min, analysis.mach_max]`` for the critical
@@ -207,11 +207,11 @@ impl PyModel {
             let sys = Arc::clone(&self.system);
             let (r, c) =
                 py.detach(move || aeroplate::studies::convergence::critical_mach_to_target(sys.model())).py_err(py)?;
-            return Ok(PyFlutterResult::with_report(&r, Some(&c)));
+            return Ok(PyFlutterResult { r, conv: Some(c) });
         }
         let sys = Arc::clone(&self.system);
         let r = py.detach(move || sys.critical_mach()).py_err(py)?;
-        Ok(PyFlutterResult::from_core(&r))
+        Ok(PyFlutterResult { r, conv: None })
     }
 
     /// The critical Mach number with its convergence report over coarser
@@ -256,7 +256,7 @@ impl PyModel {
         let spec = spec_of(py, mach, duration, samples, probes, initial, load, aerodynamics, coordinates)?;
         let sys = Arc::clone(&self.system);
         let r = py.detach(move || sys.response(&spec)).py_err(py)?;
-        Ok(PyResponse::from_core(r))
+        Ok(PyResponse(r))
     }
 
     /// The Mach number ``ratio`` x Ma_c, with Ma_c from ``critical_mach()``

@@ -1,107 +1,105 @@
 //! `Model.response`: the time response at a fixed Mach number (the core's
 //! exact propagator, [`aeroplate::analysis::response`]).
 
-use crate::convert::{to_toml, vec_f64};
+use crate::convert::vec_f64;
 use crate::error::to_py_err;
+use crate::results::reduce;
+use aeroplate::analysis::response::{ProbeResponse, DEFAULT_AMPLITUDE};
 use aeroplate::{Error, InitialState, Load, LoadShape, Response, ResponseSpec};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyTuple};
+use pyo3::types::PyDict;
+use pythonize::{depythonize, Depythonizer};
+use serde::de::DeserializeOwned;
+use serde::Deserialize;
 
-/// A dict of options as (name, TOML value) pairs; `table` prefixes the
-/// key in errors (`initial.amplitude`).
-fn fields(table: &str, d: &Bound<'_, PyDict>) -> Result<Vec<(String, toml::Value)>, Error> {
-    let mut out = Vec::new();
-    for (k, v) in d.iter() {
-        let name: String = k.extract().map_err(|_| Error::invalid(table, "", "option names are str"))?;
-        out.push((name.clone(), to_toml(&format!("{table}.{name}"), &v)?));
-    }
-    Ok(out)
+/// `initial=` as Python gives it: `mode` + `amplitude`, `static_pressure`,
+/// `impulse` or `displacement` + `velocity`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct InitialDict {
+    mode: Option<(usize, usize)>,
+    amplitude: Option<f64>,
+    static_pressure: Option<f64>,
+    impulse: Option<f64>,
+    displacement: Option<Vec<f64>>,
+    velocity: Option<Vec<f64>>,
 }
 
-fn num(table: &str, name: &str, v: &toml::Value) -> Result<f64, Error> {
-    match v {
-        toml::Value::Float(f) => Ok(*f),
-        toml::Value::Integer(i) => Ok(*i as f64),
-        other => Err(Error::invalid(&format!("{table}.{name}"), other, "must be a number")),
-    }
+#[derive(Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+enum Shape {
+    #[default]
+    Step,
+    Pulse,
+    Harmonic,
 }
 
-fn unknown(table: &str, name: &str, v: &toml::Value, expected: &str) -> Error {
-    Error::invalid(&format!("{table}.{name}"), v, format!("unknown option `{name}`, expected one of {expected}"))
+/// `load=` as Python gives it (the shape's own keys flat beside the others).
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct LoadDict {
+    #[serde(default)]
+    shape: Shape,
+    pressure: Option<f64>,
+    #[serde(default)]
+    start: f64,
+    duration: Option<f64>,
+    frequency_hz: Option<f64>,
+    #[serde(default)]
+    phase: f64,
+}
+
+/// Deserialize a dict of options; an error names its key as `table.key`.
+fn from_dict<T: DeserializeOwned>(table: &str, d: &Bound<'_, PyDict>) -> Result<T, Error> {
+    serde_path_to_error::deserialize(&mut Depythonizer::from_object(d.as_any())).map_err(|e| {
+        let reason = e.inner().to_string();
+        let path = e.path().to_string();
+        // serde names an unknown key in its message, a bad value's key in the path.
+        let name = match reason.strip_prefix("unknown field `") {
+            Some(rest) => rest.split('`').next().unwrap_or_default(),
+            None => path.split('[').next().unwrap_or_default(),
+        };
+        let value = d.get_item(name).ok().flatten().and_then(|v| v.repr().ok()).map(|r| r.to_string());
+        Error::invalid(&format!("{table}.{name}"), value.unwrap_or_default(), reason)
+    })
+}
+
+fn required(key: &str, v: Option<f64>) -> Result<f64, Error> {
+    v.ok_or_else(|| Error::invalid(key, "(missing)", "is required for this shape"))
 }
 
 /// Read `initial=` (None: 1 mm of r_(1,1) from rest).
 pub fn initial_of(d: Option<&Bound<'_, PyDict>>) -> Result<InitialState, Error> {
     let Some(d) = d else { return Ok(InitialState::default()) };
-    let f = fields("initial", d)?;
-    let get = |n: &str| f.iter().find(|(k, _)| k == n).map(|(_, v)| v);
-    for (k, v) in &f {
-        if !["mode", "amplitude", "static_pressure", "impulse", "displacement", "velocity"].contains(&k.as_str()) {
-            return Err(unknown(
-                "initial",
-                k,
-                v,
-                "`mode` + `amplitude`, `static_pressure`, `impulse`, `displacement` + `velocity`",
-            ));
+    let d: InitialDict = from_dict("initial", d)?;
+    Ok(match (d.static_pressure, d.impulse) {
+        (Some(pressure), _) => InitialState::StaticPressure { pressure },
+        (None, Some(impulse)) => InitialState::Impulse { impulse },
+        _ if d.displacement.is_some() || d.velocity.is_some() => InitialState::Coordinates {
+            displacement: d.displacement.unwrap_or_default(),
+            velocity: d.velocity.unwrap_or_default(),
+        },
+        _ => {
+            let (p, q) = d.mode.unwrap_or((1, 1));
+            InitialState::Mode { p, q, amplitude: d.amplitude.unwrap_or(DEFAULT_AMPLITUDE) }
         }
-    }
-    let vector = |n: &str| -> Result<Vec<f64>, Error> {
-        match get(n) {
-            None => Ok(Vec::new()),
-            Some(toml::Value::Array(a)) => a.iter().map(|x| num("initial", n, x)).collect(),
-            Some(other) => Err(Error::invalid(&format!("initial.{n}"), other, "must be a list of numbers")),
-        }
-    };
-    if let Some(p) = get("static_pressure") {
-        return Ok(InitialState::StaticPressure { pressure: num("initial", "static_pressure", p)? });
-    }
-    if let Some(i) = get("impulse") {
-        return Ok(InitialState::Impulse { impulse: num("initial", "impulse", i)? });
-    }
-    if get("displacement").is_some() || get("velocity").is_some() {
-        return Ok(InitialState::Coordinates { displacement: vector("displacement")?, velocity: vector("velocity")? });
-    }
-    let (mut p, mut q) = (1, 1);
-    if let Some(m) = get("mode") {
-        let pq = match m {
-            toml::Value::Array(a) if a.len() == 2 => a.iter().map(|x| x.as_integer()).collect::<Option<Vec<i64>>>(),
-            _ => None,
-        };
-        match pq.as_deref() {
-            Some(&[a, b]) if a >= 0 && b >= 0 => (p, q) = (a as usize, b as usize),
-            _ => return Err(Error::invalid("initial.mode", m, "must be a pair of half-wave numbers (p, q)")),
-        }
-    }
-    let amplitude = get("amplitude").map(|a| num("initial", "amplitude", a)).transpose()?;
-    Ok(InitialState::Mode { p, q, amplitude: amplitude.unwrap_or(aeroplate::analysis::response::DEFAULT_AMPLITUDE) })
+    })
 }
 
 /// Read `load=` (None: no load).
 pub fn load_of(d: Option<&Bound<'_, PyDict>>) -> Result<Option<Load>, Error> {
     let Some(d) = d else { return Ok(None) };
-    let f = fields("load", d)?;
-    let get = |n: &str| f.iter().find(|(k, _)| k == n).map(|(_, v)| v);
-    for (k, v) in &f {
-        if !["shape", "pressure", "start", "duration", "frequency_hz", "phase"].contains(&k.as_str()) {
-            return Err(unknown("load", k, v, "shape, pressure, start, duration, frequency_hz, phase"));
-        }
-    }
-    let n = |name: &str, default: Option<f64>| -> Result<f64, Error> {
-        match (get(name), default) {
-            (Some(v), _) => num("load", name, v),
-            (None, Some(d)) => Ok(d),
-            (None, None) => Err(Error::invalid(&format!("load.{name}"), "(missing)", "is required for this shape")),
+    let d: LoadDict = from_dict("load", d)?;
+    let shape = match d.shape {
+        Shape::Step => LoadShape::Step,
+        Shape::Pulse => LoadShape::Pulse { duration: required("load.duration", d.duration)? },
+        Shape::Harmonic => {
+            LoadShape::Harmonic { frequency_hz: required("load.frequency_hz", d.frequency_hz)?, phase: d.phase }
         }
     };
-    let shape = match get("shape").and_then(|s| s.as_str()).unwrap_or("step") {
-        "step" => LoadShape::Step,
-        "pulse" => LoadShape::Pulse { duration: n("duration", None)? },
-        "harmonic" => LoadShape::Harmonic { frequency_hz: n("frequency_hz", None)?, phase: n("phase", Some(0.0))? },
-        other => return Err(Error::invalid("load.shape", other, "expected step, pulse or harmonic")),
-    };
-    Ok(Some(Load { shape, pressure: n("pressure", None)?, start: n("start", Some(0.0))? }))
+    Ok(Some(Load { shape, pressure: required("load.pressure", d.pressure)?, start: d.start }))
 }
 
 /// Build the core's spec from the Python arguments.
@@ -126,11 +124,25 @@ pub fn spec_of(
     Ok(spec)
 }
 
-fn rows(v: &[Vec<f64>]) -> Array2<f64> {
-    let n = v.len();
+fn rows<'py>(py: Python<'py>, v: &[Vec<f64>]) -> Bound<'py, PyArray2<f64>> {
     let m = v.first().map(|r| r.len()).unwrap_or(0);
-    Array2::from_shape_fn((n, m), |(i, j)| v[i][j])
+    Array2::from_shape_fn((v.len(), m), |(i, j)| v[i][j]).into_pyarray(py)
 }
+
+type Rows = Option<Vec<Vec<f64>>>;
+// Every field of the core's record (its serde form is the CLI's JSON,
+// which drops the labels without coordinates).
+type ResponseState = (
+    Option<f64>,
+    Vec<f64>,
+    Vec<ProbeResponse>,
+    Vec<f64>,
+    Option<Vec<f64>>,
+    Option<f64>,
+    Vec<(usize, usize)>,
+    Rows,
+    Rows,
+);
 
 /// A time response: samples of the transverse displacement w at the probe
 /// points, the load and the control voltage (and, when asked for, the
@@ -140,164 +152,108 @@ fn rows(v: &[Vec<f64>]) -> Array2<f64> {
 /// patch) have one entry per sample; ``w`` has shape ``(len(probes),
 /// len(time))`` (m); ``coordinates`` and ``velocities`` (when asked for)
 /// have shape ``(n_coordinates, len(time))``, rows labelled by ``labels``.
-#[pyclass(frozen, module = "aeroplate", name = "Response")]
+#[pyclass(frozen, eq, module = "aeroplate", name = "Response")]
 #[derive(Debug, Clone, PartialEq)]
-pub struct PyResponse {
-    mach: Option<f64>,
-    time: Vec<f64>,
-    probes: Vec<(f64, f64)>,
-    w: Vec<Vec<f64>>,
-    pressure: Vec<f64>,
-    voltage: Option<Vec<f64>>,
-    peak_voltage: Option<f64>,
-    labels: Vec<(usize, usize)>,
-    coordinates: Option<Vec<Vec<f64>>>,
-    velocities: Option<Vec<Vec<f64>>>,
-}
+pub struct PyResponse(pub Response);
 
 impl PyResponse {
-    /// From the core's response.
-    pub fn from_core(r: Response) -> Self {
-        PyResponse {
-            mach: r.mach,
-            time: r.time,
-            probes: r.probes.iter().map(|p| (p.x, p.y)).collect(),
-            w: r.probes.into_iter().map(|p| p.w).collect(),
-            pressure: r.pressure,
-            voltage: r.voltage,
-            peak_voltage: r.peak_voltage,
-            labels: r.labels,
-            coordinates: r.coordinates,
-            velocities: r.velocities,
-        }
-    }
-}
-
-type ResponseArgs = (
-    Option<f64>,
-    Vec<f64>,
-    Vec<(f64, f64)>,
-    Vec<Vec<f64>>,
-    Vec<f64>,
-    Option<Vec<f64>>,
-    Option<f64>,
-    Vec<(usize, usize)>,
-    Option<Vec<Vec<f64>>>,
-    Option<Vec<Vec<f64>>>,
-);
-
-#[pymethods]
-impl PyResponse {
-    /// Build from its fields (what unpickling calls).
-    #[new]
-    #[allow(clippy::too_many_arguments)]
-    fn new(
-        mach: Option<f64>,
-        time: Vec<f64>,
-        probes: Vec<(f64, f64)>,
-        w: Vec<Vec<f64>>,
-        pressure: Vec<f64>,
-        voltage: Option<Vec<f64>>,
-        peak_voltage: Option<f64>,
-        labels: Vec<(usize, usize)>,
-        coordinates: Option<Vec<Vec<f64>>>,
-        velocities: Option<Vec<Vec<f64>>>,
+    fn from_state(
+        (mach, time, probes, pressure, voltage, peak_voltage, labels, coordinates, velocities): ResponseState,
     ) -> PyResult<Self> {
         let n = time.len();
-        let bad = w.len() != probes.len()
-            || w.iter().any(|r| r.len() != n)
+        let bad = probes.iter().any(|p| p.w.len() != n)
             || pressure.len() != n
             || voltage.as_ref().is_some_and(|v| v.len() != n)
             || [&coordinates, &velocities].iter().any(|c| c.as_ref().is_some_and(|c| c.iter().any(|r| r.len() != n)));
         if bad {
             return Err(pyo3::exceptions::PyValueError::new_err("Response: the fields differ in length"));
         }
-        Ok(PyResponse { mach, time, probes, w, pressure, voltage, peak_voltage, labels, coordinates, velocities })
+        let r = Response { mach, time, probes, pressure, voltage, peak_voltage, labels, coordinates, velocities };
+        Ok(PyResponse(r))
+    }
+}
+
+#[pymethods]
+impl PyResponse {
+    #[staticmethod]
+    fn _from_state(state: &Bound<'_, PyAny>) -> PyResult<Self> {
+        Self::from_state(depythonize(state)?)
+    }
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyAny>,))> {
+        let r = &slf.get().0;
+        let state = (
+            r.mach,
+            &r.time,
+            &r.probes,
+            &r.pressure,
+            &r.voltage,
+            r.peak_voltage,
+            &r.labels,
+            &r.coordinates,
+            &r.velocities,
+        );
+        reduce(slf, &state)
     }
 
     /// The Mach number used (None in vacuo).
     #[getter]
     fn mach(&self) -> Option<f64> {
-        self.mach
+        self.0.mach
     }
     /// Sample times (s).
     #[getter]
     fn time<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        vec_f64(py, &self.time)
+        vec_f64(py, &self.0.time)
     }
     /// The probe points (x, y) (m).
     #[getter]
     fn probes(&self) -> Vec<(f64, f64)> {
-        self.probes.clone()
+        self.0.probes.iter().map(|p| (p.x, p.y)).collect()
     }
     /// w (m) at each probe and sample, shape ``(len(probes), len(time))``.
     #[getter]
     fn w<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
-        rows(&self.w).into_pyarray(py)
+        let w: Vec<Vec<f64>> = self.0.probes.iter().map(|p| p.w.clone()).collect();
+        rows(py, &w)
     }
     /// The applied pressure q(t) (Pa).
     #[getter]
     fn pressure<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        vec_f64(py, &self.pressure)
+        vec_f64(py, &self.0.pressure)
     }
     /// Control voltage V0(t) = Kd w(x0, y0) - Ka w_tt(x0, y0) (V); None without a patch.
     #[getter]
     fn voltage<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
-        self.voltage.as_ref().map(|v| vec_f64(py, v))
+        self.0.voltage.as_ref().map(|v| vec_f64(py, v))
     }
     /// max |V0| (V); None without a patch.
     #[getter]
     fn peak_voltage(&self) -> Option<f64> {
-        self.peak_voltage
+        self.0.peak_voltage
     }
     /// (p, q) label of each generalised coordinate.
     #[getter]
     fn labels(&self) -> Vec<(usize, usize)> {
-        self.labels.clone()
+        self.0.labels.clone()
     }
     /// r(t) (m), shape ``(n_coordinates, len(time))``, when asked for.
     #[getter]
     fn coordinates<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray2<f64>>> {
-        self.coordinates.as_ref().map(|c| rows(c).into_pyarray(py))
+        self.0.coordinates.as_ref().map(|c| rows(py, c))
     }
     /// r_t(t) (m/s), shape ``(n_coordinates, len(time))``, when asked for.
     #[getter]
     fn velocities<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray2<f64>>> {
-        self.velocities.as_ref().map(|c| rows(c).into_pyarray(py))
+        self.0.velocities.as_ref().map(|c| rows(py, c))
     }
 
     fn __len__(&self) -> usize {
-        self.time.len()
+        self.0.time.len()
     }
 
     fn __repr__(&self) -> String {
-        let t = self.time.last().copied().unwrap_or(0.0);
-        let at = self.mach.map(|m| format!("Mach {m}")).unwrap_or_else(|| "in vacuo".into());
-        format!("Response({at}, {} samples over {t} s, {} probes)", self.time.len(), self.probes.len())
-    }
-
-    fn __eq__(&self, other: &Bound<'_, PyAny>) -> bool {
-        match other.cast::<PyResponse>() {
-            Ok(o) => self == o.get(),
-            Err(_) => false,
-        }
-    }
-
-    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
-        let py = slf.py();
-        let s = slf.get().clone();
-        let args: ResponseArgs = (
-            s.mach,
-            s.time,
-            s.probes,
-            s.w,
-            s.pressure,
-            s.voltage,
-            s.peak_voltage,
-            s.labels,
-            s.coordinates,
-            s.velocities,
-        );
-        Ok((py.get_type::<PyResponse>().into_any(), args.into_pyobject(py)?))
+        let t = self.0.time.last().copied().unwrap_or(0.0);
+        let at = self.0.mach.map(|m| format!("Mach {m}")).unwrap_or_else(|| "in vacuo".into());
+        format!("Response({at}, {} samples over {t} s, {} probes)", self.0.time.len(), self.0.probes.len())
     }
 }

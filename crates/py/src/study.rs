@@ -166,8 +166,8 @@ struct Entry {
 impl Entry {
     fn from_core(r: PointResult) -> Self {
         Entry {
-            flutter: r.flutter.as_ref().map(|f| PyFlutterResult::with_report(f, r.convergence.as_ref())),
-            frequencies: r.frequencies.as_deref().map(PyNaturalModes::from_core),
+            flutter: r.flutter.map(|f| PyFlutterResult { r: f, conv: r.convergence }),
+            frequencies: r.frequencies.map(PyNaturalModes),
         }
     }
 }
@@ -257,13 +257,13 @@ impl PyStudyResult {
     /// Critical Mach number of each point (NaN where there is none).
     #[getter]
     fn critical_mach<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        vec_f64(py, &self.column(|r| r.critical_mach_value()))
+        vec_f64(py, &self.column(|r| r.r.critical_mach))
     }
 
     /// Flutter frequency (Hz) of each point (NaN where there is none).
     #[getter]
     fn flutter_frequency_hz<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
-        vec_f64(py, &self.column(|r| r.flutter_frequency_value()))
+        vec_f64(py, &self.column(|r| r.r.flutter_frequency_hz))
     }
     /// Extrapolated (converged) Ma_c of each point (NaN without a report).
     #[getter]
@@ -283,7 +283,7 @@ impl PyStudyResult {
         self.results
             .iter()
             .map(|r| match r {
-                Ok(e) => e.flutter.as_ref().map(|f| f.status_str().to_string()),
+                Ok(e) => e.flutter.as_ref().map(|f| f.r.status.as_str().to_string()),
                 Err(_) => Some("error".into()),
             })
             .collect()
