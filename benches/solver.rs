@@ -1,5 +1,6 @@
 //! Criterion benchmarks of the hot paths: assembly, one dense eigenvalue
-//! solve of the state matrix, one critical-Mach search, a Fig. 4 study.
+//! solve of the state matrix, one critical-Mach search, a Fig. 4 study, and
+//! the spline basis beside the sine basis.
 //! Each benchmark's name says what it measures. Run: `cargo bench --bench solver`.
 
 use aeroplate::linalg::eigen::{faer_eigen, real_eigen};
@@ -75,5 +76,26 @@ fn fig4_study(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, assembly, eigen_solve, search, fig4_study);
+/// The spline basis on the built-in case (40 retained modes): assembly +
+/// Lanczos + sparse projections, and one critical-Mach search; beside the
+/// sine basis' 48 x 16 -> 40 (its 0.2 % extrapolation's top level).
+fn spline(c: &mut Criterion) {
+    let mut g = c.benchmark_group("spline basis/built-in case, 40 retained modes");
+    g.sample_size(10);
+    let mut cfg = Config::default();
+    cfg.discretization.kind = aeroplate::input::discretization::Kind::Spline;
+    let model = cfg.validate().unwrap();
+    g.bench_function("system: sparse assembly + Lanczos + projections", |b| {
+        b.iter(|| black_box(model.system().unwrap()))
+    });
+    let sys = model.system().unwrap();
+    g.bench_function("critical Mach search", |b| b.iter(|| black_box(sys.critical_mach().unwrap())));
+    let sine = Config::default().validate().unwrap();
+    g.bench_function("sine 48x16 -> 40 system (dense eigen-solve of 768 x 768)", |b| {
+        b.iter(|| black_box(sine.system().unwrap()))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, assembly, eigen_solve, search, fig4_study, spline);
 criterion_main!(benches);
