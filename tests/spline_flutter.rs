@@ -68,3 +68,21 @@ fn patch_cases_agree_with_the_sine_extrapolation() {
     let o = patch_case_mach(Pattern::O);
     assert!((o - 3.892).abs() <= 0.011, "O: {o}");
 }
+
+#[test]
+fn dense_matrices_only_below_the_limit() {
+    let mut c = spline(Config::default(), "CCCC", 6, 12);
+    c.analysis.mach_max = 40.0;
+    let small = c.validate().unwrap().system().unwrap();
+    let (m, _, k) = small.matrices(3.0).unwrap();
+    assert_eq!(m.nrows(), small.assembled().dof());
+    assert!(k.nrows() <= aeroplate::discretization::spline::basis::DENSE_LIMIT);
+    c.discretization.spans = Some(40);
+    let big = c.validate().unwrap().system().unwrap();
+    assert!(big.assembled().dof() > aeroplate::discretization::spline::basis::DENSE_LIMIT);
+    assert_eq!(big.assembled().m.nrows(), 0, "no dense N x N matrix is kept");
+    let err = big.matrices(3.0).unwrap_err().to_string();
+    assert!(err.contains("discretization.spans") && err.contains("1500"), "{err}");
+    // The analyses still run on it.
+    assert!(big.critical_mach().unwrap().critical_mach.is_some());
+}
