@@ -8,6 +8,8 @@
 
 use crate::error::{Error, Result};
 use crate::input::discretization::{default_edges, DiscretizationConfig};
+pub use crate::input::overrides::parse_value;
+use crate::input::overrides::{apply, Override};
 use crate::model::material::Pattern;
 use serde::{Deserialize, Serialize};
 
@@ -320,47 +322,14 @@ impl Config {
     }
 
     /// A copy with one dotted key set, e.g. `("gpl.weight_fraction", "0.01")`
-    /// or `("gpl.pattern", "O")`. The value is read as a TOML value (a bare
-    /// word falls back to a string). Setting a key of an absent optional
-    /// table (`patch.*`, `control.*`) first creates that table with its
-    /// defaults. Unknown keys and wrong types are errors naming the key.
+    /// or `("gpl.pattern", "O")`: [`crate::input::overrides::apply`] with one
+    /// [`Override`] read from text.
     pub fn with_value(&self, key: &str, value: &str) -> Result<Self> {
-        let parsed = parse_value(value);
-        self.with_toml_value(key, parsed)
+        apply(self, &[Override::new(key, parse_value(value))])
     }
 
     /// As [`Config::with_value`], with an already typed TOML value.
     pub fn with_toml_value(&self, key: &str, value: toml::Value) -> Result<Self> {
-        let mut cfg = self.clone();
-        let path: Vec<&str> = key.split('.').collect();
-        if path.len() != 2 || path.iter().any(|s| s.is_empty()) {
-            return Err(Error::invalid(key, &value, "keys are written table.field, e.g. gpl.weight_fraction"));
-        }
-        match path[0] {
-            "patch" if cfg.patch.is_none() => cfg.patch = Some(PatchConfig::default()),
-            "control" if cfg.control.is_none() => cfg.control = Some(ControlConfig::default()),
-            _ => {}
-        }
-        let mut tree = toml::Value::try_from(&cfg).map_err(|e| Error::Parse(e.to_string()))?;
-        let table = tree
-            .get_mut(path[0])
-            .and_then(|t| t.as_table_mut())
-            .ok_or_else(|| Error::invalid(key, &value, format!("unknown table `{}`", path[0])))?;
-        table.insert(path[1].to_string(), value.clone());
-        let text = toml::to_string(&tree).map_err(|e| Error::Parse(e.to_string()))?;
-        toml::from_str(&text).map_err(|e| {
-            let msg = e.message().trim_end().to_string();
-            Error::invalid(key, &value, msg)
-        })
-    }
-}
-
-/// Read a command-line value as TOML: numbers, booleans, arrays; a bare
-/// word is a string.
-pub fn parse_value(value: &str) -> toml::Value {
-    let doc = format!("v = {value}");
-    match toml::from_str::<toml::Table>(&doc) {
-        Ok(mut t) => t.remove("v").unwrap_or_else(|| toml::Value::String(value.to_string())),
-        Err(_) => toml::Value::String(value.to_string()),
+        apply(self, &[Override::new(key, value)])
     }
 }

@@ -3,5 +3,6 @@
 
 pub mod config;
 pub mod discretization;
+pub mod overrides;
 pub mod presets;
 pub(crate) mod validate;

@@ -25,8 +25,9 @@ impl Override {
     /// Read `KEY=VALUE` as given to `--set` (the value read by
     /// [`parse_value`]); errors name `--set`.
     pub fn parse(spec: &str) -> Result<Override> {
-        let (k, v) =
-            spec.split_once('=').ok_or_else(|| Error::invalid("--set", spec, "expected KEY=VALUE, e.g. gpl.pattern=O"))?;
+        let (k, v) = spec
+            .split_once('=')
+            .ok_or_else(|| Error::invalid("--set", spec, "expected KEY=VALUE, e.g. gpl.pattern=O"))?;
         Ok(Override::new(k.trim(), parse_value(v.trim())))
     }
 }
