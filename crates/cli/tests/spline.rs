@@ -108,6 +108,12 @@ fn the_sine_basis_refuses_other_edges_by_name() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8(out.stderr).unwrap().contains("discretization.grading"));
+    let out = aeroplate()
+        .args(["frequencies", "--set", "discretization.kind=spline", "--set", "plate.edges=SFFF"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8(out.stderr).unwrap().contains("rigid-body"));
     let out = aeroplate().args(["frequencies", "--set", "plate.edges=CCX"]).output().unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8(out.stderr).unwrap().contains("plate.edges"));

@@ -312,6 +312,16 @@ impl Config {
                 Ok((Arc::new(basis), md.retained.filter(|&k| k < dof)))
             }
             Kind::Spline => {
+                // w = c0 + c1 x + c2 y vanishes only where held: without a
+                // clamped edge, two simply supported edges are needed.
+                let held = edges.0.iter().filter(|&&e| e == Edge::S).count();
+                if !edges.0.contains(&Edge::C) && held < 2 {
+                    return Err(Error::invalid(
+                        "plate.edges",
+                        format!("\"{edges_text}\""),
+                        "leaves the plate a rigid-body motion (zero frequency): clamp one edge or simply support two",
+                    ));
+                }
                 let spec = dc.spec();
                 let min_degree = if structure.theory == Theory::Kirchhoff { 3 } else { 2 };
                 if spec.degree < min_degree || spec.degree > 10 {
