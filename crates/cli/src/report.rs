@@ -22,7 +22,8 @@ pub fn frequencies(sys: &AeroelasticSystem, format: Format) -> String {
         }
         Format::Table => {
             let (mx, my) = sys.model().discretization().size();
-            let mut s = format!("natural frequencies ({mx} x {my} sine modes, no flow)\n");
+            let what = basis_words(sys.model().discretization().name());
+            let mut s = format!("natural frequencies ({mx} x {my} {what}, no flow)\n");
             let _ = writeln!(
                 s,
                 "{:>4} {:>3} {:>3} {:>14} {:>14} {:>10}",
@@ -90,8 +91,13 @@ pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergenc
         Format::Table => {
             let s = model.search();
             let mut out = format!(
-                "flutter search, Mach {} to {} ({} x {} sine modes, {} eigen-solves)\n",
-                s.mach_min, s.mach_max, r.modes.0, r.modes.1, r.eigen_solves
+                "flutter search, Mach {} to {} ({} x {} {}, {} eigen-solves)\n",
+                s.mach_min,
+                s.mach_max,
+                r.modes.0,
+                r.modes.1,
+                basis_words(model.discretization().name()),
+                r.eigen_solves
             );
             match r.critical_mach {
                 Some(m) => {
@@ -156,5 +162,15 @@ pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergenc
             }
             out
         }
+    }
+}
+
+/// How a table names the (x, y) size of a discretization: "sine modes", or
+/// the spline basis' "spline functions" (w functions along x and y).
+pub fn basis_words(name: &str) -> &'static str {
+    match name {
+        "sine" => "sine modes",
+        "spline" => "spline functions",
+        _ => "basis functions",
     }
 }
