@@ -2,8 +2,8 @@
 //! (the shapes other tools read are fixed here).
 
 use crate::Format;
-use aeroplate::analysis::flutter::FlutterReport;
 use aeroplate::studies::convergence::FlutterConvergence;
+use aeroplate::studies::convergence::FlutterReport;
 use aeroplate::{AeroelasticSystem, FlutterResult, Model};
 use serde_json::json;
 use std::fmt::Write;

@@ -3,7 +3,7 @@
 use crate::convert::from_toml;
 use crate::error::IntoPyResult;
 use crate::model::PyModel;
-use aeroplate::input::config::parse_value;
+use aeroplate::input::overrides::parse_value;
 use aeroplate::input::presets::{self, Figure, Series};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};

@@ -73,19 +73,6 @@ pub struct FlutterResult {
     pub eigen_solves: usize,
 }
 
-/// The JSON document of `aeroplate flutter`: the result's keys, the
-/// searched range and the convergence report (null without one).
-#[derive(Debug, Clone, Serialize)]
-pub struct FlutterReport<'a> {
-    /// The search's result.
-    #[serde(flatten)]
-    pub result: &'a FlutterResult,
-    /// [mach_min, mach_max] searched.
-    pub mach_range: [f64; 2],
-    /// The convergence report, when computed.
-    pub convergence: Option<crate::studies::convergence::ConvergenceReport>,
-}
-
 impl AeroelasticSystem {
     /// Search the model's `[analysis]` range [mach_min, mach_max] for the
     /// critical flutter Mach number.

@@ -8,8 +8,6 @@
 
 use crate::error::{Error, Result};
 use crate::input::discretization::{default_edges, DiscretizationConfig};
-pub use crate::input::overrides::parse_value;
-use crate::input::overrides::{apply, Override};
 use crate::model::material::Pattern;
 use serde::{Deserialize, Serialize};
 
@@ -319,17 +317,5 @@ impl Config {
     /// The case as TOML text (what `from_toml_str` reads back).
     pub fn to_toml_string(&self) -> Result<String> {
         toml::to_string(self).map_err(|e| Error::Parse(e.to_string()))
-    }
-
-    /// A copy with one dotted key set, e.g. `("gpl.weight_fraction", "0.01")`
-    /// or `("gpl.pattern", "O")`: [`crate::input::overrides::apply`] with one
-    /// [`Override`] read from text.
-    pub fn with_value(&self, key: &str, value: &str) -> Result<Self> {
-        apply(self, &[Override::new(key, parse_value(value))])
-    }
-
-    /// As [`Config::with_value`], with an already typed TOML value.
-    pub fn with_toml_value(&self, key: &str, value: toml::Value) -> Result<Self> {
-        apply(self, &[Override::new(key, value)])
     }
 }

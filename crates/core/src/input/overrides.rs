@@ -7,6 +7,20 @@
 use crate::error::{Error, Result};
 use crate::input::config::{Config, ControlConfig, PatchConfig};
 
+impl Config {
+    /// A copy with one dotted key set, e.g. `("gpl.weight_fraction", "0.01")`
+    /// or `("gpl.pattern", "O")`: [`crate::input::overrides::apply`] with one
+    /// [`Override`] read from text.
+    pub fn with_value(&self, key: &str, value: &str) -> Result<Self> {
+        apply(self, &[Override::new(key, parse_value(value))])
+    }
+
+    /// As [`Config::with_value`], with an already typed TOML value.
+    pub fn with_toml_value(&self, key: &str, value: toml::Value) -> Result<Self> {
+        apply(self, &[Override::new(key, value)])
+    }
+}
+
 /// One dotted key and its value.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Override {

@@ -13,8 +13,8 @@
 //! | fig6, fig7, fig9, fig10, fig12, fig13, fig15 | the time-response figures | fixed Mach numbers (3.08 below, 3.09 at the paper's flutter point) and, since the computed flutter point differs from the paper's, the same fractions of the computed Ma_c |
 
 use crate::error::{Error, Result};
-use crate::input::overrides::{apply, parse_value, Override};
 use crate::input::config::{Config, ControlConfig, ModesConfig, PatchConfig, PlateConfig};
+use crate::input::overrides::{apply, parse_value, Override};
 
 /// One curve or column of a figure: a label and the keys it sets on the preset's config.
 #[derive(Debug, Clone, PartialEq)]

@@ -131,6 +131,19 @@ pub struct RetainedCheck {
     pub critical_mach: f64,
 }
 
+/// The JSON document of `aeroplate flutter`: the result's keys, the
+/// searched range and the convergence report (null without one).
+#[derive(Debug, Clone, Serialize)]
+pub struct FlutterReport<'a> {
+    /// The search's result.
+    #[serde(flatten)]
+    pub result: &'a FlutterResult,
+    /// [mach_min, mach_max] searched.
+    pub mach_range: [f64; 2],
+    /// The convergence report, when computed.
+    pub convergence: Option<ConvergenceReport>,
+}
+
 /// One level of a convergence sequence as reports show it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct LevelValue {
