@@ -44,6 +44,11 @@ fn eigen_solve(c: &mut Criterion) {
     c.bench_function("eigen solve/paper plate 8x4 by independent blocks", |b| {
         b.iter(|| black_box(blocks.eigenvalues(&sys, 3.0).unwrap()))
     });
+    // The same eigenvalues (upper half) with dlambda/dMa of every one of them
+    // (first-order perturbation, one complex LU per eigenvalue).
+    c.bench_function("eigen solve/paper plate 8x4 by independent blocks, with dlambda/dMa", |b| {
+        b.iter(|| black_box(blocks.eigenvalues_with_slopes(&sys, 3.0).unwrap()))
+    });
 }
 
 fn search(c: &mut Criterion) {

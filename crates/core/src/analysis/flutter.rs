@@ -10,7 +10,7 @@
 //! any physical damping, so an undamped (neutral) spectrum does not read as
 //! flutter.
 
-use crate::analysis::search::{first_crossing, Outcome, SearchSettings};
+use crate::analysis::search::{first_crossing, first_crossing_with_slopes, Outcome, SearchSettings};
 use crate::error::Result;
 use crate::system::aeroelastic::AeroelasticSystem;
 use crate::system::blocks::Blocks;
@@ -67,9 +67,28 @@ pub struct FlutterResult {
     pub eigen_solves: usize,
 }
 
+/// Where the search takes each branch's slope dlambda/dMa from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Sensitivities {
+    /// First-order perturbation dlambda = y^H (dA/dMa) x / (y^H x) at every
+    /// sample ([`Blocks::eigenvalues_with_slopes`]): exact slopes, about
+    /// twice the cost of the eigenvalues alone.
+    Perturbation,
+    /// The parabola through the branch's eigenvalues at the sample and its
+    /// neighbours (no extra cost per sample).
+    Neighbours,
+}
+
 impl AeroelasticSystem {
-    /// Search [mach_min, mach_max] for the critical flutter Mach number.
+    /// Search [mach_min, mach_max] for the critical flutter Mach number
+    /// (slopes from [`Sensitivities::Neighbours`]: the cheaper of the two in
+    /// benches/solver.rs and benches/compare/RESULTS.md).
     pub fn critical_mach(&self) -> Result<FlutterResult> {
+        self.critical_mach_using(Sensitivities::Neighbours)
+    }
+
+    /// [`Self::critical_mach`] with the branches' slopes taken from `how`.
+    pub fn critical_mach_using(&self, how: Sensitivities) -> Result<FlutterResult> {
         let s = self.model.search;
         let settings = SearchSettings {
             mach_min: s.mach_min,
@@ -79,7 +98,12 @@ impl AeroelasticSystem {
             threshold: INSTABILITY_THRESHOLD * self.time_scale(),
         };
         let blocks = Blocks::find(self);
-        let report = first_crossing(|m| blocks.eigenvalues(self, m), &settings)?;
+        let report = match how {
+            Sensitivities::Perturbation => {
+                first_crossing_with_slopes(|m| blocks.eigenvalues_with_slopes(self, m), &settings)?
+            }
+            Sensitivities::Neighbours => first_crossing(|m| blocks.eigenvalues(self, m), &settings)?,
+        };
         let modes = (self.model.basis.mx, self.model.basis.my);
         let n = report.evaluations;
         Ok(match report.outcome {

@@ -2,32 +2,65 @@
 //! any spectrum-valued function of Ma so that it can be tested on
 //! manufactured spectra (humps, near-degenerate branches).
 //!
-//! # Guarantees and their limits
-//! 1. **Scan.** From `mach_min`, g(Ma) = max Re(lambda) is sampled with a
-//!    step that adapts to how well the last two samples predicted the next
-//!    (halved when the linear prediction of g misses by more than a quarter
-//!    of the stability margin, doubled when it is within 5 %), never above
-//!    `mach_step` (the first step) nor below `mach_step / 64`. When g rises, the step is also
-//!    capped at 1.2 times the secant's predicted distance to g = 0: the scan
-//!    lands just past a predicted crossing, so the bracket it finds is short.
-//! 2. **Branch guard.** At every new sample each eigenvalue (upper half
-//!    plane) is matched to its nearest neighbour at the two previous samples,
-//!    and the parabola through its three real parts is checked on the
-//!    interval just stepped over. A branch whose parabola reaches the
-//!    instability threshold there (a hump: unstable and stable again between
-//!    samples) makes the search sample the parabola's peak; an unstable peak
-//!    brackets the crossing.
-//! 3. **Local-maximum guard.** A local maximum of g over three samples that
-//!    stands out of rounding is searched by golden section for an unstable
-//!    peak (down to `mach_step / 200`).
-//! 4. **Refinement.** The bracket [stable, unstable] is closed by the ITP
-//!    method (Oliveira and Takahashi 2020): never more evaluations than
-//!    bisection plus one, superlinear on smooth crossings.
+//! Each spectrum evaluation gives the eigenvalues lambda_k (Im >= 0) and,
+//! when the caller can compute them, their sensitivities dlambda_k/dMa
+//! ([`first_crossing_with_slopes`]; [`crate::system::blocks::Blocks::eigenvalues_with_slopes`]
+//! computes them by first-order perturbation). Without them
+//! ([`first_crossing`]) a branch's slope at a sample is the derivative of the
+//! parabola through its values at that sample and its two neighbours (one
+//! neighbour: the secant), so the guarantees below hold with those slopes.
+//! Branches are matched between neighbouring samples by nearest neighbour
+//! to the first-order prediction lambda + (dlambda/dMa) dMa.
 //!
-//! What can still be missed: an unstable excursion both narrower than the
-//! local step and invisible in the three-sample parabola of every branch
-//! (a branch that rises and falls entirely between two samples while staying
-//! far below zero at them). Smaller `mach_step` shrinks that window.
+//! # What the search does
+//! 1. **Scan with a predicted step.** From `mach_min` the step is the
+//!    smallest Delta with r_k + s_k Delta + c_k Delta^2 / 2 = threshold over
+//!    the branches k (r_k = Re lambda_k, s_k its slope, c_k the change of
+//!    s_k over the last step divided by that step; only the roots with
+//!    Delta > 0), times 1.1, so that the scan lands just past a predicted
+//!    crossing. It is capped by `mach_step` and by a cap halved when the
+//!    first-order prediction of g = max Re lambda misses the new sample by
+//!    more than a quarter of its distance to the threshold (doubled again,
+//!    up to `mach_step`, when within 5 %); it is never below `mach_step / 64`.
+//! 2. **Hermite model between samples.** On every interval between two
+//!    neighbouring samples each branch's Re lambda is modelled by the cubic
+//!    Hermite interpolant of its two values and two slopes. When that cubic
+//!    has an interior maximum above `threshold - (peak - max(end values)) / 4`
+//!    (a predicted hump, or one within a quarter of its own height of the
+//!    threshold) the search samples the peak; an unstable peak brackets the
+//!    crossing, a stable one splits the interval and both halves are modelled
+//!    again (down to `mach_step / 200`). Without exact slopes an interval is
+//!    modelled again once the sample after it gives its right end a central
+//!    slope, and a local maximum of g over three samples that stands out of
+//!    rounding is also searched by golden section (down to `mach_step / 200`).
+//! 3. **Refinement.** The bracket [stable, unstable] is closed by a
+//!    safeguarded Newton iteration on Re lambda - threshold of the branch
+//!    that is unstable at the bracket's unstable end, started from the end
+//!    nearer the threshold, each Newton point moved past the predicted root
+//!    by 0.4 `tolerance` so that the next sample lands on the other side;
+//!    bisection when Newton leaves the bracket or two steps have not halved
+//!    it. Every sample keeps the bracket [stable, unstable].
+//!
+//! # Guarantees and their limits
+//! The bracket returned always holds a change from stable to unstable
+//! (g <= threshold at `lo`, g > threshold at `hi`, hi - lo <= `tolerance`),
+//! and no sample below `lo` was unstable. An unstable excursion (a hump)
+//! of one branch between two samples h apart is found whenever the branch's
+//! Re lambda on that interval is a cubic polynomial (the Hermite model is then
+//! exact), and more generally whenever the model's error, at most
+//! h^4 max|d^4 Re lambda / dMa^4| / 384, is below a quarter of the predicted
+//! bulge of the cubic above its higher end or the amount the peak exceeds the
+//! threshold. In terms of the sensitivities seen: a branch with values
+//! r_0, r_1 < threshold and slopes s_0 > 0 > s_1 at the ends of an interval
+//! has a predicted hump; one with s_0 <= 0 and s_1 >= 0 (falling at the left
+//! end, rising at the right) has none and an excursion between them must rise
+//! by threshold - r_0 and fall by threshold - r_1 inside the interval without
+//! showing in either slope: with d^4 Re lambda / dMa^4 bounded by D, it then
+//! needs (threshold - max(r_0, r_1)) <= h^4 D / 384, i.e. it can be missed only
+//! when it is narrower than about h = (384 (threshold - max r) / D)^(1/4),
+//! the step being at most `mach_step`. Smaller `mach_step` shrinks that window.
+//! The first crossing found is the first one the samples and models see; two
+//! crossings closer than the tolerance are not told apart.
 
 use crate::error::Result;
 use faer::c64;
@@ -72,136 +105,198 @@ pub struct SearchReport {
     pub evaluations: usize,
 }
 
+/// One eigenvalue of a spectrum evaluation: lambda (Im >= 0) and, when
+/// known, its derivative dlambda/dMa.
+pub type Eigen = (c64, Option<c64>);
+
 struct Sample {
     mach: f64,
     g: f64,
-    upper: Vec<c64>,
+    values: Vec<c64>,
+    slopes: Vec<Option<c64>>,
 }
 
 struct Evaluator<F> {
     f: F,
     evaluations: usize,
     threshold: f64,
-    stable_seen: Vec<f64>,
-    memo: Vec<(f64, f64)>,
+    /// Every sample taken, in the order taken.
+    samples: Vec<Sample>,
 }
 
-impl<F: FnMut(f64) -> Result<Vec<c64>>> Evaluator<F> {
-    fn sample(&mut self, mach: f64) -> Result<Sample> {
+impl<F: FnMut(f64) -> Result<Vec<Eigen>>> Evaluator<F> {
+    /// Index of the sample at `mach` (evaluated now unless it exists).
+    fn sample(&mut self, mach: f64) -> Result<usize> {
+        if let Some(i) = self.samples.iter().position(|s| s.mach == mach) {
+            return Ok(i);
+        }
         self.evaluations += 1;
         let spectrum = (self.f)(mach)?;
-        let g = spectrum.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
-        self.memo.push((mach, g));
-        if g <= self.threshold {
-            self.stable_seen.push(mach);
-        }
-        let upper = spectrum.into_iter().filter(|z| z.im >= 0.0).collect();
-        Ok(Sample { mach, g, upper })
+        let g = spectrum.iter().map(|z| z.0.re).fold(f64::NEG_INFINITY, f64::max);
+        let (values, slopes) = spectrum.into_iter().filter(|z| z.0.im >= 0.0).unzip();
+        self.samples.push(Sample { mach, g, values, slopes });
+        Ok(self.samples.len() - 1)
     }
-    /// g at `mach`, from an earlier sample when there is one.
-    fn g_at(&mut self, mach: f64) -> Result<f64> {
-        match self.memo.iter().find(|m| m.0 == mach) {
-            Some(&(_, g)) => Ok(g),
-            None => Ok(self.sample(mach)?.g),
-        }
+    fn mach(&self, i: usize) -> f64 {
+        self.samples[i].mach
     }
-    fn unstable(&self, s: &Sample) -> bool {
-        s.g > self.threshold
+    fn unstable(&self, i: usize) -> bool {
+        self.samples[i].g > self.threshold
+    }
+    fn exact(&self, i: usize) -> bool {
+        self.samples[i].slopes.iter().all(Option::is_some)
     }
     fn last_stable_below(&self, mach: f64, floor: f64) -> f64 {
-        self.stable_seen.iter().copied().filter(|&m| m < mach).fold(floor, f64::max)
+        self.samples.iter().filter(|s| s.mach < mach && s.g <= self.threshold).map(|s| s.mach).fold(floor, f64::max)
     }
-}
-
-fn nearest(z: c64, set: &[c64]) -> Option<c64> {
-    set.iter().copied().min_by(|a, b| (a - z).norm_sqr().total_cmp(&(b - z).norm_sqr()))
-}
-
-/// Peak of the parabola through (x0,y0), (x1,y1), (x2,y2) on [x1, x2].
-fn parabola_peak(x: [f64; 3], y: [f64; 3]) -> (f64, f64) {
-    let d01 = (y[1] - y[0]) / (x[1] - x[0]);
-    let d12 = (y[2] - y[1]) / (x[2] - x[1]);
-    let a = (d12 - d01) / (x[2] - x[0]);
-    let b = d01 - a * (x[0] + x[1]);
-    let eval = |t: f64| y[0] + (t - x[0]) * (d01 + a * (t - x[1]));
-    let mut best = if y[1] > y[2] { (x[1], y[1]) } else { (x[2], y[2]) };
-    if a < 0.0 {
-        let v = -b / (2.0 * a);
-        if v > x[1] && v < x[2] && eval(v) > best.1 {
-            best = (v, eval(v));
+    /// Nearest samples below and above sample `i`.
+    fn neighbours(&self, i: usize) -> (Option<usize>, Option<usize>) {
+        let m = self.mach(i);
+        let (mut lo, mut hi): (Option<usize>, Option<usize>) = (None, None);
+        for (j, s) in self.samples.iter().enumerate() {
+            if s.mach < m && lo.is_none_or(|l| s.mach > self.mach(l)) {
+                lo = Some(j);
+            }
+            if s.mach > m && hi.is_none_or(|h| s.mach < self.mach(h)) {
+                hi = Some(j);
+            }
+        }
+        (lo, hi)
+    }
+    /// The branch of sample `j` that continues branch `k` of sample `i`:
+    /// nearest to its first-order prediction (the value itself without a slope).
+    fn partner(&self, i: usize, k: usize, j: usize) -> Option<usize> {
+        let (si, sj) = (&self.samples[i], &self.samples[j]);
+        let pred = si.values[k] + si.slopes[k].unwrap_or_default() * (sj.mach - si.mach);
+        (0..sj.values.len())
+            .min_by(|&a, &b| (sj.values[a] - pred).norm_sqr().total_cmp(&(sj.values[b] - pred).norm_sqr()))
+    }
+    /// d Re(lambda)/dMa of branch `k` at sample `i`: exact when given, else
+    /// the derivative of the parabola through the branch at `i` and its
+    /// neighbours (secant with one neighbour, 0 with none).
+    fn slope(&self, i: usize, k: usize) -> f64 {
+        if let Some(d) = self.samples[i].slopes[k] {
+            return d.re;
+        }
+        let x1 = self.mach(i);
+        let y1 = self.samples[i].values[k].re;
+        let at = |j: usize| self.partner(i, k, j).map(|p| (self.mach(j), self.samples[j].values[p].re));
+        match self.neighbours(i) {
+            (Some(l), Some(r)) => match (at(l), at(r)) {
+                (Some((x0, y0)), Some((x2, y2))) => {
+                    let (d01, d12) = ((y1 - y0) / (x1 - x0), (y2 - y1) / (x2 - x1));
+                    // Derivative at x1 of the parabola through the three points.
+                    (d01 * (x2 - x1) + d12 * (x1 - x0)) / (x2 - x0)
+                }
+                _ => 0.0,
+            },
+            (Some(j), None) | (None, Some(j)) => at(j).map_or(0.0, |(x0, y0)| (y1 - y0) / (x1 - x0)),
+            (None, None) => 0.0,
         }
     }
-    best
 }
 
-/// Find the first Ma in [mach_min, mach_max] where max Re of `spectrum(Ma)` exceeds the threshold.
-pub fn first_crossing(spectrum: impl FnMut(f64) -> Result<Vec<c64>>, s: &SearchSettings) -> Result<SearchReport> {
-    let mut ev =
-        Evaluator { f: spectrum, evaluations: 0, threshold: s.threshold, stable_seen: Vec::new(), memo: Vec::new() };
+/// Interior maximum (t, p(t)) on (x0, x1) of the cubic Hermite interpolant of
+/// values y0, y1 and slopes d0, d1, when it exceeds both end values.
+pub fn hermite_peak(x0: f64, x1: f64, y0: f64, y1: f64, d0: f64, d1: f64) -> Option<(f64, f64)> {
+    let h = x1 - x0;
+    let dy = y1 - y0;
+    // p(s) = y0 + a s + b s^2 + c s^3 on s in [0, 1].
+    let (a, b, c) = (h * d0, 3.0 * dy - 2.0 * h * d0 - h * d1, h * d0 + h * d1 - 2.0 * dy);
+    let p = |s: f64| y0 + s * (a + s * (b + s * c));
+    // p'(s) = a + 2 b s + 3 c s^2.
+    let mut roots = Vec::with_capacity(2);
+    if c.abs() <= 1e-14 * (a.abs() + b.abs()) {
+        if b != 0.0 {
+            roots.push(-a / (2.0 * b));
+        }
+    } else {
+        let disc = b * b - 3.0 * a * c;
+        if disc >= 0.0 {
+            let q = -(b + b.signum() * disc.sqrt());
+            roots.push(q / (3.0 * c));
+            if q != 0.0 {
+                roots.push(a / q);
+            }
+        }
+    }
+    let top = y0.max(y1);
+    roots
+        .into_iter()
+        .filter(|s| *s > 0.0 && *s < 1.0 && p(*s) > top)
+        .map(|s| (x0 + s * h, p(s)))
+        .max_by(|u, v| u.1.total_cmp(&v.1))
+}
+
+/// Find the first Ma in [mach_min, mach_max] where max Re of `spectrum(Ma)`
+/// exceeds the threshold, the slopes of the branches estimated from
+/// neighbouring samples (see the module docs).
+pub fn first_crossing(mut spectrum: impl FnMut(f64) -> Result<Vec<c64>>, s: &SearchSettings) -> Result<SearchReport> {
+    first_crossing_with_slopes(|m| Ok(spectrum(m)?.into_iter().map(|z| (z, None)).collect()), s)
+}
+
+/// Find the first Ma in [mach_min, mach_max] where max Re of the
+/// eigenvalues `spectrum(Ma)` exceeds the threshold; `spectrum` gives each
+/// eigenvalue with its dlambda/dMa when it can (see the module docs).
+pub fn first_crossing_with_slopes(
+    spectrum: impl FnMut(f64) -> Result<Vec<Eigen>>,
+    s: &SearchSettings,
+) -> Result<SearchReport> {
+    let mut ev = Evaluator { f: spectrum, evaluations: 0, threshold: s.threshold, samples: Vec::new() };
     let first = ev.sample(s.mach_min)?;
-    if ev.unstable(&first) {
+    if ev.unstable(first) {
         return Ok(SearchReport { outcome: Outcome::BelowRange, evaluations: ev.evaluations });
     }
     let h_min = s.mach_step / 64.0;
-    let mut h = s.mach_step;
-    let mut hist: Vec<Sample> = vec![first];
-    let bracket = loop {
-        let cur = &hist[hist.len() - 1];
-        if cur.mach >= s.mach_max {
+    let resolution = s.mach_step / 200.0;
+    let mut cap = s.mach_step;
+    // The scan's last three samples, oldest first.
+    let mut hist: Vec<usize> = vec![first];
+    let bracket = 'scan: loop {
+        let cur = hist[hist.len() - 1];
+        let mc = ev.mach(cur);
+        if mc >= s.mach_max {
             return Ok(SearchReport { outcome: Outcome::NoneInRange, evaluations: ev.evaluations });
         }
-        let mut step = h;
-        let slope = if hist.len() >= 2 {
-            let p = &hist[hist.len() - 2];
-            Some((cur.g - p.g) / (cur.mach - p.mach))
-        } else {
-            None
-        };
-        if let Some(sl) = slope {
-            if sl > 0.0 {
-                step = step.min(1.2 * (s.threshold - cur.g) / sl).max(h_min);
-            }
+        let step = predicted_step(&ev, &hist, s).min(cap).max(h_min);
+        let next = ev.sample((mc + step).min(s.mach_max))?;
+        if ev.unstable(next) {
+            break (mc, ev.mach(next));
         }
-        let next_m = (cur.mach + step).min(s.mach_max);
-        let next = ev.sample(next_m)?;
-        let cur = &hist[hist.len() - 1];
-        if ev.unstable(&next) {
-            break (cur.mach, next.mach);
-        }
-        // Step control from the prediction error of g.
-        if let Some(sl) = slope {
-            let predicted = cur.g + sl * (next.mach - cur.mach);
-            let margin = (s.threshold - next.g).abs().max(f64::MIN_POSITIVE);
-            let err = (next.g - predicted).abs();
+        let mn = ev.mach(next);
+        // Step cap from the first-order prediction error of g.
+        if hist.len() >= 2 || ev.exact(cur) {
+            let sc = &ev.samples[cur];
+            let predicted = (0..sc.values.len())
+                .map(|k| sc.values[k].re + ev.slope(cur, k) * (mn - mc))
+                .fold(f64::NEG_INFINITY, f64::max);
+            let g = ev.samples[next].g;
+            let margin = (s.threshold - g).abs().max(f64::MIN_POSITIVE);
+            let err = (g - predicted).abs();
             if err > 0.25 * margin {
-                h = (h / 2.0).max(h_min);
+                cap = (cap / 2.0).max(h_min);
             } else if err < 0.05 * margin {
-                h = (2.0 * h).min(s.mach_step);
+                cap = (2.0 * cap).min(s.mach_step);
             }
-        } else {
-            h = (2.0 * h).min(s.mach_step);
         }
-        if hist.len() >= 2 {
-            let prev = &hist[hist.len() - 2];
-            // Branch guard over [cur, next].
-            let mut peak: Option<(f64, f64)> = None;
-            for &z in &next.upper {
-                let (Some(zc), Some(zp)) = (nearest(z, &cur.upper), nearest(z, &prev.upper)) else { continue };
-                let (t, v) = parabola_peak([prev.mach, cur.mach, next.mach], [zp.re, zc.re, z.re]);
-                if v > s.threshold && t < next.mach && peak.is_none_or(|p| v > p.1) {
-                    peak = Some((t, v));
-                }
+        // Hermite model of the interval just stepped over and, without exact
+        // slopes, of the one before it (its right end now has a central slope).
+        let mut intervals = vec![(cur, next)];
+        if hist.len() >= 2 && !ev.exact(cur) {
+            intervals.push((hist[hist.len() - 2], cur));
+        }
+        for (a, b) in intervals {
+            if let Some(br) = guard(&mut ev, a, b, resolution, s)? {
+                break 'scan br;
             }
-            if let Some((t, _)) = peak {
-                let probe = ev.sample(t)?;
-                if ev.unstable(&probe) {
-                    let lo = ev.last_stable_below(t, s.mach_min);
-                    break (lo, t);
-                }
-            }
+        }
+        if hist.len() >= 2 && !ev.exact(cur) {
             // Local-maximum guard around cur.
-            if cur.g > prev.g + s.threshold && cur.g > next.g + s.threshold {
-                if let Some(b) = hump(&mut ev, prev.mach, next.mach, s.mach_step / 200.0)? {
+            let prev = hist[hist.len() - 2];
+            let (gp, gc, gn) = (ev.samples[prev].g, ev.samples[cur].g, ev.samples[next].g);
+            if gc > gp + s.threshold && gc > gn + s.threshold {
+                let mp = ev.mach(prev);
+                if let Some(b) = hump(&mut ev, mp, mn, resolution)? {
                     break b;
                 }
             }
@@ -215,7 +310,87 @@ pub fn first_crossing(spectrum: impl FnMut(f64) -> Result<Vec<c64>>, s: &SearchS
     Ok(SearchReport { outcome: Outcome::Crossing { lo, hi }, evaluations: ev.evaluations })
 }
 
-fn hump<F: FnMut(f64) -> Result<Vec<c64>>>(
+/// The scan step predicted from the newest sample: 1.1 times the smallest
+/// positive root of r + s Delta + c Delta^2 / 2 = threshold over the branches.
+fn predicted_step<F: FnMut(f64) -> Result<Vec<Eigen>>>(ev: &Evaluator<F>, hist: &[usize], s: &SearchSettings) -> f64 {
+    let cur = hist[hist.len() - 1];
+    let prev = (hist.len() >= 2).then(|| hist[hist.len() - 2]);
+    let sc = &ev.samples[cur];
+    let mut best = f64::INFINITY;
+    for k in 0..sc.values.len() {
+        let r = sc.values[k].re - s.threshold;
+        let d = ev.slope(cur, k);
+        let c = match prev {
+            Some(p) => ev.partner(cur, k, p).map_or(0.0, |j| (d - ev.slope(p, j)) / (sc.mach - ev.mach(p))),
+            None => 0.0,
+        };
+        // Smallest Delta > 0 with r + d Delta + c Delta^2 / 2 = 0 (r < 0).
+        let t = if c.abs() < 1e-12 * (d.abs() + 1e-300) {
+            if d > 0.0 {
+                -r / d
+            } else {
+                f64::INFINITY
+            }
+        } else {
+            let (qa, qb, qc) = (0.5 * c, d, r);
+            let disc = qb * qb - 4.0 * qa * qc;
+            if disc < 0.0 {
+                f64::INFINITY
+            } else {
+                let sq = disc.sqrt();
+                [(-qb + sq) / (2.0 * qa), (-qb - sq) / (2.0 * qa)]
+                    .into_iter()
+                    .filter(|t| *t > 0.0)
+                    .fold(f64::INFINITY, f64::min)
+            }
+        };
+        best = best.min(t);
+    }
+    1.1 * best
+}
+
+/// Check the interval between samples `a` and `b` (neighbours, a below b)
+/// for a predicted hump of any branch (Hermite model), sampling predicted
+/// peaks and splitting the interval; the bracket of a crossing found.
+fn guard<F: FnMut(f64) -> Result<Vec<Eigen>>>(
+    ev: &mut Evaluator<F>,
+    a: usize,
+    b: usize,
+    resolution: f64,
+    s: &SearchSettings,
+) -> Result<Option<(f64, f64)>> {
+    let mut work = vec![(a, b)];
+    let mut probes = 0;
+    while let Some((a, b)) = work.pop() {
+        let (xa, xb) = (ev.mach(a), ev.mach(b));
+        if xb - xa < resolution || probes >= 32 {
+            continue;
+        }
+        let mut peak: Option<(f64, f64)> = None;
+        for k in 0..ev.samples[b].values.len() {
+            let Some(j) = ev.partner(b, k, a) else { continue };
+            let (ya, yb) = (ev.samples[a].values[j].re, ev.samples[b].values[k].re);
+            let (da, db) = (ev.slope(a, j), ev.slope(b, k));
+            if let Some((t, v)) = hermite_peak(xa, xb, ya, yb, da, db) {
+                let bulge = v - ya.max(yb);
+                if v > s.threshold - 0.25 * bulge && peak.is_none_or(|p| v > p.1) {
+                    peak = Some((t, v));
+                }
+            }
+        }
+        let Some((t, _)) = peak else { continue };
+        probes += 1;
+        let p = ev.sample(t)?;
+        if ev.unstable(p) {
+            return Ok(Some((ev.last_stable_below(t, s.mach_min), t)));
+        }
+        work.push((p, b));
+        work.push((a, p));
+    }
+    Ok(None)
+}
+
+fn hump<F: FnMut(f64) -> Result<Vec<Eigen>>>(
     ev: &mut Evaluator<F>,
     lo: f64,
     hi: f64,
@@ -226,15 +401,15 @@ fn hump<F: FnMut(f64) -> Result<Vec<c64>>>(
     let (mut x1, mut x2) = (b - r * (b - a), a + r * (b - a));
     let (mut s1, mut s2) = (ev.sample(x1)?, ev.sample(x2)?);
     loop {
-        for s in [&s1, &s2] {
-            if ev.unstable(s) {
-                return Ok(Some((ev.last_stable_below(s.mach, lo), s.mach)));
+        for i in [s1, s2] {
+            if ev.unstable(i) {
+                return Ok(Some((ev.last_stable_below(ev.mach(i), lo), ev.mach(i))));
             }
         }
         if b - a < resolution {
             return Ok(None);
         }
-        if s1.g > s2.g {
+        if ev.samples[s1].g > ev.samples[s2].g {
             b = x2;
             x2 = x1;
             s2 = s1;
@@ -250,41 +425,46 @@ fn hump<F: FnMut(f64) -> Result<Vec<c64>>>(
     }
 }
 
-/// ITP refinement of a [stable, unstable] bracket to the tolerance.
-fn refine<F: FnMut(f64) -> Result<Vec<c64>>>(
+/// Safeguarded Newton refinement of a [stable, unstable] bracket to the
+/// tolerance (see the module docs).
+fn refine<F: FnMut(f64) -> Result<Vec<Eigen>>>(
     ev: &mut Evaluator<F>,
-    (mut a, mut b): (f64, f64),
+    (a, b): (f64, f64),
     s: &SearchSettings,
 ) -> Result<(f64, f64)> {
-    let eps = s.tolerance / 2.0;
-    if b - a <= 2.0 * eps {
-        return Ok((a, b));
-    }
-    let mut ya = ev.g_at(a)? - s.threshold;
-    let mut yb = ev.g_at(b)? - s.threshold;
-    let n_half = ((b - a) / (2.0 * eps)).log2().ceil().max(0.0) as i32;
-    let n_max = n_half + 1;
-    let k1 = 0.2 / (b - a);
-    let mut j = 0;
-    while b - a > 2.0 * eps {
-        let x_half = 0.5 * (a + b);
-        let r = eps * 2f64.powi(n_max - j) - 0.5 * (b - a);
-        let delta = k1 * (b - a) * (b - a);
-        let x_f = if yb > ya { (yb * a - ya * b) / (yb - ya) } else { x_half };
-        let sigma = (x_half - x_f).signum();
-        let x_t = if delta <= (x_half - x_f).abs() { x_f + sigma * delta } else { x_half };
-        let x = if (x_t - x_half).abs() <= r { x_t } else { x_half - sigma * r };
-        let y = ev.sample(x)?.g - s.threshold;
-        if y > 0.0 {
-            b = x;
-            yb = y;
-        } else {
-            a = x;
-            ya = y;
+    let (mut ia, mut ib) = (ev.sample(a)?, ev.sample(b)?);
+    let mut widths: Vec<f64> = Vec::new();
+    while ev.mach(ib) - ev.mach(ia) > s.tolerance {
+        let (a, b) = (ev.mach(ia), ev.mach(ib));
+        widths.push(b - a);
+        // The branch unstable at b (the largest real part) and its partner at a.
+        let sb = &ev.samples[ib];
+        let kb = (0..sb.values.len()).max_by(|&x, &y| sb.values[x].re.total_cmp(&sb.values[y].re));
+        let newton = kb.and_then(|kb| {
+            let ka = ev.partner(ib, kb, ia)?;
+            let (ra, rb) = (ev.samples[ia].values[ka].re - s.threshold, ev.samples[ib].values[kb].re - s.threshold);
+            let (x0, r0, d0) = if rb.abs() <= ra.abs() { (b, rb, ev.slope(ib, kb)) } else { (a, ra, ev.slope(ia, ka)) };
+            let step = -r0 / d0;
+            let x = x0 + step + 0.4 * s.tolerance * step.signum();
+            (step.is_finite() && x > a && x < b).then_some(x)
+        });
+        // Bisection when Newton leaves the bracket or the last two steps did not halve it.
+        let stalled = widths.len() >= 3 && widths[widths.len() - 1] > 0.5 * widths[widths.len() - 3];
+        let x = match newton {
+            Some(x) if !stalled => x,
+            _ => 0.5 * (a + b),
+        };
+        if stalled {
+            widths.clear();
         }
-        j += 1;
+        let i = ev.sample(x)?;
+        if ev.unstable(i) {
+            ib = i;
+        } else {
+            ia = i;
+        }
     }
-    Ok((a, b))
+    Ok((ev.mach(ia), ev.mach(ib)))
 }
 
 #[cfg(test)]

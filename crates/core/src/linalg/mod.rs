@@ -6,3 +6,4 @@
 pub mod eigen;
 pub mod expm;
 pub mod hqr;
+pub mod sensitivity;

@@ -13,6 +13,7 @@
 
 use crate::error::Result;
 use crate::linalg::eigen::real_eigen;
+use crate::linalg::sensitivity::{eigenvalue_slope, right_null_vector, Quadratic};
 use crate::system::aeroelastic::AeroelasticSystem;
 use faer::{c64, Mat};
 
@@ -73,6 +74,18 @@ pub(crate) fn partition(n: usize, coupled: impl Fn(usize, usize) -> bool) -> Vec
     members
 }
 
+/// (dzeta/dMa, dmu/dMa) of first-order piston theory
+/// ([`crate::model::piston::Piston`]): with beta^2 = Ma^2 - 1,
+/// dzeta/dMa = rho c^2 Ma (Ma^2 - 2) / beta^3 and
+/// dmu/dMa = rho c (Ma^2 + 2) / beta^5 (zero without aerodynamic damping).
+pub fn piston_rates(flow: &crate::model::Flow, mach: f64) -> (f64, f64) {
+    let beta2 = mach * mach - 1.0;
+    let (rho, c) = (flow.air_density, flow.speed_of_sound);
+    let dzeta = rho * c * c * mach * (mach * mach - 2.0) / beta2.powf(1.5);
+    let dmu = if flow.aerodynamic_damping { rho * c * (mach * mach + 2.0) / beta2.powf(2.5) } else { 0.0 };
+    (dzeta, dmu)
+}
+
 impl Blocks {
     /// Find the blocks of `sys` from its coupling pattern (union-find).
     pub fn find(sys: &AeroelasticSystem) -> Self {
@@ -101,33 +114,68 @@ impl Blocks {
         Ok(out)
     }
 
-    /// The least stable eigenvalue (Im >= 0, largest real part, 1/s) at
-    /// `mach` and its mode in modal coordinates (length `sys.dof()`, zero
-    /// outside its block): eigenvalues of every block, then eigenvectors of
-    /// the one block that holds it. `None` when no eigenvalue has Im >= 0.
-    pub fn critical_mode(&self, sys: &AeroelasticSystem, mach: f64) -> Result<Option<(c64, Vec<c64>)>> {
-        let mut best: Option<(usize, f64)> = None;
-        for b in 0..self.members.len() {
-            let (v, _) = real_eigen(self.state_matrix(sys, b, mach).as_ref(), false)?;
-            let g = v.iter().filter(|z| z.im >= 0.0).map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
-            if g > f64::NEG_INFINITY && best.is_none_or(|(_, gb)| g > gb) {
-                best = Some((b, g));
+    /// The eigenvalues lambda (1/s) with Im >= 0 at `mach`, block by block,
+    /// each with its derivative dlambda/dMa (1/s per unit Mach number) by
+    /// first-order perturbation of the block's quadratic eigenproblem
+    /// (lambda^2 I + lambda mu Gd + Gk + zeta Ga) q = 0 in the modal
+    /// coordinates ([`crate::linalg::sensitivity`]), with dzeta/dMa and
+    /// dmu/dMa of first-order piston theory ([`piston_rates`]). `None` for
+    /// an eigenvalue whose derivative is not finite (a defective one, at a
+    /// coalescence).
+    pub fn eigenvalues_with_slopes(&self, sys: &AeroelasticSystem, mach: f64) -> Result<Vec<(c64, Option<c64>)>> {
+        let p = sys.piston(mach);
+        let (dzeta, dmu) = piston_rates(&sys.model.flow, mach);
+        let (gk, ga, gd) = sys.reduced();
+        let mut out = Vec::with_capacity(sys.dof());
+        for idx in &self.members {
+            let (v, _) = real_eigen(sys.scaled_state(idx, p.zeta, p.mu).as_ref(), false)?;
+            let n = idx.len();
+            let at =
+                |m: &Mat<f64>, f: f64| -> Vec<f64> { (0..n * n).map(|e| f * m[(idx[e / n], idx[e % n])]).collect() };
+            let (c, dc, dk) = (at(gd, p.mu), at(gd, dmu), at(ga, dzeta));
+            let k: Vec<f64> =
+                (0..n * n).map(|e| gk[(idx[e / n], idx[e % n])] + p.zeta * ga[(idx[e / n], idx[e % n])]).collect();
+            let q = Quadratic { n, c: &c, k: &k, dc: &dc, dk: &dk };
+            for z in v.into_iter().filter(|z| z.im >= 0.0) {
+                let lam = z * sys.time_scale();
+                out.push((lam, eigenvalue_slope(&q, lam)));
             }
         }
-        let Some((b, _)) = best else { return Ok(None) };
-        let (values, vectors) = real_eigen(self.state_matrix(sys, b, mach).as_ref(), true)?;
-        let Some(vectors) = vectors else { return Ok(None) };
-        let Some(i) =
-            (0..values.len()).filter(|&i| values[i].im >= 0.0).max_by(|&x, &y| values[x].re.total_cmp(&values[y].re))
-        else {
-            return Ok(None);
-        };
-        let idx = &self.members[b];
-        let mut y = vec![c64::new(0.0, 0.0); 2 * sys.dof()];
-        for (k, &m) in idx.iter().enumerate() {
-            y[m] = vectors[(k, i)];
-            y[sys.dof() + m] = vectors[(idx.len() + k, i)];
+        Ok(out)
+    }
+
+    /// The least stable eigenvalue (Im >= 0, largest real part, 1/s) at
+    /// `mach` and its mode in modal coordinates (length `sys.dof()`, zero
+    /// outside its block, unit length): eigenvalues of every block, then the
+    /// mode q of the one block that holds it as the null vector of that
+    /// block's quadratic pencil lambda^2 I + lambda mu Gd + Gk + zeta Ga
+    /// ([`crate::linalg::sensitivity::right_null_vector`]; the modal part
+    /// of the state eigenvector, up to a factor). `None` when no eigenvalue
+    /// has Im >= 0.
+    pub fn critical_mode(&self, sys: &AeroelasticSystem, mach: f64) -> Result<Option<(c64, Vec<c64>)>> {
+        let p = sys.piston(mach);
+        let mut best: Option<(usize, c64)> = None;
+        for (b, idx) in self.members.iter().enumerate() {
+            let (v, _) = real_eigen(sys.scaled_state(idx, p.zeta, p.mu).as_ref(), false)?;
+            for z in v.into_iter().filter(|z| z.im >= 0.0) {
+                if best.is_none_or(|(_, w)| z.re > w.re) {
+                    best = Some((b, z));
+                }
+            }
         }
-        Ok(Some((values[i] * sys.time_scale(), sys.modal_of_state(&y))))
+        let Some((b, z)) = best else { return Ok(None) };
+        let lam = z * sys.time_scale();
+        let idx = &self.members[b];
+        let n = idx.len();
+        let (gk, ga, gd) = sys.reduced();
+        let c: Vec<f64> = (0..n * n).map(|e| p.mu * gd[(idx[e / n], idx[e % n])]).collect();
+        let k: Vec<f64> =
+            (0..n * n).map(|e| gk[(idx[e / n], idx[e % n])] + p.zeta * ga[(idx[e / n], idx[e % n])]).collect();
+        let Some(x) = right_null_vector(n, &c, &k, lam) else { return Ok(None) };
+        let mut q = vec![c64::new(0.0, 0.0); sys.dof()];
+        for (i, &m) in idx.iter().enumerate() {
+            q[m] = x[i];
+        }
+        Ok(Some((lam, q)))
     }
 }
