@@ -547,4 +547,87 @@ mod tests {
         let Outcome::Crossing { lo, hi } = r.outcome else { panic!("{r:?}") };
         assert!(lo <= 3.7 + 1e-6 && hi >= 3.7 && hi - lo <= 1e-6, "{lo} {hi}");
     }
+
+    #[test]
+    fn the_hermite_model_is_exact_on_cubics() {
+        // y = 1 - (x - 0.4)^2 on [0, 1]: peak (0.4, 1).
+        let (t, v) = hermite_peak(0.0, 1.0, 0.84, 0.64, 0.8, -1.2).unwrap();
+        assert!((t - 0.4).abs() < 1e-14 && (v - 1.0).abs() < 1e-14, "{t} {v}");
+        // y = x^3 - x on [-1, 1]: interior maximum at -1/sqrt 3.
+        let (t, v) = hermite_peak(-1.0, 1.0, 0.0, 0.0, 2.0, 2.0).unwrap();
+        let x = -1.0 / 3f64.sqrt();
+        assert!((t - x).abs() < 1e-12 && (v - (x * x * x - x)).abs() < 1e-12, "{t} {v}");
+        // Monotone: no interior peak.
+        assert!(hermite_peak(0.0, 1.0, 0.0, 1.0, 1.0, 1.0).is_none());
+    }
+
+    /// A hump of width `width` at `centre` (unstable where
+    /// exp(-((m - centre)/width)^2) > 1/2), then the main crossing at 6;
+    /// with the exact slopes of every branch when `slopes`.
+    fn narrow_hump(centre: f64, width: f64, step: f64, slopes: bool) -> usize {
+        let f = move |m: f64| {
+            let u = (m - centre) / width;
+            let e = (-u * u).exp();
+            let v = vec![
+                (c64::new(-0.5 + e, 30.0), Some(c64::new(-2.0 * u / width * e, 0.0))),
+                (c64::new(0.5 * (m - 6.0), 12.0), Some(c64::new(0.5, 0.0))),
+                (c64::new(-2.0, 5.0), Some(c64::new(0.0, 0.0))),
+            ];
+            Ok(if slopes { v } else { v.into_iter().map(|z| (z.0, None)).collect() })
+        };
+        let r = first_crossing_with_slopes(f, &SearchSettings { mach_step: step, ..settings() }).unwrap();
+        let Outcome::Crossing { lo, hi } = r.outcome else { panic!("{r:?}") };
+        let edge = centre - width * (2f64.ln()).sqrt();
+        assert!((lo - edge).abs() < 2e-6 && hi - lo <= 1e-6, "centre {centre} width {width}: {lo} vs {edge}");
+        r.evaluations
+    }
+
+    #[test]
+    fn a_hump_narrower_than_the_step_is_found_with_exact_or_neighbour_slopes() {
+        // Unstable over 0.17 in Ma (two thirds of the step), at many phases
+        // against the samples: the slopes at the samples around it predict it.
+        for slopes in [true, false] {
+            for k in 0..25 {
+                narrow_hump(2.9 + 0.013 * k as f64, 0.1, 0.25, slopes);
+            }
+            for centre in [2.93, 3.0, 3.07, 3.111, 3.2] {
+                narrow_hump(centre, 0.25, 0.25, slopes);
+            }
+        }
+    }
+
+    #[test]
+    fn newton_closes_a_smooth_bracket_in_a_few_evaluations() {
+        // Linear crossing branch with its slope: the scan lands just past the
+        // predicted crossing and Newton needs two points to straddle it.
+        let mc = 4.321;
+        let f = move |m: f64| {
+            Ok(vec![
+                (c64::new(-3.0, 10.0), Some(c64::new(0.0, 0.0))),
+                (c64::new(0.8 * (m - mc), 15.0), Some(c64::new(0.8, 0.0))),
+            ])
+        };
+        let r = first_crossing_with_slopes(f, &settings()).unwrap();
+        let Outcome::Crossing { lo, hi } = r.outcome else { panic!("{r:?}") };
+        let exact = mc + 1e-9 / 0.8;
+        assert!(hi - lo <= 1e-6 && lo <= exact && hi >= exact, "{lo} {hi}");
+        // 12 scan steps of 0.25 to 4.25, one predicted step past 4.321, <= 3 refinement points.
+        assert!(r.evaluations <= 17, "{}", r.evaluations);
+    }
+
+    #[test]
+    fn the_step_follows_the_predicted_crossing_of_a_curving_branch() {
+        // Re = 0.05 (m - 1.5)^2 - 1: crossing at 1.5 + sqrt(20) = 5.972; the
+        // quadratic prediction from each sample's slope and its change lands
+        // just past it, so the bracket handed to Newton is short.
+        let mc = 1.5 + 20f64.sqrt();
+        let f = move |m: f64| {
+            let u = m - 1.5;
+            Ok(vec![(c64::new(0.05 * u * u - 1.0, 7.0), Some(c64::new(0.1 * u, 0.0)))])
+        };
+        let r = first_crossing_with_slopes(f, &settings()).unwrap();
+        let Outcome::Crossing { lo, hi } = r.outcome else { panic!("{r:?}") };
+        assert!(lo <= mc && hi >= mc - 1e-6 && hi - lo <= 1e-6, "{lo} {hi} {mc}");
+        assert!(r.evaluations <= 24, "{}", r.evaluations);
+    }
 }
