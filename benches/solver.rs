@@ -1,7 +1,10 @@
 //! Criterion benchmarks of the hot paths: assembly, one dense eigenvalue
-//! solve of the state matrix, one critical-Mach search, a Fig. 4 study.
+//! solve of the state matrix, one critical-Mach search (both sources of
+//! eigenvalue slopes), a tracked Mach sweep against its eigen-solves alone,
+//! a Fig. 4 study.
 //! Each benchmark's name says what it measures. Run: `cargo bench --bench solver`.
 
+use aeroplate::analysis::flutter::Sensitivities;
 use aeroplate::linalg::eigen::{faer_eigen, real_eigen};
 use aeroplate::system::blocks::Blocks;
 use aeroplate::Config;
@@ -61,6 +64,40 @@ fn search(c: &mut Criterion) {
         });
     }
     g.finish();
+    // The 8 x 4 plate, both patterns, with the branches' slopes from
+    // neighbouring samples (the default) or by first-order perturbation.
+    let mut g = c.benchmark_group("critical Mach search/paper plate 8x4, slopes from");
+    g.sample_size(20);
+    for pattern in ["X", "O"] {
+        let sys = paper(8, 4).with_value("gpl.pattern", pattern).unwrap().validate().unwrap().system().unwrap();
+        for (name, how) in [("neighbours", Sensitivities::Neighbours), ("perturbation", Sensitivities::Perturbation)] {
+            g.bench_function(BenchmarkId::new(name, pattern), |b| {
+                b.iter(|| black_box(sys.critical_mach_using(how).unwrap()))
+            });
+        }
+    }
+    g.finish();
+}
+
+fn sweep(c: &mut Criterion) {
+    // `aeroplate sweep --mach 1.5:6:0.01` on the built-in case (48 x 16 sine
+    // modes, 40 retained): the tracked sweep against the 451 eigen-solves
+    // with eigenvectors it needs, on an assembled system.
+    let sys = Config::default().validate().unwrap().system().unwrap();
+    let machs: Vec<f64> = (0..=450).map(|i| 1.5 + 0.01 * i as f64).collect();
+    let mut g = c.benchmark_group("sweep/built-in case, 451 Mach numbers 1.5:6:0.01");
+    g.sample_size(10);
+    g.bench_function("eigen-solves with eigenvectors alone", |b| {
+        b.iter(|| {
+            for &m in &machs {
+                black_box(sys.spectrum(m, true).unwrap());
+            }
+        })
+    });
+    g.bench_function("tracked branches (track_branches)", |b| {
+        b.iter(|| black_box(sys.track_branches(&machs).unwrap()))
+    });
+    g.finish();
 }
 
 fn fig4_study(c: &mut Criterion) {
@@ -80,5 +117,5 @@ fn fig4_study(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, assembly, eigen_solve, search, fig4_study);
+criterion_group!(benches, assembly, eigen_solve, search, sweep, fig4_study);
 criterion_main!(benches);

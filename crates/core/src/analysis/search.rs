@@ -42,25 +42,37 @@
 //!    it. Every sample keeps the bracket [stable, unstable].
 //!
 //! # Guarantees and their limits
-//! The bracket returned always holds a change from stable to unstable
-//! (g <= threshold at `lo`, g > threshold at `hi`, hi - lo <= `tolerance`),
-//! and no sample below `lo` was unstable. An unstable excursion (a hump)
-//! of one branch between two samples h apart is found whenever the branch's
-//! Re lambda on that interval is a cubic polynomial (the Hermite model is then
-//! exact), and more generally whenever the model's error, at most
-//! h^4 max|d^4 Re lambda / dMa^4| / 384, is below a quarter of the predicted
-//! bulge of the cubic above its higher end or the amount the peak exceeds the
-//! threshold. In terms of the sensitivities seen: a branch with values
-//! r_0, r_1 < threshold and slopes s_0 > 0 > s_1 at the ends of an interval
-//! has a predicted hump; one with s_0 <= 0 and s_1 >= 0 (falling at the left
-//! end, rising at the right) has none and an excursion between them must rise
-//! by threshold - r_0 and fall by threshold - r_1 inside the interval without
-//! showing in either slope: with d^4 Re lambda / dMa^4 bounded by D, it then
-//! needs (threshold - max(r_0, r_1)) <= h^4 D / 384, i.e. it can be missed only
-//! when it is narrower than about h = (384 (threshold - max r) / D)^(1/4),
-//! the step being at most `mach_step`. Smaller `mach_step` shrinks that window.
-//! The first crossing found is the first one the samples and models see; two
-//! crossings closer than the tolerance are not told apart.
+//! - The bracket returned always holds a change from stable to unstable
+//!   (g <= threshold at `lo`, g > threshold at `hi`, hi - lo <= `tolerance`),
+//!   and no sample below `lo` was unstable.
+//! - No two scan samples are more than `mach_step` apart, and every interval
+//!   between neighbouring samples has had each branch's Hermite cubic
+//!   checked. A hump of one branch is therefore found whenever its Re lambda
+//!   on the interval it lies in is a cubic polynomial (the model is then
+//!   exact), and more generally whenever the model's error, at most
+//!   h^4 max|d^4 Re lambda / dMa^4| / 384 on an interval of length h, is
+//!   below the margin the probe rule leaves (the excess of the predicted peak
+//!   over the threshold, plus a quarter of the predicted bulge).
+//! - In terms of the sensitivities seen: on an interval of length h where a
+//!   branch has values r_0, r_1 below the threshold and slopes s_0, s_1, the
+//!   Hermite cubic's value at the midpoint is (r_0 + r_1) / 2 + h (s_0 - s_1) / 8,
+//!   so a hump is always probed when (r_0 + r_1) / 2 + h (s_0 - s_1) / 8
+//!   exceeds the threshold (and, at its interior maximum, whenever it comes
+//!   within a quarter of its bulge of it). It can be missed only if it rises
+//!   and falls between two samples by more than the cubic built from the
+//!   sensitivities seen there predicts: with |d^4 Re lambda / dMa^4| <= D on
+//!   the interval, only when the threshold exceeds that cubic's maximum by at
+//!   most h^4 D / 384 (h <= `mach_step`); for a Gaussian hump of height H
+//!   and width w, D ~ 12 H / w^4, so it is found whenever
+//!   w > h (H / (32 (threshold - cubic max)))^(1/4). On the
+//!   manufactured Gaussian humps of the tests, a hump unstable over two
+//!   thirds of `mach_step` is found at every phase against the samples, with
+//!   exact or with neighbour slopes. Smaller `mach_step` shrinks the window.
+//! - Neighbour slopes (no perturbation) make the right end of the newest
+//!   interval one-sided until the next sample: that interval's model is
+//!   the parabola through the last three samples, and it is modelled again
+//!   with central slopes one sample later.
+//! - Two crossings closer than the tolerance are not told apart.
 
 use crate::error::Result;
 use faer::c64;
