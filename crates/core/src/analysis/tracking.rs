@@ -131,7 +131,8 @@ impl AeroelasticSystem {
             (0..n).map(|k| (0..n).map(|i| c64::new(if i == k { 1.0 } else { 0.0 }, 0.0)).collect()).collect();
         for (step, &mach) in machs.iter().enumerate() {
             let (values, modal) = upper_half(self, mach)?;
-            let cost: Vec<Vec<f64>> = (0..n)
+            // The eigenvalue term of every pair (cheap) bounds its cost from below.
+            let near: Vec<Vec<f64>> = (0..n)
                 .map(|i| {
                     let b = &branches[i].values;
                     let pred = match step {
@@ -140,10 +141,14 @@ impl AeroelasticSystem {
                         _ => b[step - 1] * 2.0 - b[step - 2],
                     };
                     let scale = pred.norm() + omega_1;
-                    (0..n).map(|j| (1.0 - mac(&shapes[i], &modal[j])) + (pred - values[j]).norm() / scale).collect()
+                    (0..n).map(|j| (pred - values[j]).norm() / scale).collect()
                 })
                 .collect();
-            let assign = hungarian(&cost);
+            let cost_of = |i: usize, j: usize| (1.0 - mac(&shapes[i], &modal[j])) + near[i][j];
+            let assign = match row_minima(&near, cost_of) {
+                Some(a) => a,
+                None => hungarian(&(0..n).map(|i| (0..n).map(|j| cost_of(i, j)).collect()).collect::<Vec<_>>()),
+            };
             for (i, &j) in assign.iter().enumerate() {
                 branches[i].values.push(values[j]);
                 shapes[i] = modal[j].clone();
@@ -151,6 +156,43 @@ impl AeroelasticSystem {
         }
         Ok(BranchSweep { mach: machs.to_vec(), branches })
     }
+}
+
+/// The assignment of each row to its column of least cost, when those
+/// columns are all different and each row's least cost is strictly below
+/// its others: then it is the optimal assignment ([`hungarian`] would return
+/// it), found without the O(n^3) algorithm. `cost(i, j)` is evaluated only
+/// for candidate pairs: those whose lower bound `bound[i][j]` (here the
+/// eigenvalue term, since 1 - MAC >= 0) is below the row's best cost so far.
+/// `None` when two rows want the same column or a row has a tie.
+fn row_minima(bound: &[Vec<f64>], cost: impl Fn(usize, usize) -> f64) -> Option<Vec<usize>> {
+    let n = bound.len();
+    let mut taken = vec![false; n];
+    let mut out = Vec::with_capacity(n);
+    for row in bound {
+        let i = out.len();
+        let mut order: Vec<usize> = (0..n).collect();
+        order.sort_by(|&a, &b| row[a].total_cmp(&row[b]));
+        let (mut best, mut best_j, mut second) = (f64::INFINITY, usize::MAX, f64::INFINITY);
+        for &j in &order {
+            if row[j] >= second {
+                break;
+            }
+            let c = cost(i, j);
+            if c < best {
+                second = best;
+                (best, best_j) = (c, j);
+            } else if c < second {
+                second = c;
+            }
+        }
+        if best_j == usize::MAX || best >= second || taken[best_j] {
+            return None;
+        }
+        taken[best_j] = true;
+        out.push(best_j);
+    }
+    Some(out)
 }
 
 /// Optimal assignment for a square cost matrix: `out[row] = column`,
@@ -328,5 +370,18 @@ mod tests {
         assert!((m - flutter.critical_mach.unwrap()).abs() < 0.1, "{m} vs {:?}", flutter.critical_mach);
         let e = sys.track_branches(&[1.5, 0.9]).unwrap_err();
         assert!(e.is_input_error() && e.to_string().contains("0.9"), "{e}");
+    }
+
+    #[test]
+    fn row_minima_agree_with_the_hungarian_algorithm_when_they_apply() {
+        // Costs = bound + extra (extra >= 0): where the row minima form a
+        // permutation they are the optimum; where two rows want one column, None.
+        let bound = vec![vec![0.1, 0.5, 0.9], vec![0.6, 0.0, 0.4], vec![0.3, 0.3, 0.1]];
+        let extra = [[0.0, 0.2, 0.0], [0.1, 0.05, 0.0], [0.0, 0.0, 0.05]];
+        let cost = |i: usize, j: usize| bound[i][j] + extra[i][j];
+        let full: Vec<Vec<f64>> = (0..3).map(|i| (0..3).map(|j| cost(i, j)).collect()).collect();
+        assert_eq!(row_minima(&bound, cost), Some(hungarian(&full)));
+        let clash = vec![vec![0.0, 1.0], vec![0.1, 1.0]];
+        assert_eq!(row_minima(&clash, |i, j| clash[i][j]), None);
     }
 }
