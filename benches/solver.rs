@@ -70,7 +70,11 @@ fn search(c: &mut Criterion) {
     g.sample_size(20);
     for pattern in ["X", "O"] {
         let sys = paper(8, 4).with_value("gpl.pattern", pattern).unwrap().validate().unwrap().system().unwrap();
-        for (name, how) in [("neighbours", Sensitivities::Neighbours), ("perturbation", Sensitivities::Perturbation)] {
+        for (name, how) in [
+            ("neighbours", Sensitivities::Neighbours),
+            ("neighbours + Newton slope (default)", Sensitivities::Refinement),
+            ("perturbation", Sensitivities::Perturbation),
+        ] {
             g.bench_function(BenchmarkId::new(name, pattern), |b| {
                 b.iter(|| black_box(sys.critical_mach_using(how).unwrap()))
             });

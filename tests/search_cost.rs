@@ -14,6 +14,9 @@ fn both_slope_sources_give_the_same_critical_mach() {
         let sys = c.validate().unwrap().system().unwrap();
         let p = sys.critical_mach_using(Sensitivities::Perturbation).unwrap();
         let n = sys.critical_mach_using(Sensitivities::Neighbours).unwrap();
+        let r = sys.critical_mach_using(Sensitivities::Refinement).unwrap();
+        println!("{pattern}: neighbours + Newton slope {:?} in {}", r.critical_mach, r.eigen_solves);
+        assert!((r.critical_mach.unwrap() - mach).abs() < 1e-6 && r.eigen_solves <= n.eigen_solves);
         println!(
             "{pattern}: perturbation {:?} in {}, neighbours {:?} in {}",
             p.critical_mach, p.eigen_solves, n.critical_mach, n.eigen_solves

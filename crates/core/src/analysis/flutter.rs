@@ -10,7 +10,9 @@
 //! any physical damping, so an undamped (neutral) spectrum does not read as
 //! flutter.
 
-use crate::analysis::search::{first_crossing, first_crossing_with_slopes, Outcome, SearchSettings};
+use crate::analysis::search::{
+    first_crossing, first_crossing_newton, first_crossing_with_slopes, Outcome, SearchSettings,
+};
 use crate::error::Result;
 use crate::system::aeroelastic::AeroelasticSystem;
 use crate::system::blocks::Blocks;
@@ -77,14 +79,18 @@ pub enum Sensitivities {
     /// The parabola through the branch's eigenvalues at the sample and its
     /// neighbours (no extra cost per sample).
     Neighbours,
+    /// Neighbour slopes in the scan, the perturbation slope of the crossing
+    /// branch alone in the Newton refinement ([`Blocks::eigenvalue_slope`]).
+    Refinement,
 }
 
 impl AeroelasticSystem {
     /// Search [mach_min, mach_max] for the critical flutter Mach number
-    /// (slopes from [`Sensitivities::Neighbours`]: the cheaper of the two in
-    /// benches/solver.rs and benches/compare/RESULTS.md).
+    /// (slopes from [`Sensitivities::Refinement`]: on the 8 x 4 paper plate
+    /// it needs one evaluation more than [`Sensitivities::Perturbation`] at
+    /// half the cost of each; benches/solver.rs, benches/compare/RESULTS.md).
     pub fn critical_mach(&self) -> Result<FlutterResult> {
-        self.critical_mach_using(Sensitivities::Neighbours)
+        self.critical_mach_using(Sensitivities::Refinement)
     }
 
     /// [`Self::critical_mach`] with the branches' slopes taken from `how`.
@@ -103,6 +109,11 @@ impl AeroelasticSystem {
                 first_crossing_with_slopes(|m| blocks.eigenvalues_with_slopes(self, m), &settings)?
             }
             Sensitivities::Neighbours => first_crossing(|m| blocks.eigenvalues(self, m), &settings)?,
+            Sensitivities::Refinement => first_crossing_newton(
+                |m| blocks.eigenvalues(self, m),
+                |m, z| blocks.eigenvalue_slope(self, m, z),
+                &settings,
+            )?,
         };
         let modes = (self.model.basis.mx, self.model.basis.my);
         let n = report.evaluations;

@@ -128,15 +128,20 @@ struct Sample {
     slopes: Vec<Option<c64>>,
 }
 
-struct Evaluator<F> {
+/// The exact slope dlambda/dMa of the eigenvalue lambda at Ma, on request.
+type SlopeOf<'a> = Box<dyn FnMut(f64, c64) -> Option<c64> + 'a>;
+
+struct Evaluator<'a, F> {
     f: F,
+    /// Exact slopes of single eigenvalues, for the refinement (when given).
+    slope_of: Option<SlopeOf<'a>>,
     evaluations: usize,
     threshold: f64,
     /// Every sample taken, in the order taken.
     samples: Vec<Sample>,
 }
 
-impl<F: FnMut(f64) -> Result<Vec<Eigen>>> Evaluator<F> {
+impl<F: FnMut(f64) -> Result<Vec<Eigen>>> Evaluator<'_, F> {
     /// Index of the sample at `mach` (evaluated now unless it exists).
     fn sample(&mut self, mach: f64) -> Result<usize> {
         if let Some(i) = self.samples.iter().position(|s| s.mach == mach) {
@@ -254,7 +259,24 @@ pub fn first_crossing_with_slopes(
     spectrum: impl FnMut(f64) -> Result<Vec<Eigen>>,
     s: &SearchSettings,
 ) -> Result<SearchReport> {
-    let mut ev = Evaluator { f: spectrum, evaluations: 0, threshold: s.threshold, samples: Vec::new() };
+    search(Evaluator { f: spectrum, slope_of: None, evaluations: 0, threshold: s.threshold, samples: Vec::new() }, s)
+}
+
+/// [`first_crossing`] (slopes from neighbouring samples in the scan) with
+/// the exact slope `slope_of(Ma, lambda)` = dlambda/dMa of the crossing
+/// branch in the Newton refinement: one slope per refinement sample
+/// instead of all of them at every sample.
+pub fn first_crossing_newton<'a>(
+    mut spectrum: impl FnMut(f64) -> Result<Vec<c64>>,
+    slope_of: impl FnMut(f64, c64) -> Option<c64> + 'a,
+    s: &SearchSettings,
+) -> Result<SearchReport> {
+    let f = move |m| Ok(spectrum(m)?.into_iter().map(|z| (z, None)).collect());
+    let slope_of: SlopeOf<'a> = Box::new(slope_of);
+    search(Evaluator { f, slope_of: Some(slope_of), evaluations: 0, threshold: s.threshold, samples: Vec::new() }, s)
+}
+
+fn search<F: FnMut(f64) -> Result<Vec<Eigen>>>(mut ev: Evaluator<'_, F>, s: &SearchSettings) -> Result<SearchReport> {
     let first = ev.sample(s.mach_min)?;
     if ev.unstable(first) {
         return Ok(SearchReport { outcome: Outcome::BelowRange, evaluations: ev.evaluations });
@@ -324,7 +346,11 @@ pub fn first_crossing_with_slopes(
 
 /// The scan step predicted from the newest sample: 1.1 times the smallest
 /// positive root of r + s Delta + c Delta^2 / 2 = threshold over the branches.
-fn predicted_step<F: FnMut(f64) -> Result<Vec<Eigen>>>(ev: &Evaluator<F>, hist: &[usize], s: &SearchSettings) -> f64 {
+fn predicted_step<F: FnMut(f64) -> Result<Vec<Eigen>>>(
+    ev: &Evaluator<'_, F>,
+    hist: &[usize],
+    s: &SearchSettings,
+) -> f64 {
     let cur = hist[hist.len() - 1];
     let prev = (hist.len() >= 2).then(|| hist[hist.len() - 2]);
     let sc = &ev.samples[cur];
@@ -365,7 +391,7 @@ fn predicted_step<F: FnMut(f64) -> Result<Vec<Eigen>>>(ev: &Evaluator<F>, hist: 
 /// for a predicted hump of any branch (Hermite model), sampling predicted
 /// peaks and splitting the interval; the bracket of a crossing found.
 fn guard<F: FnMut(f64) -> Result<Vec<Eigen>>>(
-    ev: &mut Evaluator<F>,
+    ev: &mut Evaluator<'_, F>,
     a: usize,
     b: usize,
     resolution: f64,
@@ -403,7 +429,7 @@ fn guard<F: FnMut(f64) -> Result<Vec<Eigen>>>(
 }
 
 fn hump<F: FnMut(f64) -> Result<Vec<Eigen>>>(
-    ev: &mut Evaluator<F>,
+    ev: &mut Evaluator<'_, F>,
     lo: f64,
     hi: f64,
     resolution: f64,
@@ -440,7 +466,7 @@ fn hump<F: FnMut(f64) -> Result<Vec<Eigen>>>(
 /// Safeguarded Newton refinement of a [stable, unstable] bracket to the
 /// tolerance (see the module docs).
 fn refine<F: FnMut(f64) -> Result<Vec<Eigen>>>(
-    ev: &mut Evaluator<F>,
+    ev: &mut Evaluator<'_, F>,
     (a, b): (f64, f64),
     s: &SearchSettings,
 ) -> Result<(f64, f64)> {
@@ -452,10 +478,18 @@ fn refine<F: FnMut(f64) -> Result<Vec<Eigen>>>(
         // The branch unstable at b (the largest real part) and its partner at a.
         let sb = &ev.samples[ib];
         let kb = (0..sb.values.len()).max_by(|&x, &y| sb.values[x].re.total_cmp(&sb.values[y].re));
-        let newton = kb.and_then(|kb| {
-            let ka = ev.partner(ib, kb, ia)?;
+        let ends = kb.and_then(|kb| Some((kb, ev.partner(ib, kb, ia)?)));
+        let newton = ends.and_then(|(kb, ka)| {
             let (ra, rb) = (ev.samples[ia].values[ka].re - s.threshold, ev.samples[ib].values[kb].re - s.threshold);
-            let (x0, r0, d0) = if rb.abs() <= ra.abs() { (b, rb, ev.slope(ib, kb)) } else { (a, ra, ev.slope(ia, ka)) };
+            let (i0, k0) = if rb.abs() <= ra.abs() { (ib, kb) } else { (ia, ka) };
+            let (x0, r0) = if i0 == ib { (b, rb) } else { (a, ra) };
+            if ev.samples[i0].slopes[k0].is_none() {
+                let (m0, z0) = (ev.mach(i0), ev.samples[i0].values[k0]);
+                if let Some(f) = ev.slope_of.as_mut() {
+                    ev.samples[i0].slopes[k0] = f(m0, z0);
+                }
+            }
+            let d0 = ev.slope(i0, k0);
             let step = -r0 / d0;
             let x = x0 + step + 0.4 * s.tolerance * step.signum();
             (step.is_finite() && x > a && x < b).then_some(x)

@@ -150,6 +150,14 @@ pub fn right_null_vector(n: usize, c: &[f64], k: &[f64], lambda: c64) -> Option<
     Some(x)
 }
 
+/// How nearly singular lambda^2 I + lambda C + K is: its smallest LU pivot
+/// over its largest entry (rounding level, ~1e-16, at an eigenvalue of the
+/// pencil; O(1) far from one). Tells which of several pencils owns `lambda`.
+pub fn singularity(n: usize, c: &[f64], k: &[f64], lambda: c64) -> f64 {
+    let (m, _, scale) = factor(n, c, k, lambda);
+    (0..n).map(|i| m[i * n + i].norm()).fold(f64::INFINITY, f64::min) / scale.max(f64::MIN_POSITIVE)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

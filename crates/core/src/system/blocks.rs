@@ -13,7 +13,7 @@
 
 use crate::error::Result;
 use crate::linalg::eigen::real_eigen;
-use crate::linalg::sensitivity::{eigenvalue_slope, right_null_vector, Quadratic};
+use crate::linalg::sensitivity::{eigenvalue_slope, right_null_vector, singularity, Quadratic};
 use crate::system::aeroelastic::AeroelasticSystem;
 use faer::{c64, Mat};
 
@@ -142,6 +142,37 @@ impl Blocks {
             }
         }
         Ok(out)
+    }
+
+    /// dlambda/dMa (1/s per unit Mach number) of the one eigenvalue `lambda`
+    /// (1/s) at `mach`, as in [`Self::eigenvalues_with_slopes`]: the block
+    /// whose quadratic pencil is singular at `lambda` is found by
+    /// [`crate::linalg::sensitivity::singularity`] (one LU of each block),
+    /// then one slope. `None` if the slope is not finite.
+    pub fn eigenvalue_slope(&self, sys: &AeroelasticSystem, mach: f64, lambda: c64) -> Option<c64> {
+        let p = sys.piston(mach);
+        let (dzeta, dmu) = piston_rates(&sys.model.flow, mach);
+        let (gk, ga, gd) = sys.reduced();
+        let mats = |idx: &[usize]| {
+            let n = idx.len();
+            let at =
+                |m: &Mat<f64>, f: f64| -> Vec<f64> { (0..n * n).map(|e| f * m[(idx[e / n], idx[e % n])]).collect() };
+            let k: Vec<f64> =
+                (0..n * n).map(|e| gk[(idx[e / n], idx[e % n])] + p.zeta * ga[(idx[e / n], idx[e % n])]).collect();
+            (at(gd, p.mu), k, at(gd, dmu), at(ga, dzeta))
+        };
+        let mut best: Option<(f64, usize)> = None;
+        for (b, idx) in self.members.iter().enumerate() {
+            let (c, k, _, _) = mats(idx);
+            let sing = singularity(idx.len(), &c, &k, lambda);
+            if best.is_none_or(|(s, _)| sing < s) {
+                best = Some((sing, b));
+            }
+        }
+        let idx = &self.members[best?.1];
+        let (c, k, dc, dk) = mats(idx);
+        let n = idx.len();
+        eigenvalue_slope(&Quadratic { n, c: &c, k: &k, dc: &dc, dk: &dk }, lambda)
     }
 
     /// The least stable eigenvalue (Im >= 0, largest real part, 1/s) at
