@@ -131,6 +131,9 @@ struct Sample {
 /// The exact slope dlambda/dMa of the eigenvalue lambda at Ma, on request.
 type SlopeOf<'a> = Box<dyn FnMut(f64, c64) -> Option<c64> + 'a>;
 
+/// Partner maps between pairs of samples, by (from, to).
+type PartnerMaps = std::collections::HashMap<(usize, usize), std::rc::Rc<Vec<usize>>>;
+
 struct Evaluator<'a, F> {
     f: F,
     /// Exact slopes of single eigenvalues, for the refinement (when given).
@@ -139,6 +142,9 @@ struct Evaluator<'a, F> {
     threshold: f64,
     /// Every sample taken, in the order taken.
     samples: Vec<Sample>,
+    /// Partner maps already computed: (i, j) -> the branch of sample j of
+    /// each branch of sample i.
+    partners: std::cell::RefCell<PartnerMaps>,
 }
 
 impl<F: FnMut(f64) -> Result<Vec<Eigen>>> Evaluator<'_, F> {
@@ -183,10 +189,31 @@ impl<F: FnMut(f64) -> Result<Vec<Eigen>>> Evaluator<'_, F> {
     /// The branch of sample `j` that continues branch `k` of sample `i`:
     /// nearest to its first-order prediction (the value itself without a slope).
     fn partner(&self, i: usize, k: usize, j: usize) -> Option<usize> {
+        self.partner_map(i, j).get(k).copied()
+    }
+    /// [`Self::partner`] of every branch of sample `i` (computed once per pair).
+    fn partner_map(&self, i: usize, j: usize) -> std::rc::Rc<Vec<usize>> {
+        if let Some(m) = self.partners.borrow().get(&(i, j)) {
+            return m.clone();
+        }
         let (si, sj) = (&self.samples[i], &self.samples[j]);
-        let pred = si.values[k] + si.slopes[k].unwrap_or_default() * (sj.mach - si.mach);
-        (0..sj.values.len())
-            .min_by(|&a, &b| (sj.values[a] - pred).norm_sqr().total_cmp(&(sj.values[b] - pred).norm_sqr()))
+        let h = sj.mach - si.mach;
+        let map: Vec<usize> = (0..si.values.len())
+            .filter_map(|k| {
+                let pred = si.values[k] + si.slopes[k].unwrap_or_default() * h;
+                (0..sj.values.len())
+                    .min_by(|&a, &b| (sj.values[a] - pred).norm_sqr().total_cmp(&(sj.values[b] - pred).norm_sqr()))
+            })
+            .collect();
+        let map = std::rc::Rc::new(map);
+        self.partners.borrow_mut().insert((i, j), map.clone());
+        map
+    }
+    /// Set the exact slope of branch `k` of sample `i` (and forget the
+    /// partner maps that used its previous prediction).
+    fn set_slope(&mut self, i: usize, k: usize, d: Option<c64>) {
+        self.samples[i].slopes[k] = d;
+        self.partners.borrow_mut().retain(|key, _| key.0 != i);
     }
     /// d Re(lambda)/dMa of branch `k` at sample `i`: exact when given, else
     /// the derivative of the parabola through the branch at `i` and its
@@ -259,7 +286,17 @@ pub fn first_crossing_with_slopes(
     spectrum: impl FnMut(f64) -> Result<Vec<Eigen>>,
     s: &SearchSettings,
 ) -> Result<SearchReport> {
-    search(Evaluator { f: spectrum, slope_of: None, evaluations: 0, threshold: s.threshold, samples: Vec::new() }, s)
+    search(
+        Evaluator {
+            f: spectrum,
+            slope_of: None,
+            evaluations: 0,
+            threshold: s.threshold,
+            samples: Vec::new(),
+            partners: Default::default(),
+        },
+        s,
+    )
 }
 
 /// [`first_crossing`] (slopes from neighbouring samples in the scan) with
@@ -273,7 +310,17 @@ pub fn first_crossing_newton<'a>(
 ) -> Result<SearchReport> {
     let f = move |m| Ok(spectrum(m)?.into_iter().map(|z| (z, None)).collect());
     let slope_of: SlopeOf<'a> = Box::new(slope_of);
-    search(Evaluator { f, slope_of: Some(slope_of), evaluations: 0, threshold: s.threshold, samples: Vec::new() }, s)
+    search(
+        Evaluator {
+            f,
+            slope_of: Some(slope_of),
+            evaluations: 0,
+            threshold: s.threshold,
+            samples: Vec::new(),
+            partners: Default::default(),
+        },
+        s,
+    )
 }
 
 fn search<F: FnMut(f64) -> Result<Vec<Eigen>>>(mut ev: Evaluator<'_, F>, s: &SearchSettings) -> Result<SearchReport> {
@@ -486,7 +533,8 @@ fn refine<F: FnMut(f64) -> Result<Vec<Eigen>>>(
             if ev.samples[i0].slopes[k0].is_none() {
                 let (m0, z0) = (ev.mach(i0), ev.samples[i0].values[k0]);
                 if let Some(f) = ev.slope_of.as_mut() {
-                    ev.samples[i0].slopes[k0] = f(m0, z0);
+                    let d = f(m0, z0);
+                    ev.set_slope(i0, k0, d);
                 }
             }
             let d0 = ev.slope(i0, k0);
