@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Side-by-side comparison of issue 6, measured in one run on one machine.
+"""Side-by-side comparison of aeroplate with numpy_ref and panels, measured in one run on one machine.
 
     cargo build --release -p aeroplate-cli                # target/release/aeroplate
     cargo build --release --example eig_compare          # target/release/examples/eig_compare
@@ -477,8 +477,8 @@ def part_c(ap, quick, report):
 
 # ----------------------------------------------------------------- targets
 def targets(report):
-    """Issue 6's targets, judged on this run's numbers."""
-    out = ["## Targets of issue 6, on this run\n", "| target | measured | met? |", "|---|---|---|"]
+    """The targets, judged on this run's numbers."""
+    out = ["## Targets, on this run\n", "| target | measured | met? |", "|---|---|---|"]
 
     def verdict(ok):
         return "yes" if ok else "**no**"
