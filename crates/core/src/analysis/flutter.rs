@@ -1,9 +1,12 @@
 //! The critical flutter Mach number: the smallest Ma in [mach_min, mach_max]
 //! at which some Re(lambda) turns positive (MODEL.md section 6).
 //!
-//! The search itself is [`crate::analysis::search::first_crossing`] (its guarantees
-//! and limits are written there), run on the block-diagonal spectrum of
-//! [`crate::system::blocks::Blocks`].
+//! The search itself is [`crate::analysis::search::first_crossing_newton`] (its
+//! guarantees and limits are written in [`crate::analysis::search`]), run on
+//! the block-diagonal spectrum of [`crate::system::blocks::Blocks`]: branch
+//! slopes from neighbouring samples in the scan, the perturbation slope
+//! dlambda/dMa of the crossing branch in the Newton refinement
+//! ([`Sensitivities`] lists the alternatives).
 //!
 //! A point counts as unstable when max Re(lambda) > 1e-9 omega_1: far above
 //! rounding in the scaled state matrix (about 1e-13 omega_1) and far below

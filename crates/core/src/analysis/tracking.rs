@@ -25,6 +25,13 @@
 //! modes that do not interact); the eigenvalue term decides between modes
 //! of nearly the same shape (at a coalescence, where the two eigenvectors
 //! merge).
+//!
+//! The assignment is computed cheaply when it is unambiguous: since
+//! 1 - MAC >= 0, the eigenvalue term bounds cost_ij from below, so each
+//! branch's least-cost eigenvalue is found by correlating only the candidates
+//! whose eigenvalue term is below the best cost so far; when those least-cost
+//! eigenvalues are all different (and strict minima) they are the optimal
+//! assignment, and the Hungarian algorithm runs only when they clash.
 
 use crate::error::{Error, Result};
 use crate::system::aeroelastic::AeroelasticSystem;
