@@ -7,3 +7,4 @@ pub mod eigen;
 pub mod expm;
 pub mod hqr;
 pub mod partition;
+pub mod sensitivity;
