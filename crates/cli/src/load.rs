@@ -4,43 +4,95 @@
 
 use aeroplate::{AeroelasticSystem, Config, Error, Model};
 use std::fmt;
-use std::path::Path;
+use std::io::Read;
+use std::path::{Path, PathBuf};
+
+/// Largest case file read (bytes): a larger one is refused, and at most
+/// one byte more than this is ever read (so `/dev/zero` ends at once).
+pub const MAX_CONFIG_BYTES: u64 = 10 * 1024 * 1024;
 
 /// An error with where it came from.
 #[derive(Debug)]
-pub struct CliError {
-    /// The config file, if the error concerns one.
-    pub file: Option<String>,
-    /// The core's error.
-    pub error: Error,
+pub enum CliError {
+    /// The core's error (bad input or a failed analysis).
+    Core {
+        /// The config file, if the error concerns one.
+        file: Option<String>,
+        /// The core's error.
+        error: Error,
+    },
+    /// Reading or writing a file (or stdout) failed: exit status 1.
+    Io {
+        /// The file (`-` for stdout).
+        path: PathBuf,
+        /// What the system said.
+        source: std::io::Error,
+    },
 }
 
 impl CliError {
+    /// The core's error `error`, found in the config file `file`.
+    pub fn in_file(file: Option<String>, error: Error) -> Self {
+        CliError::Core { file, error }
+    }
+
+    /// An I/O failure on `path`.
+    pub fn io(path: &Path, source: std::io::Error) -> Self {
+        CliError::Io { path: path.to_path_buf(), source }
+    }
+
     /// Whether the user's input is at fault (exit status 2).
     pub fn is_input(&self) -> bool {
-        self.error.is_input_error()
+        match self {
+            CliError::Core { error, .. } => error.is_input_error(),
+            CliError::Io { .. } => false,
+        }
+    }
+
+    /// Whether this is stdout's reader having gone away (`aeroplate ... | head`).
+    pub fn is_closed_stdout(&self) -> bool {
+        matches!(self, CliError::Io { path, source }
+            if path.as_os_str() == "-" && source.kind() == std::io::ErrorKind::BrokenPipe)
     }
 }
 
 impl From<Error> for CliError {
     fn from(error: Error) -> Self {
-        CliError { file: None, error }
+        CliError::Core { file: None, error }
     }
 }
 
 impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        match &self.file {
-            Some(file) => write!(f, "{file}: {}", self.error),
-            None => write!(f, "{}", self.error),
+        match self {
+            CliError::Core { file: Some(file), error } => write!(f, "{file}: {error}"),
+            CliError::Core { file: None, error } => write!(f, "{error}"),
+            CliError::Io { path, source } if path.as_os_str() == "-" => write!(f, "cannot write to stdout: {source}"),
+            CliError::Io { path, source } => write!(f, "cannot write {}: {source}", path.display()),
         }
     }
+}
+
+/// The text of the case file `path`, read with the [`MAX_CONFIG_BYTES`] cap.
+fn read_capped(path: &Path) -> Result<String, Error> {
+    let file = std::fs::File::open(path).map_err(|e| Error::Parse(format!("cannot read the file: {e}")))?;
+    let mut bytes = Vec::new();
+    file.take(MAX_CONFIG_BYTES + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| Error::Parse(format!("cannot read the file: {e}")))?;
+    if bytes.len() as u64 > MAX_CONFIG_BYTES {
+        return Err(Error::Parse(format!(
+            "the file is larger than {} MiB, the limit for a case file",
+            MAX_CONFIG_BYTES / (1024 * 1024)
+        )));
+    }
+    String::from_utf8(bytes).map_err(|e| Error::Parse(format!("the file is not UTF-8 text: {e}")))
 }
 
 /// Read `path` (or the preset `preset`, or the built-in case) and apply `sets`.
 pub fn config(path: Option<&Path>, preset: Option<&str>, sets: &[String]) -> Result<Config, CliError> {
     let file = path.map(|p| p.display().to_string());
-    let with_file = |error: Error| CliError { file: file.clone(), error };
+    let with_file = |error: Error| CliError::in_file(file.clone(), error);
     let cfg = match (path, preset) {
         (Some(p), Some(name)) => {
             return Err(CliError::from(Error::invalid(
@@ -52,8 +104,7 @@ pub fn config(path: Option<&Path>, preset: Option<&str>, sets: &[String]) -> Res
         (None, Some(name)) => aeroplate::input::presets::preset(name)?.config,
         (None, None) => Config::default(),
         (Some(p), None) => {
-            let text = std::fs::read_to_string(p)
-                .map_err(|e| with_file(Error::Parse(format!("cannot read the file: {e}"))))?;
+            let text = read_capped(p).map_err(with_file)?;
             Config::from_toml_str(&text).map_err(with_file)?
         }
     };
@@ -75,7 +126,7 @@ pub fn apply(mut cfg: Config, sets: &[String]) -> Result<Config, CliError> {
 pub fn model(path: Option<&Path>, preset: Option<&str>, sets: &[String]) -> Result<Model, CliError> {
     let cfg = config(path, preset, sets)?;
     let file = path.map(|p| p.display().to_string());
-    cfg.validate().map_err(|error| CliError { file, error })
+    cfg.validate().map_err(|error| CliError::in_file(file, error))
 }
 
 /// Read, override, validate and assemble.

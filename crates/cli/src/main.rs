@@ -2,8 +2,10 @@
 //! arguments, reads configs and presents results; every computation and
 //! every input check is the core library's.
 //!
-//! Exit status: 0 success, 2 bad input (arguments, config, values), 1 a
-//! failed analysis; each failure prints one message on stderr.
+//! Exit status: 0 success (also when stdout's reader closes the pipe), 2
+//! bad input (arguments, config, values, an output path that is not a
+//! regular file), 1 a failed analysis or a failed read or write; each
+//! failure prints one message on stderr.
 
 mod load;
 mod output;
@@ -169,13 +171,53 @@ fn case_system(c: &CaseArgs) -> Result<aeroplate::AeroelasticSystem, load::CliEr
     load::system(c.config.as_deref(), c.preset.as_deref(), &c.set)
 }
 
-fn mach_list(spec: Option<&str>, sys: &aeroplate::AeroelasticSystem) -> Result<Vec<f64>, load::CliError> {
-    let s = sys.model.search;
+fn mach_list(spec: Option<&str>, model: &aeroplate::Model) -> Result<Vec<f64>, load::CliError> {
+    let s = model.search;
     let spec = spec.map(str::to_string).unwrap_or_else(|| format!("{}:{}:0.01", s.mach_min, s.mach_max));
     Ok(aeroplate::studies::study::parse_range("--mach", &spec)?)
 }
 
+/// The files a command will write, checked (regular file or absent)
+/// before any work.
+fn check_outputs(command: &Command) -> Result<(), load::CliError> {
+    let (output, plot) = match command {
+        Command::Frequencies(c) | Command::Flutter { case: c, .. } => (c.output.as_deref(), None),
+        Command::Sweep { case, plot, .. } | Command::Study { case, plot, .. } => {
+            (case.output.as_deref(), plot.as_deref())
+        }
+        Command::Response(args) => args.outputs(),
+        Command::Preset { .. } | Command::Reproduce { .. } => (None, None),
+    };
+    if let Some(p) = output {
+        output::check_target(p, "--output")?;
+    }
+    if let Some(p) = plot {
+        plot::check_path(p)?;
+    }
+    Ok(())
+}
+
+/// The worker threads of a study: `--threads`, else `RAYON_NUM_THREADS`
+/// when set, either one refused above [`aeroplate::studies::study::MAX_THREADS`].
+fn threads_of(threads: Option<usize>) -> Result<Option<usize>, load::CliError> {
+    if threads.is_some() {
+        return Ok(threads);
+    }
+    let Ok(text) = std::env::var("RAYON_NUM_THREADS") else { return Ok(None) };
+    let max = aeroplate::studies::study::MAX_THREADS;
+    match text.trim().parse::<usize>() {
+        Ok(0) => Ok(None),
+        Ok(n) if n <= max => Ok(Some(n)),
+        _ => Err(load::CliError::from(aeroplate::Error::invalid(
+            "RAYON_NUM_THREADS",
+            text,
+            format!("must be a whole number from 0 (one thread per core) to {max}, the limit of --threads"),
+        ))),
+    }
+}
+
 fn run(cli: &Cli) -> Result<(), load::CliError> {
+    check_outputs(&cli.command)?;
     match &cli.command {
         Command::Frequencies(c) => {
             let sys = case_system(c)?;
@@ -195,7 +237,7 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
             if let Some(p) = plot {
                 plot::check_path(p)?;
             }
-            let sys = case_system(case)?;
+            let model = load::model(case.config.as_deref(), case.preset.as_deref(), &case.set)?;
             let preset_range =
                 case.preset.as_deref().map(aeroplate::input::presets::preset).transpose()?.and_then(|p| {
                     match p.figure {
@@ -205,7 +247,16 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
                         _ => None,
                     }
                 });
-            let machs = mach_list(mach.as_deref().or(preset_range.as_deref()), &sys)?;
+            let machs = mach_list(mach.as_deref().or(preset_range.as_deref()), &model)?;
+            if let Some(m) = machs.iter().find(|m| **m <= 1.0) {
+                return Err(load::CliError::from(aeroplate::Error::invalid(
+                    "--mach",
+                    m,
+                    "piston theory needs supersonic flow, Mach > 1",
+                )));
+            }
+            // The Mach list is checked before the structural solve.
+            let sys = model.system()?;
             let d = sweep::compute(&sys, &machs)?;
             if let Some(p) = plot {
                 let title = case.preset.as_deref().unwrap_or("eigenvalues");
@@ -224,7 +275,7 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
                 ComputeArg::Frequencies => Compute::Frequencies,
                 ComputeArg::Both => Compute::Both,
             };
-            let study = Study::new(base, axes, compute, *threads)?.with_convergence(!no_convergence);
+            let study = Study::new(base, axes, compute, threads_of(*threads)?)?.with_convergence(!no_convergence);
             let out = output::Stream::open(case.output.as_deref())?;
             let points = study::run(&study, case.format, out)?;
             if let Some(p) = plot {
@@ -251,7 +302,7 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
         Command::Reproduce { output_dir, threads, quick, set } => {
             let mut plan = if *quick { reproduce::Plan::quick() } else { reproduce::Plan::full() };
             plan.sets = set.clone();
-            reproduce::run(Path::new(output_dir), *threads, &plan)
+            reproduce::run(Path::new(output_dir), threads_of(*threads)?, &plan)
         }
     }
 }
@@ -261,6 +312,9 @@ fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(&cli) {
         Ok(()) => ExitCode::SUCCESS,
+        // The reader closed the pipe (`aeroplate study ... | head`): what it
+        // wanted has been written; stop quietly, as Unix tools do.
+        Err(e) if e.is_closed_stdout() => ExitCode::SUCCESS,
         Err(e) => fail(&e),
     }
 }

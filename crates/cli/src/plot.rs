@@ -9,7 +9,7 @@ use crate::load::CliError;
 use aeroplate::Error;
 use plotters::coord::Shift;
 use plotters::prelude::*;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::sync::Once;
 
 /// One curve.
@@ -56,7 +56,7 @@ pub fn size(panels: usize) -> (u32, u32) {
 /// Check that `path` names a figure format we write (before computing).
 pub fn check_path(path: &Path) -> Result<(), CliError> {
     match path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase).as_deref() {
-        Some("svg") | Some("png") => Ok(()),
+        Some("svg") | Some("png") => crate::output::check_target(path, "--plot"),
         _ => Err(CliError::from(Error::invalid("--plot", path.display(), "the file must end in .svg or .png"))),
     }
 }
@@ -89,15 +89,7 @@ pub fn render(path: &Path, panels: &[Panel]) -> Result<(), CliError> {
     register_font();
     let fail = |e: String| CliError::from(Error::invalid("--plot", path.display(), format!("cannot draw: {e}")));
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("svg").to_ascii_lowercase();
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let tmp = tempfile::Builder::new()
-        .prefix(".aeroplate-plot")
-        .suffix(&format!(".{ext}"))
-        .tempfile_in(&dir)
-        .map_err(|e| fail(e.to_string()))?;
+    let tmp = crate::output::temp_for(path, "--plot", &format!(".{ext}"))?;
     let tmp_path = tmp.path().to_path_buf();
     let dims = size(panels.len());
     if ext == "png" {
@@ -109,8 +101,7 @@ pub fn render(path: &Path, panels: &[Panel]) -> Result<(), CliError> {
         draw(&root, panels).map_err(fail)?;
         root.present().map_err(|e| fail(e.to_string()))?;
     }
-    crate::output::publish(tmp, path).map_err(|e| fail(e.to_string()))?;
-    Ok(())
+    crate::output::publish(tmp, path, "--plot")
 }
 
 fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {

@@ -125,6 +125,10 @@ impl Written {
 
 /// Run every case into `dir`.
 pub fn run(dir: &Path, threads: Option<usize>, plan: &Plan) -> Result<(), CliError> {
+    // The overrides are checked on every preset before the folder is created.
+    for p in presets::all() {
+        plan.base(&p.config)?.validate()?;
+    }
     std::fs::create_dir_all(dir).map_err(|e| {
         CliError::from(aeroplate::Error::invalid("--output-dir", dir.display(), format!("cannot create: {e}")))
     })?;

@@ -95,6 +95,13 @@ pub struct ResponseArgs {
     plot: Option<PathBuf>,
 }
 
+impl ResponseArgs {
+    /// The files this run writes: `--output` and `--plot`.
+    pub fn outputs(&self) -> (Option<&std::path::Path>, Option<&std::path::Path>) {
+        (self.case.output.as_deref(), self.plot.as_deref())
+    }
+}
+
 /// Shapes of the load history.
 #[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
 pub enum LoadArg {
@@ -251,19 +258,34 @@ pub fn run(args: &ResponseArgs) -> Result<(), CliError> {
             "needs a response preset (fig6, fig7, fig9, fig10, fig12, fig13, fig15); use --mach-ratio otherwise",
         )));
     }
-    let file = case.config.as_ref().map(|p| p.display().to_string());
-    let systems = cases
-        .iter()
-        .map(|(l, c)| {
-            let model = c.validate().map_err(|error| CliError { file: file.clone(), error })?;
-            Ok((l.clone(), model.system()?))
-        })
-        .collect::<Result<Vec<_>, CliError>>()?;
     let mut spec = ResponseSpec::new(0.0, args.duration, args.samples);
     spec.probes = probes(args)?;
     spec.initial = initial(args)?;
     spec.load = load_of(args)?;
     spec.coordinates = args.coordinates;
+    // The sampling and each given Mach number are checked before any structural solve.
+    for choice in &machs {
+        let mut s = spec.clone();
+        match *choice {
+            MachChoice::Absolute(m) => s.mach = m,
+            MachChoice::InVacuo => s.aerodynamics = false,
+            MachChoice::Ratio(r) => {
+                if !(r.is_finite() && r > 0.0) {
+                    return Err(CliError::from(Error::invalid("--mach-ratio", r, "must be a positive finite number")));
+                }
+                s.aerodynamics = false;
+            }
+        }
+        s.check()?;
+    }
+    let file = case.config.as_ref().map(|p| p.display().to_string());
+    let systems = cases
+        .iter()
+        .map(|(l, c)| {
+            let model = c.validate().map_err(|error| CliError::in_file(file.clone(), error))?;
+            Ok((l.clone(), model.system()?))
+        })
+        .collect::<Result<Vec<_>, CliError>>()?;
     let runs = execute(&systems, &machs, &spec)?;
     if let Some(p) = &args.plot {
         let title = case.preset.as_deref().map(|n| format!("{n}: time response")).unwrap_or("time response".into());

@@ -139,8 +139,9 @@ pub fn row(study: &Study, p: &StudyPoint, format: Format) -> String {
 }
 
 /// Run `study`, writing each row to `out` as its point finishes; returns
-/// every point, sorted by index. An error writing a row stops nothing but
-/// is returned at the end.
+/// every point, sorted by index. An error writing a row (a full disk, a
+/// closed pipe) stops the study: no point starts after it, and the error
+/// is returned.
 pub fn run(study: &Study, format: Format, out: Stream) -> Result<Vec<StudyPoint>, CliError> {
     let bar = if std::io::stderr().is_terminal() {
         let b = ProgressBar::with_draw_target(Some(study.len() as u64), ProgressDrawTarget::stderr());
@@ -154,16 +155,21 @@ pub fn run(study: &Study, format: Format, out: Stream) -> Result<Vec<StudyPoint>
     let mut out = out;
     out.write(&header(study, format))?;
     let state = Mutex::new((out, Vec::new(), None::<CliError>));
-    study.run(|p| {
+    study.run_while(|p| {
         let text = row(study, &p, format);
+        let mut ok = true;
         if let Ok(mut s) = state.lock() {
             // Hide the bar while the row is written, so rows and bar do not interleave on a terminal.
-            if let Err(e) = bar.suspend(|| s.0.write(&text)) {
-                s.2.get_or_insert(e);
+            if s.2.is_none() {
+                if let Err(e) = bar.suspend(|| s.0.write(&text)) {
+                    s.2 = Some(e);
+                }
             }
+            ok = s.2.is_none();
             s.1.push(p);
         }
         bar.inc(1);
+        ok
     })?;
     bar.finish_and_clear();
     let (out, mut points, err) =

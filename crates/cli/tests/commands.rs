@@ -300,9 +300,10 @@ fn output_file_is_written_whole_and_bad_paths_exit_2() {
     assert_eq!(std::fs::read_to_string(&file).unwrap(), direct);
     // Only the file itself is left in the folder (no temporary).
     assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    // A file that cannot be written is an I/O failure (exit 1) naming it.
     let (code, err) = run_err(&with("frequencies", &["--output", "/nonexistent-dir/x.csv"]));
-    assert_eq!(code, 2);
-    assert!(err.contains("--output") && err.contains("/nonexistent-dir/x.csv"), "{err}");
+    assert_eq!(code, 1);
+    assert!(err.contains("cannot write") && err.contains("/nonexistent-dir/x.csv"), "{err}");
 }
 
 #[test]

@@ -60,7 +60,13 @@ fn killed_study_on_stdout_leaves_whole_csv_rows() {
 fn killed_study_to_a_file_leaves_the_partial_file_and_no_target() {
     let dir = tempfile::tempdir().unwrap();
     let target = dir.path().join("study.jsonl");
-    let partial = dir.path().join("study.jsonl.partial");
+    // The partial file has a random name beside the target (`.study.jsonl.XXXXXX.partial`).
+    let partial_file = || {
+        std::fs::read_dir(dir.path())
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .find(|p| p.file_name().unwrap().to_string_lossy().ends_with(".partial"))
+    };
     let mut child = bin()
         .args(LONG_STUDY)
         .args(["--format", "json", "--output", target.to_str().unwrap()])
@@ -69,7 +75,7 @@ fn killed_study_to_a_file_leaves_the_partial_file_and_no_target() {
         .unwrap();
     let start = Instant::now();
     loop {
-        let n = std::fs::read_to_string(&partial).map(|t| t.lines().count()).unwrap_or(0);
+        let n = partial_file().and_then(|p| std::fs::read_to_string(p).ok()).map(|t| t.lines().count()).unwrap_or(0);
         if n >= 2 {
             break;
         }
@@ -80,7 +86,8 @@ fn killed_study_to_a_file_leaves_the_partial_file_and_no_target() {
     child.kill().unwrap();
     child.wait().unwrap();
     assert!(!target.exists(), "the target appears only when the study completes");
-    let text = std::fs::read_to_string(&partial).unwrap();
+    // SIGKILL leaves no chance to clean up: the partial file stays.
+    let text = std::fs::read_to_string(partial_file().unwrap()).unwrap();
     let objs: Vec<serde_json::Value> = text.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
     assert!(objs.len() >= 2);
     for o in &objs {

@@ -171,6 +171,39 @@ pub struct ResponseSpec {
 }
 
 impl ResponseSpec {
+    /// The checks of [`AeroelasticSystem::response`] that need no
+    /// system: a supersonic, finite Mach number (with aerodynamics), a
+    /// positive duration, at least 2 samples and at most
+    /// [`MAX_RESPONSE_VALUES`] values counting 3 outputs and the probes
+    /// per sample (the coordinates, when kept, are counted by
+    /// `response`), and the load. Callers run it before the structural
+    /// solve, so a bad value is refused at once.
+    pub fn check(&self) -> Result<()> {
+        if self.aerodynamics {
+            let m = finite("mach", self.mach)?;
+            if m <= 1.0 {
+                return Err(Error::invalid("mach", m, "piston theory needs supersonic flow, Mach > 1"));
+            }
+        }
+        positive("duration", self.duration)?;
+        let ns = self.samples;
+        if ns < 2 {
+            return Err(Error::invalid("samples", ns, "at least 2 samples (t = 0 and t = duration) are needed"));
+        }
+        let per_sample = 3 + self.probes.len().max(1);
+        if ns.saturating_mul(per_sample) > MAX_RESPONSE_VALUES {
+            return Err(Error::invalid(
+                "samples",
+                ns,
+                format!("{ns} samples x {per_sample} outputs exceed the limit of {MAX_RESPONSE_VALUES} values"),
+            ));
+        }
+        if let Some(l) = &self.load {
+            l.check()?;
+        }
+        Ok(())
+    }
+
     /// The default response at `mach`: 1 mm of r_(1,1) from rest, no load,
     /// the plate's centre, with the flow, coordinates kept.
     pub fn new(mach: f64, duration: f64, samples: usize) -> Self {
@@ -403,17 +436,9 @@ impl AeroelasticSystem {
     /// response that overflows (far above the flutter point).
     pub fn response(&self, spec: &ResponseSpec) -> Result<Response> {
         // ---- input checks
-        if spec.aerodynamics {
-            let m = finite("mach", spec.mach)?;
-            if m <= 1.0 {
-                return Err(Error::invalid("mach", m, "piston theory needs supersonic flow, Mach > 1"));
-            }
-        }
-        let duration = positive("duration", spec.duration)?;
+        spec.check()?;
+        let duration = spec.duration;
         let ns = spec.samples;
-        if ns < 2 {
-            return Err(Error::invalid("samples", ns, "at least 2 samples (t = 0 and t = duration) are needed"));
-        }
         let (a, b) = (self.model.length(), self.model.width());
         let probes: Vec<[f64; 2]> = if spec.probes.is_empty() { vec![[a / 2.0, b / 2.0]] } else { spec.probes.clone() };
         for p in &probes {

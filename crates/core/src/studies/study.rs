@@ -299,13 +299,38 @@ impl Study {
     where
         F: Fn(StudyPoint) + Sync + Send,
     {
+        self.run_while(|p| {
+            on_point(p);
+            true
+        })
+    }
+
+    /// As [`Study::run`], stopping early once `on_point` returns `false`
+    /// (e.g. its reader has gone away): no point starts after that; points
+    /// already running finish and are still handed over.
+    pub fn run_while<F>(&self, on_point: F) -> Result<()>
+    where
+        F: Fn(StudyPoint) -> bool + Sync + Send,
+    {
+        let stop = std::sync::atomic::AtomicBool::new(false);
+        let on_point = |p: StudyPoint| {
+            if !on_point(p) {
+                stop.store(true, std::sync::atomic::Ordering::Relaxed);
+            }
+        };
         let mut builder = rayon::ThreadPoolBuilder::new();
         if let Some(n) = self.threads {
             builder = builder.num_threads(n);
         }
         let pool = builder.build().map_err(|e| Error::Solver(format!("cannot start the worker threads: {e}")))?;
         let n = self.len();
-        pool.install(|| (0..n).into_par_iter().with_max_len(1).for_each(|i| on_point(self.point(i))));
+        pool.install(|| {
+            (0..n).into_par_iter().with_max_len(1).for_each(|i| {
+                if !stop.load(std::sync::atomic::Ordering::Relaxed) {
+                    on_point(self.point(i));
+                }
+            })
+        });
         Ok(())
     }
 }
