@@ -121,9 +121,108 @@ fn bounded_mode_counts() {
     assert_eq!(key_of(&c), "modes.x");
     rejects("modes.retained", "1");
     rejects("modes.retained", "0");
-    // At or above the basis size: the whole basis.
-    let m = Config::default().with_value("modes.retained", "100000").unwrap().validate().unwrap();
+    // The basis size: the whole basis; above it, an error (no silent clamp).
+    let m = Config::default().with_value("modes.retained", "768").unwrap().validate().unwrap();
     assert_eq!(m.retained, None);
+    rejects("modes.retained", "769");
+    let e = Config::default().with_value("modes.retained", "100000").unwrap().validate().unwrap_err();
+    assert!(e.to_string().contains("at most 768"), "{e}");
+    // A huge count is refused by itself, without a saturated product.
+    let e = Config::default().with_value("modes.x", "9223372036854775807").unwrap().validate().unwrap_err();
+    assert_eq!(e.key(), Some("modes.x"));
+    assert!(e.to_string().contains("must not exceed 2500") && !e.to_string().contains("18446744073709551"), "{e}");
+}
+
+#[test]
+fn dense_memory_and_search_cost_are_bounded_before_any_assembly() {
+    // 50 x 50 Mindlin modes: 7500 coordinates, about 12 GiB of dense matrices.
+    let c = Config::default()
+        .with_value("modes.x", "50")
+        .unwrap()
+        .with_value("modes.y", "50")
+        .unwrap()
+        .with_value("modes.retained", "7500")
+        .unwrap()
+        .with_value("analysis.theory", "mindlin")
+        .unwrap();
+    let e = c.validate().unwrap_err();
+    assert_eq!(e.key(), Some("modes.x"));
+    assert!(e.to_string().contains("GiB"), "{e}");
+    // A step of 1e-5 over Mach 1.5 to 10: 850,000 scan steps.
+    let c = Config::default()
+        .with_value("analysis.mach_step", "1e-5")
+        .unwrap()
+        .with_value("analysis.tolerance", "1e-7")
+        .unwrap();
+    let e = c.validate().unwrap_err();
+    assert_eq!(e.key(), Some("analysis.mach_step"));
+    assert!(e.to_string().contains("eigen-solves"), "{e}");
+}
+
+#[test]
+fn toml_type_errors_name_the_dotted_key() {
+    for (text, key) in [
+        ("[patch]\ny = 1731\n", "patch.y"),
+        ("[gpl]\npattern = 5\n", "gpl.pattern"),
+        ("[patch]\nx = [0.2, 0.4, \"junk\"]\n", "patch.x"),
+        ("[patch]\nx = [0.2, 0.4, 0.5]\n", "patch.x"),
+        ("[control]\nsensor = [0.1]\n", "control.sensor"),
+        ("[modes]\nx = -3\n", "modes.x"),
+        ("[modes]\ntarget = { relative_error = \"a\" }\n", "modes.target.relative_error"),
+    ] {
+        let e = Config::from_toml_str(text).unwrap_err();
+        assert_eq!(e.key(), Some(key), "{text}: {e}");
+        assert!(e.to_string().contains(key) && e.to_string().contains("line 2"), "{e}");
+    }
+    // The same through a key=value override.
+    let e = Config::default().with_value("patch.x", "[0.2, 0.4, 0.5]").unwrap_err();
+    assert_eq!(e.key(), Some("patch.x"));
+    assert!(e.to_string().contains("exactly 2"), "{e}");
+}
+
+#[test]
+fn overrides_on_one_line_and_not_into_an_absent_patch() {
+    let e = Config::default().with_value("plate.layers", "10\n[patch]\nthickness = 1").unwrap_err();
+    assert!(e.key() == Some("plate.layers") && e.to_string().contains("one line"), "{e}");
+    let section42 = aeroplate::input::presets::preset("section42").unwrap().config;
+    let e = section42.with_value("patch.thickness", "0.001").unwrap_err();
+    assert_eq!(e.key(), Some("patch.thickness"));
+    assert!(e.to_string().contains("no [patch] table"), "{e}");
+    // A [control] table is created with zero gains (it adds nothing by itself).
+    let plain = Config { control: None, ..Config::default() };
+    assert_eq!(plain.with_value("control.kd", "1e5").unwrap().control.unwrap().kd, 1e5);
+}
+
+#[test]
+fn values_out_of_the_physical_range_name_their_key_in_short_form() {
+    for (key, v) in [
+        ("plate.length", "1e308"),
+        ("plate.thickness", "1e-308"),
+        ("patch.e31", "-1e308"),
+        ("matrix.youngs_modulus", "1e300"),
+        ("flow.air_density", "1e300"),
+        ("control.kd", "1e300"),
+    ] {
+        let e = Config::default().with_value(key, v).unwrap().validate().unwrap_err();
+        assert_eq!(e.key(), Some(key), "{key} = {v}: {e}");
+        let shown = e.to_string();
+        assert!(shown.contains("physical range") && shown.len() < 200, "{shown}");
+        assert!(shown.contains(&format!("= {v}:")), "shortest form: {shown}");
+    }
+    // A failure of the assembly itself is an input error naming a key.
+    let c = Config::default();
+    let e = c.out_of_range("the symmetric matrix holds a non-finite entry");
+    assert!(e.is_input_error() && e.key().is_some(), "{e}");
+}
+
+#[test]
+fn messages_cap_the_quoted_value() {
+    let long = "Q".repeat(5000);
+    let e = Config::default().with_value("gpl.pattern", &long).unwrap_err();
+    let shown = e.to_string();
+    assert!(shown.len() < 1000 && shown.contains('…'), "{} characters", shown.len());
+    let e = Error::invalid(&"k".repeat(300), "v", "r");
+    assert!(e.to_string().chars().count() < 220);
 }
 
 #[test]

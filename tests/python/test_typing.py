@@ -33,7 +33,7 @@ import numpy as np
 import numpy.typing as npt
 import aeroplate
 
-m: aeroplate.Model = aeroplate.Model().with_(**{"modes.x": 4, "modes.y": 2})
+m: aeroplate.Model = aeroplate.Model().with_(**{"modes.x": 4, "modes.y": 2, "modes.retained": 8})
 f: npt.NDArray[np.float64] = m.frequencies().omega_bar
 ev: npt.NDArray[np.complex128] = m.eigenvalues(mach=3.0)
 r: aeroplate.FlutterResult = m.critical_mach()

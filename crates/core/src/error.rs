@@ -8,7 +8,7 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum Error {
     /// A configuration key holds a value the model cannot accept.
-    #[error("invalid `{key}` = {value}: {reason}")]
+    #[error("invalid `{}` = {}: {}", capped(key, MAX_SHOWN), capped(value, MAX_SHOWN), capped(reason, MAX_MESSAGE))]
     InvalidParameter {
         /// The dotted configuration key, e.g. `gpl.weight_fraction`.
         key: String,
@@ -18,12 +18,37 @@ pub enum Error {
         reason: String,
     },
     /// The configuration text could not be parsed (syntax, unknown key, wrong type).
-    #[error("{0}")]
+    #[error("{}", capped(.0, MAX_MESSAGE))]
     Parse(String),
     /// A numerical step failed (an eigen-decomposition did not converge, a
     /// matrix that must be invertible is singular).
-    #[error("solver failure: {0}")]
+    #[error("solver failure: {}", capped(.0, MAX_MESSAGE))]
     Solver(String),
+}
+
+/// Most characters of a key or a value a message shows (then an ellipsis).
+pub const MAX_SHOWN: usize = 200;
+
+/// Most characters of a reason or a whole parse message shown (then an ellipsis).
+pub const MAX_MESSAGE: usize = 2000;
+
+/// `s` cut to `max` characters, with an ellipsis when cut.
+fn capped(s: &str, max: usize) -> String {
+    match s.char_indices().nth(max) {
+        None => s.to_string(),
+        Some((i, _)) => format!("{}…", &s[..i]),
+    }
+}
+
+/// A number in its shortest round-trip form, with an exponent when very
+/// large or small (`1e308`, not 309 digits; `1.5e-9`, not `0.0000000015`).
+pub fn num(v: f64) -> String {
+    let a = v.abs();
+    if a == 0.0 || !a.is_finite() || (1e-5..1e16).contains(&a) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
 }
 
 /// The result type of the whole crate.
@@ -31,8 +56,15 @@ pub type Result<T> = std::result::Result<T, Error>;
 
 impl Error {
     /// Build an [`Error::InvalidParameter`] from anything displayable.
+    /// A value that is a number is kept in its shortest form ([`num`]).
     pub fn invalid(key: &str, value: impl std::fmt::Display, reason: impl Into<String>) -> Self {
-        Error::InvalidParameter { key: key.to_string(), value: value.to_string(), reason: reason.into() }
+        let mut value = value.to_string();
+        if value.len() > 20 {
+            if let Ok(v) = value.parse::<f64>() {
+                value = num(v);
+            }
+        }
+        Error::InvalidParameter { key: key.to_string(), value, reason: reason.into() }
     }
 
     /// The configuration key this error names, if any.

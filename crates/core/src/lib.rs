@@ -55,7 +55,13 @@ pub use system::aeroelastic::AeroelasticSystem;
 
 impl Model {
     /// Assemble this model's aeroelastic system (once; any Mach number after).
+    /// A numerical failure of the assembly of a validated model means the
+    /// inputs together are out of the physical range: it is reported as an
+    /// input error naming a key ([`Config::out_of_range`]).
     pub fn system(&self) -> Result<AeroelasticSystem> {
-        AeroelasticSystem::new(self)
+        AeroelasticSystem::new(self).map_err(|e| match e {
+            Error::Solver(what) => self.config.out_of_range(&what),
+            other => other,
+        })
     }
 }

@@ -63,8 +63,10 @@ pub struct GplConfig {
 #[serde(deny_unknown_fields, default)]
 pub struct PatchConfig {
     /// [x1, x2] (m).
+    #[serde(deserialize_with = "pair")]
     pub x: [f64; 2],
     /// [y1, y2] (m).
+    #[serde(deserialize_with = "pair")]
     pub y: [f64; 2],
     /// h_p (m).
     pub thickness: f64,
@@ -89,7 +91,7 @@ pub struct ControlConfig {
     /// Acceleration gain Ka (V s^2/m).
     pub ka: f64,
     /// Collocated sensor/actuator point [x0, y0] (m); default the patch centre.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(skip_serializing_if = "Option::is_none", deserialize_with = "optional_pair")]
     pub sensor: Option<[f64; 2]>,
 }
 
@@ -196,6 +198,19 @@ pub struct Config {
     pub analysis: AnalysisConfig,
 }
 
+/// Exactly two numbers (serde's fixed-size arrays let extra elements pass).
+fn pair<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<[f64; 2], D::Error> {
+    let v = Vec::<f64>::deserialize(d)?;
+    <[f64; 2]>::try_from(v.as_slice()).map_err(|_| {
+        serde::de::Error::custom(format!("expected an array of exactly 2 numbers, got {} elements", v.len()))
+    })
+}
+
+/// [`pair`] for an optional field (present: exactly two numbers).
+fn optional_pair<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Option<[f64; 2]>, D::Error> {
+    pair(d).map(Some)
+}
+
 impl Default for PlateConfig {
     fn default() -> Self {
         PlateConfig { length: 0.6, width: 0.4, thickness: 0.006, layers: 10 }
@@ -276,6 +291,17 @@ pub const DEFAULT_MODES: (usize, usize, Option<usize>) = (48, 16, Some(40));
 /// Upper bound on x * y sine modes (the state matrix is 2N x 2N, dense).
 pub const MAX_MODES: usize = 2500;
 
+/// Upper bound on the memory estimate of a basis' dense matrices, 8 bytes
+/// x (4 N^2 + 6 (2k)^2) for N structural coordinates and k retained modes
+/// (the structural matrices, their eigenvectors and workspace; the state
+/// matrix and its eigen-solver's copies): 4 GiB.
+pub const MAX_MEMORY_BYTES: u64 = 4 << 30;
+
+/// Upper bound on the eigen-solves one flutter search may need: the scan
+/// (analysis.mach_max - analysis.mach_min) / analysis.mach_step + 1 plus
+/// the bisection log2(analysis.mach_step / analysis.tolerance).
+pub const MAX_SEARCH_SOLVES: usize = 100_000;
+
 impl Default for Config {
     /// The built-in case: the paper's Section 4.3 plate, X-GPL, g = 0.6 %,
     /// centred PZT-4 patch, no gains, sea-level air.
@@ -296,8 +322,14 @@ impl Default for Config {
 impl Config {
     /// Parse a case from TOML text. Unknown keys and wrong types are errors
     /// that name the key.
+    ///
+    /// A syntax error is an [`Error::Parse`] (there is no key to name); a
+    /// value of the wrong type or shape, and an unknown key, is an
+    /// [`Error::InvalidParameter`] naming the dotted key (e.g. `patch.y`),
+    /// the value as written and the reason with its line and column.
     pub fn from_toml_str(text: &str) -> Result<Self> {
-        toml::from_str(text).map_err(|e| Error::Parse(e.to_string().trim_end().to_string()))
+        let de = toml::Deserializer::parse(text).map_err(|e| Error::Parse(e.to_string().trim_end().to_string()))?;
+        serde_path_to_error::deserialize(de).map_err(|e| typed_error(&e, text, None))
     }
 
     /// The case as TOML text (what `from_toml_str` reads back).
@@ -307,10 +339,15 @@ impl Config {
 
     /// A copy with one dotted key set, e.g. `("gpl.weight_fraction", "0.01")`
     /// or `("gpl.pattern", "O")`. The value is read as a TOML value (a bare
-    /// word falls back to a string). Setting a key of an absent optional
-    /// table (`patch.*`, `control.*`) first creates that table with its
-    /// defaults. Unknown keys and wrong types are errors naming the key.
+    /// word falls back to a string; a value of several lines is refused).
+    /// A key of the absent `[patch]` table is refused (setting one field
+    /// must not bring in a whole default patch: give the table in the case
+    /// itself); a key of an absent `[control]` table creates it with zero
+    /// gains first. Unknown keys and wrong types are errors naming the key.
     pub fn with_value(&self, key: &str, value: &str) -> Result<Self> {
+        if value.contains(['\n', '\r']) {
+            return Err(Error::invalid(key, value.escape_debug(), "a value must be on one line"));
+        }
         let parsed = parse_value(value);
         self.with_toml_value(key, parsed)
     }
@@ -323,7 +360,15 @@ impl Config {
             return Err(Error::invalid(key, &value, "keys are written table.field, e.g. gpl.weight_fraction"));
         }
         match path[0] {
-            "patch" if cfg.patch.is_none() => cfg.patch = Some(PatchConfig::default()),
+            "patch" if cfg.patch.is_none() => {
+                return Err(Error::invalid(
+                    key,
+                    &value,
+                    "this case has no [patch] table, and setting one key would add a whole default patch: \
+                     write the [patch] table (every field) into the case file, or start from a case that has \
+                     one (e.g. the built-in case)",
+                ))
+            }
             "control" if cfg.control.is_none() => cfg.control = Some(ControlConfig::default()),
             _ => {}
         }
@@ -334,10 +379,52 @@ impl Config {
             .ok_or_else(|| Error::invalid(key, &value, format!("unknown table `{}`", path[0])))?;
         table.insert(path[1].to_string(), value.clone());
         let text = toml::to_string(&tree).map_err(|e| Error::Parse(e.to_string()))?;
-        toml::from_str(&text).map_err(|e| {
-            let msg = e.message().trim_end().to_string();
-            Error::invalid(key, &value, msg)
-        })
+        let de = toml::Deserializer::parse(&text).map_err(|e| Error::Parse(e.to_string()))?;
+        serde_path_to_error::deserialize(de).map_err(|e| typed_error(&e, &text, Some((key, &value))))
+    }
+}
+
+/// A deserialisation error as an [`Error::InvalidParameter`] naming the
+/// dotted key where it arose (array indices dropped), or [`Error::Parse`]
+/// at the top level. `set`: the key and value of a `with_toml_value`
+/// (shown instead of the generated text's).
+fn typed_error(
+    e: &serde_path_to_error::Error<toml::de::Error>,
+    text: &str,
+    set: Option<(&str, &toml::Value)>,
+) -> Error {
+    let inner = e.inner();
+    let mut key = String::new();
+    for seg in e.path().iter() {
+        if let serde_path_to_error::Segment::Map { key: k } | serde_path_to_error::Segment::Enum { variant: k } = seg {
+            if !key.is_empty() {
+                key.push('.');
+            }
+            key.push_str(k);
+        }
+    }
+    let mut reason = inner.message().trim_end().to_string();
+    // serde quotes the value in its reason: a long one is shown once, cut.
+    if let Some(q) = reason.split('`').nth(1).filter(|q| q.chars().count() > 200).map(str::to_string) {
+        let cut: String = q.chars().take(200).collect();
+        reason = reason.replacen(&q, &format!("{cut}…"), 1);
+    }
+    match set {
+        Some((k, v)) => Error::invalid(if key.is_empty() { k } else { &key }, v, reason),
+        None if key.is_empty() => Error::Parse(inner.to_string().trim_end().to_string()),
+        None => {
+            let span = inner.span();
+            let value = span.clone().and_then(|r| text.get(r)).unwrap_or("?").to_string();
+            let at = span
+                .map(|r| {
+                    let before = &text[..r.start.min(text.len())];
+                    let line = before.matches('\n').count() + 1;
+                    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+                    format!(" (line {line}, column {column})")
+                })
+                .unwrap_or_default();
+            Error::invalid(&key, value, format!("{reason}{at}"))
+        }
     }
 }
 

@@ -2,23 +2,59 @@
 //! value and the reason. [`Config::validate`] is the only way to a [`Model`].
 
 use crate::discretization::sine::basis::{Rect, SineBasis};
-use crate::error::{Error, Result};
-use crate::input::config::{Config, Theory, MAX_MODES};
+use crate::error::{num, Error, Result};
+use crate::input::config::{Config, Theory, MAX_MEMORY_BYTES, MAX_MODES, MAX_SEARCH_SOLVES};
 use crate::model::laminate::Laminate;
 use crate::model::material::{Gpl, Isotropic, Pattern};
 use crate::model::patch::Patch;
 use crate::model::{Control, Flow, Model, Search};
 
-/// `v` if finite, else an error naming `key`.
+/// The physical range of each dimensional input: the bounds (lo, hi) on
+/// its magnitude |v| (a signed quantity may also be 0). Wide enough for
+/// any real panel, narrow enough that no product of the model's formulas
+/// overflows or underflows a double (docs/reliability.md).
+pub const PHYSICAL_RANGE: &[(&str, f64, f64)] = &[
+    ("plate.length", 1e-3, 1e3),
+    ("plate.width", 1e-3, 1e3),
+    ("plate.thickness", 1e-9, 1e2),
+    ("matrix.youngs_modulus", 1e3, 1e13),
+    ("matrix.density", 1e-3, 1e5),
+    ("gpl.youngs_modulus", 1e3, 1e13),
+    ("gpl.density", 1e-3, 1e5),
+    ("gpl.length", 1e-12, 1e-1),
+    ("gpl.width", 1e-12, 1e-1),
+    ("gpl.thickness", 1e-12, 1e-1),
+    ("patch.thickness", 1e-9, 1e2),
+    ("patch.c11", 1e3, 1e13),
+    ("patch.c12", 1e3, 1e13),
+    ("patch.c66", 1e3, 1e13),
+    ("patch.density", 1e-3, 1e5),
+    ("patch.e31", 0.0, 1e4),
+    ("control.kd", 0.0, 1e12),
+    ("control.ka", 0.0, 1e6),
+    ("flow.air_density", 1e-9, 1e4),
+    ("flow.speed_of_sound", 1e-1, 1e5),
+];
+
+fn physical_range(key: &str, v: f64) -> Result<f64> {
+    let Some(&(_, lo, hi)) = PHYSICAL_RANGE.iter().find(|(k, ..)| *k == key) else { return Ok(v) };
+    if v != 0.0 && (v.abs() < lo || v.abs() > hi) {
+        let range = if lo == 0.0 { format!("|value| <= {hi:e}") } else { format!("|value| in [{lo:e}, {hi:e}]") };
+        return Err(Error::invalid(key, v, format!("is out of the physical range this model accepts: {range}")));
+    }
+    Ok(v)
+}
+
+/// `v` if finite (and inside its [`PHYSICAL_RANGE`]), else an error naming `key`.
 pub(crate) fn finite(key: &str, v: f64) -> Result<f64> {
     if v.is_finite() {
-        Ok(v)
+        physical_range(key, v)
     } else {
         Err(Error::invalid(key, v, "must be a finite number"))
     }
 }
 
-/// `v` if finite and positive, else an error naming `key`.
+/// `v` if finite and positive (and inside its [`PHYSICAL_RANGE`]), else an error naming `key`.
 pub(crate) fn positive(key: &str, v: f64) -> Result<f64> {
     finite(key, v)?;
     if v > 0.0 {
@@ -38,7 +74,7 @@ fn poisson(key: &str, v: f64) -> Result<f64> {
 }
 
 fn interval(key: &str, v: [f64; 2], lo: f64, hi: f64, what: &str) -> Result<[f64; 2]> {
-    let shown = format!("[{}, {}]", v[0], v[1]);
+    let shown = format!("[{}, {}]", num(v[0]), num(v[1]));
     if !v[0].is_finite() || !v[1].is_finite() {
         return Err(Error::invalid(key, shown, "must be finite numbers"));
     }
@@ -52,6 +88,38 @@ fn interval(key: &str, v: [f64; 2], lo: f64, hi: f64, what: &str) -> Result<[f64
 }
 
 impl Config {
+    /// A numerical failure while assembling a validated model (a
+    /// non-finite or indefinite matrix) as an input error: the inputs
+    /// together are out of the physical range. It names the key of
+    /// [`PHYSICAL_RANGE`] whose value is farthest (by orders of magnitude)
+    /// from the built-in case's.
+    pub fn out_of_range(&self, what: &str) -> Error {
+        let here = toml::Value::try_from(self).ok();
+        let base = toml::Value::try_from(Config::default()).ok();
+        let get = |t: &Option<toml::Value>, key: &str| {
+            let (table, field) = key.split_once('.')?;
+            t.as_ref()?.get(table)?.get(field)?.as_float()
+        };
+        let mut worst: Option<(&str, f64, f64)> = None;
+        for &(key, ..) in PHYSICAL_RANGE {
+            let (Some(v), Some(d)) = (get(&here, key), get(&base, key)) else { continue };
+            if v == 0.0 || d == 0.0 {
+                continue;
+            }
+            let distance = (v.abs() / d.abs()).log10().abs();
+            if worst.is_none_or(|w| distance > w.2) {
+                worst = Some((key, v, distance));
+            }
+        }
+        let reason = format!("the inputs are out of the physical range: {what}");
+        match worst {
+            Some((key, v, _)) => {
+                Error::invalid(key, v, format!("{reason} (this value is the farthest from the built-in case's)"))
+            }
+            None => Error::invalid("plate.length", self.plate.length, reason),
+        }
+    }
+
     /// Check every input and build the [`Model`] the analyses take.
     pub fn validate(&self) -> Result<Model> {
         let p = &self.plate;
@@ -135,7 +203,7 @@ impl Config {
                     None => None,
                     Some(pt) => {
                         let sensor = c.sensor.unwrap_or_else(|| pt.rect.centre());
-                        let shown = format!("[{}, {}]", sensor[0], sensor[1]);
+                        let shown = format!("[{}, {}]", num(sensor[0]), num(sensor[1]));
                         if !sensor[0].is_finite() || !sensor[1].is_finite() {
                             return Err(Error::invalid("control.sensor", shown, "must be finite numbers"));
                         }
@@ -166,11 +234,20 @@ impl Config {
         if md.y == 0 {
             return Err(Error::invalid("modes.y", md.y, "at least one mode is needed"));
         }
-        if md.x.saturating_mul(md.y) > MAX_MODES {
+        for (key, v) in [("modes.x", md.x), ("modes.y", md.y)] {
+            if v > MAX_MODES {
+                return Err(Error::invalid(
+                    key,
+                    v,
+                    format!("must not exceed {MAX_MODES} (the limit of modes.x * modes.y)"),
+                ));
+            }
+        }
+        if md.x * md.y > MAX_MODES {
             return Err(Error::invalid(
                 "modes.x",
                 md.x,
-                format!("modes.x * modes.y = {} exceeds the limit of {MAX_MODES} modes", md.x.saturating_mul(md.y)),
+                format!("modes.x * modes.y = {} exceeds the limit of {MAX_MODES} modes", md.x * md.y),
             ));
         }
 
@@ -180,13 +257,41 @@ impl Config {
                 return Err(Error::invalid("modes.target.relative_error", e, "must lie in (0, 0.5)"));
             }
         }
-        // A retained count at or above the basis size keeps the whole basis
-        // (so that `--set modes.x=8 --set modes.y=4` on the built-in case,
-        // which retains 40, simply runs the full 8 x 4 model).
+        // (Mindlin has 3 coordinates per sine mode: w, phi_x, phi_y.)
+        let coordinates = md.x * md.y * if self.analysis.theory == Theory::Mindlin { 3 } else { 1 };
+        // A retained count equal to the basis size keeps the whole basis; a
+        // larger one is an error (it was once clamped silently).
         if let Some(k) = md.retained {
             if k < 2 {
                 return Err(Error::invalid("modes.retained", k, "at least 2 structural modes must be kept"));
             }
+            if k > coordinates {
+                return Err(Error::invalid(
+                    "modes.retained",
+                    k,
+                    format!(
+                        "exceeds the {coordinates} structural modes of the {} x {} basis: give at most \
+                         {coordinates} (equal: the whole basis)",
+                        md.x, md.y
+                    ),
+                ));
+            }
+        }
+        let state = 2 * md.retained.unwrap_or(coordinates);
+        let bytes = 8.0 * (4.0 * (coordinates as f64).powi(2) + 6.0 * (state as f64).powi(2));
+        if bytes > MAX_MEMORY_BYTES as f64 {
+            return Err(Error::invalid(
+                "modes.x",
+                md.x,
+                format!(
+                    "the dense matrices of a {} x {} basis ({coordinates} coordinates, state {state}) need about \
+                     {:.1} GiB, above the limit of {} GiB: use fewer modes (or modes.retained)",
+                    md.x,
+                    md.y,
+                    bytes / (1u64 << 30) as f64,
+                    MAX_MEMORY_BYTES >> 30
+                ),
+            ));
         }
 
         let an = &self.analysis;
@@ -216,6 +321,19 @@ impl Config {
         }
         if tolerance < 1e-12 * mach_max {
             return Err(Error::invalid("analysis.tolerance", tolerance, "is below the precision of a double"));
+        }
+        // The scan's steps plus the bisection's halvings bound the eigen-solves of a search.
+        let solves = ((mach_max - mach_min) / mach_step).ceil() + 1.0 + (mach_step / tolerance).log2().ceil();
+        if solves > MAX_SEARCH_SOLVES as f64 {
+            return Err(Error::invalid(
+                "analysis.mach_step",
+                mach_step,
+                format!(
+                    "the search from analysis.mach_min = {mach_min} to analysis.mach_max = {mach_max} in steps of \
+                     {mach_step} (tolerance {tolerance}) could need {solves:.0} eigen-solves, more than the limit \
+                     of {MAX_SEARCH_SOLVES}: use a larger step or a narrower range"
+                ),
+            ));
         }
         let shear_correction = positive("analysis.shear_correction", an.shear_correction)?;
         if shear_correction > 1.0 {
@@ -253,8 +371,7 @@ impl Config {
             flow,
             basis: SineBasis { a, b, mx: md.x, my: md.y },
             search: Search { mach_min, mach_max, mach_step, tolerance },
-            // (Mindlin has 3 coordinates per sine mode: w, phi_x, phi_y.)
-            retained: md.retained.filter(|&k| k < md.x * md.y * if an.theory == Theory::Mindlin { 3 } else { 1 }),
+            retained: md.retained.filter(|&k| k < coordinates),
             theory: an.theory,
             shear_correction,
         })

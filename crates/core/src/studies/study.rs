@@ -43,6 +43,9 @@ impl Axis {
     /// `gpl.pattern=X,O`). Errors name the key (or `--vary` when there is
     /// none), the text and what is wrong.
     pub fn parse(spec: &str) -> Result<Axis> {
+        if spec.contains(['\n', '\r']) {
+            return Err(Error::invalid("--vary", spec.escape_debug(), "a value must be on one line"));
+        }
         let (key, list) = spec
             .split_once('=')
             .ok_or_else(|| Error::invalid("--vary", spec, "expected KEY=START:STOP:STEP or KEY=v1,v2,..."))?;
@@ -123,6 +126,23 @@ pub fn parse_range(key: &str, spec: &str) -> Result<Vec<f64>> {
     Ok((0..n as usize).map(|i| round12(start + i as f64 * step)).collect())
 }
 
+/// A range of whole numbers over an integer key (`modes.x=10:12:1`): its
+/// float values become integers when the key refuses the float and takes
+/// the integer.
+fn integral_axis(base: &Config, axis: &mut Axis) {
+    let whole = |v: &toml::Value| v.as_float().filter(|f| f.fract() == 0.0 && f.abs() < 9.0e15);
+    if !axis.values.iter().all(|v| whole(v).is_some()) {
+        return;
+    }
+    let Some(first) = axis.values.first().cloned() else { return };
+    let as_int = |v: &toml::Value| toml::Value::Integer(whole(v).map_or(0, |f| f as i64));
+    if base.with_toml_value(&axis.key, first.clone()).is_err()
+        && base.with_toml_value(&axis.key, as_int(&first)).is_ok()
+    {
+        axis.values = axis.values.iter().map(as_int).collect();
+    }
+}
+
 fn round12(v: f64) -> f64 {
     format!("{v:.11e}").parse().unwrap_or(v)
 }
@@ -201,6 +221,15 @@ impl Study {
     /// larger than [`MAX_POINTS`]. Values a key rejects are reported per point.
     pub fn new(base: Config, axes: Vec<Axis>, compute: Compute, threads: Option<usize>) -> Result<Study> {
         let mut total: usize = 1;
+        let mut axes = axes;
+        for (i, a) in axes.iter().enumerate() {
+            if axes[..i].iter().any(|b| b.key == a.key) {
+                return Err(Error::invalid(&a.key, "(varied twice)", "each key may be varied only once"));
+            }
+        }
+        for a in &mut axes {
+            integral_axis(&base, a);
+        }
         for a in &axes {
             let Some(first) = a.values.first() else {
                 return Err(Error::invalid(&a.key, "[]", "no values given"));
@@ -398,6 +427,26 @@ mod tests {
         let cfg = s.config_at(4).unwrap();
         assert_eq!(cfg.gpl.pattern, crate::Pattern::O);
         assert_eq!(cfg.gpl.weight_fraction, 0.005);
+    }
+
+    #[test]
+    fn a_key_varied_twice_or_a_value_of_several_lines_is_refused() {
+        let axes = vec![Axis::parse("control.kd=0,1").unwrap(), Axis::parse("control.kd=2,3").unwrap()];
+        let e = Study::new(small(), axes, Compute::Frequencies, None).unwrap_err();
+        assert!(e.key() == Some("control.kd") && e.to_string().contains("only once"), "{e}");
+        let e = Axis::parse("control.kd=1\n[patch]").unwrap_err();
+        assert!(e.to_string().contains("one line"), "{e}");
+    }
+
+    #[test]
+    fn an_integer_key_takes_an_integral_range() {
+        let s = Study::new(small(), vec![Axis::parse("modes.x=3:5:1").unwrap()], Compute::Frequencies, None).unwrap();
+        assert_eq!(s.axes[0].values, vec![toml::Value::Integer(3), toml::Value::Integer(4), toml::Value::Integer(5)]);
+        assert_eq!(s.config_at(2).unwrap().modes.x, 5);
+        // A float key keeps its floats.
+        let s =
+            Study::new(small(), vec![Axis::parse("control.kd=0:2:1").unwrap()], Compute::Frequencies, None).unwrap();
+        assert_eq!(s.axes[0].values[1], toml::Value::Float(1.0));
     }
 
     #[test]

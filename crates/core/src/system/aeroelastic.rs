@@ -79,7 +79,10 @@ impl AeroelasticSystem {
             let u = phi.transpose() * faer::Col::from_fn(sine.k2.len(), |i| sine.k2[i]);
             let v = phi.transpose() * faer::Col::from_fn(sine.w0.len(), |i| sine.w0[i]);
             let det = 1.0 - c.ka * (0..k).map(|i| u[i] * v[i]).sum::<f64>();
-            if det.is_nan() || det <= 1e-8 {
+            if !det.is_finite() {
+                return Err(Error::Solver("the closed-loop mass matrix holds a non-finite entry".into()));
+            }
+            if det <= 1e-8 {
                 return Err(Error::invalid(
                     "control.ka",
                     c.ka,
