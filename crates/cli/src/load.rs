@@ -9,7 +9,7 @@ use std::path::{Path, PathBuf};
 
 /// Largest case file read (bytes): a larger one is refused, and at most
 /// one byte more than this is ever read (so `/dev/zero` ends at once).
-pub const MAX_CONFIG_BYTES: u64 = 10 * 1024 * 1024;
+pub use aeroplate::input::config::MAX_CONFIG_BYTES;
 
 /// An error with where it came from.
 #[derive(Debug)]

@@ -96,8 +96,16 @@ impl PyModel {
     /// one ``ConfigError`` whose message starts with the file name.
     #[classmethod]
     fn from_toml(_cls: &Bound<'_, PyType>, py: Python<'_>, path: std::path::PathBuf) -> PyResult<Self> {
-        let text = std::fs::read_to_string(&path)?;
         let shown = path.display().to_string();
+        let cap = aeroplate::input::config::MAX_CONFIG_BYTES;
+        let mut bytes = Vec::new();
+        std::io::Read::read_to_end(&mut std::io::Read::take(std::fs::File::open(&path)?, cap + 1), &mut bytes)?;
+        if bytes.len() as u64 > cap {
+            let e = Error::Parse(format!("the file is larger than {} MiB, the limit for a case file", cap >> 20));
+            return Err(to_py_err(py, e, Some(&shown)));
+        }
+        let text = String::from_utf8(bytes)
+            .map_err(|e| to_py_err(py, Error::Parse(format!("the file is not UTF-8 text: {e}")), Some(&shown)))?;
         let cfg = Config::from_toml_str(&text).map_err(|e| to_py_err(py, e, Some(&shown)))?;
         let sys = py.detach(move || assemble(cfg)).map_err(|e| to_py_err(py, e, Some(&shown)))?;
         Ok(PyModel { system: Arc::new(sys) })
@@ -125,8 +133,9 @@ impl PyModel {
     /// A changed copy: ``m.with_(**{"control.kd": 3e5, "gpl.pattern": "O"})``
     /// or ``m.with_({"control.kd": 3e5})``. Keys are dotted ``table.field``
     /// names, as in a case file and the CLI's ``--set``; values are bool,
-    /// int, float, str or lists of them. Setting a key of an absent
-    /// ``patch`` or ``control`` table first creates it with its defaults.
+    /// int, float, str or lists of them. A key of an absent ``patch``
+    /// table is refused (give the table itself, e.g. through ``from_dict``);
+    /// one of an absent ``control`` table creates it with zero gains.
     #[pyo3(signature = (overrides=None, /, **kwargs))]
     fn with_(
         &self,

@@ -297,6 +297,10 @@ pub const MAX_MODES: usize = 2500;
 /// matrix and its eigen-solver's copies): 4 GiB.
 pub const MAX_MEMORY_BYTES: u64 = 4 << 30;
 
+/// Largest case file (bytes) the CLI and the Python package read: 10 MiB;
+/// a reader takes at most one byte more, so an endless file ends at once.
+pub const MAX_CONFIG_BYTES: u64 = 10 * 1024 * 1024;
+
 /// Upper bound on the eigen-solves one flutter search may need: the scan
 /// (analysis.mach_max - analysis.mach_min) / analysis.mach_step + 1 plus
 /// the bisection log2(analysis.mach_step / analysis.tolerance).
