@@ -117,6 +117,7 @@ pub struct ModesConfig {
     pub y: usize,
     /// Keep only the lowest `retained` structural modes of the x * y sine
     /// basis in the aeroelastic analyses (a modal reduction); absent: all.
+    /// At most the basis' structural modes (equal: all; more is an error).
     /// (A file that gives `[modes]` without `retained` gets the full basis.)
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub retained: Option<usize>,
