@@ -86,7 +86,7 @@ fn every_bad_input_class_is_named() {
 fn an_integer_key_is_varied_over_an_integral_range() {
     let (o, _) = run(&[
         &["study", "--vary", "modes.x=4:6:1", "--compute", "frequencies", "--format", "csv"][..],
-        &["--set", "modes.y=2", "--set", "modes.retained=8"],
+        &["--set", "modes.y=2", "--set", "modes.retained=8", "--threads", "1"],
     ]
     .concat());
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));

@@ -20,6 +20,7 @@
 //! cfg.gpl.pattern = aeroplate::Pattern::O;
 //! cfg.modes.x = 6;
 //! cfg.modes.y = 2;
+//! cfg.modes.retained = None; // the whole 6 x 2 basis
 //! let system = cfg.validate()?.system()?;
 //! let fundamental = &system.natural_modes()[0];
 //! assert_eq!((fundamental.p, fundamental.q), (1, 1));
