@@ -409,6 +409,10 @@ fn typed_error(
         }
     }
     let mut reason = inner.message().trim_end().to_string();
+    if reason == "wanted string or table" {
+        // toml's words for a non-string given to a named choice (gpl.pattern, analysis.theory).
+        reason = "invalid type: expected a string naming one of the choices".to_string();
+    }
     // serde quotes the value in its reason: a long one is shown once, cut.
     if let Some(q) = reason.split('`').nth(1).filter(|q| q.chars().count() > 200).map(str::to_string) {
         let cut: String = q.chars().take(200).collect();
