@@ -20,6 +20,7 @@
 //! cfg.gpl.pattern = aeroplate::Pattern::O;
 //! cfg.modes.x = 6;
 //! cfg.modes.y = 2;
+//! cfg.modes.retained = None; // the whole 6 x 2 basis
 //! let system = cfg.validate()?.system()?;
 //! let fundamental = &system.natural_modes()[0];
 //! assert_eq!((fundamental.p, fundamental.q), (1, 1));
@@ -56,7 +57,13 @@ pub use system::aeroelastic::AeroelasticSystem;
 
 impl Model {
     /// Assemble this model's aeroelastic system (once; any Mach number after).
+    /// A numerical failure of the assembly of a validated model means the
+    /// inputs together are out of the physical range: it is reported as an
+    /// input error naming a key ([`Config::out_of_range`]).
     pub fn system(&self) -> Result<AeroelasticSystem> {
-        AeroelasticSystem::new(self)
+        AeroelasticSystem::new(self).map_err(|e| match e {
+            Error::Solver(what) => self.config().out_of_range(&what),
+            other => other,
+        })
     }
 }

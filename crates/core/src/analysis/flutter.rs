@@ -1,16 +1,21 @@
 //! The critical flutter Mach number: the smallest Ma in [mach_min, mach_max]
 //! at which some Re(lambda) turns positive (MODEL.md section 6).
 //!
-//! The search itself is [`crate::analysis::search::first_crossing`] (its guarantees
-//! and limits are written there), run on the block-diagonal spectrum of
-//! [`crate::system::blocks::Blocks`].
+//! The search itself is [`crate::analysis::search::first_crossing_newton`] (its
+//! guarantees and limits are written in [`crate::analysis::search`]), run on
+//! the block-diagonal spectrum of [`crate::system::blocks::Blocks`]: branch
+//! slopes from neighbouring samples in the scan, the perturbation slope
+//! dlambda/dMa of the crossing branch in the Newton refinement
+//! ([`Sensitivities`] lists the alternatives).
 //!
 //! A point counts as unstable when max Re(lambda) > 1e-9 omega_1: far above
 //! rounding in the scaled state matrix (about 1e-13 omega_1) and far below
 //! any physical damping, so an undamped (neutral) spectrum does not read as
 //! flutter.
 
-use crate::analysis::search::{first_crossing, Outcome, SearchSettings};
+use crate::analysis::search::{
+    first_crossing, first_crossing_newton, first_crossing_with_slopes, Outcome, SearchSettings,
+};
 use crate::error::Result;
 use crate::model::Search;
 use crate::system::aeroelastic::AeroelasticSystem;
@@ -73,9 +78,27 @@ pub struct FlutterResult {
     pub eigen_solves: usize,
 }
 
+/// Where the search takes each branch's slope dlambda/dMa from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Sensitivities {
+    /// First-order perturbation dlambda = y^H (dA/dMa) x / (y^H x) at every
+    /// sample ([`Blocks::eigenvalues_with_slopes`]): exact slopes, about
+    /// twice the cost of the eigenvalues alone.
+    Perturbation,
+    /// The parabola through the branch's eigenvalues at the sample and its
+    /// neighbours (no extra cost per sample).
+    Neighbours,
+    /// Neighbour slopes in the scan, the perturbation slope of the crossing
+    /// branch alone in the Newton refinement ([`Blocks::eigenvalue_slope`]).
+    Refinement,
+}
+
 impl AeroelasticSystem {
     /// Search the model's `[analysis]` range [mach_min, mach_max] for the
-    /// critical flutter Mach number.
+    /// critical flutter Mach number (slopes from
+    /// [`Sensitivities::Refinement`]: on the 8 x 4 paper plate it needs one
+    /// evaluation more than [`Sensitivities::Perturbation`] at half the cost
+    /// of each; benches/compare/RESULTS.md).
     pub fn critical_mach(&self) -> Result<FlutterResult> {
         self.critical_mach_with(&self.model().search())
     }
@@ -83,6 +106,15 @@ impl AeroelasticSystem {
     /// Search [mach_min, mach_max] of `s` for the critical flutter Mach
     /// number (the model's other settings unchanged).
     pub fn critical_mach_with(&self, s: &Search) -> Result<FlutterResult> {
+        self.search_with(s, Sensitivities::Refinement)
+    }
+
+    /// [`Self::critical_mach`] with the branches' slopes taken from `how`.
+    pub fn critical_mach_using(&self, how: Sensitivities) -> Result<FlutterResult> {
+        self.search_with(&self.model().search(), how)
+    }
+
+    fn search_with(&self, s: &Search, how: Sensitivities) -> Result<FlutterResult> {
         let s = *s;
         let settings = SearchSettings {
             mach_min: s.mach_min,
@@ -92,7 +124,17 @@ impl AeroelasticSystem {
             threshold: INSTABILITY_THRESHOLD * self.time_scale(),
         };
         let blocks = Blocks::find(self);
-        let report = first_crossing(|m| blocks.eigenvalues(self, m), &settings)?;
+        let report = match how {
+            Sensitivities::Perturbation => {
+                first_crossing_with_slopes(|m| blocks.eigenvalues_with_slopes(self, m), &settings)?
+            }
+            Sensitivities::Neighbours => first_crossing(|m| blocks.eigenvalues(self, m), &settings)?,
+            Sensitivities::Refinement => first_crossing_newton(
+                |m| blocks.eigenvalues(self, m),
+                |m, z| blocks.eigenvalue_slope(self, m, z),
+                &settings,
+            )?,
+        };
         let modes = self.model().discretization().size();
         let n = report.evaluations;
         Ok(match report.outcome {

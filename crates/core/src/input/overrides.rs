@@ -5,14 +5,14 @@
 //! of a file.
 
 use crate::error::{Error, Result};
-use crate::input::config::{Config, ControlConfig, PatchConfig};
+use crate::input::config::{typed_error, Config, ControlConfig};
 
 impl Config {
     /// A copy with one dotted key set, e.g. `("gpl.weight_fraction", "0.01")`
     /// or `("gpl.pattern", "O")`: [`crate::input::overrides::apply`] with one
     /// [`Override`] read from text.
     pub fn with_value(&self, key: &str, value: &str) -> Result<Self> {
-        apply(self, &[Override::new(key, parse_value(value))])
+        apply(self, &[Override::from_text(key, value)?])
     }
 
     /// As [`Config::with_value`], with an already typed TOML value.
@@ -36,13 +36,21 @@ impl Override {
         Override { key: key.to_string(), value }
     }
 
-    /// Read `KEY=VALUE` as given to `--set` (the value read by
-    /// [`parse_value`]); errors name `--set`.
+    /// `key` with the value written as `text` (read by [`parse_value`]); a
+    /// value of several lines is refused.
+    pub fn from_text(key: &str, text: &str) -> Result<Override> {
+        if text.contains(['\n', '\r']) {
+            return Err(Error::invalid(key, text.escape_debug(), "a value must be on one line"));
+        }
+        Ok(Override::new(key, parse_value(text)))
+    }
+
+    /// Read `KEY=VALUE` as given to `--set`; errors name `--set` or the key.
     pub fn parse(spec: &str) -> Result<Override> {
         let (k, v) = spec
             .split_once('=')
             .ok_or_else(|| Error::invalid("--set", spec, "expected KEY=VALUE, e.g. gpl.pattern=O"))?;
-        Ok(Override::new(k.trim(), parse_value(v.trim())))
+        Override::from_text(k.trim(), v.trim())
     }
 }
 
@@ -56,9 +64,10 @@ pub fn parse_value(value: &str) -> toml::Value {
     }
 }
 
-/// `cfg` with `overrides` applied in order. Setting a key of an absent
-/// optional table (`patch.*`, `control.*`) first creates that table with
-/// its defaults. A key that is not `table.field` of the case is
+/// `cfg` with `overrides` applied in order. A key of the absent `[patch]`
+/// table is refused (one field must not bring in a whole default patch:
+/// the table is given in the case itself); a key of an absent `[control]`
+/// table creates it with zero gains first. A key that is not `table.field` of the case is
 /// [`Error::UnknownKey`]; a value of the wrong type or out of the key's
 /// domain is [`Error::InvalidParameter`] naming the key.
 pub fn apply(cfg: &Config, overrides: &[Override]) -> Result<Config> {
@@ -71,7 +80,15 @@ fn set(mut cfg: Config, key: &str, value: &toml::Value) -> Result<Config> {
         return Err(Error::invalid(key, value, "keys are written table.field, e.g. gpl.weight_fraction"));
     }
     match path[0] {
-        "patch" if cfg.patch.is_none() => cfg.patch = Some(PatchConfig::default()),
+        "patch" if cfg.patch.is_none() => {
+            return Err(Error::invalid(
+                key,
+                value,
+                "this case has no [patch] table, and setting one key would add a whole default patch: write the \
+                 [patch] table (every field) into the case file, or start from a case that has one (e.g. the \
+                 built-in case)",
+            ))
+        }
         "control" if cfg.control.is_none() => cfg.control = Some(ControlConfig::default()),
         _ => {}
     }
@@ -83,13 +100,10 @@ fn set(mut cfg: Config, key: &str, value: &toml::Value) -> Result<Config> {
         .ok_or_else(|| unknown(format!("unknown table `{}`", path[0])))?;
     table.insert(path[1].to_string(), value.clone());
     let text = toml::to_string(&tree).map_err(|e| Error::Parse(e.to_string()))?;
-    toml::from_str(&text).map_err(|e| {
-        let msg = e.message().trim_end().to_string();
+    let de = toml::Deserializer::parse(&text).map_err(|e| Error::Parse(e.to_string()))?;
+    serde_path_to_error::deserialize(de).map_err(|e| match typed_error(&e, &text, Some((key, value))) {
         // serde's deny_unknown_fields error: the only one that starts so.
-        if msg.starts_with("unknown field") {
-            unknown(msg)
-        } else {
-            Error::invalid(key, value, msg)
-        }
+        Error::InvalidParameter { reason, .. } if reason.starts_with("unknown field") => unknown(reason),
+        other => other,
     })
 }
