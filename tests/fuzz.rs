@@ -108,7 +108,7 @@ fn base() -> Config {
 /// Whether an input error names a key (a syntax error may not).
 fn named(e: &Error, syntax_allowed: bool) -> bool {
     match e {
-        Error::InvalidParameter { key, .. } => !key.is_empty(),
+        Error::InvalidParameter { key, .. } | Error::UnknownKey { key, .. } => !key.is_empty(),
         Error::Parse(msg) => {
             // A type or key error of a TOML text must name its key: only syntax is left unnamed.
             let typed = ["invalid type", "invalid value", "invalid length", "unknown field", "unknown variant"];

@@ -265,7 +265,9 @@ impl Config {
                 return Err(Error::invalid("modes.target.relative_error", e, "must lie in (0, 0.5)"));
             }
         }
-        // (Mindlin has 3 coordinates per sine mode: w, phi_x, phi_y.)
+        // (Mindlin has 3 coordinates per sine mode: w, phi_x, phi_y.) The
+        // spline basis checks its own size below.
+        let sine = self.discretization.kind == Kind::Sine;
         let coordinates = md.x * md.y * if self.analysis.theory == Theory::Mindlin { 3 } else { 1 };
         // A retained count equal to the basis size keeps the whole basis; a
         // larger one is an error (it was once clamped silently).
@@ -273,7 +275,7 @@ impl Config {
             if k < 2 {
                 return Err(Error::invalid("modes.retained", k, "at least 2 structural modes must be kept"));
             }
-            if k > coordinates {
+            if sine && k > coordinates {
                 return Err(Error::invalid(
                     "modes.retained",
                     k,
@@ -287,7 +289,7 @@ impl Config {
         }
         let state = 2 * md.retained.unwrap_or(coordinates);
         let bytes = 8.0 * (4.0 * (coordinates as f64).powi(2) + 6.0 * (state as f64).powi(2));
-        if bytes > MAX_MEMORY_BYTES as f64 {
+        if sine && bytes > MAX_MEMORY_BYTES as f64 {
             return Err(Error::invalid(
                 "modes.x",
                 md.x,
@@ -475,6 +477,13 @@ impl Config {
                 }
                 // Lanczos finds a few modes, never all: absent, modes.retained
                 // is DEFAULT_RETAINED on a spline basis.
+                if let Some(k) = md.retained.filter(|&k| k > dof) {
+                    return Err(Error::invalid(
+                        "modes.retained",
+                        k,
+                        format!("exceeds the {dof} coordinates of the spline basis: give at most {dof}"),
+                    ));
+                }
                 let k = md.retained.unwrap_or(DEFAULT_RETAINED);
                 Ok((Arc::new(basis), Some(k).filter(|&k| k < dof)))
             }
