@@ -1,5 +1,5 @@
 //! Rust-side timings for the side-by-side comparison of
-//! `benches/compare/compare.py` (issue 6), printed as one JSON object.
+//! `benches/compare/compare.py`, printed as one JSON object.
 //!
 //! Build: `cargo build --release --example eig_compare`; the script then runs
 //! `target/release/examples/eig_compare`.

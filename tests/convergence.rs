@@ -12,10 +12,10 @@ fn paper_plate_converges_at_first_order_and_extrapolates() {
     assert_eq!(conv.sequence.len(), 4);
     let e = conv.extrapolation.unwrap();
     let p = e.order.unwrap();
-    // The observed order is about 1 (issue 8: error ~ 1/m).
+    // The observed order is about 1 (an independent study: error ~ 1/m).
     assert!(p > 0.6 && p < 2.0, "order {p}");
-    // Issue 8's independent 1/m extrapolations, 3.877-3.886: agreement
-    // within issue 8's 0.5 % convergence target; the band is informative.
+    // Independent 1/m extrapolations, 3.877-3.886: agreement
+    // within the 0.5 % convergence target; the band is informative.
     assert!((e.limit / 3.88 - 1.0).abs() < 0.005, "{e:?}");
     assert!(e.limit < conv.sequence.last().unwrap().1);
     assert!(e.error / e.limit < 0.015, "{e:?}");
@@ -65,7 +65,7 @@ fn the_built_in_case_runs_converged_on_phase_aligned_levels() {
     assert_eq!(conv.periods, Some((6, 4)));
     assert_eq!(conv.sequence.iter().map(|s| s.0).collect::<Vec<_>>(), vec![(12, 4), (24, 8), (36, 12), (48, 16)]);
     let e = conv.extrapolation.unwrap();
-    // Issue 8: the default's estimate within 0.5 %.
+    // The default's estimate within 0.5 %.
     assert!(e.error < 0.005 * e.limit, "{e:?}");
     let p = e.order.unwrap();
     assert!(p > 0.8 && p < 1.6, "order {p}");

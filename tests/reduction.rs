@@ -9,7 +9,7 @@ fn ma(mx: usize, my: usize, k: Option<usize>, pattern: &str) -> f64 {
 
 #[test]
 fn retained_structural_modes_reproduce_the_full_model() {
-    // Issue 8 (independent implementation, O-GPL, 24 x 10): 30 retained
+    // An independent implementation (O-GPL, 24 x 10): 30 retained
     // modes within 0.04 %, 50 within 0.005 % of the full model.
     let full = ma(24, 10, None, "O");
     let e30 = (ma(24, 10, Some(30), "O") / full - 1.0).abs();

@@ -350,7 +350,7 @@ fn reproduce_writes_every_file_it_announces() {
     let epoxy = rows.iter().find(|r| r[0] == "epoxy" && r[1] == "1" && r[2] == "1").unwrap();
     assert!((epoxy[3].parse::<f64>().unwrap() - 0.0606).abs() < 5e-5, "{epoxy:?}");
     assert_eq!(epoxy[6], "0.0587");
-    // Its Mindlin value against Song et al.'s FSDT 0.0584 (issue 7).
+    // Its Mindlin value against Song et al.'s FSDT 0.0584.
     assert!((epoxy[5].parse::<f64>().unwrap() - 0.0584).abs() < 5e-5, "{epoxy:?}");
     assert_eq!(epoxy[7], "0.0584");
 }

@@ -49,7 +49,7 @@ fn flutter_json_reports_alignment_and_the_retained_check() {
     assert_eq!(c["retained_check"]["doubled"].as_u64(), Some(k.doubled as u64));
     assert_eq!(c["retained_check"]["critical_mach"].as_f64(), Some(k.critical_mach));
     assert_eq!(c["retained_effect"].as_f64(), conv.retained_effect());
-    // The extrapolated value's estimated error meets issue 8's 0.5 %.
+    // The extrapolated value's estimated error meets the 0.5 % convergence target.
     assert!(c["estimated_error"].as_f64().unwrap() < 0.005 * c["extrapolated"].as_f64().unwrap());
 }
 

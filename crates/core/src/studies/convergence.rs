@@ -2,7 +2,7 @@
 //!
 //! The sine series converges slowly once a stiff patch is bonded: the
 //! curvature jumps at the patch edges and the critical Mach number's error
-//! falls only like m^-1 with the number of x-modes m (issue 8's measurements;
+//! falls only like m^-1 with the number of x-modes m (measured with an independent implementation;
 //! without a patch it converges fast). A result is therefore computed on a
 //! sequence of bases at a fixed x:y ratio, the convergence order p is fitted
 //! to the sequence (not assumed), and the value is extrapolated to m -> inf
