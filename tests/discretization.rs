@@ -63,7 +63,7 @@ impl Discretization for ScaledSine {
         (0..self.mx * self.my).map(|n| self.eval(n, x, y)[0]).collect()
     }
     fn assemble(&self, s: &Structure) -> Matrices {
-        assert!(s.patch.is_none() && s.control.is_none(), "this test basis carries no patch");
+        assert!(s.patches.is_empty() && s.control.is_none(), "this test basis carries no patch");
         let n = self.mx * self.my;
         let d = &s.laminate.d;
         let (d11, d12, d22, d66) = (d[(0, 0)], d[(0, 1)], d[(1, 1)], d[(2, 2)]);
@@ -83,10 +83,11 @@ impl Discretization for ScaledSine {
             k,
             mp: Mat::zeros(n, n),
             kp: Mat::zeros(n, n),
+            cp: None,
             ax,
             ad,
-            k2: vec![0.0; n],
-            w0: vec![0.0; n],
+            k2: Vec::new(),
+            sensors: Vec::new(),
             f,
             labels: (0..n).map(|c| (self.mode(c).0, self.mode(c).1)).collect(),
             is_w: vec![true; n],

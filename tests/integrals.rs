@@ -113,6 +113,7 @@ fn patch_matrices_are_the_second_variations() {
         c66: 30.6e9,
         density: 7500.0,
         e31: 6.98,
+        face: aeroplate::model::patch::Face::Top,
     };
     let z2 = ((h / 2.0 + 0.001f64).powi(2) - (h / 2.0f64).powi(2)) / 2.0;
     let z3 = ((h / 2.0 + 0.001f64).powi(3) - (h / 2.0f64).powi(3)) / 3.0;

@@ -196,7 +196,7 @@ fn patched(theory: Theory) -> Config {
     c.modes.x = 6;
     c.modes.y = 3;
     c.modes.retained = None;
-    c.control = Some(aeroplate::input::config::ControlConfig { kd: 1.5e5, ka: 0.3, sensor: None });
+    c.control = Some(aeroplate::input::config::ControlConfig { kd: 1.5e5, ka: 0.3, ..Default::default() });
     c.analysis.theory = theory;
     c
 }
@@ -240,13 +240,13 @@ fn kirchhoff_constraint_recovers_the_kirchhoff_matrices() {
             assert!((axr[(p, q)] - kk.ax[(p, q)]).abs() < 1e-12 * A, "Ax[{p},{q}]");
             assert!((kpr[(p, q)] - kk.kp[(p, q)]).abs() < 1e-10 * kps, "Kp[{p},{q}]");
         }
-        let k2r: f64 = (0..3 * n).map(|c| mm.k2[c] * rmat[(c, p)]).sum();
-        let k2s = kk.k2.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        assert!((k2r - kk.k2[p]).abs() < 1e-12 * k2s, "K2[{p}] {k2r} vs {}", kk.k2[p]);
+        let k2r: f64 = (0..3 * n).map(|c| mm.k2[0][c] * rmat[(c, p)]).sum();
+        let k2s = kk.k2[0].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        assert!((k2r - kk.k2[0][p]).abs() < 1e-12 * k2s, "K2[{p}] {k2r} vs {}", kk.k2[0][p]);
         assert_eq!(mm.f[p], kk.f[p]);
     }
-    assert!(mm.f[n..].iter().all(|&v| v == 0.0) && mm.w0[n..].iter().all(|&v| v == 0.0));
-    assert!(mm.k2[..n].iter().all(|&v| v == 0.0));
+    assert!(mm.f[n..].iter().all(|&v| v == 0.0) && mm.sensors[0][n..].iter().all(|&v| v == 0.0));
+    assert!(mm.k2[0][..n].iter().all(|&v| v == 0.0));
 }
 
 #[test]
@@ -311,7 +311,7 @@ fn flutter_search_runs_with_mindlin_and_matches_kirchhoff_on_a_thin_plate() {
     for gains in [None, Some((1.5e5, 0.3))] {
         let with = |theory| {
             let mut c = patched(theory);
-            c.control = gains.map(|(kd, ka)| aeroplate::input::config::ControlConfig { kd, ka, sensor: None });
+            c.control = gains.map(|(kd, ka)| aeroplate::input::config::ControlConfig { kd, ka, ..Default::default() });
             if theory == Theory::Mindlin {
                 c.modes.retained = Some(c.modes.x * c.modes.y);
             }
@@ -344,7 +344,7 @@ fn acceleration_feedback_spills_over_into_thickness_shear_modes() {
     // Validation therefore refuses Mindlin + Ka without a bending-only
     // reduction; the model is built here with the reduction, then widened.
     let mut c = patched(Theory::Mindlin);
-    c.control = Some(aeroplate::input::config::ControlConfig { kd: 0.0, ka: 0.3, sensor: None });
+    c.control = Some(aeroplate::input::config::ControlConfig { kd: 0.0, ka: 0.3, ..Default::default() });
     assert_eq!(c.validate().err().and_then(|e| e.key().map(str::to_string)).as_deref(), Some("modes.retained"));
     c.modes.retained = Some(c.modes.x * c.modes.y);
     let m = c.validate().unwrap();
@@ -357,7 +357,7 @@ fn acceleration_feedback_spills_over_into_thickness_shear_modes() {
     let shear = (m.structure().shear_correction * lam.a[(2, 2)] / lam.i2).sqrt();
     assert!(worst.re > 0.0 && worst.im.abs() > 0.5 * shear, "unstable at {worst:?}, shear scale {shear:e}");
     // Without the acceleration gain the same full model is stable at Ma_min.
-    c.control = Some(aeroplate::input::config::ControlConfig { kd: 1.5e5, ka: 0.0, sensor: None });
+    c.control = Some(aeroplate::input::config::ControlConfig { kd: 1.5e5, ka: 0.0, ..Default::default() });
     c.modes.retained = None;
     let sys = c.validate().unwrap().system().unwrap();
     assert_eq!(sys.critical_mach().unwrap().status, FlutterStatus::Flutter);

@@ -115,7 +115,7 @@ fn agrees_with_rk4_to_1e6() {
         Some(Load { shape: LoadShape::Pulse { duration: 0.0078 }, pressure: -500.0, start: 0.0123 }),
         Some(Load { shape: LoadShape::Harmonic { frequency_hz: 137.0, phase: 0.4 }, pressure: 200.0, start: 0.0 }),
     ];
-    let w0 = sys.assembled().w0.clone();
+    let w0 = sys.assembled().sensors[0].clone();
     for load in loads {
         let mut spec = ResponseSpec::new(mach, duration, samples);
         spec.probes = probes.clone();
@@ -307,7 +307,7 @@ fn static_deflection_is_an_equilibrium() {
         assert!((w - w_static).abs() < 1e-9 * w_static, "w = {w}, static {w_static}");
     }
     // The voltage holds Kd w(x0, y0) of the static deflection.
-    let v_static = 1.0e5 * dot(&sys.assembled().w0, &r);
+    let v_static = 1.0e5 * dot(&sys.assembled().sensors[0], &r);
     let v = resp.voltage.expect("voltage");
     assert!(v.iter().all(|x| (x - v_static).abs() < 1e-8 * v_static.abs()));
 }

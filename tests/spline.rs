@@ -337,7 +337,7 @@ fn stiffness_and_mass_are_the_energies_with_d16_d26() {
             (state >> 11) as f64 / (1u64 << 53) as f64 - 0.5
         })
         .collect();
-    let patch = m.patch.unwrap();
+    let patch = m.patches[0];
     let z3 = patch.z3(m.thickness);
     let cp = [[patch.c11, patch.c12, 0.0], [patch.c12, patch.c11, 0.0], [0.0, 0.0, patch.c66]];
     let (mut u, mut t) = (0.0, 0.0);
@@ -412,9 +412,14 @@ fn spline_and_sine_bases_share_the_physics() {
     for theory in [Theory::Kirchhoff, Theory::Mindlin] {
         let mut c = Config::default();
         c.analysis.theory = theory;
-        c.patch.as_mut().unwrap().x = [0.13, 0.29];
-        c.patch.as_mut().unwrap().y = [0.05, 0.21];
-        c.control = Some(aeroplate::input::config::ControlConfig { kd: 2.0e5, ka: 0.0, sensor: Some([0.17, 0.11]) });
+        c.patch.as_mut().unwrap().first_mut().x = [0.13, 0.29];
+        c.patch.as_mut().unwrap().first_mut().y = [0.05, 0.21];
+        c.control = Some(aeroplate::input::config::ControlConfig {
+            kd: 2.0e5,
+            ka: 0.0,
+            sensor: Some(aeroplate::input::config::SensorConfig::Point([0.17, 0.11])),
+            ..Default::default()
+        });
         c.modes.x = 3;
         c.modes.y = 3;
         c.modes.retained = None;
@@ -535,13 +540,13 @@ fn spline_and_sine_bases_share_the_physics() {
             }
         }
         let dotv = |u: &[f64], v: &[f64]| u.iter().zip(v).map(|(a, b)| a * b).sum::<f64>();
-        let k2max = sine.k2.iter().fold(0.0f64, |a, b| a.max(b.abs()));
+        let k2max = sine.k2[0].iter().fold(0.0f64, |a, b| a.max(b.abs()));
         for (r, pr) in proj.iter().enumerate() {
-            let (x, y) = (dotv(&sp.k2, pr), sine.k2[r]);
+            let (x, y) = (dotv(&sp.k2[0], pr), sine.k2[0][r]);
             assert!((x - y).abs() <= 1e-6 * k2max, "{theory:?} K2[{r}]: {x:e} vs {y:e}");
             assert!((dotv(&sp.f, pr) - sine.f[r]).abs() <= 1e-9 * 0.24, "{theory:?} F[{r}]");
-            let w = dotv(&sp.w0, pr);
-            assert!((w - sine.w0[r]).abs() <= 1e-7, "{theory:?} W0[{r}]: {w} vs {}", sine.w0[r]);
+            let w = dotv(&sp.sensors[0], pr);
+            assert!((w - sine.sensors[0][r]).abs() <= 1e-7, "{theory:?} W0[{r}]: {w} vs {}", sine.sensors[0][r]);
         }
     }
 }

@@ -4,7 +4,7 @@
 
 use crate::convert::{from_toml, mat, to_toml, vec_c64, vec_f64};
 use crate::error::{to_py_err, IntoPyResult};
-use crate::response::{spec_of, PyResponse};
+use crate::response::{rows, spec_of, PyResponse};
 use crate::results::{PyConvergence, PyFlutterResult, PyNaturalModes, PySweep};
 use aeroplate::input::overrides::Override;
 use aeroplate::{AeroelasticSystem, Config, Error};
@@ -276,13 +276,14 @@ impl PyModel {
     /// The matrices of (M + Mp) r'' + C r' + K r = F q at ``mach``, in the
     /// sine basis (index n = (i - 1) * modes.y + (j - 1)), as numpy arrays:
     ///
-    /// - ``M`` = structural mass + Mp, ``C`` = mu Ad, ``K`` = structural
+    /// - ``M`` = structural mass + Mp, ``C`` = mu Ad + Cp, ``K`` = structural
     ///   stiffness + Kp + zeta Ax: the system at this Mach number;
-    /// - ``Ms``, ``Ks``: the structural mass and stiffness (plate + patch);
-    /// - ``Mp``, ``Kp``: the active (feedback) mass and stiffness;
+    /// - ``Ms``, ``Ks``: the structural mass and stiffness (plate + patches);
+    /// - ``Mp``, ``Kp``, ``Cp``: the active (feedback) mass, stiffness and damping;
     /// - ``Ax``, ``Ad``: the aerodynamic stiffness and damping shapes;
-    /// - ``K2``: the electromechanical coupling vector, ``W0`` the modes at
-    ///   the sensor, ``F`` the uniform-pressure load vector;
+    /// - ``K2``: the (first) patch's electromechanical coupling vector, ``W0``
+    ///   its sensor row; ``K2s``, ``sensors``: those of every patch, one row
+    ///   each; ``F`` the uniform-pressure load vector;
     /// - ``zeta``, ``mu``: the piston-theory coefficients (floats).
     fn matrices<'py>(&self, py: Python<'py>, mach: f64) -> PyResult<Bound<'py, PyDict>> {
         let sys = Arc::clone(&self.system);
@@ -299,8 +300,15 @@ impl PyModel {
         d.set_item("Kp", mat(py, &s.kp))?;
         d.set_item("Ax", mat(py, &s.ax))?;
         d.set_item("Ad", mat(py, &s.ad))?;
-        d.set_item("K2", vec_f64(py, &s.k2))?;
-        d.set_item("W0", vec_f64(py, &s.w0))?;
+        let zeros = vec![0.0; s.dof()];
+        d.set_item("K2", vec_f64(py, s.k2.first().unwrap_or(&zeros)))?;
+        d.set_item("W0", vec_f64(py, s.sensors.first().unwrap_or(&zeros)))?;
+        d.set_item("K2s", rows(py, &s.k2))?;
+        d.set_item("sensors", rows(py, &s.sensors))?;
+        match &s.cp {
+            Some(cp) => d.set_item("Cp", mat(py, cp))?,
+            None => d.set_item("Cp", mat(py, &faer::Mat::zeros(s.dof(), s.dof())))?,
+        }
         d.set_item("F", vec_f64(py, &s.f))?;
         d.set_item("zeta", p.zeta)?;
         d.set_item("mu", p.mu)?;

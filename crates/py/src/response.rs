@@ -124,7 +124,7 @@ pub fn spec_of(
     Ok(spec)
 }
 
-fn rows<'py>(py: Python<'py>, v: &[Vec<f64>]) -> Bound<'py, PyArray2<f64>> {
+pub(crate) fn rows<'py>(py: Python<'py>, v: &[Vec<f64>]) -> Bound<'py, PyArray2<f64>> {
     let m = v.first().map(|r| r.len()).unwrap_or(0);
     Array2::from_shape_fn((v.len(), m), |(i, j)| v[i][j]).into_pyarray(py)
 }
@@ -139,6 +139,8 @@ type ResponseState = (
     Vec<f64>,
     Option<Vec<f64>>,
     Option<f64>,
+    Rows,
+    Option<Vec<f64>>,
     Vec<(usize, usize)>,
     Rows,
     Rows,
@@ -158,17 +160,30 @@ pub struct PyResponse(pub Response);
 
 impl PyResponse {
     fn from_state(
-        (mach, time, probes, pressure, voltage, peak_voltage, labels, coordinates, velocities): ResponseState,
+        (mach, time, probes, pressure, voltage, peak_voltage, voltages, peak_voltages, labels, coordinates, velocities): ResponseState,
     ) -> PyResult<Self> {
         let n = time.len();
         let bad = probes.iter().any(|p| p.w.len() != n)
             || pressure.len() != n
             || voltage.as_ref().is_some_and(|v| v.len() != n)
+            || voltages.as_ref().is_some_and(|v| v.iter().any(|r| r.len() != n))
             || [&coordinates, &velocities].iter().any(|c| c.as_ref().is_some_and(|c| c.iter().any(|r| r.len() != n)));
         if bad {
             return Err(pyo3::exceptions::PyValueError::new_err("Response: the fields differ in length"));
         }
-        let r = Response { mach, time, probes, pressure, voltage, peak_voltage, labels, coordinates, velocities };
+        let r = Response {
+            mach,
+            time,
+            probes,
+            pressure,
+            voltage,
+            peak_voltage,
+            voltages,
+            peak_voltages,
+            labels,
+            coordinates,
+            velocities,
+        };
         Ok(PyResponse(r))
     }
 }
@@ -188,6 +203,8 @@ impl PyResponse {
             &r.pressure,
             &r.voltage,
             r.peak_voltage,
+            &r.voltages,
+            &r.peak_voltages,
             &r.labels,
             &r.coordinates,
             &r.velocities,
@@ -221,15 +238,32 @@ impl PyResponse {
     fn pressure<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
         vec_f64(py, &self.0.pressure)
     }
-    /// Control voltage V0(t) = Kd w(x0, y0) - Ka w_tt(x0, y0) (V); None without a patch.
+    /// Control voltage V0(t) = Kd w(x0, y0) + Kv w_t(x0, y0) - Ka w_tt(x0, y0)
+    /// (V) of the one patch; None without a patch or with several (see
+    /// ``voltages``).
     #[getter]
     fn voltage<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<f64>>> {
         self.0.voltage.as_ref().map(|v| vec_f64(py, v))
     }
-    /// max |V0| (V); None without a patch.
+    /// max |V0| (V) of the one patch; None without a patch or with several.
     #[getter]
     fn peak_voltage(&self) -> Option<f64> {
         self.0.peak_voltage
+    }
+    /// Every patch's voltage V_k(t) (V), shape ``(n_patches, len(time))``
+    /// (one row with one patch); None without a patch.
+    #[getter]
+    fn voltages<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray2<f64>>> {
+        match (&self.0.voltages, &self.0.voltage) {
+            (Some(v), _) => Some(rows(py, v)),
+            (None, Some(v)) => Some(rows(py, std::slice::from_ref(v))),
+            _ => None,
+        }
+    }
+    /// max_t |V_k(t)| (V) of every patch; None without a patch.
+    #[getter]
+    fn peak_voltages(&self) -> Option<Vec<f64>> {
+        self.0.peak_voltages.clone().or_else(|| self.0.peak_voltage.map(|p| vec![p]))
     }
     /// (p, q) label of each generalised coordinate.
     #[getter]

@@ -16,6 +16,7 @@
 use crate::analysis::search::{
     first_crossing, first_crossing_newton, first_crossing_with_slopes, Outcome, SearchSettings,
 };
+use crate::analysis::spillover::Spillover;
 use crate::error::Result;
 use crate::model::Search;
 use crate::system::aeroelastic::AeroelasticSystem;
@@ -24,8 +25,7 @@ use faer::c64;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-/// Relative threshold on max Re(lambda) / omega_1 above which a point is unstable.
-pub const INSTABILITY_THRESHOLD: f64 = 1e-9;
+pub use crate::analysis::search::INSTABILITY_THRESHOLD;
 
 /// What the search found (serialized as [`FlutterStatus::as_str`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -76,6 +76,10 @@ pub struct FlutterResult {
     /// Number of spectrum evaluations the search spent (each one dense
     /// eigenvalue solve per independent block).
     pub eigen_solves: usize,
+    /// With a nonzero control gain: the closed loop's stability without
+    /// flow ([`Spillover`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub spillover: Option<Spillover>,
 }
 
 /// Where the search takes each branch's slope dlambda/dMa from.
@@ -137,13 +141,16 @@ impl AeroelasticSystem {
         };
         let modes = self.model().discretization().size();
         let n = report.evaluations;
-        Ok(match report.outcome {
+        let spillover = self.spillover()?;
+        let mut r = match report.outcome {
             Outcome::BelowRange => self.describe(&blocks, FlutterStatus::BelowRange, None, s.mach_min, n, modes),
             Outcome::NoneInRange => self.describe(&blocks, FlutterStatus::NoneInRange, None, s.mach_max, n, modes),
             Outcome::Crossing { lo, hi } => {
                 self.describe(&blocks, FlutterStatus::Flutter, Some(0.5 * (lo + hi)), hi, n, modes)
             }
-        })
+        };
+        r.spillover = spillover;
+        Ok(r)
     }
 
     fn describe(
@@ -164,6 +171,7 @@ impl AeroelasticSystem {
             coalescing_modes: None,
             modes,
             eigen_solves: solves,
+            spillover: None,
         };
         if status == FlutterStatus::NoneInRange {
             return r;

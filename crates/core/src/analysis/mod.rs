@@ -5,4 +5,5 @@ pub mod flutter;
 pub mod response;
 pub mod search;
 pub mod spectrum;
+pub mod spillover;
 pub mod tracking;

@@ -24,10 +24,10 @@
 //!
 //! # Outputs
 //! w(x, y, t) at probe points, the generalised coordinates r(t) and r_t(t)
-//! in the sine basis, the pressure q(t), and the control voltage of
-//! MODEL.md section 5, V0 = Kd w(x0, y0) - Ka w_tt(x0, y0), with its peak
-//! |V0| (what an amplifier must deliver). With a patch and no gains the
-//! voltage is reported as zero.
+//! in the sine basis, the pressure q(t), and the control voltage of each
+//! patch (MODEL.md sections 5 and 13; one patch: V0 = Kd w(x0, y0) +
+//! Kv w_t(x0, y0) - Ka w_tt(x0, y0)), with its peak |V| (what an amplifier
+//! must deliver). With a patch and no gains the voltage is reported as zero.
 //!
 //! # In vacuo
 //! [`ResponseSpec::aerodynamics`] = false drops the flow (zeta = mu = 0;
@@ -242,11 +242,16 @@ pub struct Response {
     pub probes: Vec<ProbeResponse>,
     /// The applied pressure q(t_k) (Pa), zero without a load.
     pub pressure: Vec<f64>,
-    /// Control voltage V0(t_k) = Kd w(x0, y0) - Ka w_tt(x0, y0) (V), when
-    /// the model has a patch (zero without gains).
+    /// Control voltage V0(t_k) = Kd w(x0, y0) + Kv w_t(x0, y0) - Ka w_tt(x0, y0)
+    /// (V), when the model has one patch (zero without gains).
     pub voltage: Option<Vec<f64>>,
     /// max_k |V0(t_k)| (V), with `voltage`.
     pub peak_voltage: Option<f64>,
+    /// With several patches, the voltage V_k(t) of each (V), in the
+    /// patches' order (MODEL.md section 13; `voltage` is then absent).
+    pub voltages: Option<Vec<Vec<f64>>>,
+    /// max_t |V_k(t)| of each patch (V), with `voltages`.
+    pub peak_voltages: Option<Vec<f64>>,
     /// (p, q) label of each generalised coordinate.
     pub labels: Vec<(usize, usize)>,
     /// r_i(t_k), indexed `[coordinate][sample]` (m), when asked for.
@@ -256,8 +261,10 @@ pub struct Response {
 }
 
 /// The record's JSON form (`aeroplate response --format json`): `mach`,
-/// `time`, `probes` ({x, y, w}), `pressure`; with a patch `voltage` and
-/// `peak_voltage`; with the coordinates kept, `coordinates` = {labels, r, r_t}.
+/// `time`, `probes` ({x, y, w}), `pressure`; with one patch `voltage` and
+/// `peak_voltage`, with several `voltages` and `peak_voltages` (one series
+/// and one peak per patch); with the coordinates kept, `coordinates` =
+/// {labels, r, r_t}.
 impl serde::Serialize for Response {
     fn serialize<S: serde::Serializer>(&self, ser: S) -> std::result::Result<S::Ok, S::Error> {
         use serde::ser::SerializeMap;
@@ -275,6 +282,10 @@ impl serde::Serialize for Response {
         if let (Some(volt), Some(peak)) = (&self.voltage, self.peak_voltage) {
             map.serialize_entry("voltage", volt)?;
             map.serialize_entry("peak_voltage", &peak)?;
+        }
+        if let (Some(volts), Some(peaks)) = (&self.voltages, &self.peak_voltages) {
+            map.serialize_entry("voltages", volts)?;
+            map.serialize_entry("peak_voltages", peaks)?;
         }
         if let (Some(r), Some(r_t)) = (&self.coordinates, &self.velocities) {
             map.serialize_entry("coordinates", &Coordinates { labels: &self.labels, r, r_t })?;
@@ -494,7 +505,9 @@ impl AeroelasticSystem {
             l.check()?;
         }
         let nb = self.assembled().dof();
-        let per_sample = 3 + probes.len() + if spec.coordinates { 2 * nb } else { 0 };
+        // time, pressure, one voltage per patch (at least one column), probes, coordinates.
+        let voltages = self.model().structure().patches.len().max(1);
+        let per_sample = 2 + voltages + probes.len() + if spec.coordinates { 2 * nb } else { 0 };
         if ns.saturating_mul(per_sample) > MAX_RESPONSE_VALUES {
             return Err(Error::invalid(
                 "samples",
@@ -556,20 +569,36 @@ impl AeroelasticSystem {
             (0..n).map(|i| wr[i] / w[i]).collect()
         };
         let probe_rows: Vec<Vec<f64>> = probes.iter().map(|&p| row_of(p)).collect();
-        let voltage_row: Option<Vec<f64>> = self.model().patch().map(|_| match self.model().control() {
-            None => vec![0.0; d],
+        // One row per patch over z: V_k = sum_j [Kd_kj s_j^T Phi q + Kv_kj
+        // s_j^T Phi q_t - Ka_kj s_j^T Phi q_tt], q_tt = omega_1 (aug z)[n..2n].
+        let patches = self.model().structure().patches.len();
+        let voltage_rows: Vec<Vec<f64>> = match self.model().control() {
+            None => vec![vec![0.0; d]; patches],
             Some(c) => {
-                // V0 = Kd w0^T Phi q - Ka w0^T Phi q_tt, q_tt = omega_1 (aug z)[n..2n].
-                let phi0 = phi.transpose() * Col::from_fn(nb, |i| self.assembled().w0[i]);
-                (0..d)
-                    .map(|j| {
-                        let disp = if j < n { c.kd * phi0[j] / w[j] } else { 0.0 };
-                        let acc: f64 = (0..n).map(|i| phi0[i] * aug[(n + i, j)]).sum::<f64>() * w1;
-                        disp - c.ka * acc
+                let sensors: Vec<Col<f64>> =
+                    self.assembled().sensors.iter().map(|sr| phi.transpose() * Col::from_fn(nb, |i| sr[i])).collect();
+                (0..patches)
+                    .map(|k| {
+                        (0..d)
+                            .map(|j| {
+                                let mut v = 0.0;
+                                for (jj, phi0) in sensors.iter().enumerate() {
+                                    let (kd, kv, ka) = (c.kd[k][jj], c.kv[k][jj], c.ka[k][jj]);
+                                    if kd == 0.0 && kv == 0.0 && ka == 0.0 {
+                                        continue;
+                                    }
+                                    let disp = if j < n { kd * phi0[j] / w[j] } else { 0.0 };
+                                    let vel = if (n..2 * n).contains(&j) { kv * phi0[j - n] } else { 0.0 };
+                                    let acc: f64 = (0..n).map(|i| phi0[i] * aug[(n + i, j)]).sum::<f64>() * w1;
+                                    v += disp + vel - ka * acc;
+                                }
+                                v
+                            })
+                            .collect()
                     })
                     .collect()
             }
-        });
+        };
         let dot = |row: &[f64], z: &Col<f64>| -> f64 { row.iter().enumerate().map(|(i, r)| r * z[i]).sum() };
         let phi_over_w = Mat::from_fn(nb, n, |r, i| phi[(r, i)] / w[i]);
 
@@ -603,7 +632,7 @@ impl AeroelasticSystem {
         };
         let step = propagator(h)?;
         let mut out_w = vec![Vec::with_capacity(ns); probes.len()];
-        let mut out_v = voltage_row.as_ref().map(|_| Vec::with_capacity(ns));
+        let mut out_v = vec![Vec::with_capacity(ns); patches];
         let mut out_p = Vec::with_capacity(ns);
         let mut out_r = spec.coordinates.then(|| vec![Vec::with_capacity(ns); nb]);
         let mut out_rt = spec.coordinates.then(|| vec![Vec::with_capacity(ns); nb]);
@@ -637,7 +666,7 @@ impl AeroelasticSystem {
             for (o, row) in out_w.iter_mut().zip(&probe_rows) {
                 o.push(dot(row, &z));
             }
-            if let (Some(o), Some(row)) = (out_v.as_mut(), voltage_row.as_ref()) {
+            for (o, row) in out_v.iter_mut().zip(&voltage_rows) {
                 o.push(dot(row, &z));
             }
             out_p.push(spec.load.map_or(0.0, |l| l.pressure * z[2 * n]));
@@ -648,14 +677,18 @@ impl AeroelasticSystem {
                 }
             }
         }
-        let peak_voltage = out_v.as_ref().map(|v| v.iter().fold(0.0f64, |m, x| m.max(x.abs())));
+        let peak_voltages: Vec<f64> = out_v.iter().map(|v| v.iter().fold(0.0f64, |m, x| m.max(x.abs()))).collect();
+        let (voltage, peak_voltage) =
+            if patches == 1 { (out_v.first().cloned(), peak_voltages.first().copied()) } else { (None, None) };
         Ok(Response {
             mach: spec.aerodynamics.then_some(spec.mach),
             time,
             probes: probes.iter().zip(out_w).map(|(p, w)| ProbeResponse { x: p[0], y: p[1], w }).collect(),
             pressure: out_p,
-            voltage: out_v,
+            voltage,
             peak_voltage,
+            voltages: (patches > 1).then_some(out_v),
+            peak_voltages: (patches > 1).then_some(peak_voltages),
             labels: self.assembled().labels.clone(),
             coordinates: out_r,
             velocities: out_rt,

@@ -77,6 +77,10 @@
 use crate::error::Result;
 use faer::c64;
 
+/// Relative threshold on max Re(lambda) / omega_1 above which a point is
+/// unstable (the flutter search's and the spillover check's).
+pub const INSTABILITY_THRESHOLD: f64 = 1e-9;
+
 /// Settings of one search.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SearchSettings {

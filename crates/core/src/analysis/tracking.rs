@@ -349,12 +349,15 @@ mod tests {
     fn branches_stay_continuous_across_a_near_crossing() {
         let plain = Config { patch: None, control: None, ..Config::default() };
         let mut coupled = plain.clone();
-        coupled.patch = Some(crate::input::config::PatchConfig {
-            x: [0.1, 0.25],
-            y: [0.05, 0.17],
-            thickness: 1e-7,
-            ..Default::default()
-        });
+        coupled.patch = Some(
+            crate::input::config::PatchConfig {
+                x: [0.1, 0.25],
+                y: [0.05, 0.17],
+                thickness: 1e-7,
+                ..Default::default()
+            }
+            .into(),
+        );
         let machs: Vec<f64> = (0..=100).map(|i| 1.5 + 0.1 * i as f64).collect();
         let track = |mut c: Config| {
             (c.modes.x, c.modes.y, c.modes.retained) = (6, 3, None);

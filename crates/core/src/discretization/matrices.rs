@@ -8,7 +8,7 @@ use faer::sparse::SparseColMat;
 use faer::Mat;
 use std::sync::Arc;
 
-/// The matrices of (M + Mp) r_tt + mu Ad r_t + (K + Kp + zeta Ax) r = F q
+/// The matrices of (M + Mp) r_tt + (mu Ad + Cp) r_t + (K + Kp + zeta Ax) r = F q
 /// in a discretization's generalised coordinates r, with what the
 /// analyses need to know of those coordinates: a (p, q) label each, which
 /// of them are transverse-displacement (w) amplitudes, and the row that
@@ -19,18 +19,24 @@ pub struct Matrices {
     pub m: Mat<f64>,
     /// Structural stiffness K = plate bending + patch bending.
     pub k: Mat<f64>,
-    /// Active mass Mp = -Ka K2 W0^T (zero without control).
+    /// Active mass Mp = -sum Ka_kj K2_k s_j^T (zero without control;
+    /// MODEL.md section 13).
     pub mp: Mat<f64>,
-    /// Active stiffness Kp = Kd K2 W0^T (zero without control).
+    /// Active stiffness Kp = sum Kd_kj K2_k s_j^T (zero without control).
     pub kp: Mat<f64>,
+    /// Active damping Cp = sum Kv_kj K2_k s_j^T, when a velocity gain is
+    /// nonzero.
+    pub cp: Option<Mat<f64>>,
     /// Aerodynamic stiffness shape Ax_pq = int_A W_p dW_q/dx dA.
     pub ax: Mat<f64>,
     /// Aerodynamic damping shape Ad_pq = int_A W_p W_q dA.
     pub ad: Mat<f64>,
-    /// Electromechanical coupling vector K2 (zero without a patch).
-    pub k2: Vec<f64>,
-    /// The sensor row W(x0, y0) (zero without control).
-    pub w0: Vec<f64>,
+    /// The electromechanical coupling vector K2_k of each patch (the
+    /// generalised force per volt), in the patches' order.
+    pub k2: Vec<Vec<f64>>,
+    /// The sensor row s_k of each patch (W(x_s, y_s) for a point sensor,
+    /// K2_k for the patch's own strain; zero without control).
+    pub sensors: Vec<Vec<f64>>,
     /// Uniform-pressure load vector F_p = int_A W_p dA.
     pub f: Vec<f64>,
     /// The (p, q) half-wave label of each generalised coordinate.
@@ -62,6 +68,8 @@ pub enum Operator {
     Ax,
     /// Ad.
     Ad,
+    /// Cp (zero when absent).
+    Cp,
 }
 
 /// Phi^T A Phi for a sparse A.
@@ -102,6 +110,10 @@ impl Matrices {
                     Operator::Kp => &s.kp,
                     Operator::Ax => &s.ax,
                     Operator::Ad => &s.ad,
+                    Operator::Cp => match &s.cp {
+                        Some(c) => c,
+                        None => return Mat::zeros(phi.ncols(), phi.ncols()),
+                    },
                 };
                 project_sparse(a, phi)
             }
@@ -113,6 +125,10 @@ impl Matrices {
                     Operator::Kp => &self.kp,
                     Operator::Ax => &self.ax,
                     Operator::Ad => &self.ad,
+                    Operator::Cp => match &self.cp {
+                        Some(c) => c,
+                        None => return Mat::zeros(phi.ncols(), phi.ncols()),
+                    },
                 };
                 phi.transpose() * a * phi
             }

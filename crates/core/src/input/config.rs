@@ -9,6 +9,7 @@
 use crate::error::{Error, Result};
 use crate::input::discretization::{default_edges, DiscretizationConfig};
 use crate::model::material::Pattern;
+use crate::model::patch::Face;
 use serde::{Deserialize, Serialize};
 
 /// `[plate]`: geometry and layering of the base plate.
@@ -68,7 +69,9 @@ pub struct GplConfig {
     pub pattern: Pattern,
 }
 
-/// `[patch]`: the piezoelectric patch on the top face.
+/// `[patch]` (the one patch) or a `[[patch]]` entry (one of several): a
+/// piezoelectric patch, its face, and in an entry its own sensor and gains
+/// (MODEL.md sections 3 and 13).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct PatchConfig {
@@ -90,9 +93,147 @@ pub struct PatchConfig {
     pub density: f64,
     /// e31 (C/m^2).
     pub e31: f64,
+    /// The face it is bonded to, `"top"` (default) or `"bottom"`.
+    #[serde(skip_serializing_if = "is_top")]
+    pub face: Face,
+    /// What its voltage law reads: a point `[x, y]` (default the patch
+    /// centre) or `"patch"`, its own strain K2^T r. (The one `[patch]`
+    /// may give it in `[control]` instead.)
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sensor: Option<SensorConfig>,
+    /// Displacement gain Kd of its own sensor (V/m for a point sensor).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kd: Option<f64>,
+    /// Velocity gain Kv (V s/m for a point sensor): direct velocity feedback.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kv: Option<f64>,
+    /// Acceleration gain Ka (V s^2/m for a point sensor).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ka: Option<f64>,
 }
 
-/// `[control]`: feedback gains V0 = kd w(x0,y0) - ka w_tt(x0,y0) (MODEL.md section 5).
+fn is_top(f: &Face) -> bool {
+    *f == Face::Top
+}
+
+/// A patch's sensor as written: `[x, y]` (m) or `"patch"`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum SensorConfig {
+    /// w at the point [x, y] (m).
+    Point([f64; 2]),
+    /// The patch's own strain (`"patch"`): s = K2, collocated and dual.
+    Strain,
+}
+
+impl Serialize for SensorConfig {
+    fn serialize<S: serde::Serializer>(&self, ser: S) -> std::result::Result<S::Ok, S::Error> {
+        match self {
+            SensorConfig::Point(p) => p.serialize(ser),
+            SensorConfig::Strain => ser.serialize_str("patch"),
+        }
+    }
+}
+
+impl<'de> Deserialize<'de> for SensorConfig {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = SensorConfig;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a point [x, y] (m) or the string \"patch\" (the patch's own strain)")
+            }
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> std::result::Result<SensorConfig, E> {
+                if v == "patch" {
+                    Ok(SensorConfig::Strain)
+                } else {
+                    Err(E::custom(format!("unknown sensor `{v}`: expected a point [x, y] or \"patch\"")))
+                }
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, seq: A) -> std::result::Result<SensorConfig, A::Error> {
+                let v = Vec::<f64>::deserialize(serde::de::value::SeqAccessDeserializer::new(seq))?;
+                <[f64; 2]>::try_from(v.as_slice()).map(SensorConfig::Point).map_err(|_| {
+                    serde::de::Error::custom(format!(
+                        "expected an array of exactly 2 numbers, got {} elements",
+                        v.len()
+                    ))
+                })
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// The patches of a case: one `[patch]` table, or `[[patch]]` entries.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(untagged)]
+pub enum Patches {
+    /// One `[patch]` table (its control in `[control]`, as in the paper).
+    One(PatchConfig),
+    /// `[[patch]]` entries, each with its own sensor and gains.
+    Many(Vec<PatchConfig>),
+}
+
+impl Patches {
+    /// Every patch, in order.
+    pub fn list(&self) -> &[PatchConfig] {
+        match self {
+            Patches::One(p) => std::slice::from_ref(p),
+            Patches::Many(v) => v,
+        }
+    }
+    /// The first patch (the one patch of a `[patch]` table).
+    pub fn first(&self) -> &PatchConfig {
+        &self.list()[0]
+    }
+    /// The first patch, to change it.
+    pub fn first_mut(&mut self) -> &mut PatchConfig {
+        match self {
+            Patches::One(p) => p,
+            Patches::Many(v) => &mut v[0],
+        }
+    }
+    /// The key prefix of patch `i` (0-based) in errors and overrides:
+    /// `patch` for the one table, `patch.<i+1>` for an entry.
+    pub fn key(&self, i: usize) -> String {
+        match self {
+            Patches::One(_) => "patch".to_string(),
+            Patches::Many(_) => format!("patch.{}", i + 1),
+        }
+    }
+}
+
+impl From<PatchConfig> for Patches {
+    fn from(p: PatchConfig) -> Self {
+        Patches::One(p)
+    }
+}
+
+impl<'de> Deserialize<'de> for Patches {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Self, D::Error> {
+        struct V;
+        impl<'de> serde::de::Visitor<'de> for V {
+            type Value = Patches;
+            fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
+                f.write_str("a [patch] table or [[patch]] entries")
+            }
+            fn visit_map<A: serde::de::MapAccess<'de>>(self, map: A) -> std::result::Result<Patches, A::Error> {
+                PatchConfig::deserialize(serde::de::value::MapAccessDeserializer::new(map)).map(Patches::One)
+            }
+            fn visit_seq<A: serde::de::SeqAccess<'de>>(self, seq: A) -> std::result::Result<Patches, A::Error> {
+                let v = Vec::<PatchConfig>::deserialize(serde::de::value::SeqAccessDeserializer::new(seq))?;
+                if v.is_empty() {
+                    return Err(serde::de::Error::custom("at least one [[patch]] entry is needed"));
+                }
+                Ok(Patches::Many(v))
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+/// `[control]`: the one patch's feedback gains V0 = kd w(x0,y0) + kv w_t(x0,y0)
+/// - ka w_tt(x0,y0) (MODEL.md sections 5 and 13), and cross-feedback
+/// between `[[patch]]` entries.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ControlConfig {
@@ -100,9 +241,28 @@ pub struct ControlConfig {
     pub kd: f64,
     /// Acceleration gain Ka (V s^2/m).
     pub ka: f64,
-    /// Collocated sensor/actuator point [x0, y0] (m); default the patch centre.
-    #[serde(skip_serializing_if = "Option::is_none", deserialize_with = "optional_pair")]
-    pub sensor: Option<[f64; 2]>,
+    /// Velocity gain Kv (V s/m): direct velocity feedback.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub kv: f64,
+    /// The one patch's sensor: a point [x0, y0] (m), default the patch
+    /// centre, or `"patch"` (its own strain).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub sensor: Option<SensorConfig>,
+    /// Cross-feedback displacement gains G[k][j] (patch k's voltage per
+    /// unit reading of patch j's sensor), added to the entries' own gains
+    /// on the diagonal.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kd_matrix: Option<Vec<Vec<f64>>>,
+    /// Cross-feedback velocity gains, as `kd_matrix`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub kv_matrix: Option<Vec<Vec<f64>>>,
+    /// Cross-feedback acceleration gains, as `kd_matrix`.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub ka_matrix: Option<Vec<Vec<f64>>>,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
 }
 
 /// `[flow]`: the air and the piston-theory options.
@@ -192,9 +352,9 @@ pub struct Config {
     /// `[gpl]`.
     #[serde(default)]
     pub gpl: GplConfig,
-    /// `[patch]`, optional.
+    /// `[patch]` or `[[patch]]` entries, optional.
     #[serde(default, skip_serializing_if = "Option::is_none")]
-    pub patch: Option<PatchConfig>,
+    pub patch: Option<Patches>,
     /// `[control]`, optional (requires a patch when a gain is nonzero).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub control: Option<ControlConfig>,
@@ -223,13 +383,20 @@ pub(crate) fn typed_error(
 ) -> Error {
     let inner = e.inner();
     let mut key = String::new();
-    for seg in e.path().iter() {
-        if let serde_path_to_error::Segment::Map { key: k } | serde_path_to_error::Segment::Enum { variant: k } = seg {
-            if !key.is_empty() {
-                key.push('.');
-            }
-            key.push_str(k);
+    let segs: Vec<_> = e.path().iter().collect();
+    for (i, seg) in segs.iter().enumerate() {
+        use serde_path_to_error::Segment;
+        let part = match seg {
+            Segment::Map { key: k } | Segment::Enum { variant: k } => k.clone(),
+            // An entry of an array of tables ([[patch]]): its number from 1,
+            // as overrides write it (patch.2.x).
+            Segment::Seq { index } if matches!(segs.get(i + 1), Some(Segment::Map { .. })) => (index + 1).to_string(),
+            _ => continue,
+        };
+        if !key.is_empty() {
+            key.push('.');
         }
+        key.push_str(&part);
     }
     let mut reason = inner.message().trim_end().to_string();
     if reason == "wanted string or table" {
@@ -268,11 +435,6 @@ fn pair<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<[f64; 2],
     })
 }
 
-/// [`pair`] for an optional field (present: exactly two numbers).
-fn optional_pair<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<Option<[f64; 2]>, D::Error> {
-    pair(d).map(Some)
-}
-
 impl Default for PlateConfig {
     fn default() -> Self {
         PlateConfig { length: 0.6, width: 0.4, thickness: 0.006, layers: 10, edges: default_edges() }
@@ -308,12 +470,17 @@ impl Default for PatchConfig {
             c66: 30.6e9,
             density: 7500.0,
             e31: 6.98,
+            face: Face::Top,
+            sensor: None,
+            kd: None,
+            kv: None,
+            ka: None,
         }
     }
 }
 impl Default for ControlConfig {
     fn default() -> Self {
-        ControlConfig { kd: 0.0, ka: 0.0, sensor: None }
+        ControlConfig { kd: 0.0, ka: 0.0, kv: 0.0, sensor: None, kd_matrix: None, kv_matrix: None, ka_matrix: None }
     }
 }
 impl Default for FlowConfig {
@@ -376,7 +543,7 @@ impl Default for Config {
             plate: PlateConfig::default(),
             matrix: MatrixConfig::default(),
             gpl: GplConfig::default(),
-            patch: Some(PatchConfig::default()),
+            patch: Some(Patches::One(PatchConfig::default())),
             control: Some(ControlConfig::default()),
             flow: FlowConfig::default(),
             modes: ModesConfig::default(),

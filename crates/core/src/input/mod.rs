@@ -4,5 +4,6 @@
 pub mod config;
 pub mod discretization;
 pub mod overrides;
+pub(crate) mod patches;
 pub mod presets;
 pub(crate) mod validate;

@@ -5,7 +5,7 @@
 //! of a file.
 
 use crate::error::{Error, Result};
-use crate::input::config::{typed_error, Config, ControlConfig};
+use crate::input::config::{typed_error, Config, ControlConfig, Patches};
 
 impl Config {
     /// A copy with one dotted key set, e.g. `("gpl.weight_fraction", "0.01")`
@@ -76,8 +76,36 @@ pub fn apply(cfg: &Config, overrides: &[Override]) -> Result<Config> {
 
 fn set(mut cfg: Config, key: &str, value: &toml::Value) -> Result<Config> {
     let path: Vec<&str> = key.split('.').collect();
-    if path.len() != 2 || path.iter().any(|s| s.is_empty()) {
+    // `patch.N.field`: the field of the N-th [[patch]] entry (from 1).
+    let entry = match path.as_slice() {
+        ["patch", n, f] if !f.is_empty() => match n.parse::<usize>() {
+            Ok(n) => Some(n),
+            Err(_) => return Err(Error::invalid(key, value, "an entry's key is patch.N.field, N = 1, 2, ...")),
+        },
+        _ => None,
+    };
+    if (path.len() != 2 && entry.is_none()) || path.iter().any(|s| s.is_empty()) {
         return Err(Error::invalid(key, value, "keys are written table.field, e.g. gpl.weight_fraction"));
+    }
+    if let Some(n) = entry {
+        let count = match &cfg.patch {
+            Some(Patches::Many(v)) => v.len(),
+            _ => {
+                return Err(Error::invalid(
+                    key,
+                    value,
+                    "this case has no [[patch]] entries (patch.N.field sets a field of entry N; the one [patch] \
+                     table is patch.field)",
+                ))
+            }
+        };
+        if n == 0 || n > count {
+            return Err(Error::invalid(
+                key,
+                value,
+                format!("there is no patch entry {n}: the case has {count} (1..={count})"),
+            ));
+        }
     }
     match path[0] {
         "patch" if cfg.patch.is_none() => {
@@ -94,11 +122,21 @@ fn set(mut cfg: Config, key: &str, value: &toml::Value) -> Result<Config> {
     }
     let mut tree = toml::Value::try_from(&cfg).map_err(|e| Error::Parse(e.to_string()))?;
     let unknown = |reason: String| Error::UnknownKey { key: key.to_string(), value: value.to_string(), reason };
-    let table = tree
-        .get_mut(path[0])
-        .and_then(|t| t.as_table_mut())
-        .ok_or_else(|| unknown(format!("unknown table `{}`", path[0])))?;
-    table.insert(path[1].to_string(), value.clone());
+    let top = tree.get_mut(path[0]);
+    let table = match entry {
+        Some(n) => top.and_then(|t| t.as_array_mut()).and_then(|a| a.get_mut(n - 1)),
+        None => top,
+    }
+    .and_then(|t| t.as_table_mut())
+    .ok_or_else(|| match (path[0], &cfg.patch) {
+        ("patch", Some(Patches::Many(_))) => Error::invalid(
+            key,
+            value,
+            "this case has [[patch]] entries: set a field of one entry as patch.N.field, N = 1, 2, ...",
+        ),
+        _ => unknown(format!("unknown table `{}`", path[0])),
+    })?;
+    table.insert(path[path.len() - 1].to_string(), value.clone());
     let text = toml::to_string(&tree).map_err(|e| Error::Parse(e.to_string()))?;
     let de = toml::Deserializer::parse(&text).map_err(|e| Error::Parse(e.to_string()))?;
     serde_path_to_error::deserialize(de).map_err(|e| match typed_error(&e, &text, Some((key, value))) {

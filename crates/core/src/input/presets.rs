@@ -133,7 +133,7 @@ fn gains(kd: &str, ka: &str) -> Series {
 }
 
 fn controlled() -> Config {
-    Config { patch: Some(PatchConfig::default()), control: Some(ControlConfig::default()), ..Config::default() }
+    Config { patch: Some(PatchConfig::default().into()), control: Some(ControlConfig::default()), ..Config::default() }
 }
 
 /// Mach sweep of Figs. 5, 8, 11, 14: 1.5 to 10 in steps of 0.01 (the

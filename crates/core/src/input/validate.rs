@@ -8,11 +8,9 @@ use crate::discretization::Discretization;
 use crate::error::{num, Error, Result};
 use crate::input::config::{Config, Theory, MAX_MEMORY_BYTES, MAX_MODES, MAX_SEARCH_SOLVES};
 use crate::input::discretization::Kind;
-use crate::model::control::Control;
 use crate::model::geometry::Rect;
 use crate::model::laminate::Laminate;
 use crate::model::material::{Gpl, Isotropic, Pattern};
-use crate::model::patch::Patch;
 use crate::model::structure::Structure;
 use crate::model::{Flow, Model, Search};
 use std::sync::Arc;
@@ -39,13 +37,22 @@ pub const PHYSICAL_RANGE: &[(&str, f64, f64)] = &[
     ("patch.density", 1e-3, 1e5),
     ("patch.e31", 0.0, 1e4),
     ("control.kd", 0.0, 1e12),
+    ("control.kv", 0.0, 1e9),
     ("control.ka", 0.0, 1e6),
+    ("control.kd_matrix", 0.0, 1e12),
+    ("control.kv_matrix", 0.0, 1e9),
+    ("control.ka_matrix", 0.0, 1e6),
+    ("patch.kd", 0.0, 1e12),
+    ("patch.kv", 0.0, 1e9),
+    ("patch.ka", 0.0, 1e6),
     ("flow.air_density", 1e-9, 1e4),
     ("flow.speed_of_sound", 1e-1, 1e5),
 ];
 
 fn physical_range(key: &str, v: f64) -> Result<f64> {
-    let Some(&(_, lo, hi)) = PHYSICAL_RANGE.iter().find(|(k, ..)| *k == key) else { return Ok(v) };
+    // An entry's key `patch.2.c11` has the range of `patch.c11`.
+    let table_key: String = key.split('.').filter(|s| s.parse::<usize>().is_err()).collect::<Vec<_>>().join(".");
+    let Some(&(_, lo, hi)) = PHYSICAL_RANGE.iter().find(|(k, ..)| *k == table_key) else { return Ok(v) };
     if v != 0.0 && (v.abs() < lo || v.abs() > hi) {
         let range = if lo == 0.0 { format!("|value| <= {hi:e}") } else { format!("|value| in [{lo:e}, {hi:e}]") };
         return Err(Error::invalid(key, v, format!("is out of the physical range this model accepts: {range}")));
@@ -81,7 +88,7 @@ fn poisson(key: &str, v: f64) -> Result<f64> {
     }
 }
 
-fn interval(key: &str, v: [f64; 2], lo: f64, hi: f64, what: &str) -> Result<[f64; 2]> {
+pub(crate) fn interval(key: &str, v: [f64; 2], lo: f64, hi: f64, what: &str) -> Result<[f64; 2]> {
     let shown = format!("[{}, {}]", num(v[0]), num(v[1]));
     if !v[0].is_finite() || !v[1].is_finite() {
         return Err(Error::invalid(key, shown, "must be finite numbers"));
@@ -172,61 +179,8 @@ impl Config {
         }
         let laminate = Laminate::graded(&matrix, &gpl, wf, g.pattern, p.layers, h);
 
-        let patch = match &self.patch {
-            None => None,
-            Some(pc) => {
-                let x = interval("patch.x", pc.x, 0.0, a, "x")?;
-                let y = interval("patch.y", pc.y, 0.0, b, "y")?;
-                let c11 = positive("patch.c11", pc.c11)?;
-                let c12 = finite("patch.c12", pc.c12)?;
-                if c12.abs() >= c11 {
-                    return Err(Error::invalid(
-                        "patch.c12",
-                        c12,
-                        "|c12| must be below c11 for a positive-definite patch",
-                    ));
-                }
-                Some(Patch {
-                    rect: Rect { x, y },
-                    thickness: positive("patch.thickness", pc.thickness)?,
-                    c11,
-                    c12,
-                    c66: positive("patch.c66", pc.c66)?,
-                    density: positive("patch.density", pc.density)?,
-                    e31: finite("patch.e31", pc.e31)?,
-                })
-            }
-        };
-
-        let control = match (&self.control, &patch) {
-            (None, _) => None,
-            (Some(c), patch) => {
-                let kd = finite("control.kd", c.kd)?;
-                let ka = finite("control.ka", c.ka)?;
-                match patch {
-                    None if kd != 0.0 || ka != 0.0 => {
-                        let (key, v) = if kd != 0.0 { ("control.kd", kd) } else { ("control.ka", ka) };
-                        return Err(Error::invalid(key, v, "a control gain needs a [patch] to act through"));
-                    }
-                    None => None,
-                    Some(pt) => {
-                        let sensor = c.sensor.unwrap_or_else(|| pt.rect.centre());
-                        let shown = format!("[{}, {}]", num(sensor[0]), num(sensor[1]));
-                        if !sensor[0].is_finite() || !sensor[1].is_finite() {
-                            return Err(Error::invalid("control.sensor", shown, "must be finite numbers"));
-                        }
-                        if sensor[0] < 0.0 || sensor[0] > a || sensor[1] < 0.0 || sensor[1] > b {
-                            return Err(Error::invalid(
-                                "control.sensor",
-                                shown,
-                                format!("must lie inside the plate [0, {a}] x [0, {b}]"),
-                            ));
-                        }
-                        Some(Control { kd, ka, sensor })
-                    }
-                }
-            }
-        };
+        let patches = crate::input::patches::patches(self, a, b)?;
+        let control = crate::input::patches::control(self, &patches, a, b)?;
 
         let f = &self.flow;
         let flow = Flow {
@@ -355,7 +309,7 @@ impl Config {
         }
         // Mindlin with acceleration feedback: the ideal law spills over into
         // the thickness-shear modes (docs/theory-mindlin.md).
-        if an.theory == Theory::Mindlin && control.is_some_and(|c| c.ka != 0.0) {
+        if an.theory == Theory::Mindlin && control.as_ref().is_some_and(|c| c.has_mass()) {
             let n = md.x * md.y;
             if md.retained.is_none_or(|k| k > n) {
                 let shown = md.retained.map_or("absent (all 3 * modes.x * modes.y)".to_string(), |k| k.to_string());
@@ -375,7 +329,7 @@ impl Config {
             plate: Rect::plate(a, b),
             thickness: h,
             laminate,
-            patch,
+            patches,
             control,
             theory: an.theory,
             shear_correction,

@@ -106,11 +106,16 @@ impl Model {
     pub fn laminate(&self) -> &Laminate {
         &self.structure.laminate
     }
-    /// The piezoelectric patch, if any.
-    pub fn patch(&self) -> Option<&Patch> {
-        self.structure.patch.as_ref()
+    /// The piezoelectric patches, in the case's order.
+    pub fn patches(&self) -> &[Patch] {
+        &self.structure.patches
     }
-    /// The feedback law, if a patch carries one.
+    /// The first piezoelectric patch, if any (the one patch of the paper's
+    /// cases).
+    pub fn patch(&self) -> Option<&Patch> {
+        self.structure.patches.first()
+    }
+    /// The feedback law of the patches, if any.
     pub fn control(&self) -> Option<&Control> {
         self.structure.control.as_ref()
     }

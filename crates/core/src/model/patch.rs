@@ -1,9 +1,23 @@
-//! The bonded piezoelectric patch: its footprint, section and material
-//! (MODEL.md section 3). Its matrices in a basis are the discretization's.
+//! A bonded piezoelectric patch: its footprint, face, section and material
+//! (MODEL.md sections 3 and 13). Its matrices in a basis are the
+//! discretization's.
 
 use crate::model::geometry::Rect;
+use serde::{Deserialize, Serialize};
 
-/// A piezoelectric patch on the top face, h/2 <= z <= h/2 + h_p.
+/// The face of the plate a patch is bonded to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Face {
+    /// The top face, h/2 <= z <= h/2 + h_p (the paper's).
+    #[default]
+    Top,
+    /// The bottom face, -h/2 - h_p <= z <= -h/2.
+    Bottom,
+}
+
+/// A piezoelectric patch on one face: h/2 <= z <= h/2 + h_p on the top,
+/// -h/2 - h_p <= z <= -h/2 on the bottom.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Patch {
     /// Its footprint [x1, x2] x [y1, y2] (m).
@@ -20,16 +34,25 @@ pub struct Patch {
     pub density: f64,
     /// e31 (C/m^2).
     pub e31: f64,
+    /// The face it is bonded to.
+    pub face: Face,
 }
 
 impl Patch {
-    /// Z2 = ((h/2 + h_p)^2 - (h/2)^2) / 2, the first moment of the patch
-    /// about the plate's mid-plane (the neutral plane is not shifted).
+    /// Z2 = int z dz over the patch, its first moment about the plate's
+    /// mid-plane (the neutral plane is not shifted): ((h/2 + h_p)^2 -
+    /// (h/2)^2) / 2 on the top face, the same negated on the bottom, so a
+    /// bottom patch's coupling vector K2 has the opposite sign.
     pub fn z2(&self, h: f64) -> f64 {
-        ((h / 2.0 + self.thickness).powi(2) - (h / 2.0).powi(2)) / 2.0
+        let top = ((h / 2.0 + self.thickness).powi(2) - (h / 2.0).powi(2)) / 2.0;
+        match self.face {
+            Face::Top => top,
+            Face::Bottom => -top,
+        }
     }
 
-    /// Z3 = ((h/2 + h_p)^3 - (h/2)^3) / 3, its second moment.
+    /// Z3 = ((h/2 + h_p)^3 - (h/2)^3) / 3, its second moment (the same on
+    /// either face).
     pub fn z3(&self, h: f64) -> f64 {
         ((h / 2.0 + self.thickness).powi(3) - (h / 2.0).powi(3)) / 3.0
     }

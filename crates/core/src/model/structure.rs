@@ -1,5 +1,5 @@
 //! The structure a discretization is asked to represent: the plate's
-//! extent and laminate, the patch, the feedback law and the plate theory.
+//! extent and laminate, the patches, the feedback law and the plate theory.
 //! Nothing here depends on a basis.
 
 use crate::input::config::Theory;
@@ -17,9 +17,9 @@ pub struct Structure {
     pub thickness: f64,
     /// Laminate resultants of the base plate.
     pub laminate: Laminate,
-    /// The piezoelectric patch, if any.
-    pub patch: Option<Patch>,
-    /// The feedback law, if a patch carries one.
+    /// The piezoelectric patches, in the case's order (none, one, or several).
+    pub patches: Vec<Patch>,
+    /// The feedback law of the patches, if any (one sensor per patch).
     pub control: Option<Control>,
     /// Plate theory of the structural model.
     pub theory: Theory,

@@ -3,7 +3,7 @@
 //!
 //! With the structural modes r = Phi q (Phi^T M Phi = I, Phi^T K Phi = Omega^2)
 //! the equations of MODEL.md section 6 become
-//! (I + Phi^T Mp Phi) q_tt + mu Phi^T Ad Phi q_t + (Omega^2 + Phi^T Kp Phi + zeta Phi^T Ax Phi) q = 0,
+//! (I + Phi^T Mp Phi) q_tt + (mu Phi^T Ad Phi + Phi^T Cp Phi) q_t + (Omega^2 + Phi^T Kp Phi + zeta Phi^T Ax Phi) q = 0,
 //! an exact change of basis when every mode is kept. The state
 //! y = [Omega q; q_t] and the time scale 1/omega_1 keep the state matrix's
 //! norm near omega_max / omega_1 rather than (omega_max / omega_1)^2, which
@@ -38,6 +38,8 @@ pub struct AeroelasticSystem {
     ga: Mat<f64>,
     /// (I + Phi^T Mp Phi)^-1 Phi^T Ad Phi.
     gd: Mat<f64>,
+    /// (I + Phi^T Mp Phi)^-1 Phi^T Cp Phi, with velocity feedback.
+    gc: Option<Mat<f64>>,
     /// Time scale omega_1 (rad/s).
     omega_ref: f64,
 }
@@ -91,18 +93,20 @@ impl AeroelasticSystem {
         for i in 0..k {
             kt[(i, i)] += modes.omega[i] * modes.omega[i];
         }
-        if let Some(c) = model.control() {
-            // det(I + u v^T) = 1 + v^T u for the rank-one active mass.
-            let u = phi.transpose() * faer::Col::from_fn(sine.k2.len(), |i| sine.k2[i]);
-            let v = phi.transpose() * faer::Col::from_fn(sine.w0.len(), |i| sine.w0[i]);
-            let det = 1.0 - c.ka * (0..k).map(|i| u[i] * v[i]).sum::<f64>();
+        if let Some(c) = model.control().filter(|c| c.has_mass()) {
+            let det = mass_determinant_ratio(c, &sine, phi);
             if !det.is_finite() {
                 return Err(Error::Solver("the closed-loop mass matrix holds a non-finite entry".into()));
             }
             if det <= 1e-8 {
+                let (key, value) = if c.patches() == 1 {
+                    ("control.ka".to_string(), crate::error::num(c.ka[0][0]))
+                } else {
+                    ("patch.ka".to_string(), format!("{:?}", c.ka))
+                };
                 return Err(Error::invalid(
-                    "control.ka",
-                    c.ka,
+                    &key,
+                    value,
                     format!("makes the closed-loop mass matrix M + Mp singular or indefinite (det ratio {det:.3e})"),
                 ));
             }
@@ -111,8 +115,9 @@ impl AeroelasticSystem {
         let gk = lu.solve(&kt);
         let ga = lu.solve(sine.project(Operator::Ax, phi));
         let gd = lu.solve(sine.project(Operator::Ad, phi));
+        let gc = sine.cp.is_some().then(|| lu.solve(sine.project(Operator::Cp, phi)));
         let omega_ref = modes.omega[0];
-        Ok(AeroelasticSystem { model, matrices: sine, modes, gk, ga, gd, omega_ref })
+        Ok(AeroelasticSystem { model, matrices: sine, modes, gk, ga, gd, gc, omega_ref })
     }
 
     /// Number of generalised coordinates N.
@@ -160,7 +165,13 @@ impl AeroelasticSystem {
                 let (i, j) = (idx[r - n], idx[c]);
                 -(self.gk[(i, j)] + zeta * self.ga[(i, j)]) / w[j] * s
             }
-            (false, false) => -mu * self.gd[(idx[r - n], idx[c - n])] * s,
+            (false, false) => match &self.gc {
+                None => -mu * self.gd[(idx[r - n], idx[c - n])] * s,
+                Some(gc) => {
+                    let (i, j) = (idx[r - n], idx[c - n]);
+                    -(mu * self.gd[(i, j)] + gc[(i, j)]) * s
+                }
+            },
         })
     }
 
@@ -184,6 +195,27 @@ impl AeroelasticSystem {
         (&self.gk, &self.ga, &self.gd)
     }
 
+    /// The damping (I + Phi^T Mp Phi)^-1 (mu Phi^T Ad Phi + Phi^T Cp Phi)
+    /// of the modal coordinates `idx`, row-major (n x n values).
+    pub(crate) fn damping_block(&self, idx: &[usize], mu: f64) -> Vec<f64> {
+        let n = idx.len();
+        (0..n * n)
+            .map(|e| {
+                let (i, j) = (idx[e / n], idx[e % n]);
+                match &self.gc {
+                    None => mu * self.gd[(i, j)],
+                    Some(gc) => mu * self.gd[(i, j)] + gc[(i, j)],
+                }
+            })
+            .collect()
+    }
+
+    /// The reduced active damping (I + Phi^T Mp Phi)^-1 Phi^T Cp Phi, with
+    /// velocity feedback.
+    pub(crate) fn reduced_damping(&self) -> Option<&Mat<f64>> {
+        self.gc.as_ref()
+    }
+
     /// Check that `mach` is a Mach number piston theory accepts: finite and
     /// in (1, 1000]; the error names the key `mach`.
     pub fn check_mach(mach: f64) -> Result<()> {
@@ -198,7 +230,7 @@ impl AeroelasticSystem {
     }
 
     /// The physical matrices at `mach` in the discretization's coordinates: mass M + Mp,
-    /// damping mu Ad, stiffness K + Kp + zeta Ax. A sparse (spline)
+    /// damping mu Ad + Cp, stiffness K + Kp + zeta Ax. A sparse (spline)
     /// discretization above [`DENSE_LIMIT`] coordinates refuses them.
     pub fn matrices(&self, mach: f64) -> Result<(Mat<f64>, Mat<f64>, Mat<f64>)> {
         Self::check_mach(mach)?;
@@ -216,6 +248,36 @@ impl AeroelasticSystem {
         }
         let p = self.piston(mach);
         let s = &self.matrices;
-        Ok((&s.m + &s.mp, &s.ad * p.mu, &s.k + &s.kp + &s.ax * p.zeta))
+        let mut c = &s.ad * p.mu;
+        if let Some(cp) = &s.cp {
+            c += cp;
+        }
+        Ok((&s.m + &s.mp, c, &s.k + &s.kp + &s.ax * p.zeta))
     }
+}
+
+/// det(I + Phi^T Mp Phi) for Mp = -sum Ka_kj K2_k s_j^T, by the
+/// matrix-determinant lemma: det(I_P - Ka V^T U) with U_k = Phi^T K2_k and
+/// V_j = Phi^T s_j (P x P, P patches). One patch: 1 - Ka v^T u.
+fn mass_determinant_ratio(c: &crate::model::control::Control, m: &Matrices, phi: &Mat<f64>) -> f64 {
+    let col = |v: &[f64]| phi.transpose() * faer::Col::from_fn(v.len(), |i| v[i]);
+    let u: Vec<_> = m.k2.iter().map(|v| col(v)).collect();
+    let v: Vec<_> = m.sensors.iter().map(|s| col(s)).collect();
+    let k = phi.ncols();
+    let np = c.patches();
+    // (V^T U)_jk = v_j . u_k; the small matrix is I - Ka (V^T U).
+    let vu: Vec<Vec<f64>> =
+        (0..np).map(|j| (0..np).map(|kk| (0..k).map(|i| u[kk][i] * v[j][i]).sum()).collect()).collect();
+    if np == 1 {
+        return 1.0 - c.ka[0][0] * vu[0][0];
+    }
+    let a = Mat::from_fn(np, np, |r, s| {
+        let ka_vu: f64 = (0..np).map(|j| c.ka[r][j] * vu[j][s]).sum();
+        if r == s {
+            1.0 - ka_vu
+        } else {
+            -ka_vu
+        }
+    });
+    a.determinant()
 }

@@ -45,7 +45,14 @@ impl Blocks {
         let n = gk.nrows();
         let (tk, ta, td) =
             (max_abs(gk) * COUPLING_TOLERANCE, max_abs(ga) * COUPLING_TOLERANCE, max_abs(gd) * COUPLING_TOLERANCE);
-        let members = partition(n, |i, j| gk[(i, j)].abs() > tk || ga[(i, j)].abs() > ta || gd[(i, j)].abs() > td);
+        let gc = sys.reduced_damping();
+        let tc = gc.map_or(0.0, |g| max_abs(g) * COUPLING_TOLERANCE);
+        let members = partition(n, |i, j| {
+            gk[(i, j)].abs() > tk
+                || ga[(i, j)].abs() > ta
+                || gd[(i, j)].abs() > td
+                || gc.is_some_and(|g| g[(i, j)].abs() > tc)
+        });
         Blocks { members }
     }
 
@@ -84,7 +91,7 @@ impl Blocks {
             let n = idx.len();
             let at =
                 |m: &Mat<f64>, f: f64| -> Vec<f64> { (0..n * n).map(|e| f * m[(idx[e / n], idx[e % n])]).collect() };
-            let (c, dc, dk) = (at(gd, p.mu), at(gd, dmu), at(ga, dzeta));
+            let (c, dc, dk) = (sys.damping_block(idx, p.mu), at(gd, dmu), at(ga, dzeta));
             let k: Vec<f64> =
                 (0..n * n).map(|e| gk[(idx[e / n], idx[e % n])] + p.zeta * ga[(idx[e / n], idx[e % n])]).collect();
             let q = Quadratic { n, c: &c, k: &k, dc: &dc, dk: &dk };
@@ -111,7 +118,7 @@ impl Blocks {
                 |m: &Mat<f64>, f: f64| -> Vec<f64> { (0..n * n).map(|e| f * m[(idx[e / n], idx[e % n])]).collect() };
             let k: Vec<f64> =
                 (0..n * n).map(|e| gk[(idx[e / n], idx[e % n])] + p.zeta * ga[(idx[e / n], idx[e % n])]).collect();
-            (at(gd, p.mu), k, at(gd, dmu), at(ga, dzeta))
+            (sys.damping_block(idx, p.mu), k, at(gd, dmu), at(ga, dzeta))
         };
         let mut best: Option<(f64, usize)> = None;
         for (b, idx) in self.members.iter().enumerate() {
@@ -137,6 +144,17 @@ impl Blocks {
     /// has Im >= 0.
     pub fn critical_mode(&self, sys: &AeroelasticSystem, mach: f64) -> Result<Option<(c64, Vec<c64>)>> {
         let p = sys.piston(mach);
+        self.least_stable_mode(sys, p.zeta, p.mu)
+    }
+
+    /// [`Self::critical_mode`] for piston coefficients zeta (Pa) and mu
+    /// (Pa s/m); zeta = mu = 0 is the structure in vacuo with its controller.
+    pub fn least_stable_mode(&self, sys: &AeroelasticSystem, zeta: f64, mu: f64) -> Result<Option<(c64, Vec<c64>)>> {
+        struct P {
+            zeta: f64,
+            mu: f64,
+        }
+        let p = P { zeta, mu };
         let mut best: Option<(usize, c64)> = None;
         for (b, idx) in self.members.iter().enumerate() {
             let (v, _) = real_eigen(sys.scaled_state(idx, p.zeta, p.mu).as_ref(), false)?;
@@ -150,8 +168,8 @@ impl Blocks {
         let lam = z * sys.time_scale();
         let idx = &self.members[b];
         let n = idx.len();
-        let (gk, ga, gd) = sys.reduced();
-        let c: Vec<f64> = (0..n * n).map(|e| p.mu * gd[(idx[e / n], idx[e % n])]).collect();
+        let (gk, ga, _) = sys.reduced();
+        let c = sys.damping_block(idx, p.mu);
         let k: Vec<f64> =
             (0..n * n).map(|e| gk[(idx[e / n], idx[e % n])] + p.zeta * ga[(idx[e / n], idx[e % n])]).collect();
         let Some(x) = right_null_vector(n, &c, &k, lam) else { return Ok(None) };

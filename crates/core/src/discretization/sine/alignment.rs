@@ -21,6 +21,7 @@
 //! ignored; a point with no fraction P / Q, Q <= [`MAX_DENOMINATOR`], has no
 //! period.
 
+use crate::model::control::Sensor;
 use crate::model::structure::Structure;
 
 /// Largest denominator Q searched for an edge position x_e / a = P / Q.
@@ -70,17 +71,27 @@ pub fn period(points: &[f64]) -> Option<usize> {
     Some(if mixed { 2 * q } else { q })
 }
 
-/// The (x, y) periods of the sine basis of `s`: the patch edges, and the
-/// sensor point when a gain is nonzero; (1, 1) without a patch; `None` when
-/// an edge sits at no fraction with a small denominator.
+/// The (x, y) periods of the sine basis of `s`: every patch's edges, and
+/// each point sensor that a nonzero gain reads; (1, 1) without a patch;
+/// `None` when an edge sits at no fraction with a small denominator.
 pub fn basis_periods(s: &Structure) -> Option<(usize, usize)> {
-    let Some(p) = &s.patch else { return Some((1, 1)) };
+    if s.patches.is_empty() {
+        return Some((1, 1));
+    }
     let (a, b) = (s.length(), s.width());
-    let mut xs = vec![p.rect.x[0] / a, p.rect.x[1] / a];
-    let mut ys = vec![p.rect.y[0] / b, p.rect.y[1] / b];
-    if let Some(c) = s.control.as_ref().filter(|c| c.kd != 0.0 || c.ka != 0.0) {
-        xs.push(c.sensor[0] / a);
-        ys.push(c.sensor[1] / b);
+    let mut xs = Vec::new();
+    let mut ys = Vec::new();
+    for p in &s.patches {
+        xs.extend([p.rect.x[0] / a, p.rect.x[1] / a]);
+        ys.extend([p.rect.y[0] / b, p.rect.y[1] / b]);
+    }
+    if let Some(c) = s.control.as_ref() {
+        for (j, sensor) in c.sensors.iter().enumerate() {
+            if let (Sensor::Point(pt), true) = (sensor, c.sensor_used(j)) {
+                xs.push(pt[0] / a);
+                ys.push(pt[1] / b);
+            }
+        }
     }
     Some((period(&xs)?, period(&ys)?))
 }

@@ -5,7 +5,7 @@
 use crate::discretization::matrices::Matrices;
 use crate::discretization::sine::basis::SineBasis;
 use crate::discretization::sine::integrals::{bending, convection, curvature_sum, gram, load};
-use crate::model::control::{active_mass, active_stiffness};
+use crate::model::control::{active_damping, active_mass, active_stiffness, sensor_rows};
 use crate::model::patch::Patch;
 use crate::model::structure::Structure;
 use faer::Mat;
@@ -23,7 +23,8 @@ pub fn patch_stiffness(p: &Patch, basis: &SineBasis, h: f64) -> Mat<f64> {
 }
 
 /// Coupling vector K2 = e31 / h_p * Z2 * int_patch (W_xx + W_yy) dA: the
-/// generalised force per volt (the voltage enters as + K2 V0).
+/// generalised force per volt (the voltage enters as + K2 V0; Z2 < 0 on
+/// the bottom face).
 pub fn patch_coupling(p: &Patch, basis: &SineBasis, h: f64) -> Vec<f64> {
     let s = p.e31 / p.thickness * p.z2(h);
     curvature_sum(basis, &p.rect).into_iter().map(|v| s * v).collect()
@@ -39,17 +40,18 @@ pub fn assemble(s: &Structure, basis: &SineBasis) -> Matrices {
     let ad = gram(&basis, &s.plate);
     let mut m = &ad * lam.i0;
     let mut k = bending(&basis, &s.plate, d[(0, 0)], d[(0, 1)], d[(1, 1)], d[(2, 2)]);
-    let mut k2 = vec![0.0; n];
-    if let Some(p) = &s.patch {
+    let mut k2 = Vec::new();
+    for p in &s.patches {
         m += patch_mass(p, &basis);
         k += patch_stiffness(p, &basis, s.thickness);
-        k2 = patch_coupling(p, &basis, s.thickness);
+        k2.push(patch_coupling(p, &basis, s.thickness));
     }
-    let (mut mp, mut kp, mut w0) = (Mat::zeros(n, n), Mat::zeros(n, n), vec![0.0; n]);
+    let (mut mp, mut kp, mut cp, mut sensors) = (Mat::zeros(n, n), Mat::zeros(n, n), None, Vec::new());
     if let Some(c) = &s.control {
-        w0 = basis.values_at(c.sensor[0], c.sensor[1]);
-        mp = active_mass(c.ka, &k2, &w0);
-        kp = active_stiffness(c.kd, &k2, &w0);
+        sensors = sensor_rows(c, &k2, |x, y| basis.values_at(x, y));
+        mp = active_mass(c, &k2, &sensors);
+        kp = active_stiffness(c, &k2, &sensors);
+        cp = c.has_damping().then(|| active_damping(c, &k2, &sensors));
     }
     Matrices {
         labels: (0..n).map(|i| basis.label(i)).collect(),
@@ -61,8 +63,9 @@ pub fn assemble(s: &Structure, basis: &SineBasis) -> Matrices {
         k,
         mp,
         kp,
+        cp,
         ad,
         k2,
-        w0,
+        sensors,
     }
 }

@@ -44,7 +44,7 @@
 use crate::discretization::matrices::Matrices;
 use crate::discretization::sine::basis::SineBasis;
 use crate::discretization::sine::integrals::{convection, gram, load, s1, Tables};
-use crate::model::control::{active_mass, active_stiffness};
+use crate::model::control::{active_damping, active_mass, active_stiffness, sensor_rows};
 use crate::model::geometry::Rect;
 use crate::model::structure::Structure;
 use faer::Mat;
@@ -183,15 +183,15 @@ pub fn assemble(model: &Structure, basis: &SineBasis) -> Matrices {
     let plate = plate_section(model);
     let mut m = mass(&basis, &model.plate, plate.i0, plate.i2);
     let mut k = stiffness(&basis, &model.plate, plate.d, plate.shear);
-    let mut k2 = vec![0.0; 3 * n];
-    if let Some(p) = &model.patch {
+    let mut k2 = Vec::new();
+    for p in &model.patches {
         let h = model.thickness;
         let z3 = p.z3(h);
         m += mass(&basis, &p.rect, p.density * p.thickness, p.density * z3);
         let d = [z3 * p.c11, z3 * p.c12, z3 * p.c11, z3 * p.c66];
         k += stiffness(&basis, &p.rect, d, model.shear_correction * p.c66 * p.thickness);
         let s = -p.e31 / p.thickness * p.z2(h);
-        k2 = rotation_curvature_sum(&basis, &p.rect).into_iter().map(|v| s * v).collect();
+        k2.push(rotation_curvature_sum(&basis, &p.rect).into_iter().map(|v| s * v).collect());
     }
     let ad = on_w(&gram(&basis, &model.plate));
     let ax = on_w(&convection(&basis, &model.plate));
@@ -206,17 +206,19 @@ pub fn assemble(model: &Structure, basis: &SineBasis) -> Matrices {
         k,
         ax,
         ad,
+        cp: None,
         k2,
-        w0: vec![0.0; 3 * n],
+        sensors: Vec::new(),
         f,
         labels,
         is_w,
         sparse: None,
     };
     if let Some(c) = &model.control {
-        mats.w0 = mats.w_row(&basis.values_at(c.sensor[0], c.sensor[1]));
-        mats.mp = active_mass(c.ka, &mats.k2, &mats.w0);
-        mats.kp = active_stiffness(c.kd, &mats.k2, &mats.w0);
+        mats.sensors = sensor_rows(c, &mats.k2, |x, y| mats.w_row(&basis.values_at(x, y)));
+        mats.mp = active_mass(c, &mats.k2, &mats.sensors);
+        mats.kp = active_stiffness(c, &mats.k2, &mats.sensors);
+        mats.cp = c.has_damping().then(|| active_damping(c, &mats.k2, &mats.sensors));
     }
     mats
 }

@@ -25,6 +25,7 @@ use super::knots::SplineSpec;
 use super::space::{Field, SplineSpace};
 use crate::error::{Error, Result};
 use crate::input::config::Theory;
+use crate::model::control::sensor_rows;
 use crate::model::structure::Structure;
 use faer::sparse::{SparseColMat, Triplet};
 
@@ -33,8 +34,8 @@ use faer::sparse::{SparseColMat, Triplet};
 pub enum Region {
     /// The whole plate [0, a] x [0, b].
     Plate,
-    /// The patch's footprint.
-    Patch,
+    /// The footprint of patch k (0-based, in the structure's order).
+    Patch(usize),
 }
 
 /// One term coef int_R d^(dx[0], dy[0]) X_i Y_j  d^(dx[1], dy[1]) X_k Y_l dA of
@@ -76,22 +77,22 @@ pub fn quadratic(strains: &[Strain], c: &[Vec<f64>], region: Region) -> Vec<Term
     out
 }
 
-/// The 1-D integrals along x and y over the plate and over the patch.
+/// The 1-D integrals along x and y over the plate and over each patch.
 #[derive(Debug, Clone)]
 pub struct Tables {
-    /// Along x: plate, then patch (if any).
+    /// Along x: plate, then each patch.
     pub x: Vec<Gram>,
-    /// Along y: plate, then patch (if any).
+    /// Along y: plate, then each patch.
     pub y: Vec<Gram>,
 }
 
 impl Tables {
-    /// The integrals of `space`'s axis bases over the plate and `patch`.
-    pub fn new(space: &SplineSpace, patch: Option<&crate::model::geometry::Rect>) -> Self {
+    /// The integrals of `space`'s axis bases over the plate and each of `patches`.
+    pub fn new(space: &SplineSpace, patches: &[crate::model::geometry::Rect]) -> Self {
         let [a, b] = space.size;
         let mut x = vec![Gram::new(&space.bx, 0.0, a)];
         let mut y = vec![Gram::new(&space.by, 0.0, b)];
-        if let Some(r) = patch {
+        for r in patches {
             x.push(Gram::new(&space.bx, r.x[0], r.x[1]));
             y.push(Gram::new(&space.by, r.y[0], r.y[1]));
         }
@@ -101,7 +102,7 @@ impl Tables {
     fn region(&self, r: Region) -> usize {
         match r {
             Region::Plate => 0,
-            Region::Patch => 1,
+            Region::Patch(k) => 1 + k,
         }
     }
 }
@@ -149,7 +150,7 @@ pub fn assemble_terms(space: &SplineSpace, tables: &Tables, terms: &[Term]) -> S
     SparseColMat::try_new_from_triplets(n, n, &trip).expect("indices in range")
 }
 
-/// The matrices of (M + Mp) r_tt + mu Ad r_t + (K + Kp + zeta Ax) r = F q
+/// The matrices of (M + Mp) r_tt + (mu Ad + Cp) r_t + (K + Kp + zeta Ax) r = F q
 /// in the spline space (coordinate order: [`super::space`]).
 #[derive(Debug, Clone)]
 pub struct SplineMatrices {
@@ -166,31 +167,45 @@ pub struct SplineMatrices {
     pub ay: SparseColMat<usize, f64>,
     /// Aerodynamic damping shape Ad_pq = int_A W_p W_q dA.
     pub ad: SparseColMat<usize, f64>,
-    /// Electromechanical coupling vector K2 (zero without a patch).
-    pub k2: Vec<f64>,
+    /// Electromechanical coupling vector K2_k of each patch.
+    pub k2: Vec<Vec<f64>>,
     /// Uniform-pressure load vector F_p = int_A W_p dA.
     pub f: Vec<f64>,
-    /// Sensor row W(x0, y0) (zero without control).
-    pub w0: Vec<f64>,
-    /// Active stiffness Kp = Kd K2 W0^T (empty without control; not symmetric).
+    /// Sensor row s_k of each patch (empty without control).
+    pub sensors: Vec<Vec<f64>>,
+    /// Active stiffness Kp = sum Kd_kj K2_k s_j^T (empty without control;
+    /// not symmetric for a point sensor).
     pub kp: SparseColMat<usize, f64>,
-    /// Active mass Mp = -Ka K2 W0^T (empty without control; not symmetric).
+    /// Active mass Mp = -sum Ka_kj K2_k s_j^T (empty without control).
     pub mp: SparseColMat<usize, f64>,
+    /// Active damping Cp = sum Kv_kj K2_k s_j^T, when a velocity gain is nonzero.
+    pub cp: Option<SparseColMat<usize, f64>>,
     /// Whether each coordinate is a w amplitude.
     pub is_w: Vec<bool>,
     /// The 1-D integrals (for [`SplineMatrices::geometric_stiffness`]).
     pub tables: Tables,
 }
 
-/// Rank-one s u v^T as a sparse matrix (only nonzero products stored).
-pub fn rank_one(s: f64, u: &[f64], v: &[f64]) -> SparseColMat<usize, f64> {
+/// sum_kj sign G_kj K2_k s_j^T as a sparse matrix (only nonzero products
+/// stored; [`crate::model::control::active_matrix`] written sparse).
+pub fn active_sparse(
+    sign: f64,
+    gains: &[Vec<f64>],
+    k2: &[Vec<f64>],
+    sensors: &[Vec<f64>],
+    n: usize,
+) -> SparseColMat<usize, f64> {
     let mut trip = Vec::new();
-    for (i, &a) in u.iter().enumerate().filter(|x| *x.1 != 0.0) {
-        for (j, &b) in v.iter().enumerate().filter(|x| *x.1 != 0.0) {
-            trip.push(Triplet::new(i, j, s * a * b));
+    for (k, row) in gains.iter().enumerate() {
+        for (j, &g) in row.iter().enumerate().filter(|x| *x.1 != 0.0) {
+            for (i, &a) in k2[k].iter().enumerate().filter(|x| *x.1 != 0.0) {
+                for (l, &b) in sensors[j].iter().enumerate().filter(|x| *x.1 != 0.0) {
+                    trip.push(Triplet::new(i, l, sign * g * a * b));
+                }
+            }
         }
     }
-    SparseColMat::try_new_from_triplets(u.len(), v.len(), &trip).expect("indices in range")
+    SparseColMat::try_new_from_triplets(n, n, &trip).expect("indices in range")
 }
 
 fn w(c: f64, dx: usize, dy: usize) -> (f64, Field, usize, usize) {
@@ -217,9 +232,8 @@ impl SplineMatrices {
     /// the spline space of `spec` with edge conditions `edges`.
     pub fn assemble(model: &Structure, edges: Edges, spec: SplineSpec) -> Result<Self> {
         let (a, b) = (model.length(), model.width());
-        let patch = model.patch.as_ref();
-        if let Some(p) = patch {
-            let r = &p.rect;
+        let rects: Vec<_> = model.patches.iter().map(|p| p.rect).collect();
+        for r in &rects {
             if r.x[0] < 0.0 || r.x[1] > a || r.y[0] < 0.0 || r.y[1] > b || r.x[0] >= r.x[1] || r.y[0] >= r.y[1] {
                 return Err(Error::invalid(
                     "patch.x",
@@ -228,8 +242,8 @@ impl SplineMatrices {
                 ));
             }
         }
-        let space = SplineSpace::new(a, b, patch.map(|p| &p.rect), model.theory, edges, spec)?;
-        let tables = Tables::new(&space, patch.map(|p| &p.rect));
+        let space = SplineSpace::new(a, b, &rects, model.theory, edges, spec)?;
+        let tables = Tables::new(&space, &rects);
         let lam = &model.laminate;
         let d: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| lam.d[(i, j)]));
         let (mut kt, mut mt) = (Vec::new(), Vec::new());
@@ -239,10 +253,10 @@ impl SplineMatrices {
                 let kappa: Vec<Strain> = vec![vec![w(1.0, 2, 0)], vec![w(1.0, 0, 2)], vec![w(2.0, 1, 1)]];
                 kt.extend(quadratic(&kappa, &scaled(&d, 1.0), Region::Plate));
                 mt.extend(quadratic(&[vec![w(1.0, 0, 0)]], &[vec![lam.i0]], Region::Plate));
-                if let Some(p) = patch {
+                for (i, p) in model.patches.iter().enumerate() {
                     let c = [[p.c11, p.c12, 0.0], [p.c12, p.c11, 0.0], [0.0, 0.0, p.c66]];
-                    kt.extend(quadratic(&kappa, &scaled(&c, p.z3(h)), Region::Patch));
-                    mt.extend(quadratic(&[vec![w(1.0, 0, 0)]], &[vec![p.density * p.thickness]], Region::Patch));
+                    kt.extend(quadratic(&kappa, &scaled(&c, p.z3(h)), Region::Patch(i)));
+                    mt.extend(quadratic(&[vec![w(1.0, 0, 0)]], &[vec![p.density * p.thickness]], Region::Patch(i)));
                 }
             }
             Theory::Mindlin => {
@@ -257,12 +271,13 @@ impl SplineMatrices {
                 kt.extend(quadratic(&kappa, &scaled(&d, 1.0), Region::Plate));
                 kt.extend(quadratic(&gamma, &diag2(s), Region::Plate));
                 mt.extend(quadratic(&fields, &diag3(lam.i0, lam.i2), Region::Plate));
-                if let Some(p) = patch {
+                for (i, p) in model.patches.iter().enumerate() {
                     let z3 = p.z3(h);
                     let c = [[p.c11, p.c12, 0.0], [p.c12, p.c11, 0.0], [0.0, 0.0, p.c66]];
-                    kt.extend(quadratic(&kappa, &scaled(&c, z3), Region::Patch));
-                    kt.extend(quadratic(&gamma, &diag2(model.shear_correction * p.c66 * p.thickness), Region::Patch));
-                    mt.extend(quadratic(&fields, &diag3(p.density * p.thickness, p.density * z3), Region::Patch));
+                    let r = Region::Patch(i);
+                    kt.extend(quadratic(&kappa, &scaled(&c, z3), r));
+                    kt.extend(quadratic(&gamma, &diag2(model.shear_correction * p.c66 * p.thickness), r));
+                    mt.extend(quadratic(&fields, &diag3(p.density * p.thickness, p.density * z3), r));
                 }
             }
         }
@@ -290,35 +305,37 @@ impl SplineMatrices {
             v
         };
         let f = moment(0, Field::W, 0, 0);
-        let mut k2 = vec![0.0; n];
-        if let Some(p) = patch {
-            match model.theory {
+        let mut k2 = Vec::new();
+        for (i, p) in model.patches.iter().enumerate() {
+            let r = 1 + i;
+            k2.push(match model.theory {
                 // K2 = e31 / h_p Z2 int_patch (W_xx + W_yy) dA (MODEL.md section 3).
                 Theory::Kirchhoff => {
                     let s = p.e31 / p.thickness * p.z2(h);
-                    let (a, b) = (moment(1, Field::W, 2, 0), moment(1, Field::W, 0, 2));
-                    k2 = a.iter().zip(&b).map(|(a, b)| s * (a + b)).collect();
+                    let (a, b) = (moment(r, Field::W, 2, 0), moment(r, Field::W, 0, 2));
+                    a.iter().zip(&b).map(|(a, b)| s * (a + b)).collect()
                 }
                 // K2 = -e31 / h_p Z2 int_patch (phx_x + phy_y) dA (mindlin.rs).
                 Theory::Mindlin => {
                     let s = -p.e31 / p.thickness * p.z2(h);
-                    let (a, b) = (moment(1, Field::PhiX, 1, 0), moment(1, Field::PhiY, 0, 1));
-                    k2 = a.iter().zip(&b).map(|(a, b)| s * (a + b)).collect();
+                    let (a, b) = (moment(r, Field::PhiX, 1, 0), moment(r, Field::PhiY, 0, 1));
+                    a.iter().zip(&b).map(|(a, b)| s * (a + b)).collect()
                 }
-            }
+            });
         }
-        let (w0, kp, mp) = match &model.control {
+        let none: Vec<Vec<f64>> = Vec::new();
+        let (sensors, kp, mp, cp) = match &model.control {
             Some(c) => {
-                let w0 = space.w_row(c.sensor[0], c.sensor[1]);
-                let (kp, mp) = (rank_one(c.kd, &k2, &w0), rank_one(-c.ka, &k2, &w0));
-                (w0, kp, mp)
+                let sensors = sensor_rows(c, &k2, |x, y| space.w_row(x, y));
+                let kp = active_sparse(1.0, &c.kd, &k2, &sensors, n);
+                let mp = active_sparse(-1.0, &c.ka, &k2, &sensors, n);
+                let cp = c.has_damping().then(|| active_sparse(1.0, &c.kv, &k2, &sensors, n));
+                (sensors, kp, mp, cp)
             }
-            None => {
-                (vec![0.0; n], rank_one(0.0, &vec![0.0; n], &vec![0.0; n]), rank_one(0.0, &vec![0.0; n], &vec![0.0; n]))
-            }
+            None => (none, active_sparse(0.0, &[], &[], &[], n), active_sparse(0.0, &[], &[], &[], n), None),
         };
         let is_w = space.is_w();
-        Ok(SplineMatrices { space, m, k, ax, ay, ad, k2, f, w0, kp, mp, is_w, tables })
+        Ok(SplineMatrices { space, m, k, ax, ay, ad, k2, f, sensors, kp, mp, cp, is_w, tables })
     }
 
     /// Geometric stiffness on the w block (MODEL.md section 11; N tension

@@ -40,8 +40,8 @@ impl SplineBasis {
     /// `discretization.*` key at fault).
     pub fn new(structure: &Structure, edges: Edges, spec: SplineSpec) -> Result<Self> {
         let (a, b) = (structure.length(), structure.width());
-        let rect = structure.patch.as_ref().map(|p| &p.rect);
-        let space = SplineSpace::new(a, b, rect, structure.theory, edges, spec)?;
+        let rects: Vec<_> = structure.patches.iter().map(|p| p.rect).collect();
+        let space = SplineSpace::new(a, b, &rects, structure.theory, edges, spec)?;
         Ok(SplineBasis { space })
     }
 
@@ -118,10 +118,11 @@ impl Discretization for SplineBasis {
             k: d(&s.k),
             mp: d(&s.mp),
             kp: d(&s.kp),
+            cp: s.cp.as_ref().map(|c| d(c)),
             ax: d(&s.ax),
             ad: d(&s.ad),
             k2: s.k2.clone(),
-            w0: s.w0.clone(),
+            sensors: s.sensors.clone(),
             f: s.f.clone(),
             labels,
             is_w: s.is_w.clone(),

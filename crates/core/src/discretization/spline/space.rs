@@ -77,10 +77,10 @@ pub struct SplineSpace {
 }
 
 impl SplineSpace {
-    /// The space of an a x b plate whose patch (if any) covers `patch`:
-    /// patch edges are breakpoints of continuity C1 (Kirchhoff, knot
-    /// multiplicity p - 1) or C0 (Mindlin, multiplicity p).
-    pub fn new(a: f64, b: f64, patch: Option<&Rect>, theory: Theory, edges: Edges, spec: SplineSpec) -> Result<Self> {
+    /// The space of an a x b plate with patches on `patches`: every patch
+    /// edge is a breakpoint of continuity C1 (Kirchhoff, knot multiplicity
+    /// p - 1) or C0 (Mindlin, multiplicity p).
+    pub fn new(a: f64, b: f64, patches: &[Rect], theory: Theory, edges: Edges, spec: SplineSpec) -> Result<Self> {
         let min_degree = if theory == Theory::Kirchhoff { 3 } else { 2 };
         if spec.degree < min_degree {
             return Err(Error::invalid("spline.degree", spec.degree, format!("must be at least {min_degree}")));
@@ -92,7 +92,8 @@ impl SplineSpace {
             return Err(Error::invalid("spline.grading", spec.grading, "must lie in (0, 1)"));
         }
         let mult = if theory == Theory::Kirchhoff { spec.degree - 1 } else { spec.degree };
-        let (ex, ey) = patch.map_or((vec![], vec![]), |r| (r.x.to_vec(), r.y.to_vec()));
+        let ex: Vec<f64> = patches.iter().flat_map(|r| r.x).collect();
+        let ey: Vec<f64> = patches.iter().flat_map(|r| r.y).collect();
         let bx = axis_basis(a, &ex, &spec, mult);
         let by = axis_basis(b, &ey, &spec, mult);
         let list: &[Field] =

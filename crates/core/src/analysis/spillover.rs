@@ -1,0 +1,57 @@
+//! Closed-loop stability without flow (spillover, MODEL.md section 13): the
+//! controlled structure in vacuo, (M + Mp) r_tt + Cp r_t + (K + Kp) r = 0.
+//!
+//! Collocated, dual sensors (the patch's own strain) make Kp and Cp
+//! symmetric positive semi-definite, and such a loop can never be unstable.
+//! A point sensor makes them non-symmetric: a gain that stiffens the
+//! modes it targets can drive a higher structural mode unstable before
+//! any flow acts. Every result that involves control reports this check.
+
+use crate::analysis::search::INSTABILITY_THRESHOLD;
+use crate::error::Result;
+use crate::system::aeroelastic::AeroelasticSystem;
+use crate::system::blocks::Blocks;
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// The in-vacuo closed loop's stability.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Spillover {
+    /// Whether every eigenvalue of the controlled structure without flow has
+    /// Re(lambda) <= 1e-9 omega_1 (the flutter search's threshold).
+    pub stable: bool,
+    /// The largest Re(lambda) (1/s): the growth rate of the least stable
+    /// closed-loop mode (zero or below for a stable loop without damping).
+    pub max_growth_rate: f64,
+    /// When unstable: the structural mode (dominant (p, q) label) that
+    /// carries the unstable closed-loop mode.
+    pub unstable_mode: Option<(usize, usize)>,
+    /// When unstable: its frequency Im(lambda) / 2 pi (Hz).
+    pub unstable_frequency_hz: Option<f64>,
+}
+
+impl AeroelasticSystem {
+    /// The spillover check of the model's controller ([`Spillover`]);
+    /// `None` without a nonzero gain.
+    pub fn spillover(&self) -> Result<Option<Spillover>> {
+        if !self.model().control().is_some_and(|c| c.is_active()) {
+            return Ok(None);
+        }
+        let blocks = Blocks::find(self);
+        let Some((lam, q)) = blocks.least_stable_mode(self, 0.0, 0.0)? else { return Ok(None) };
+        let stable = lam.re <= INSTABILITY_THRESHOLD * self.time_scale();
+        let (mut unstable_mode, mut unstable_frequency_hz) = (None, None);
+        if !stable {
+            let w = &self.modes().omega;
+            let k = (0..q.len())
+                .max_by(|&i, &j| {
+                    let e = |k: usize| q[k].norm_sqr() * (w[k] * w[k] + lam.norm_sqr());
+                    e(i).total_cmp(&e(j))
+                })
+                .unwrap_or(0);
+            unstable_mode = Some(self.modes().labels[k]);
+            unstable_frequency_hz = Some(lam.im / (2.0 * PI));
+        }
+        Ok(Some(Spillover { stable, max_growth_rate: lam.re, unstable_mode, unstable_frequency_hz }))
+    }
+}
