@@ -11,6 +11,7 @@ use crate::analysis::search::INSTABILITY_THRESHOLD;
 use crate::error::Result;
 use crate::system::aeroelastic::AeroelasticSystem;
 use crate::system::blocks::Blocks;
+use faer::c64;
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
@@ -24,7 +25,7 @@ pub struct Spillover {
     /// closed-loop mode (zero or below for a stable loop without damping).
     pub max_growth_rate: f64,
     /// When unstable: the structural mode (dominant (p, q) label) that
-    /// carries the unstable closed-loop mode.
+    /// carries the first (lowest-frequency) unstable closed-loop mode.
     pub unstable_mode: Option<(usize, usize)>,
     /// When unstable: its frequency Im(lambda) / 2 pi (Hz).
     pub unstable_frequency_hz: Option<f64>,
@@ -38,10 +39,15 @@ impl AeroelasticSystem {
             return Ok(None);
         }
         let blocks = Blocks::find(self);
-        let Some((lam, q)) = blocks.least_stable_mode(self, 0.0, 0.0)? else { return Ok(None) };
-        let stable = lam.re <= INSTABILITY_THRESHOLD * self.time_scale();
+        let Some((top, _)) = blocks.least_stable_mode(self, 0.0, 0.0)? else { return Ok(None) };
+        let threshold = INSTABILITY_THRESHOLD * self.time_scale();
+        let stable = top.re <= threshold;
         let (mut unstable_mode, mut unstable_frequency_hz) = (None, None);
-        if !stable {
+        // The first (lowest-frequency) unstable mode, in the solver's scaled
+        // eigenvalues (lambda / omega_1).
+        let t = INSTABILITY_THRESHOLD;
+        let first = |z: c64, best: c64| z.re > t && (best.re <= t || z.im < best.im);
+        if let (false, Some((lam, q))) = (stable, blocks.select_mode(self, 0.0, 0.0, first)?) {
             let w = &self.modes().omega;
             let k = (0..q.len())
                 .max_by(|&i, &j| {
@@ -52,6 +58,6 @@ impl AeroelasticSystem {
             unstable_mode = Some(self.modes().labels[k]);
             unstable_frequency_hz = Some(lam.im / (2.0 * PI));
         }
-        Ok(Some(Spillover { stable, max_growth_rate: lam.re, unstable_mode, unstable_frequency_hz }))
+        Ok(Some(Spillover { stable, max_growth_rate: top.re, unstable_mode, unstable_frequency_hz }))
     }
 }

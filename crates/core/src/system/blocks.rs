@@ -150,6 +150,20 @@ impl Blocks {
     /// [`Self::critical_mode`] for piston coefficients zeta (Pa) and mu
     /// (Pa s/m); zeta = mu = 0 is the structure in vacuo with its controller.
     pub fn least_stable_mode(&self, sys: &AeroelasticSystem, zeta: f64, mu: f64) -> Result<Option<(c64, Vec<c64>)>> {
+        self.select_mode(sys, zeta, mu, |z, best| z.re > best.re)
+    }
+
+    /// The eigenvalue (Im >= 0, 1/s) that `better(candidate, best)` picks
+    /// over all blocks at piston coefficients zeta and mu (scaled
+    /// eigenvalues are compared), with its mode in modal coordinates as in
+    /// [`Self::critical_mode`]; `None` when no eigenvalue has Im >= 0.
+    pub fn select_mode(
+        &self,
+        sys: &AeroelasticSystem,
+        zeta: f64,
+        mu: f64,
+        better: impl Fn(c64, c64) -> bool,
+    ) -> Result<Option<(c64, Vec<c64>)>> {
         struct P {
             zeta: f64,
             mu: f64,
@@ -159,7 +173,7 @@ impl Blocks {
         for (b, idx) in self.members.iter().enumerate() {
             let (v, _) = real_eigen(sys.scaled_state(idx, p.zeta, p.mu).as_ref(), false)?;
             for z in v.into_iter().filter(|z| z.im >= 0.0) {
-                if best.is_none_or(|(_, w)| z.re > w.re) {
+                if best.is_none_or(|(_, w)| better(z, w)) {
                     best = Some((b, z));
                 }
             }
