@@ -160,6 +160,26 @@ pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergenc
                     );
                 }
             }
+            if let Some(sp) = &r.spillover {
+                let _ = match (sp.stable, sp.unstable_mode) {
+                    (true, _) => writeln!(
+                        out,
+                        "closed loop in vacuo   stable (max Re lambda {:.3e} 1/s: no spillover)",
+                        sp.max_growth_rate
+                    ),
+                    (false, Some((p, q))) => writeln!(
+                        out,
+                        "closed loop in vacuo   UNSTABLE without flow (spillover): first unstable mode ({p},{q}) at {:.3} Hz, max growth rate {:.4e} 1/s",
+                        sp.unstable_frequency_hz.unwrap_or(f64::NAN),
+                        sp.max_growth_rate
+                    ),
+                    (false, None) => writeln!(
+                        out,
+                        "closed loop in vacuo   UNSTABLE without flow (spillover), max growth rate {:.4e} 1/s",
+                        sp.max_growth_rate
+                    ),
+                };
+            }
             out
         }
     }

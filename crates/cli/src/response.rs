@@ -360,7 +360,9 @@ pub(crate) fn json_text(runs: &[Run]) -> String {
     format!("{}\n", json!({ "series": series }))
 }
 
-/// CSV: one row per sample; time, then per run a column per probe, the pressure (with a load) and the voltage (with a patch).
+/// CSV: one row per sample; time, then per run a column per probe, the
+/// pressure (with a load) and the voltage (with one patch; `voltage_1`,
+/// `voltage_2`, ... with several).
 pub(crate) fn csv_text(runs: &[Run]) -> String {
     let multi = runs.len() > 1;
     let mut head = vec!["time".to_string()];
@@ -374,6 +376,9 @@ pub(crate) fn csv_text(runs: &[Run]) -> String {
         }
         if r.response.voltage.is_some() {
             head.push(csv_field(&format!("{prefix}voltage")));
+        }
+        for k in 0..r.response.voltages.as_ref().map_or(0, Vec::len) {
+            head.push(csv_field(&format!("{prefix}voltage_{}", k + 1)));
         }
     }
     let mut s = head.join(",");
@@ -390,6 +395,9 @@ pub(crate) fn csv_text(runs: &[Run]) -> String {
                 let _ = write!(s, ",{}", resp.pressure[k]);
             }
             if let Some(v) = &resp.voltage {
+                let _ = write!(s, ",{}", v[k]);
+            }
+            for v in resp.voltages.iter().flatten() {
                 let _ = write!(s, ",{}", v[k]);
             }
         }
@@ -430,6 +438,9 @@ fn table_text(runs: &[Run]) -> String {
         }
         if let Some(v) = resp.peak_voltage {
             let _ = writeln!(s, "  peak control voltage |V0| {v:.4e} V");
+        }
+        for (k, v) in resp.peak_voltages.iter().flatten().enumerate() {
+            let _ = writeln!(s, "  peak control voltage of patch {} |V| {v:.4e} V", k + 1);
         }
     }
     s

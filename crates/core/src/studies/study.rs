@@ -418,6 +418,10 @@ impl serde::Serialize for StudyRow<'_> {
                 let conv = ok.and_then(|r| r.convergence.as_ref()).map(FlutterConvergence::report);
                 map.serialize_entry("convergence", &conv)?;
             }
+            // With a nonzero gain: the closed loop's stability without flow.
+            if let Some(sp) = flutter.and_then(|f| f.spillover.as_ref()) {
+                map.serialize_entry("spillover", sp)?;
+            }
         }
         if study.compute.frequencies() {
             let modes: Vec<Mode> = ok
