@@ -1,7 +1,9 @@
 //! The layout rules of ARCHITECTURE.md, checked on the source: no file of
 //! crates/core/src imports (through `crate::` paths) a file that imports it
 //! back, directly or through others, and `linalg/` depends on nothing in
-//! the crate but `error`.
+//! the crate but `error`. And every tests/*.rs file is listed as a
+//! `[[test]]` of tests/Cargo.toml (autotests is off there, so an unlisted
+//! file would silently never run).
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
@@ -137,4 +139,47 @@ fn linalg_depends_on_nothing_but_error() {
 fn the_checker_sees_a_cycle_when_there_is_one() {
     assert_eq!(crate_paths("use crate::a::{b, c::D};"), vec!["a::b", "a::c::D"]);
     assert_eq!(crate_paths("x = crate::model::Model::new()"), vec!["model::Model::new"]);
+}
+
+/// The `path` of every `[[test]]` table of a Cargo manifest (a line-based
+/// reading of the TOML: `[[test]]` starts a table, `path = "..."` inside it).
+fn listed_test_paths(manifest: &str) -> BTreeSet<String> {
+    let mut out = BTreeSet::new();
+    let mut in_test = false;
+    for line in manifest.lines().map(str::trim) {
+        if line.starts_with('[') {
+            in_test = line == "[[test]]";
+        } else if in_test {
+            if let Some(v) = line.strip_prefix("path").map(str::trim_start).and_then(|r| r.strip_prefix('=')) {
+                out.insert(v.trim().trim_matches('"').to_string());
+            }
+        }
+    }
+    out
+}
+
+#[test]
+fn every_test_file_is_listed_in_the_manifest() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let manifest = std::fs::read_to_string(dir.join("Cargo.toml")).unwrap();
+    assert!(manifest.contains("autotests = false"), "tests/Cargo.toml should list its tests explicitly");
+    let listed = listed_test_paths(&manifest);
+    let mut files = BTreeSet::new();
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_file() && p.extension().is_some_and(|x| x == "rs") {
+            files.insert(p.file_name().unwrap().to_string_lossy().into_owned());
+        }
+    }
+    assert!(files.len() > 10 && files.contains("architecture.rs"), "found only {files:?} in {}", dir.display());
+    let missing: Vec<_> = files.difference(&listed).collect();
+    assert!(missing.is_empty(), "tests/*.rs files not listed as [[test]] in tests/Cargo.toml: {missing:?}");
+    let stale: Vec<_> = listed.difference(&files).collect();
+    assert!(stale.is_empty(), "[[test]] paths in tests/Cargo.toml without a file: {stale:?}");
+}
+
+#[test]
+fn the_manifest_reader_sees_a_missing_test() {
+    let m = "[package]\npath = \"x.rs\"\n[[test]]\nname = \"a\"\npath = \"a.rs\"\n[[bench]]\npath = \"b.rs\"\n";
+    assert_eq!(listed_test_paths(m), BTreeSet::from(["a.rs".to_string()]));
 }

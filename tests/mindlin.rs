@@ -52,7 +52,7 @@ const PQ: [(usize, usize); 5] = [(1, 1), (2, 1), (2, 2), (3, 1), (3, 2)];
 
 /// Rows of data/table1.csv for one pattern and source, in the order of PQ.
 fn table1_row(pattern: &str, source: &str) -> Vec<f64> {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/data/table1.csv")).unwrap();
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../data/table1.csv")).unwrap();
     let rows: Vec<(usize, usize, f64)> = text
         .lines()
         .filter(|l| !l.starts_with('#') && !l.starts_with("pattern"))
