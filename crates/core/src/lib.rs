@@ -31,6 +31,9 @@
 //! # Ok::<(), aeroplate::Error>(())
 //! ```
 
+// The core does no I/O: results and errors are returned, never printed.
+#![deny(clippy::print_stdout, clippy::print_stderr)]
+
 pub mod analysis;
 pub mod discretization;
 pub mod error;
