@@ -7,9 +7,9 @@ fraction, X- vs O-distributed GPL (Section 4.2 plate, no patch).
 from __future__ import annotations
 
 import numpy as np
+from _common import model, parser, pyplot, save, study_grid
 
 import aeroplate
-from _common import model, parser, pyplot, save, study_grid
 
 
 def main() -> None:

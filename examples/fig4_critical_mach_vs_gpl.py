@@ -8,9 +8,9 @@ already unstable at the lowest Mach number searched is drawn at it.
 from __future__ import annotations
 
 import numpy as np
+from _common import model, parser, pyplot, save, study_grid
 
 import aeroplate
-from _common import model, parser, pyplot, save, study_grid
 
 
 def main() -> None:

@@ -8,9 +8,9 @@ with the computed flutter point marked.
 from __future__ import annotations
 
 import numpy as np
+from _common import model, parser, pyplot, save
 
 import aeroplate
-from _common import model, parser, pyplot, save
 
 BRANCHES = 4  # the lowest branches are the ones that coalesce
 

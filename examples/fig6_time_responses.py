@@ -12,8 +12,9 @@ paper does not state its air or its number of modes).
 
 from __future__ import annotations
 
-import aeroplate
 from _common import model, parser, pyplot, save
+
+import aeroplate
 
 
 def main() -> None:

@@ -75,8 +75,10 @@ def summarise(values: list[Optional[float]]) -> Summary:
     """Mean, standard deviation and 5 / 95 % quantiles of the finite values."""
     a = np.array([np.nan if v is None else v for v in values], dtype=float)
     ok = a[np.isfinite(a)]
-    q05, q95 = (np.quantile(ok, [0.05, 0.95]) if ok.size else (math.nan, math.nan))
-    return Summary(a, float(ok.mean()) if ok.size else math.nan, float(ok.std()) if ok.size else math.nan, float(q05), float(q95))
+    q05, q95 = np.quantile(ok, [0.05, 0.95]) if ok.size else (math.nan, math.nan)
+    return Summary(
+        a, float(ok.mean()) if ok.size else math.nan, float(ok.std()) if ok.size else math.nan, float(q05), float(q95)
+    )
 
 
 def run(
@@ -94,7 +96,9 @@ def run(
 
     draws = draw(n, seed)
     if client is None:
-        with LocalCluster(n_workers=workers, threads_per_worker=threads, processes=True, dashboard_address=None) as cluster:
+        with LocalCluster(
+            n_workers=workers, threads_per_worker=threads, processes=True, dashboard_address=None
+        ) as cluster:
             with Client(cluster) as c:
                 return run(model, n, client=c, seed=seed)
     # Ship the model once; every task refers to it. The tasks are the

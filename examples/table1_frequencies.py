@@ -8,9 +8,9 @@ a table and drawn as grouped bars.
 from __future__ import annotations
 
 import numpy as np
+from _common import parser, pyplot, save
 
 import aeroplate
-from _common import parser, pyplot, save
 
 
 def main() -> None:

@@ -70,14 +70,22 @@ def cases() -> Dict[str, Callable[[], Any]]:
         "default_flutter": lambda: default.critical_mach().to_dict(),
         "default_sweep": lambda: sweep_data(small.sweep(np.array([2.0, 2.5, 3.0]))),
         "default_study": lambda: study_data(aeroplate.study(small, {"control.kd": [0.0, 1.5e5, 3e5]}, threads=1)),
-        "default_response": lambda: response_data(default.with_(**{"modes.x": 8, "modes.y": 4, "modes.retained": 32}).response(mach=3.0, duration=0.002, samples=5)),
+        "default_response": lambda: response_data(
+            default.with_(**{"modes.x": 8, "modes.y": 4, "modes.retained": 32}).response(
+                mach=3.0, duration=0.002, samples=5
+            )
+        ),
         "fig14_frequencies": lambda: fig14.frequencies().to_list(),
-        "fig14_flutter": lambda: fig14.with_(**{"modes.x": 24, "modes.y": 8, "modes.retained": 24}).critical_mach().to_dict(),
+        "fig14_flutter": lambda: (
+            fig14.with_(**{"modes.x": 24, "modes.y": 8, "modes.retained": 24}).critical_mach().to_dict()
+        ),
         "fig14_response": lambda: response_data(fig14.response(mach=3.0, duration=0.002, samples=5)),
         "section42_frequencies": lambda: s42.frequencies().to_list(),
         "section42_flutter": lambda: s42.critical_mach().to_dict(),
         "section42_sweep": lambda: sweep_data(s42.sweep(np.array([2.0, 2.5, 3.0]))),
-        "section42_study": lambda: study_data(aeroplate.study(s42, {"gpl.weight_fraction": [0.0, 0.005, 0.01]}, threads=1)),
+        "section42_study": lambda: study_data(
+            aeroplate.study(s42, {"gpl.weight_fraction": [0.0, 0.005, 0.01]}, threads=1)
+        ),
     }
 
 

@@ -98,8 +98,17 @@ def test_study_equals_the_cli(cli: Path, case: Path) -> None:
     rows = [
         json.loads(line)
         for line in run(
-            cli, "study", str(case), "--vary", "gpl.weight_fraction=0.004,0.008", "--vary", "gpl.pattern=X,O",
-            "--format", "json", "--threads", "2",
+            cli,
+            "study",
+            str(case),
+            "--vary",
+            "gpl.weight_fraction=0.004,0.008",
+            "--vary",
+            "gpl.pattern=X,O",
+            "--format",
+            "json",
+            "--threads",
+            "2",
         ).splitlines()
         if line.strip()
     ]

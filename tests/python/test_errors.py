@@ -102,9 +102,38 @@ def test_type_errors_are_type_errors(small: aeroplate.Model) -> None:
 
 
 BAD_VALUES: list[Any] = [
-    float("nan"), float("inf"), -float("inf"), -1, 0, 1, 0.5, 3, 1e300, 1e-300, -1e-300,
-    2**63, -(2**63), 2**64, "X", "", "1e5", [1], [float("nan"), 1.0], [], [[]], {"a": 1}, True, False,
-    None, b"x", object(), np.float32(2.0), np.int64(-3), np.array([0.1, 0.2]), np.array([[1.0]]), complex(1, 1),
+    float("nan"),
+    float("inf"),
+    -float("inf"),
+    -1,
+    0,
+    1,
+    0.5,
+    3,
+    1e300,
+    1e-300,
+    -1e-300,
+    2**63,
+    -(2**63),
+    2**64,
+    "X",
+    "",
+    "1e5",
+    [1],
+    [float("nan"), 1.0],
+    [],
+    [[]],
+    {"a": 1},
+    True,
+    False,
+    None,
+    b"x",
+    object(),
+    np.float32(2.0),
+    np.int64(-3),
+    np.array([0.1, 0.2]),
+    np.array([[1.0]]),
+    complex(1, 1),
 ]
 
 
@@ -143,7 +172,17 @@ def test_no_panic_from_analysis_arguments(small: aeroplate.Model) -> None:
         _call(lambda: small.matrices(mach))
         _call(lambda: small.sweep([mach]))
         _call(lambda: small.sweep([2.0, mach]))
-    for grid in [{}, {"gpl.weight_fraction": []}, {"gpl.weight_fraction": 1}, {"x": [1]}, [], [{}], [{"gpl.nope": 1}], [1], {1: [1]}]:
+    for grid in [
+        {},
+        {"gpl.weight_fraction": []},
+        {"gpl.weight_fraction": 1},
+        {"x": [1]},
+        [],
+        [{}],
+        [{"gpl.nope": 1}],
+        [1],
+        {1: [1]},
+    ]:
         _call(lambda: aeroplate.study(small, grid))  # type: ignore[arg-type]
     for threads in [0, 1, 3]:
         _call(lambda: aeroplate.study(small, {"control.kd": [0.0]}, threads=threads))
@@ -153,5 +192,12 @@ def test_no_panic_from_analysis_arguments(small: aeroplate.Model) -> None:
     _call(lambda: aeroplate.NaturalModes([1], [], [], [], []))
     _call(lambda: aeroplate.Sweep([1.0], [[1j, 2j]], [(1, 1)], [0]))
     _call(lambda: aeroplate.StudyResult([{}], [1], [], [], []))
-    for text in ["", "\x00", "[[plate]]", "modes = { x = -1 }", "[modes]\nx = 99999999999\n", "[modes]\nx=100\ny=100\n"]:
+    for text in [
+        "",
+        "\x00",
+        "[[plate]]",
+        "modes = { x = -1 }",
+        "[modes]\nx = 99999999999\n",
+        "[modes]\nx=100\ny=100\n",
+    ]:
         _call(lambda: aeroplate.Model.from_toml_str(text))

@@ -12,10 +12,9 @@ from types import ModuleType
 
 import numpy as np
 import pytest
+from conftest import ROOT
 
 import aeroplate
-
-from conftest import ROOT
 
 EXAMPLES = ROOT / "examples"
 
@@ -52,7 +51,9 @@ def test_figure_scripts_run(name: str, tmp_path: Path) -> None:
     out = tmp_path / f"{name}.png"
     proc = subprocess.run(
         [sys.executable, str(EXAMPLES / f"{name}.py"), "--quick", "--output", str(out)],
-        capture_output=True, text=True, timeout=300,
+        capture_output=True,
+        text=True,
+        timeout=300,
     )
     assert proc.returncode == 0, proc.stderr
     assert out.is_file() and out.stat().st_size > 1000

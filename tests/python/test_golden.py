@@ -5,7 +5,6 @@ change that must not alter any result)."""
 from __future__ import annotations
 
 import pytest
-
 from golden_cases import GOLDEN, cases, compute
 
 

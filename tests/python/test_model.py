@@ -52,7 +52,9 @@ def test_from_dict_reads_like_a_file() -> None:
     assert "patch" not in d and d["gpl"]["pattern"] == "O" and m.modes == (4, 2)
 
 
-def isotropic_frequencies(p: np.ndarray, q: np.ndarray, a: float, b: float, h: float, e: float, nu: float, rho: float) -> np.ndarray:
+def isotropic_frequencies(
+    p: np.ndarray, q: np.ndarray, a: float, b: float, h: float, e: float, nu: float, rho: float
+) -> np.ndarray:
     """Navier's closed form for a simply supported isotropic Kirchhoff plate."""
     d = e * h**3 / (12 * (1 - nu**2))
     return np.pi**2 * np.sqrt(d / (rho * h)) * ((p / a) ** 2 + (q / b) ** 2)
@@ -60,7 +62,11 @@ def isotropic_frequencies(p: np.ndarray, q: np.ndarray, a: float, b: float, h: f
 
 def test_pure_epoxy_plate_matches_navier() -> None:
     m = aeroplate.Model.from_dict(
-        {"gpl": {"weight_fraction": 0.0}, "modes": {"x": 5, "y": 4}, "plate": {"length": 0.6, "width": 0.4, "thickness": 0.006}}
+        {
+            "gpl": {"weight_fraction": 0.0},
+            "modes": {"x": 5, "y": 4},
+            "plate": {"length": 0.6, "width": 0.4, "thickness": 0.006},
+        }
     )
     f = m.frequencies()
     assert len(f) == 20
@@ -69,7 +75,13 @@ def test_pure_epoxy_plate_matches_navier() -> None:
     np.testing.assert_allclose(f.frequency_hz, f.omega / (2 * np.pi), rtol=1e-14)
     np.testing.assert_allclose(f.omega_bar, f.omega * 0.006 * math.sqrt(1200.0 / 3.0e9), rtol=1e-14)
     assert (np.diff(f.omega) >= 0).all() and (f.p[0], f.q[0]) == (1, 1)
-    assert f.to_list()[0] == {"p": 1, "q": 1, "omega": f.omega[0], "frequency_hz": f.frequency_hz[0], "omega_bar": f.omega_bar[0]}
+    assert f.to_list()[0] == {
+        "p": 1,
+        "q": 1,
+        "omega": f.omega[0],
+        "frequency_hz": f.frequency_hz[0],
+        "omega_bar": f.omega_bar[0],
+    }
 
 
 def test_matrices_give_the_same_eigenvalues_to_numpy(tiny: aeroplate.Model) -> None:
@@ -153,7 +165,9 @@ def test_convergence_report(small: aeroplate.Model) -> None:
     assert c.periods == (6, 4) and not c.aligned
     # 16 retained modes, checked against 32 (the full 8 x 4 basis).
     assert c.retained_check is not None and c.retained_check[:2] == (16, 32)
-    assert c.retained_effect == pytest.approx(abs(c.retained_check[2] - c.result.critical_mach) / c.result.critical_mach)
+    assert c.retained_effect == pytest.approx(
+        abs(c.retained_check[2] - c.result.critical_mach) / c.result.critical_mach
+    )
     assert small.with_(**{"modes.retained": 32}).critical_mach().convergence.retained_check is None  # type: ignore[union-attr]
     assert c.sequence[-1] == ((8, 4), c.result.critical_mach)
     assert [lv[0] for lv in c.sequence] == sorted(lv[0] for lv in c.sequence) and len(c.sequence) >= 3

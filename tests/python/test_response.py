@@ -49,7 +49,9 @@ def test_in_vacuo_energy_is_conserved() -> None:
 
 def test_loads_and_mach_ratio(small: aeroplate.Model) -> None:
     ctrl = small.with_(**{"control.kd": 1.5e5})
-    r = ctrl.response(3.0, 0.05, 101, load={"shape": "step", "pressure": 200.0, "start": 0.01}, initial={"impulse": 0.0})
+    r = ctrl.response(
+        3.0, 0.05, 101, load={"shape": "step", "pressure": 200.0, "start": 0.01}, initial={"impulse": 0.0}
+    )
     assert r.pressure[0] == 0.0 and r.pressure[-1] == 200.0
     assert r.peak_voltage is not None and r.peak_voltage > 0
     h = small.response(3.0, 0.05, 101, load={"shape": "harmonic", "pressure": 10.0, "frequency_hz": 50.0})

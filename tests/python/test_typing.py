@@ -8,10 +8,9 @@ import sys
 from pathlib import Path
 
 import pytest
+from conftest import ROOT
 
 import aeroplate
-
-from conftest import ROOT
 
 
 def test_py_typed_ships() -> None:
@@ -23,12 +22,15 @@ def test_stubtest_against_the_compiled_module() -> None:
     pytest.importorskip("mypy", reason="mypy is not installed (pip install mypy)")
     proc = subprocess.run(
         [sys.executable, "-m", "mypy.stubtest", "aeroplate"],
-        capture_output=True, text=True, timeout=300, cwd=ROOT / "tests",
+        capture_output=True,
+        text=True,
+        timeout=300,
+        cwd=ROOT / "tests",
     )
     assert proc.returncode == 0, proc.stdout + proc.stderr
 
 
-USER_CODE = '''
+USER_CODE = """
 import numpy as np
 import numpy.typing as npt
 import aeroplate
@@ -44,7 +46,7 @@ try:
     aeroplate.preset("fig8")
 except aeroplate.ConfigError as e:
     key: str | None = e.key
-'''
+"""
 
 
 def test_user_code_type_checks(tmp_path: Path) -> None:
@@ -53,8 +55,15 @@ def test_user_code_type_checks(tmp_path: Path) -> None:
     f.write_text(USER_CODE)
     bad = tmp_path / "bad.py"
     bad.write_text("import aeroplate\nx: int = aeroplate.Model().critical_mach()\n")
-    ok = subprocess.run([sys.executable, "-m", "mypy", "--strict", "--python-version", "3.10", str(f)],
-                        capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    ok = subprocess.run(
+        [sys.executable, "-m", "mypy", "--strict", "--python-version", "3.10", str(f)],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        cwd=tmp_path,
+    )
     assert ok.returncode == 0, ok.stdout + ok.stderr
-    wrong = subprocess.run([sys.executable, "-m", "mypy", str(bad)], capture_output=True, text=True, timeout=300, cwd=tmp_path)
+    wrong = subprocess.run(
+        [sys.executable, "-m", "mypy", str(bad)], capture_output=True, text=True, timeout=300, cwd=tmp_path
+    )
     assert wrong.returncode == 1 and "FlutterResult" in wrong.stdout

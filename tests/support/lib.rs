@@ -46,7 +46,7 @@ pub fn rule(lo: f64, hi: f64, panels: usize, n: usize) -> Vec<(f64, f64)> {
     out
 }
 
-/// int over [x0,x1] x [y0,y1] of f(x, y), by a tensor composite Gauss rule.
+/// int over `[x0,x1] x [y0,y1]` of f(x, y), by a tensor composite Gauss rule.
 pub fn integrate2(x: [f64; 2], y: [f64; 2], f: impl Fn(f64, f64) -> f64) -> f64 {
     let rx = rule(x[0], x[1], 8, 12);
     let ry = rule(y[0], y[1], 8, 12);

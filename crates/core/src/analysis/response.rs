@@ -79,7 +79,7 @@ pub const DEFAULT_AMPLITUDE: f64 = 1e-3;
 #[derive(Debug, Clone, PartialEq)]
 pub enum InitialState {
     /// Generalised coordinates r(0) and velocities r_t(0) in the sine basis
-    /// (one entry per coordinate of [`crate::SineMatrices`], in its order).
+    /// (one entry per coordinate of [`crate::Matrices`], in its order).
     Coordinates {
         /// r(0) (m).
         displacement: Vec<f64>,

@@ -1,5 +1,5 @@
 //! One serde type for a whole case, as read from TOML, with defaults and
-//! `deny_unknown_fields`. [`Config::validate`] turns it into a [`Model`] or a
+//! `deny_unknown_fields`. [`Config::validate`] turns it into a [`Model`](crate::Model) or a
 //! typed error naming the key, the value and the reason.
 //!
 //! A file is read as written: a missing `[patch]` (or `[control]`) table

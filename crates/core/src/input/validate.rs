@@ -99,7 +99,7 @@ impl Config {
     /// A numerical failure while assembling a validated model (a
     /// non-finite or indefinite matrix) as an input error: the inputs
     /// together are out of the physical range. It names the key of
-    /// [`PHYSICAL_RANGE`] whose value is farthest (by orders of magnitude)
+    /// `PHYSICAL_RANGE` whose value is farthest (by orders of magnitude)
     /// from the built-in case's.
     pub fn out_of_range(&self, what: &str) -> Error {
         let here = toml::Value::try_from(self).ok();

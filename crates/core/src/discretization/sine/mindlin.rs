@@ -13,7 +13,7 @@
 //! ```
 //!
 //! laid out in three blocks [w | phi_x | phi_y], each in the order of
-//! [`SineBasis::label`] (so [`SineMatrices::w_row`] works unchanged).
+//! [`SineBasis::label`] (so [`Matrices::w_row`](crate::Matrices::w_row) works unchanged).
 //! Energies over any rectangle R with constant section properties:
 //!
 //! ```text

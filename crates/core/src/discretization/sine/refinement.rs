@@ -74,11 +74,13 @@ pub fn levels(x: usize, y: usize, periods: Option<(usize, usize)>) -> Levels {
     Levels { sizes: out, aligned }
 }
 
-/// Growth factor of the basis between attempts of [`critical_mach_to_target`].
+/// Growth factor of the basis between attempts of
+/// [`critical_mach_to_target`](crate::studies::convergence::critical_mach_to_target).
 pub const GROWTH: f64 = 1.25;
 
-/// The next basis of [`critical_mach_to_target`]: at least [`GROWTH`] times
-/// (x, y), a whole number of aligned units when (x, y) is one.
+/// The next basis of
+/// [`critical_mach_to_target`](crate::studies::convergence::critical_mach_to_target):
+/// at least [`GROWTH`] times (x, y), a whole number of aligned units when (x, y) is one.
 pub fn grown(x: usize, y: usize, periods: Option<(usize, usize)>) -> (usize, usize) {
     match aligned_unit(x, y, periods) {
         Some(((ux, uy), n)) => {

@@ -37,7 +37,7 @@ pub enum Region {
     Patch,
 }
 
-/// One term coef int_R d^(dx[0], dy[0]) X_i Y_j  d^(dx[1], dy[1]) X_k Y_l dA of
+/// One term `coef int_R d^(dx[0], dy[0]) X_i Y_j  d^(dx[1], dy[1]) X_k Y_l dA` of
 /// the (row field, column field) block.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Term {
@@ -58,7 +58,7 @@ pub struct Term {
 /// A strain component: sum of coef * d^(dx, dy) field.
 pub type Strain = Vec<(f64, Field, usize, usize)>;
 
-/// The terms of sum_ab c[a][b] int_R eps_a(W_p) eps_b(W_q) dA.
+/// The terms of `sum_ab c[a][b] int_R eps_a(W_p) eps_b(W_q) dA`.
 pub fn quadratic(strains: &[Strain], c: &[Vec<f64>], region: Region) -> Vec<Term> {
     let mut out = Vec::new();
     for (a, ea) in strains.iter().enumerate() {

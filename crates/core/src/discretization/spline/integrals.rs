@@ -8,8 +8,8 @@ use super::bspline::BSplineBasis;
 use super::quadrature::{gauss_legendre, on_interval};
 use faer::Mat;
 
-/// G[a][b]_ik = int_lo^hi N_i^(a) N_k^(b) dx (a, b = 0, 1, 2 derivative
-/// orders) and the moments m[a]_i = int_lo^hi N_i^(a) dx.
+/// `G[a][b]_ik = int_lo^hi N_i^(a) N_k^(b) dx` (a, b = 0, 1, 2 derivative
+/// orders) and the moments `m[a]_i = int_lo^hi N_i^(a) dx`.
 #[derive(Debug, Clone)]
 pub struct Gram {
     /// The products, n x n each (banded: zero for |i - k| > p).

@@ -2,8 +2,8 @@
 //! and one along y (shared by all fields), and per field the range of 1-D
 //! functions kept after the edge conditions ([`super::edges`]).
 //!
-//! Coordinate ordering: fields in blocks, [w] for Kirchhoff and
-//! [w | phi_x | phi_y] for Mindlin (as crates/core/src/mindlin.rs). Inside a
+//! Coordinate ordering: fields in blocks, `[w]` for Kirchhoff and
+//! `[w | phi_x | phi_y]` for Mindlin (as crates/core/src/mindlin.rs). Inside a
 //! block, x-major: the function X_i(x) Y_j(y) (i, j the kept indices,
 //! counted from 0 within the block's ranges) is coordinate
 //! offset + i * ny + j, ny the block's number of kept y functions, as the
