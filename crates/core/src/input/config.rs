@@ -343,11 +343,9 @@ impl Default for AnalysisConfig {
 /// sine modes reduced to their lowest 40 structural modes. 48 x 16 is four
 /// whole units of the patch edges' phase periods (6, 4)
 /// ([`crate::discretization::sine::alignment`]), so its convergence levels 12 x 4 ... 48 x 16
-/// form a smooth sequence: Ma_c = 8.0066, extrapolated 7.912 +- 0.015
-/// (0.19 %, fitted order 1.14; 72 x 24 extrapolates to 7.910 +- 0.008);
-/// doubling the retained modes moves it by 0.0012 %, and the unreduced
-/// 48 x 16 model gives 8.0071. Without the reduction, 8 x 4 modes give
-/// 8.557 (8.2 % above the extrapolated value).
+/// form a smooth sequence. The values it gives, against finer bases, more
+/// retained modes and the paper-style 8 x 4, with the commands that measure
+/// them: docs/RESULTS.md.
 pub const DEFAULT_MODES: (usize, usize, Option<usize>) = (48, 16, Some(40));
 
 /// Upper bound on x * y sine modes (the state matrix is 2N x 2N, dense).

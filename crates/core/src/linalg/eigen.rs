@@ -38,11 +38,9 @@ pub fn symmetric_eigen(a: MatRef<'_, f64>) -> Result<(Vec<f64>, Mat<f64>)> {
 
 /// Largest order for which eigenvalues alone are computed by the
 /// vector-free Francis double-shift QR of [`crate::linalg::hqr`] rather than faer's
-/// blocked solver. Measured on aeroplate's state matrices (one run each):
-/// nalgebra's Schur form was 2.1x faster than faer at n = 32, 1.3x at 64,
-/// 1.4x at 100, even at 128 and slower above; [`crate::linalg::hqr`] is 1.5x
-/// faster than nalgebra's Schur form at n = 32 (it skips the Schur vectors).
-/// The eigenvalues agree to 1e-14 relative.
+/// blocked solver: below it the QR without vectors is the faster of the
+/// two on aeroplate's state matrices (the timings that set it:
+/// docs/RESULTS.md).
 pub const SMALL_EIGEN: usize = 100;
 
 /// Eigenvalues of a small real matrix by [`crate::linalg::hqr`]; `None` if its QR

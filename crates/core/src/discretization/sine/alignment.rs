@@ -16,8 +16,8 @@
 //! smooth 1/m trend (the built-in plate's x edges at a/3 and 2a/3 give
 //! period 6; steps of 3 modes alternate by 15-70 %), which spoils a
 //! Richardson fit; on sizes that are multiples of the period the sequence
-//! is smooth (measured: fitted orders 1.14, 1.12, 1.11, 1.10 on 24 x 8 ...
-//! 84 x 28). Points at the plate's edges (0 or 1) do not couple and are
+//! is smooth (the fitted orders on 48 x 16 ... 84 x 28: docs/RESULTS.md).
+//! Points at the plate's edges (0 or 1) do not couple and are
 //! ignored; a point with no fraction P / Q, Q <= [`MAX_DENOMINATOR`], has no
 //! period.
 
