@@ -74,7 +74,17 @@ fn entry_keys_name_the_entry() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("patch.2.c11"));
     // The one [patch] of the built-in case: point-sensor velocity feedback
     // takes damping from the (1,1) mode, and the table says so.
-    let out = run(&["flutter", "--set", "control.kv=10", "--set", "modes.x=8", "--set", "modes.y=4", "--set", "modes.retained=32"]);
+    let out = run(&[
+        "flutter",
+        "--set",
+        "control.kv=10",
+        "--set",
+        "modes.x=8",
+        "--set",
+        "modes.y=4",
+        "--set",
+        "modes.retained=32",
+    ]);
     assert!(out.status.success());
     assert!(String::from_utf8_lossy(&out.stdout).contains("first unstable mode (1,1)"));
 }
