@@ -231,9 +231,9 @@ impl<'de> Deserialize<'de> for Patches {
     }
 }
 
-/// `[control]`: the one patch's feedback gains V0 = kd w(x0,y0) + kv w_t(x0,y0)
-/// - ka w_tt(x0,y0) (MODEL.md sections 5 and 13), and cross-feedback
-/// between `[[patch]]` entries.
+/// `[control]`: the one patch's feedback gains, V0 = kd w(x0,y0) +
+/// kv w_t(x0,y0) - ka w_tt(x0,y0) (MODEL.md sections 5 and 13), and
+/// cross-feedback between `[[patch]]` entries.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ControlConfig {
@@ -248,7 +248,7 @@ pub struct ControlConfig {
     /// centre, or `"patch"` (its own strain).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub sensor: Option<SensorConfig>,
-    /// Cross-feedback displacement gains G[k][j] (patch k's voltage per
+    /// Cross-feedback displacement gains `G[k][j]` (patch k's voltage per
     /// unit reading of patch j's sensor), added to the entries' own gains
     /// on the diagonal.
     #[serde(skip_serializing_if = "Option::is_none")]

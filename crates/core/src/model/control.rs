@@ -35,7 +35,7 @@ pub enum Sensor {
 }
 
 /// The validated feedback law of every patch: one sensor per patch and the
-/// gain matrices G[k][j] (patch k's voltage per unit reading of sensor j).
+/// gain matrices `G[k][j]` (patch k's voltage per unit reading of sensor j).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Control {
     /// The sensor of each patch, in the patches' order.
@@ -100,7 +100,7 @@ fn nonzero(g: &[Vec<f64>]) -> bool {
 
 /// sum_kj G_kj s K2_k s_j^T (dense): the active matrix of one gain matrix,
 /// `sign` = +1 for Kp and Cp, -1 for Mp. Each term is evaluated as
-/// (sign G_kj K2_k[i]) s_j[l], so one patch gives s G K2 s^T to the bit.
+/// `(sign G_kj K2_k[i]) s_j[l]`, so one patch gives s G K2 s^T to the bit.
 pub fn active_matrix(sign: f64, gains: &[Vec<f64>], k2: &[Vec<f64>], sensors: &[Vec<f64>]) -> Mat<f64> {
     let n = k2.first().map_or(0, Vec::len);
     let mut out = Mat::<f64>::zeros(n, n);

@@ -118,7 +118,7 @@ impl Discretization for SplineBasis {
             k: d(&s.k),
             mp: d(&s.mp),
             kp: d(&s.kp),
-            cp: s.cp.as_ref().map(|c| d(c)),
+            cp: s.cp.as_ref().map(&d),
             ax: d(&s.ax),
             ad: d(&s.ad),
             k2: s.k2.clone(),
