@@ -81,6 +81,7 @@ impl Discretization for ScaledSine {
         Matrices {
             m,
             k,
+            kg: None,
             mp: Mat::zeros(n, n),
             kp: Mat::zeros(n, n),
             ax,

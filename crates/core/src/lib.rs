@@ -40,6 +40,7 @@ pub mod model;
 pub mod studies;
 pub mod system;
 
+pub use analysis::buckling::Buckling;
 pub use analysis::flutter::{FlutterResult, FlutterStatus};
 pub use analysis::response::{InitialState, Load, LoadShape, ProbeResponse, Response, ResponseSpec};
 pub use analysis::spectrum::{NaturalMode, Spectrum};
@@ -52,6 +53,7 @@ pub use model::geometry::Rect;
 pub use model::laminate::Laminate;
 pub use model::material::Pattern;
 pub use model::piston::Piston;
+pub use model::prestress::Prestress;
 pub use model::Model;
 pub use system::aeroelastic::AeroelasticSystem;
 

@@ -76,6 +76,10 @@ pub struct FlutterResult {
     /// Number of spectrum evaluations the search spent (each one dense
     /// eigenvalue solve per independent block).
     pub eigen_solves: usize,
+    /// The flow angle L (degrees from x, MODEL.md section 12) when it is
+    /// not 0 (absent from the JSON for flow along x).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flow_angle: Option<f64>,
 }
 
 /// Where the search takes each branch's slope dlambda/dMa from.
@@ -164,6 +168,7 @@ impl AeroelasticSystem {
             coalescing_modes: None,
             modes,
             eigen_solves: solves,
+            flow_angle: Some(self.model().structure().flow_angle).filter(|&l| l != 0.0),
         };
         if status == FlutterStatus::NoneInRange {
             return r;

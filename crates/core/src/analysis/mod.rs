@@ -1,6 +1,8 @@
 //! The analyses of an assembled system: spectra, the critical-Mach search,
-//! branch tracking over Mach and the time response.
+//! branch tracking over Mach and the time response; and linear buckling
+//! under the in-plane prestress.
 
+pub mod buckling;
 pub mod flutter;
 pub mod response;
 pub mod search;

@@ -17,13 +17,24 @@ use std::sync::Arc;
 pub struct Matrices {
     /// Structural mass M = I0 int_A W W^T dA + patch mass.
     pub m: Mat<f64>,
-    /// Structural stiffness K = plate bending + patch bending.
+    /// Structural stiffness K = plate bending + patch bending, plus the
+    /// geometric stiffness [`Matrices::kg`] of the prestress when there is
+    /// one (MODEL.md section 11): the prestressed stiffness every analysis
+    /// uses; the elastic part is K - Kg.
     pub k: Mat<f64>,
+    /// Geometric stiffness Kg = int [Nx W_x W_x^T + Ny W_y W_y^T
+    /// + Nxy (W_x W_y^T + W_y W_x^T)] dA of the whole prestress at load
+    /// factor 1 (MODEL.md section 11); `None` without prestress (then
+    /// nothing was added to K). On a sparse discretization above its dense
+    /// limit it is in [`SplineMatrices::kg`] only (this is then `None`).
+    pub kg: Option<Mat<f64>>,
     /// Active mass Mp = -Ka K2 W0^T (zero without control).
     pub mp: Mat<f64>,
     /// Active stiffness Kp = Kd K2 W0^T (zero without control).
     pub kp: Mat<f64>,
-    /// Aerodynamic stiffness shape Ax_pq = int_A W_p dW_q/dx dA.
+    /// Aerodynamic stiffness shape of the flow direction L (MODEL.md
+    /// sections 4 and 12): cos L Ax + sin L Ay, Ax_pq = int_A W_p dW_q/dx dA,
+    /// Ay_pq = int_A W_p dW_q/dy dA (Ax itself for L = 0).
     pub ax: Mat<f64>,
     /// Aerodynamic damping shape Ad_pq = int_A W_p W_q dA.
     pub ad: Mat<f64>,

@@ -115,6 +115,29 @@ pub struct FlowConfig {
     pub speed_of_sound: f64,
     /// Keep the piston-theory damping mu Ad (false: the classical undamped problem).
     pub aerodynamic_damping: bool,
+    /// Flow angle L (degrees from the x axis, |L| <= 360; MODEL.md section
+    /// 12): Delta p = -zeta (cos L w_x + sin L w_y) - mu w_t. Default 0
+    /// (flow along x), not printed when 0.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub angle: f64,
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+/// `[load]`: uniform in-plane resultants (N/m, tension positive; MODEL.md
+/// section 11), each default 0. Compression (negative) softens the plate;
+/// its linear buckling is `aeroplate buckling`.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct LoadConfig {
+    /// Nx (N/m), normal resultant along x.
+    pub nx: f64,
+    /// Ny (N/m), normal resultant along y.
+    pub ny: f64,
+    /// Nxy (N/m), in-plane shear resultant.
+    pub nxy: f64,
 }
 
 /// `[modes]`: the sine basis.
@@ -201,6 +224,9 @@ pub struct Config {
     /// `[flow]`.
     #[serde(default)]
     pub flow: FlowConfig,
+    /// `[load]`, optional (absent: no prestress).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub load: Option<LoadConfig>,
     /// `[modes]`.
     #[serde(default)]
     pub modes: ModesConfig,
@@ -318,7 +344,7 @@ impl Default for ControlConfig {
 }
 impl Default for FlowConfig {
     fn default() -> Self {
-        FlowConfig { air_density: 1.225, speed_of_sound: 340.0, aerodynamic_damping: true }
+        FlowConfig { air_density: 1.225, speed_of_sound: 340.0, aerodynamic_damping: true, angle: 0.0 }
     }
 }
 impl Default for ModesConfig {
@@ -379,6 +405,7 @@ impl Default for Config {
             patch: Some(PatchConfig::default()),
             control: Some(ControlConfig::default()),
             flow: FlowConfig::default(),
+            load: None,
             modes: ModesConfig::default(),
             analysis: AnalysisConfig::default(),
             discretization: DiscretizationConfig::default(),

@@ -5,7 +5,7 @@
 //! of a file.
 
 use crate::error::{Error, Result};
-use crate::input::config::{typed_error, Config, ControlConfig};
+use crate::input::config::{typed_error, Config, ControlConfig, LoadConfig};
 
 impl Config {
     /// A copy with one dotted key set, e.g. `("gpl.weight_fraction", "0.01")`
@@ -67,7 +67,8 @@ pub fn parse_value(value: &str) -> toml::Value {
 /// `cfg` with `overrides` applied in order. A key of the absent `[patch]`
 /// table is refused (one field must not bring in a whole default patch:
 /// the table is given in the case itself); a key of an absent `[control]`
-/// table creates it with zero gains first. A key that is not `table.field` of the case is
+/// table creates it with zero gains first, and one of an absent `[load]`
+/// table creates it with zero resultants. A key that is not `table.field` of the case is
 /// [`Error::UnknownKey`]; a value of the wrong type or out of the key's
 /// domain is [`Error::InvalidParameter`] naming the key.
 pub fn apply(cfg: &Config, overrides: &[Override]) -> Result<Config> {
@@ -90,6 +91,7 @@ fn set(mut cfg: Config, key: &str, value: &toml::Value) -> Result<Config> {
             ))
         }
         "control" if cfg.control.is_none() => cfg.control = Some(ControlConfig::default()),
+        "load" if cfg.load.is_none() => cfg.load = Some(LoadConfig::default()),
         _ => {}
     }
     let mut tree = toml::Value::try_from(&cfg).map_err(|e| Error::Parse(e.to_string()))?;

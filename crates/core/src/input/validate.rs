@@ -13,6 +13,7 @@ use crate::model::geometry::Rect;
 use crate::model::laminate::Laminate;
 use crate::model::material::{Gpl, Isotropic, Pattern};
 use crate::model::patch::Patch;
+use crate::model::prestress::Prestress;
 use crate::model::structure::Structure;
 use crate::model::{Flow, Model, Search};
 use std::sync::Arc;
@@ -42,6 +43,9 @@ pub const PHYSICAL_RANGE: &[(&str, f64, f64)] = &[
     ("control.ka", 0.0, 1e6),
     ("flow.air_density", 1e-9, 1e4),
     ("flow.speed_of_sound", 1e-1, 1e5),
+    ("load.nx", 0.0, 1e12),
+    ("load.ny", 0.0, 1e12),
+    ("load.nxy", 0.0, 1e12),
 ];
 
 fn physical_range(key: &str, v: f64) -> Result<f64> {
@@ -234,6 +238,19 @@ impl Config {
             speed_of_sound: positive("flow.speed_of_sound", f.speed_of_sound)?,
             aerodynamic_damping: f.aerodynamic_damping,
         };
+        let flow_angle = finite("flow.angle", f.angle)?;
+        if flow_angle.abs() > 360.0 {
+            return Err(Error::invalid("flow.angle", flow_angle, "a flow angle in degrees lies in [-360, 360]"));
+        }
+        let mechanical = match &self.load {
+            None => Prestress::default(),
+            Some(l) => Prestress {
+                nx: finite("load.nx", l.nx)?,
+                ny: finite("load.ny", l.ny)?,
+                nxy: finite("load.nxy", l.nxy)?,
+            },
+        };
+        let prestress = Prestress::total(&[mechanical]);
 
         let md = &self.modes;
         if md.x == 0 {
@@ -379,6 +396,8 @@ impl Config {
             control,
             theory: an.theory,
             shear_correction,
+            prestress,
+            flow_angle,
         };
         let (basis, retained) = self.basis(&structure)?;
         Ok(Model::new(

@@ -1,14 +1,16 @@
 //! The structure a discretization is asked to represent: the plate's
-//! extent and laminate, the patch, the feedback law and the plate theory.
-//! Nothing here depends on a basis.
+//! extent and laminate, the patch, the feedback law, the plate theory, the
+//! in-plane prestress and the direction of the flow over it. Nothing here
+//! depends on a basis.
 
 use crate::input::config::Theory;
 use crate::model::control::Control;
 use crate::model::geometry::Rect;
 use crate::model::laminate::Laminate;
 use crate::model::patch::Patch;
+use crate::model::prestress::Prestress;
 
-/// The validated structure of a case (MODEL.md sections 1-3 and 5).
+/// The validated structure of a case (MODEL.md sections 1-3, 5, 11 and 12).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Structure {
     /// The plate's extent [0, a] x [0, b].
@@ -25,6 +27,11 @@ pub struct Structure {
     pub theory: Theory,
     /// Shear correction factor kappa (Mindlin only).
     pub shear_correction: f64,
+    /// In-plane prestress resultants (MODEL.md section 11; zero: none).
+    pub prestress: Prestress,
+    /// Flow angle L from the x axis (degrees; MODEL.md section 12): the
+    /// aerodynamic stiffness shape is cos L Ax + sin L Ay.
+    pub flow_angle: f64,
 }
 
 impl Structure {
@@ -35,5 +42,22 @@ impl Structure {
     /// Plate width b (m).
     pub fn width(&self) -> f64 {
         self.plate.y[1]
+    }
+
+    /// (cos L, sin L) of the flow angle L (MODEL.md section 12), exact
+    /// (0, +-1, -1) at whole multiples of 90 degrees.
+    pub fn flow_direction(&self) -> (f64, f64) {
+        let q = self.flow_angle / 90.0;
+        if q == q.round() {
+            match (q as i64).rem_euclid(4) {
+                0 => (1.0, 0.0),
+                1 => (0.0, 1.0),
+                2 => (-1.0, 0.0),
+                _ => (0.0, -1.0),
+            }
+        } else {
+            let r = self.flow_angle.to_radians();
+            (r.cos(), r.sin())
+        }
     }
 }

@@ -13,6 +13,7 @@
 //! (a modal reduction of a large sine basis): the analyses then work on a
 //! 2k-state system whatever the basis size.
 
+use crate::analysis::buckling::check_not_buckled;
 use crate::discretization::matrices::Operator;
 use crate::discretization::spline::basis::DENSE_LIMIT;
 use crate::discretization::Matrices;
@@ -44,9 +45,12 @@ pub struct AeroelasticSystem {
 
 impl AeroelasticSystem {
     /// Assemble `model` once: its discretization's matrices, the structural
-    /// modes and their projections.
+    /// modes and their projections. A structure that has buckled under its
+    /// prestress is refused first, with an error naming `load`
+    /// ([`check_not_buckled`]).
     pub fn new(model: &Model) -> Result<Self> {
         let matrices = model.discretization().assemble(model.structure());
+        check_not_buckled(&matrices, &model.structure().prestress)?;
         let modes = StructuralModes::compute(&matrices, model.retained())?;
         Self::from_parts(model.clone(), matrices, modes)
     }

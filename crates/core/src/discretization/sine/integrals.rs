@@ -83,6 +83,7 @@ pub(crate) struct Tables {
     pub(crate) scx: Vec<Vec<f64>>,
     pub(crate) ssy: Vec<Vec<f64>>,
     pub(crate) ccy: Vec<Vec<f64>>,
+    pub(crate) scy: Vec<Vec<f64>>,
 }
 
 fn table(m: usize, f: impl Fn(usize, usize) -> f64) -> Vec<Vec<f64>> {
@@ -99,6 +100,7 @@ impl Tables {
             scx: table(basis.mx, |i, k| sc(i, k, r.x, a)),
             ssy: table(basis.my, |j, l| ss(j, l, r.y, b)),
             ccy: table(basis.my, |j, l| cc(j, l, r.y, b)),
+            scy: table(basis.my, |j, l| sc(j, l, r.y, b)),
         }
     }
 }
@@ -139,6 +141,39 @@ pub fn bending(basis: &SineBasis, r: &Rect, d11: f64, d12: f64, d22: f64, d66: f
 pub fn convection(basis: &SineBasis, r: &Rect) -> Mat<f64> {
     let t = Tables::new(basis, r);
     fill(basis, |i, j, k, l| basis.alpha(k) * t.scx[i - 1][k - 1] * t.ssy[j - 1][l - 1])
+}
+
+/// Yawed-flow shape Ay_pq = int_R W_p dW_q/dy dA (MODEL.md section 12):
+/// beta_l int sin_i sin_k dx int sin_j cos_l dy.
+pub fn convection_y(basis: &SineBasis, r: &Rect) -> Mat<f64> {
+    let t = Tables::new(basis, r);
+    fill(basis, |i, j, k, l| basis.beta(l) * t.ssx[i - 1][k - 1] * t.scy[j - 1][l - 1])
+}
+
+/// The aerodynamic stiffness shape of a flow at direction (cos L, sin L)
+/// (MODEL.md section 12): cos L Ax + sin L Ay over `r`; exactly
+/// [`convection`] for (1, 0).
+pub fn convection_along(basis: &SineBasis, r: &Rect, direction: (f64, f64)) -> Mat<f64> {
+    match direction {
+        (c, s) if c == 1.0 && s == 0.0 => convection(basis, r),
+        (c, s) => convection(basis, r) * c + convection_y(basis, r) * s,
+    }
+}
+
+/// Geometric stiffness of uniform in-plane resultants (Nx, Ny, Nxy) over
+/// `r` (MODEL.md section 11, tension positive):
+/// int_R [Nx W_x W_x^T + Ny W_y W_y^T + Nxy (W_x W_y^T + W_y W_x^T)] dA, with
+/// W_x = alpha_i cos sin, W_y = beta_j sin cos.
+pub fn geometric(basis: &SineBasis, r: &Rect, nx: f64, ny: f64, nxy: f64) -> Mat<f64> {
+    let t = Tables::new(basis, r);
+    fill(basis, |i, j, k, l| {
+        let (ai, bj, ak, bl) = (basis.alpha(i), basis.beta(j), basis.alpha(k), basis.beta(l));
+        let xx = ai * ak * t.ccx[i - 1][k - 1] * t.ssy[j - 1][l - 1];
+        let yy = bj * bl * t.ssx[i - 1][k - 1] * t.ccy[j - 1][l - 1];
+        // int W_x,p W_y,q = alpha_i beta_l int cos_i sin_k int sin_j cos_l, and its mirror.
+        let xy = ai * bl * t.scx[k - 1][i - 1] * t.scy[j - 1][l - 1] + bj * ak * t.scx[i - 1][k - 1] * t.scy[l - 1][j - 1];
+        nx * xx + ny * yy + nxy * xy
+    })
 }
 
 /// int_R (W_xx + W_yy) dA for every mode: the shape of the patch's

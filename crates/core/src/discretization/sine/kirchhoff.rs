@@ -4,7 +4,7 @@
 
 use crate::discretization::matrices::Matrices;
 use crate::discretization::sine::basis::SineBasis;
-use crate::discretization::sine::integrals::{bending, convection, curvature_sum, gram, load};
+use crate::discretization::sine::integrals::{bending, convection_along, curvature_sum, geometric, gram, load};
 use crate::model::control::{active_mass, active_stiffness};
 use crate::model::patch::Patch;
 use crate::model::structure::Structure;
@@ -30,7 +30,8 @@ pub fn patch_coupling(p: &Patch, basis: &SineBasis, h: f64) -> Vec<f64> {
 }
 
 /// Assemble every Mach-independent matrix of `s` in the Kirchhoff sine
-/// basis, in closed form (MODEL.md sections 2-5).
+/// basis, in closed form (MODEL.md sections 2-5; the prestress's geometric
+/// stiffness, section 11, and the yawed flow's Ax, section 12).
 pub fn assemble(s: &Structure, basis: &SineBasis) -> Matrices {
     let basis = *basis;
     let n = basis.len();
@@ -45,6 +46,13 @@ pub fn assemble(s: &Structure, basis: &SineBasis) -> Matrices {
         k += patch_stiffness(p, &basis, s.thickness);
         k2 = patch_coupling(p, &basis, s.thickness);
     }
+    let kg = (!s.prestress.is_zero()).then(|| {
+        let ps = &s.prestress;
+        geometric(&basis, &s.plate, ps.nx, ps.ny, ps.nxy)
+    });
+    if let Some(kg) = &kg {
+        k += kg;
+    }
     let (mut mp, mut kp, mut w0) = (Mat::zeros(n, n), Mat::zeros(n, n), vec![0.0; n]);
     if let Some(c) = &s.control {
         w0 = basis.values_at(c.sensor[0], c.sensor[1]);
@@ -55,10 +63,11 @@ pub fn assemble(s: &Structure, basis: &SineBasis) -> Matrices {
         labels: (0..n).map(|i| basis.label(i)).collect(),
         is_w: vec![true; n],
         sparse: None,
-        ax: convection(&basis, &s.plate),
+        ax: convection_along(&basis, &s.plate, s.flow_direction()),
         f: load(&basis, &s.plate),
         m,
         k,
+        kg,
         mp,
         kp,
         ad,

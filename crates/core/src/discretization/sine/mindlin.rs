@@ -43,7 +43,7 @@
 
 use crate::discretization::matrices::Matrices;
 use crate::discretization::sine::basis::SineBasis;
-use crate::discretization::sine::integrals::{convection, gram, load, s1, Tables};
+use crate::discretization::sine::integrals::{convection_along, geometric, gram, load, s1, Tables};
 use crate::model::control::{active_mass, active_stiffness};
 use crate::model::geometry::Rect;
 use crate::model::structure::Structure;
@@ -176,7 +176,9 @@ pub fn plate_section(s: &Structure) -> Section {
     }
 }
 
-/// Assemble every Mach-independent matrix of `model` by FSDT, in closed form.
+/// Assemble every Mach-independent matrix of `model` by FSDT, in closed form
+/// (with the prestress's geometric stiffness on w, MODEL.md section 11, and
+/// the yawed flow's Ax, section 12).
 pub fn assemble(model: &Structure, basis: &SineBasis) -> Matrices {
     let basis = *basis;
     let n = basis.len();
@@ -194,7 +196,15 @@ pub fn assemble(model: &Structure, basis: &SineBasis) -> Matrices {
         k2 = rotation_curvature_sum(&basis, &p.rect).into_iter().map(|v| s * v).collect();
     }
     let ad = on_w(&gram(&basis, &model.plate));
-    let ax = on_w(&convection(&basis, &model.plate));
+    let ax = on_w(&convection_along(&basis, &model.plate, model.flow_direction()));
+    // The geometric stiffness of the prestress acts on w (MODEL.md section 11).
+    let kg = (!model.prestress.is_zero()).then(|| {
+        let ps = &model.prestress;
+        on_w(&geometric(&basis, &model.plate, ps.nx, ps.ny, ps.nxy))
+    });
+    if let Some(kg) = &kg {
+        k += kg;
+    }
     let mut f = load(&basis, &model.plate);
     f.resize(3 * n, 0.0);
     let labels: Vec<(usize, usize)> = (0..3 * n).map(|c| basis.label(coordinate(&basis, c).1)).collect();
@@ -204,6 +214,7 @@ pub fn assemble(model: &Structure, basis: &SineBasis) -> Matrices {
         kp: Mat::zeros(3 * n, 3 * n),
         m,
         k,
+        kg,
         ax,
         ad,
         k2,

@@ -158,9 +158,16 @@ pub struct SplineMatrices {
     /// Mass M (I0 on w, I2 on rotations, + the patch's), symmetric.
     pub m: SparseColMat<usize, f64>,
     /// Stiffness K (plate bending with D16, D26, + patch bending Z3 c on its
-    /// footprint; Mindlin: + transverse shear), symmetric.
+    /// footprint; Mindlin: + transverse shear; + the geometric stiffness
+    /// [`SplineMatrices::kg`] of the prestress when there is one), symmetric.
     pub k: SparseColMat<usize, f64>,
-    /// Aerodynamic stiffness shape Ax_pq = int_A W_p dW_q/dx dA (not symmetric).
+    /// Geometric stiffness of the structure's whole prestress at load factor
+    /// 1 ([`SplineMatrices::geometric_stiffness`], MODEL.md section 11), on
+    /// the w block; `None` without prestress.
+    pub kg: Option<SparseColMat<usize, f64>>,
+    /// Aerodynamic stiffness shape of the flow direction L (MODEL.md
+    /// sections 4 and 12): cos L Ax + sin L Ay, Ax_pq = int_A W_p dW_q/dx dA
+    /// (Ax itself for L = 0; not symmetric).
     pub ax: SparseColMat<usize, f64>,
     /// Yawed-flow shape Ay_pq = int_A W_p dW_q/dy dA (MODEL.md section 12).
     pub ay: SparseColMat<usize, f64>,
@@ -191,6 +198,13 @@ pub fn rank_one(s: f64, u: &[f64], v: &[f64]) -> SparseColMat<usize, f64> {
         }
     }
     SparseColMat::try_new_from_triplets(u.len(), v.len(), &trip).expect("indices in range")
+}
+
+/// The terms of the geometric stiffness of uniform (Nx, Ny, Nxy) over the
+/// plate (MODEL.md section 11): grad w^T N grad w.
+fn geometric_terms(nx: f64, ny: f64, nxy: f64) -> Vec<Term> {
+    let grad: Vec<Strain> = vec![vec![w(1.0, 1, 0)], vec![w(1.0, 0, 1)]];
+    quadratic(&grad, &[vec![nx, nxy], vec![nxy, ny]], Region::Plate)
 }
 
 fn w(c: f64, dx: usize, dy: usize) -> (f64, Field, usize, usize) {
@@ -266,14 +280,26 @@ impl SplineMatrices {
                 }
             }
         }
+        let ps = &model.prestress;
+        let kg = (!ps.is_zero()).then(|| {
+            let gt = geometric_terms(ps.nx, ps.ny, ps.nxy);
+            kt.extend(gt.iter().copied());
+            assemble_terms(&space, &tables, &gt)
+        });
         let k = assemble_terms(&space, &tables, &kt);
         let m = assemble_terms(&space, &tables, &mt);
         let on_w = |dx: [usize; 2], dy: [usize; 2]| {
             let t = Term { row: Field::W, col: Field::W, coef: 1.0, region: Region::Plate, dx, dy };
             assemble_terms(&space, &tables, &[t])
         };
-        let ax = on_w([0, 1], [0, 0]);
         let ay = on_w([0, 0], [0, 1]);
+        let ax = match model.flow_direction() {
+            (c, s) if c == 1.0 && s == 0.0 => on_w([0, 1], [0, 0]),
+            (c, s) => {
+                let t = |coef, dx, dy| Term { row: Field::W, col: Field::W, coef, region: Region::Plate, dx, dy };
+                assemble_terms(&space, &tables, &[t(c, [0, 1], [0, 0]), t(s, [0, 0], [0, 1])])
+            }
+        };
         let ad = on_w([0, 0], [0, 0]);
         let n = space.dof();
         // Vectors: products of 1-D moments, per coordinate.
@@ -318,15 +344,13 @@ impl SplineMatrices {
             }
         };
         let is_w = space.is_w();
-        Ok(SplineMatrices { space, m, k, ax, ay, ad, k2, f, w0, kp, mp, is_w, tables })
+        Ok(SplineMatrices { space, m, k, kg, ax, ay, ad, k2, f, w0, kp, mp, is_w, tables })
     }
 
     /// Geometric stiffness on the w block (MODEL.md section 11; N tension
     /// positive, uniform over the plate):
     /// Kg = int [Nx W_x W_x^T + Ny W_y W_y^T + Nxy (W_x W_y^T + W_y W_x^T)] dA.
     pub fn geometric_stiffness(&self, nx: f64, ny: f64, nxy: f64) -> SparseColMat<usize, f64> {
-        let grad: Vec<Strain> = vec![vec![w(1.0, 1, 0)], vec![w(1.0, 0, 1)]];
-        let terms = quadratic(&grad, &[vec![nx, nxy], vec![nxy, ny]], Region::Plate);
-        assemble_terms(&self.space, &self.tables, &terms)
+        assemble_terms(&self.space, &self.tables, &geometric_terms(nx, ny, nxy))
     }
 }

@@ -116,6 +116,7 @@ impl Discretization for SplineBasis {
         Matrices {
             m: d(&s.m),
             k: d(&s.k),
+            kg: s.kg.as_ref().filter(|_| small).map(dense),
             mp: d(&s.mp),
             kp: d(&s.kp),
             ax: d(&s.ax),

@@ -122,8 +122,8 @@ fn random(n: usize, state: &mut u64) -> Vec<f64> {
         .collect()
 }
 
-/// K - sigma M, as one sparse matrix.
-fn shifted(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>, sigma: f64) -> SparseColMat<usize, f64> {
+/// K - sigma M, as one sparse matrix (any two sparse matrices of one size).
+pub fn shifted(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>, sigma: f64) -> SparseColMat<usize, f64> {
     let n = k.nrows();
     let mut trip: Vec<Triplet<usize, usize, f64>> = Vec::with_capacity(k.val().len() + m.val().len());
     for (a, s) in [(k, 1.0), (m, -sigma)] {
