@@ -2,7 +2,9 @@
 //! Gauss-Legendre quadrature of the same integrand, over the whole plate and
 //! over an off-centre rectangle, for several mode pairs.
 
-use aeroplate::discretization::sine::integrals::{bending, convection, curvature_sum, gram, load};
+use aeroplate::discretization::sine::integrals::{
+    bending, convection, convection_along, convection_y, curvature_sum, geometric, gram, load,
+};
 use aeroplate::discretization::sine::kirchhoff::{patch_coupling, patch_mass, patch_stiffness};
 use aeroplate::model::patch::Patch;
 use aeroplate::{Rect, SineBasis};
@@ -77,6 +79,41 @@ fn aerodynamic_stiffness() {
             let ((i, j), (k, l)) = (b.label(p), b.label(q));
             let quad = integrate2(r.x, r.y, |x, y| w(i, j, x, y)[0] * w(k, l, x, y)[1]);
             close(ax[(p, q)], quad, 5.0 * PI / A * A * B, &format!("Ax {p},{q} over {r:?}"));
+        }
+    }
+}
+
+#[test]
+fn yawed_flow_stiffness() {
+    // Ay_pq = int W_p dW_q/dy dA (MODEL.md section 12), and cos L Ax + sin L Ay.
+    let b = basis();
+    let (c, s) = (0.6f64, 0.8f64);
+    for r in rects() {
+        let (ay, along) = (convection_y(&b, &r), convection_along(&b, &r, (c, s)));
+        for (p, q) in pairs(&b) {
+            let ((i, j), (k, l)) = (b.label(p), b.label(q));
+            let quad = integrate2(r.x, r.y, |x, y| w(i, j, x, y)[0] * w(k, l, x, y)[2]);
+            close(ay[(p, q)], quad, 4.0 * PI / B * A * B, &format!("Ay {p},{q} over {r:?}"));
+            let quad = integrate2(r.x, r.y, |x, y| w(i, j, x, y)[0] * (c * w(k, l, x, y)[1] + s * w(k, l, x, y)[2]));
+            close(along[(p, q)], quad, 5.0 * PI / A * A * B, &format!("yawed Ax {p},{q} over {r:?}"));
+        }
+    }
+}
+
+#[test]
+fn geometric_stiffness() {
+    // Kg = int [Nx W_x W_x + Ny W_y W_y + Nxy (W_x W_y + W_y W_x)] dA (MODEL.md section 11).
+    let b = basis();
+    let (nx, ny, nxy) = (-3.1, 1.7, 0.9);
+    for r in rects() {
+        let kg = geometric(&b, &r, nx, ny, nxy);
+        for (p, q) in pairs(&b) {
+            let ((i, j), (k, l)) = (b.label(p), b.label(q));
+            let quad = integrate2(r.x, r.y, |x, y| {
+                let (u, v) = (w(i, j, x, y), w(k, l, x, y));
+                nx * u[1] * v[1] + ny * u[2] * v[2] + nxy * (u[1] * v[2] + u[2] * v[1])
+            });
+            close(kg[(p, q)], quad, 3.1 * (5.0 * PI / B).powi(2) * A * B, &format!("Kg {p},{q} over {r:?}"));
         }
     }
 }

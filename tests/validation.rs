@@ -114,6 +114,34 @@ fn flow_positive() {
 }
 
 #[test]
+fn flow_angle_finite_and_within_a_turn() {
+    for v in ["nan", "inf", "361.0", "-400.0"] {
+        rejects("flow.angle", v);
+    }
+    for v in ["360.0", "-360.0", "45.0", "-30.0"] {
+        assert!(Config::default().with_value("flow.angle", v).unwrap().validate().is_ok(), "{v}");
+    }
+}
+
+#[test]
+fn load_resultants_finite_and_physical() {
+    for key in ["load.nx", "load.ny", "load.nxy"] {
+        rejects(key, "nan");
+        rejects(key, "-inf");
+        rejects(key, "1e13");
+        assert!(Config::default().with_value(key, "-1500.0").unwrap().validate().is_ok(), "{key}");
+    }
+    // An absent [load] is printed as absent; a given one round-trips.
+    let c = Config::default();
+    assert!(!c.to_toml_string().unwrap().contains("[load]"));
+    let l = c.with_value("load.nx", "-1200.0").unwrap();
+    let text = l.to_toml_string().unwrap();
+    assert!(text.contains("[load]") && !text.contains("angle"), "{text}");
+    assert_eq!(Config::from_toml_str(&text).unwrap(), l);
+    assert!(matches!(c.with_value("load.nz", "1.0"), Err(Error::UnknownKey { .. })));
+}
+
+#[test]
 fn bounded_mode_counts() {
     rejects("modes.x", "0");
     rejects("modes.y", "0");
