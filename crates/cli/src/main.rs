@@ -63,6 +63,15 @@ enum Command {
         #[arg(long)]
         no_convergence: bool,
     },
+    /// Linear buckling under the in-plane [load]: the load factor s at which
+    /// the plate buckles, its mode and the critical resultants.
+    Buckling {
+        #[command(flatten)]
+        case: CaseArgs,
+        /// Shorthand for --format json.
+        #[arg(long)]
+        json: bool,
+    },
     /// Complex eigenvalues over a Mach range, tracked branch by branch.
     Sweep {
         #[command(flatten)]
@@ -181,7 +190,9 @@ fn mach_list(spec: Option<&str>, model: &aeroplate::Model) -> Result<Vec<f64>, l
 /// before any work.
 fn check_outputs(command: &Command) -> Result<(), load::CliError> {
     let (output, plot) = match command {
-        Command::Frequencies(c) | Command::Flutter { case: c, .. } => (c.output.as_deref(), None),
+        Command::Frequencies(c) | Command::Flutter { case: c, .. } | Command::Buckling { case: c, .. } => {
+            (c.output.as_deref(), None)
+        }
         Command::Sweep { case, plot, .. } | Command::Study { case, plot, .. } => {
             (case.output.as_deref(), plot.as_deref())
         }
@@ -232,6 +243,12 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
             // The report's levels include the requested basis: no separate assembly of it.
             let (r, conv) = aeroplate::studies::convergence::critical_mach_to_target(&model)?;
             output::write_all(c.output.as_deref(), &report::flutter(&model, &r, Some(&conv), c.format))
+        }
+        Command::Buckling { case: c, json } => {
+            let model = load::model(c.config.as_deref(), c.preset.as_deref(), &c.set)?;
+            let b = model.buckling()?;
+            let format = if *json { Format::Json } else { c.format };
+            output::write_all(c.output.as_deref(), &report::buckling(&model, &b, format))
         }
         Command::Sweep { case, mach, branches, plot } => {
             if let Some(p) = plot {

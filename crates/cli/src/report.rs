@@ -4,7 +4,7 @@
 use crate::Format;
 use aeroplate::studies::convergence::FlutterConvergence;
 use aeroplate::studies::convergence::FlutterReport;
-use aeroplate::{AeroelasticSystem, FlutterResult, Model};
+use aeroplate::{AeroelasticSystem, Buckling, FlutterResult, Model};
 use serde_json::json;
 use std::fmt::Write;
 
@@ -112,6 +112,9 @@ pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergenc
                         let _ =
                             writeln!(out, "coalescing modes       ({},{}) and ({},{})", p[0].0, p[0].1, p[1].0, p[1].1);
                     }
+                    if let Some(l) = r.flow_angle {
+                        let _ = writeln!(out, "flow angle             {l} deg from x");
+                    }
                     if let Some(c) = conv {
                         let seq: Vec<String> =
                             c.sequence.iter().map(|((x, y), v)| format!("{x}x{y}: {v:.4}")).collect();
@@ -159,6 +162,38 @@ pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergenc
                         }
                     );
                 }
+            }
+            out
+        }
+    }
+}
+
+/// The linear buckling point of the case's `[load]`.
+pub fn buckling(model: &Model, b: &Buckling, format: Format) -> String {
+    let n = &b.critical;
+    match format {
+        Format::Json => format!("{:#}\n", to_json(b)),
+        Format::Csv => format!(
+            "load_factor,p,q,critical_nx,critical_ny,critical_nxy,modes_x,modes_y,residual\n{},{},{},{},{},{},{},{},{}\n",
+            b.load_factor, b.mode.0, b.mode.1, n.nx, n.ny, n.nxy, b.modes.0, b.modes.1, b.residual
+        ),
+        Format::Table => {
+            let l = &model.structure().prestress;
+            let mut out = format!(
+                "linear buckling under nx = {}, ny = {}, nxy = {} N/m ({} x {} {})\n",
+                l.nx,
+                l.ny,
+                l.nxy,
+                b.modes.0,
+                b.modes.1,
+                basis_words(model.discretization().name())
+            );
+            let _ = writeln!(out, "load factor s          {:.6}", b.load_factor);
+            let _ = writeln!(out, "critical resultants    nx = {:.6e}, ny = {:.6e}, nxy = {:.6e} N/m", n.nx, n.ny, n.nxy);
+            let _ = writeln!(out, "buckling mode          ({},{})", b.mode.0, b.mode.1);
+            let _ = writeln!(out, "eigen-solver residual  {:.2e}", b.residual);
+            if b.load_factor < 1.0 {
+                let _ = writeln!(out, "note                   s < 1: the plate has buckled under the given load");
             }
             out
         }
