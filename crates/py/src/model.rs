@@ -5,7 +5,7 @@
 use crate::convert::{from_toml, mat, to_toml, vec_c64, vec_f64};
 use crate::error::{to_py_err, IntoPyResult};
 use crate::response::{spec_of, PyResponse};
-use crate::results::{PyConvergence, PyFlutterResult, PyNaturalModes, PySweep};
+use crate::results::{json_form, PyConvergence, PyFlutterResult, PyNaturalModes, PySweep};
 use aeroplate::input::overrides::Override;
 use aeroplate::{AeroelasticSystem, Config, Error};
 use numpy::{Complex64, PyArray1};
@@ -181,6 +181,21 @@ impl PyModel {
         PyNaturalModes(self.system.natural_modes())
     }
 
+    /// Linear buckling under the case's ``[load]`` (MODEL.md section 11):
+    /// the smallest load factor s > 0 at which K_elastic + s Kg is singular,
+    /// as a dict with the keys of ``aeroplate buckling --json``:
+    /// ``load_factor``, ``mode`` ([p, q] half-waves), ``critical``
+    /// ({``nx``, ``ny``, ``nxy``} = s times the load, N/m), ``modes`` (the
+    /// basis size) and ``residual``. No compressive load: ``ConfigError``
+    /// naming ``load``. (A case past buckling, s < 1, cannot be built into a
+    /// Model: its construction raises ``ConfigError`` naming ``load`` with s
+    /// and the mode.)
+    fn buckling<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let sys = Arc::clone(&self.system);
+        let b = py.detach(move || sys.model().buckling()).py_err(py)?;
+        json_form(py, &b)
+    }
+
     /// The 2N complex eigenvalues lambda = eta + i omega (1/s) of the
     /// aeroelastic system at ``mach``, sorted by imaginary part then real
     /// part. Re(lambda) > 0 is flutter.
@@ -278,7 +293,9 @@ impl PyModel {
     ///
     /// - ``M`` = structural mass + Mp, ``C`` = mu Ad, ``K`` = structural
     ///   stiffness + Kp + zeta Ax: the system at this Mach number;
-    /// - ``Ms``, ``Ks``: the structural mass and stiffness (plate + patch);
+    /// - ``Ms``, ``Ks``: the structural mass and stiffness (plate + patch;
+    ///   ``Ks`` includes the geometric stiffness of a ``[load]``);
+    /// - ``Kg``: that geometric stiffness (only when the case has a load);
     /// - ``Mp``, ``Kp``: the active (feedback) mass and stiffness;
     /// - ``Ax``, ``Ad``: the aerodynamic stiffness and damping shapes;
     /// - ``K2``: the electromechanical coupling vector, ``W0`` the modes at
@@ -295,6 +312,9 @@ impl PyModel {
         d.set_item("K", mat(py, &k))?;
         d.set_item("Ms", mat(py, &s.m))?;
         d.set_item("Ks", mat(py, &s.k))?;
+        if let Some(kg) = &s.kg {
+            d.set_item("Kg", mat(py, kg))?;
+        }
         d.set_item("Mp", mat(py, &s.mp))?;
         d.set_item("Kp", mat(py, &s.kp))?;
         d.set_item("Ax", mat(py, &s.ax))?;

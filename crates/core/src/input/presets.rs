@@ -11,6 +11,7 @@
 //! | fig4 | Fig. 4 | study: Ma_c vs g, X and O (Section 4.2 plate, no patch) |
 //! | fig5, fig8, fig11, fig14 | Figs. 5, 8, 11, 14 | Mach sweeps, one series per gain set |
 //! | fig6, fig7, fig9, fig10, fig12, fig13, fig15 | the time-response figures | fixed Mach numbers (3.08 below, 3.09 at the paper's flutter point) and, since the computed flutter point differs from the paper's, the same fractions of the computed Ma_c |
+//! | yawed | (beyond the paper) | study: Ma_c vs flow angle 0 to 90 degrees, Section 4.2 plate with the flow at 30 degrees (MODEL.md section 12) |
 
 use crate::error::{Error, Result};
 use crate::input::config::{Config, ControlConfig, ModesConfig, PatchConfig, PlateConfig};
@@ -88,7 +89,7 @@ pub struct Preset {
 }
 
 /// Every preset name, in the paper's order.
-pub const NAMES: [&str; 16] = [
+pub const NAMES: [&str; 17] = [
     "default",
     "table1",
     "fig3",
@@ -105,6 +106,7 @@ pub const NAMES: [&str; 16] = [
     "fig14",
     "fig15",
     "section42",
+    "yawed",
 ];
 
 /// Section 4.2's plate: the default plate without patch or control.
@@ -113,6 +115,13 @@ fn section42() -> Config {
 }
 
 /// Table 1's plate: Song et al.'s square plate (MODEL.md section 8), no patch.
+/// The Section 4.2 plate with the flow yawed 30 degrees from x (MODEL.md section 12).
+fn yawed() -> Config {
+    let mut c = section42();
+    c.flow.angle = 30.0;
+    c
+}
+
 fn table1() -> Config {
     let mut c = section42();
     c.plate = PlateConfig { length: 0.45, width: 0.45, thickness: 0.045, layers: 10, ..PlateConfig::default() };
@@ -163,6 +172,11 @@ pub fn preset(name: &str) -> Result<Preset> {
             "Section 4.2 plate (a = 0.6, b = 0.4, h = 0.006 m, X-GPL, g = 0.6 %), no patch",
             section42(),
             Figure::Sweep { mach: SWEEP, series: vec![Series::new("no patch", &[])] },
+        ),
+        "yawed" => (
+            "yawed flow: Section 4.2 plate (no patch) with the flow at 30 degrees from x; study: Ma_c vs flow.angle",
+            yawed(),
+            Figure::Study { vary: vec!["flow.angle=0:90:15".into()], critical_mach: true },
         ),
         "table1" => (
             "Table 1: dimensionless frequencies of Song et al.'s square plate, epoxy, X and O (g = 1 %)",

@@ -246,7 +246,16 @@ pub fn critical_mach_converged(model: &Model) -> Result<(FlutterResult, FlutterC
                 doubled_system = Some(big);
                 r
             }
-            None => model.with_discretization(level.discretization.clone(), retained).system()?.critical_mach()?,
+            None => match model.with_discretization(level.discretization.clone(), retained).system() {
+                Ok(sys) => sys.critical_mach()?,
+                // A coarser level refused as buckled: the error the requested
+                // discretization gives (its own load factor and mode) is the
+                // one to report.
+                Err(e @ Error::InvalidParameter { .. }) if !is_finest && e.key() == Some("load") => {
+                    return Err(model.system().err().unwrap_or(e));
+                }
+                Err(e) => return Err(e),
+            },
         };
         if is_finest {
             finest = Some(r.clone());
