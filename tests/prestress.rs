@@ -74,11 +74,17 @@ fn uniaxial_buckling_of_the_simply_supported_plate() {
         assert_eq!((r.critical.ny, r.critical.nxy), (0.0, 0.0));
         assert!(r.residual < 1e-12, "residual {}", r.residual);
         assert_eq!(r.modes, (6, 3));
-        // The spline basis (degree 4, 10 base spans): within 1e-6.
-        let s = spline(&c, 10).validate().unwrap().buckling().unwrap();
-        let err = (s.critical.nx / -n_cr - 1.0).abs();
-        assert!(err < 1e-6, "spline a/b {ratio}: {} vs {n_cr} ({err:e})", s.critical.nx);
-        assert_eq!(s.mode, (m, 1), "spline a/b {ratio}");
+        // The spline basis (degree 4): at 10 base spans within 1e-6
+        // (measured 1.4e-8, 5.2e-7, 8.5e-7 for a/b = 1, 2, 1.5), and
+        // converging: 14 spans at least 5 times closer (measured 7-8 times).
+        let err = |spans| {
+            let s = spline(&c, spans).validate().unwrap().buckling().unwrap();
+            assert_eq!(s.mode, (m, 1), "spline a/b {ratio}");
+            (s.critical.nx / -n_cr - 1.0).abs()
+        };
+        let (e10, e14) = (err(10), err(14));
+        assert!(e10 < 1e-6, "spline a/b {ratio}: error {e10:e}");
+        assert!(e14 < e10 / 5.0, "spline a/b {ratio}: {e14:e} vs {e10:e}");
     }
 }
 
@@ -122,17 +128,21 @@ fn the_sparse_path_agrees_with_the_dense_one() {
 
 #[test]
 fn shear_buckling_of_the_square_plate() {
-    // Pure shear: no closed form; Stein and Neff (NACA TN 1222, 1947) give
-    // k_s = 9.34 for the square SSSS plate (N_cr = k_s pi^2 D / b^2). The
-    // sine basis converges from above; the spline basis agrees.
+    // Pure shear has no closed form: Stein and Neff (NACA TN 1222, 1947)
+    // give k_s = 9.34 for the square SSSS plate (N_cr = k_s pi^2 D / b^2),
+    // later series solutions 9.325. Two methods: the sine basis converges
+    // from above (measured 9.32835, 9.32511, 9.32467 at 8, 12, 16 modes a
+    // side), the spline basis to the same value (9.32455 at 12 spans).
     let b = 0.3;
     let scale = PI * PI * d() / (b * b);
     let ks = |c: &Config| c.validate().unwrap().buckling().unwrap().critical.nxy.abs() / scale;
     let c = loaded(&plate(b, b, 16, 16), 0.0, 0.0, 1000.0);
     let sine = ks(&c);
+    let coarse = ks(&loaded(&plate(b, b, 8, 8), 0.0, 0.0, 1000.0));
     let spl = ks(&spline(&c, 12));
-    assert!((sine / 9.34 - 1.0).abs() < 3e-3, "sine k_s = {sine}");
-    assert!((spl / sine - 1.0).abs() < 3e-3, "spline k_s = {spl} vs sine {sine}");
+    assert!((sine / 9.34 - 1.0).abs() < 2e-3, "sine k_s = {sine}");
+    assert!(coarse > sine && sine > spl, "from above: {coarse} > {sine} > {spl}");
+    assert!((spl / sine - 1.0).abs() < 5e-5, "spline k_s = {spl} vs sine {sine}");
     // Shear of either sign buckles the plate at the same magnitude.
     let neg = ks(&loaded(&plate(b, b, 16, 16), 0.0, 0.0, -1000.0));
     assert!((neg / sine - 1.0).abs() < 1e-10);
@@ -229,13 +239,18 @@ fn flutter_falls_under_compression() {
 fn a_buckled_plate_is_refused_naming_load() {
     let b = 0.3;
     let n_cr = 4.0 * PI * PI * d() / (b * b);
-    for c in [loaded(&plate(b, b, 6, 2), -1.2 * n_cr, 0.0, 0.0), spline(&loaded(&plate(b, b, 1, 1), -1.2 * n_cr, 0.0, 0.0), 8)]
-    {
+    for c in [
+        loaded(&plate(b, b, 6, 2), -1.2 * n_cr, 0.0, 0.0),
+        spline(&loaded(&plate(b, b, 1, 1), -1.2 * n_cr, 0.0, 0.0), 8),
+    ] {
         let model = c.validate().unwrap();
         match model.system() {
             Err(Error::InvalidParameter { key, reason, .. }) => {
                 assert_eq!(key, "load");
-                assert!(reason.contains("buckles at load factor s = 0.83") && reason.contains("mode (1, 1)"), "{reason}");
+                assert!(
+                    reason.contains("buckles at load factor s = 0.83") && reason.contains("mode (1, 1)"),
+                    "{reason}"
+                );
             }
             other => panic!("expected the buckling error, got {other:?}"),
         }

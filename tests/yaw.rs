@@ -60,6 +60,10 @@ fn a_square_plate_at_ninety_degrees_is_the_plate_at_zero() {
         assert_eq!(r90.coalescing_modes.unwrap(), [(a.1, a.0), (b.1, b.0)]);
         // And 270 (flow along -y) is 90 mirrored: the same again.
         assert!(rel(flutter(&at(&c, 270.0)).critical_lambda.unwrap(), l0) < 1e-8);
+        // The diagonal x <-> y maps L to 90 - L: 60 degrees equals 30.
+        let (l30, l60) =
+            (flutter(&at(&c, 30.0)).critical_lambda.unwrap(), flutter(&at(&c, 60.0)).critical_lambda.unwrap());
+        assert!(rel(l60, l30) < 1e-8, "{l60} vs {l30}");
     }
 }
 

@@ -98,9 +98,11 @@ fn invalid_load_and_angle_values_name_their_key() {
 fn the_flutter_report_names_a_yawed_flow() {
     let plain = run_ok(&args("flutter", &["--no-convergence", "--format", "json"]));
     assert!(!plain.contains("flow_angle"), "{plain}");
-    let v: Value =
-        serde_json::from_str(&run_ok(&args("flutter", &["--no-convergence", "--format", "json", "--set", "flow.angle=20"])))
-            .unwrap();
+    let v: Value = serde_json::from_str(&run_ok(&args(
+        "flutter",
+        &["--no-convergence", "--format", "json", "--set", "flow.angle=20"],
+    )))
+    .unwrap();
     assert_eq!(v["flow_angle"].as_f64(), Some(20.0), "{v}");
     let t = run_ok(&args("flutter", &["--no-convergence", "--set", "flow.angle=20"]));
     assert!(t.contains("flow angle             20 deg from x"), "{t}");

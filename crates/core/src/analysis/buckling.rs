@@ -135,9 +135,9 @@ type PathResult = std::result::Result<(f64, Vec<f64>, f64), Option<Error>>;
 fn dense(k: &Mat<f64>, kg: &Mat<f64>) -> PathResult {
     let n = k.nrows();
     let ke = k - kg;
-    let llt = ke.llt(Side::Lower).map_err(|e| {
-        Some(Error::Solver(format!("the elastic stiffness matrix is not positive definite ({e:?})")))
-    })?;
+    let llt = ke
+        .llt(Side::Lower)
+        .map_err(|e| Some(Error::Solver(format!("the elastic stiffness matrix is not positive definite ({e:?})"))))?;
     let mut linv = Mat::<f64>::identity(n, n);
     llt.L().solve_lower_triangular_in_place(linv.as_mut());
     let sm = &linv * kg * linv.transpose();

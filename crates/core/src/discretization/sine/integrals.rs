@@ -171,7 +171,8 @@ pub fn geometric(basis: &SineBasis, r: &Rect, nx: f64, ny: f64, nxy: f64) -> Mat
         let xx = ai * ak * t.ccx[i - 1][k - 1] * t.ssy[j - 1][l - 1];
         let yy = bj * bl * t.ssx[i - 1][k - 1] * t.ccy[j - 1][l - 1];
         // int W_x,p W_y,q = alpha_i beta_l int cos_i sin_k int sin_j cos_l, and its mirror.
-        let xy = ai * bl * t.scx[k - 1][i - 1] * t.scy[j - 1][l - 1] + bj * ak * t.scx[i - 1][k - 1] * t.scy[l - 1][j - 1];
+        let xy =
+            ai * bl * t.scx[k - 1][i - 1] * t.scy[j - 1][l - 1] + bj * ak * t.scx[i - 1][k - 1] * t.scy[l - 1][j - 1];
         nx * xx + ny * yy + nxy * xy
     })
 }
