@@ -41,6 +41,10 @@ const KEYS: &[&str] = &[
     "flow.air_density",
     "flow.speed_of_sound",
     "flow.aerodynamic_damping",
+    "flow.angle",
+    "load.nx",
+    "load.ny",
+    "load.nxy",
     "modes.x",
     "modes.y",
     "modes.retained",
@@ -133,6 +137,14 @@ fn check(cfg: &Config) -> Result<(), String> {
     let m = &cfg.modes;
     if m.x * m.y > 12 || cfg.modes.target.is_some() {
         return Ok(());
+    }
+    match model.buckling() {
+        Ok(b) if !(finite(b.load_factor) && b.load_factor > 0.0) => {
+            return Err(format!("a buckling load factor that is not finite and positive: {b:?}"))
+        }
+        Ok(_) => {}
+        Err(e) if named(&e, false) || matches!(e, Error::Solver(_)) => {}
+        Err(e) => return Err(format!("buckling: {e:?}")),
     }
     let sys = match model.system() {
         Ok(s) => s,

@@ -16,7 +16,7 @@
 
 use aeroplate::analysis::buckling::solve;
 use aeroplate::input::discretization::Kind;
-use aeroplate::{Config, Discretization, Error};
+use aeroplate::{Config, Error};
 use aeroplate_suite::isotropic_plate;
 use std::f64::consts::PI;
 

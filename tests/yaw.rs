@@ -1,5 +1,5 @@
-//! Yawed flow (MODEL.md section 12): Delta p = -zeta (cos L w_x + sin L w_y)
-//! - mu w_t. No closed form exists for the yawed panel, so the checks are
+//! Yawed flow (MODEL.md section 12):
+//! Delta p = -zeta (cos L w_x + sin L w_y) - mu w_t. No closed form exists for the yawed panel, so the checks are
 //! the exact symmetries of the problem:
 //! - a square isotropic plate without patch at L = 90 degrees is the plate
 //!   at L = 0 turned by 90 degrees: the same lambda_cr = zeta a^3 / D11;

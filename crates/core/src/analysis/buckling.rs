@@ -103,7 +103,7 @@ pub fn solve(mats: &Matrices, prestress: &Prestress) -> Result<Buckling> {
         (_, Some(s)) if s.kg.is_some() => sparse(s).map_err(|e| e.unwrap_or_else(none))?,
         _ => return Err(none()),
     };
-    if !(residual <= BUCKLING_RESIDUAL) {
+    if residual.is_nan() || residual > BUCKLING_RESIDUAL {
         return Err(Error::Solver(format!(
             "the buckling eigenpair has residual {residual:.2e}, above {BUCKLING_RESIDUAL:e}"
         )));
@@ -145,7 +145,7 @@ fn dense(k: &Mat<f64>, kg: &Mat<f64>) -> PathResult {
     let (values, vectors) = crate::linalg::eigen::symmetric_eigen(sm.as_ref()).map_err(Some)?;
     let scale = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let mu = values[0];
-    if !(mu < -1e-12 * scale) {
+    if mu.is_nan() || mu >= -1e-12 * scale {
         return Err(None);
     }
     let s = -1.0 / mu;
@@ -198,7 +198,7 @@ fn sparse(s: &SplineMatrices) -> PathResult {
     let opts = LanczosOptions { shift: Some(-c), ..LanczosOptions::default() };
     let pairs = lowest_modes(kg, &ke, 3.min(n), &opts).map_err(Some)?;
     let mu = pairs.values[0];
-    if !(mu < 0.0) {
+    if mu.is_nan() || mu >= 0.0 {
         return Err(None);
     }
     let factor = -1.0 / mu;

@@ -22,8 +22,8 @@ pub struct Matrices {
     /// one (MODEL.md section 11): the prestressed stiffness every analysis
     /// uses; the elastic part is K - Kg.
     pub k: Mat<f64>,
-    /// Geometric stiffness Kg = int [Nx W_x W_x^T + Ny W_y W_y^T
-    /// + Nxy (W_x W_y^T + W_y W_x^T)] dA of the whole prestress at load
+    /// Geometric stiffness Kg = int [Nx W_x W_x^T + Ny W_y W_y^T +
+    /// Nxy (W_x W_y^T + W_y W_x^T)] dA of the whole prestress at load
     /// factor 1 (MODEL.md section 11); `None` without prestress (then
     /// nothing was added to K). On a sparse discretization above its dense
     /// limit it is in [`SplineMatrices::kg`] only (this is then `None`).
