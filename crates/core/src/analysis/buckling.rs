@@ -4,8 +4,10 @@
 //! 1 (tension positive, so compression gives s > 0).
 //!
 //! With K_e positive definite the pencil is solved as Kg v = mu K_e v:
-//! s = -1/mu for the most negative mu (no negative mu: nothing compresses
-//! the plate, no s > 0 exists).
+//! s = -1/mu for the most negative mu. Kg = int grad w^T N grad w dA is
+//! positive semi-definite exactly when the resultant tensor
+//! N = [[Nx, Nxy], [Nxy, Ny]] is (no compression in any direction): then no
+//! s > 0 exists, which is known before any solve.
 //!
 //! - Dense path (the sine basis; a spline basis up to
 //!   [`crate::discretization::spline::basis::DENSE_LIMIT`] coordinates):
@@ -98,6 +100,12 @@ impl Model {
 /// `modes` of the result is (0, 0) (the caller knows the discretization).
 pub fn solve(mats: &Matrices, prestress: &Prestress) -> Result<Buckling> {
     let none = || no_compression(prestress);
+    // Kg = int grad w^T N grad w dA is positive semi-definite exactly when
+    // the resultant tensor N = [[Nx, Nxy], [Nxy, Ny]] is: then no s > 0 exists.
+    let p = prestress;
+    if p.nx >= 0.0 && p.ny >= 0.0 && p.nx * p.ny >= p.nxy * p.nxy {
+        return Err(none());
+    }
     let (factor, v, residual) = match (&mats.kg, &mats.sparse) {
         (Some(kg), _) if mats.has_dense() => dense(&mats.k, kg).map_err(|e| e.unwrap_or_else(none))?,
         (_, Some(s)) if s.kg.is_some() => sparse(s).map_err(|e| e.unwrap_or_else(none))?,
