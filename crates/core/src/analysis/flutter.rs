@@ -80,6 +80,10 @@ pub struct FlutterResult {
     /// flow ([`Spillover`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub spillover: Option<Spillover>,
+    /// The flow angle L (degrees from x, MODEL.md section 12) when it is
+    /// not 0 (absent from the JSON for flow along x).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub flow_angle: Option<f64>,
 }
 
 /// Where the search takes each branch's slope dlambda/dMa from.
@@ -172,6 +176,7 @@ impl AeroelasticSystem {
             modes,
             eigen_solves: solves,
             spillover: None,
+            flow_angle: Some(self.model().structure().flow_angle).filter(|&l| l != 0.0),
         };
         if status == FlutterStatus::NoneInRange {
             return r;
