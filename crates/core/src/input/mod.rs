@@ -1,6 +1,7 @@
 //! Input: the case as read (TOML, serde), its overrides, its validation
 //! into a [`crate::Model`], and the paper's cases built in.
 
+pub(crate) mod checks;
 pub mod config;
 pub mod discretization;
 pub mod overrides;

@@ -6,7 +6,7 @@
 
 use crate::error::{num, Error, Result};
 use crate::input::config::{Config, ControlConfig, PatchConfig, Patches, SensorConfig};
-use crate::input::validate::{finite, interval, positive};
+use crate::input::checks::{finite, interval, positive};
 use crate::model::control::{Control, Sensor};
 use crate::model::geometry::Rect;
 use crate::model::patch::Patch;
