@@ -14,8 +14,8 @@ fn aluminium(length: f64, width: f64) -> Config {
     let mut c = Config { patch: None, control: None, ..Config::default() };
     c.plate.length = length;
     c.plate.width = width;
-    c.plate.thickness = 0.002;
-    c.matrix = MatrixConfig { youngs_modulus: 70e9, density: 2700.0, poisson_ratio: 0.3 };
+    c.plate.thickness = Some(0.002);
+    c.matrix = MatrixConfig { youngs_modulus: 70e9, density: 2700.0, poisson_ratio: 0.3, thermal_expansion: None };
     c.gpl.weight_fraction = 0.0;
     c.flow.aerodynamic_damping = false;
     c

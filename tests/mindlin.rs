@@ -15,8 +15,8 @@ fn table1(theory: Theory, pattern: Pattern, g: f64) -> Config {
     let mut c = Config::default();
     c.plate.length = 0.45;
     c.plate.width = 0.45;
-    c.plate.thickness = 0.045;
-    c.plate.layers = 10;
+    c.plate.thickness = Some(0.045);
+    c.plate.layers = Some(10);
     c.gpl.weight_fraction = g;
     c.gpl.pattern = pattern;
     c.patch = None;
@@ -33,8 +33,8 @@ fn isotropic(theory: Theory, a_over_h: f64) -> Config {
     let mut c = table1(theory, Pattern::U, 0.0);
     c.plate.length = 1.0;
     c.plate.width = 1.0;
-    c.plate.thickness = 1.0 / a_over_h;
-    c.plate.layers = 1;
+    c.plate.thickness = Some(1.0 / a_over_h);
+    c.plate.layers = Some(1);
     c.matrix.youngs_modulus = 70e9;
     c.matrix.density = 2700.0;
     c.matrix.poisson_ratio = 0.3;
@@ -474,7 +474,7 @@ fn table1_report() {
         (err(&omega_bar(&cx, &PQ), &sx), err(&omega_bar(&co, &PQ), &so))
     };
     for nl in [2, 4, 5, 6, 8, 10, 20, 100] {
-        println!("layers {nl}: {:?}", run(&|c| c.plate.layers = nl));
+        println!("layers {nl}: {:?}", run(&|c| c.plate.layers = Some(nl)));
     }
     for t in [1.0e-9, 1.375e-9, 1.5e-9, 2.0e-9] {
         println!("t_GPL {t:e}: {:?}", run(&|c| c.gpl.thickness = t));
@@ -488,7 +488,7 @@ fn table1_report() {
     println!(
         "layers 5, t_GPL 1.375 nm: {:?}",
         run(&|c| {
-            c.plate.layers = 5;
+            c.plate.layers = Some(5);
             c.gpl.thickness = 1.375e-9;
         })
     );

@@ -38,8 +38,8 @@ fn table1(theory: Theory) -> Config {
     let mut c = Config::default();
     c.plate.length = 0.45;
     c.plate.width = 0.45;
-    c.plate.thickness = 0.045;
-    c.plate.layers = 10;
+    c.plate.thickness = Some(0.045);
+    c.plate.layers = Some(10);
     c.gpl.weight_fraction = 0.0;
     c.gpl.pattern = Pattern::X;
     c.patch = None;
@@ -474,6 +474,7 @@ fn spline_and_sine_bases_share_the_physics() {
                 aeroplate::discretization::spline::Field::PhiY => {
                     ((0..space.bx.len()).map(|r| sx[(i - 1, r)]).collect(), cos_moments(&space.by, 0.4, j))
                 }
+                f => unreachable!("a symmetric plate has no {f:?} field"),
             };
             let mut rhs = faer::Mat::<f64>::zeros(sp.dof(), 1);
             for a in fs.x.clone() {

@@ -67,7 +67,7 @@ pub fn isotropic_plate(a: f64, h: f64, mx: usize, my: usize, damping: bool) -> C
     let mut c = Config::default();
     c.plate.length = a;
     c.plate.width = a;
-    c.plate.thickness = h;
+    c.plate.thickness = Some(h);
     c.gpl.weight_fraction = 0.0;
     c.patch = None;
     c.control = None;

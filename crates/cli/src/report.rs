@@ -64,6 +64,7 @@ pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergenc
                 result: r,
                 mach_range: [s.mach_min, s.mach_max],
                 convergence: conv.map(FlutterConvergence::report),
+                notes: model.notes(),
             };
             format!("{:#}\n", to_json(&doc))
         }
@@ -159,6 +160,9 @@ pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergenc
                         }
                     );
                 }
+            }
+            for n in model.notes() {
+                let _ = writeln!(out, "note                   {n}");
             }
             out
         }

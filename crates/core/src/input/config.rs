@@ -10,6 +10,7 @@ use crate::error::{Error, Result};
 use crate::input::discretization::{default_edges, DiscretizationConfig};
 use crate::model::material::Pattern;
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 
 /// `[plate]`: geometry and layering of the base plate.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -19,15 +20,44 @@ pub struct PlateConfig {
     pub length: f64,
     /// b (m), across the flow (y).
     pub width: f64,
-    /// h (m).
-    pub thickness: f64,
-    /// Number of equal layers N_L.
-    pub layers: usize,
+    /// h (m) of the `[gpl]` shorthand stack (absent: 0.006). Not with
+    /// `[[layer]]`, whose thicknesses give h.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thickness: Option<f64>,
+    /// Number of equal layers N_L of the `[gpl]` shorthand stack (absent:
+    /// 10). Not with `[[layer]]`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub layers: Option<usize>,
     /// Edge conditions, four letters S (simply supported), C (clamped) or F
     /// (free) for the edges x = 0, y = 0, x = a, y = b; the sine basis takes
     /// only "SSSS".
     #[serde(default = "crate::input::discretization::default_edges", skip_serializing_if = "is_ssss")]
     pub edges: String,
+    /// In-plane edge condition of the in-plane displacements u, v on S and
+    /// C edges, used by the spline basis when the stack couples stretching
+    /// and bending (B != 0): `"immovable"` (default: u = v = 0) or
+    /// `"movable"` (the normal displacement free, the tangential one held).
+    #[serde(default, skip_serializing_if = "InPlane::is_default")]
+    pub inplane: InPlane,
+}
+
+/// The in-plane condition of held (S, C) edges (docs/laminates.md).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum InPlane {
+    /// u = v = 0 on every S or C edge.
+    #[default]
+    Immovable,
+    /// The normal displacement is free, the tangential one held (u free and
+    /// v = 0 on x = const; v free and u = 0 on y = const).
+    Movable,
+}
+
+impl InPlane {
+    /// True for the default, [`InPlane::Immovable`] (not printed).
+    pub fn is_default(&self) -> bool {
+        *self == InPlane::Immovable
+    }
 }
 
 fn is_ssss(e: &String) -> bool {
@@ -44,6 +74,10 @@ pub struct MatrixConfig {
     pub density: f64,
     /// nu_M.
     pub poisson_ratio: f64,
+    /// alpha_M (1/K), absent: 60e-6 (epoxy,
+    /// [`crate::model::material::DEFAULT_EXPANSION`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thermal_expansion: Option<f64>,
 }
 
 /// `[gpl]`: the nanofiller and its distribution.
@@ -66,6 +100,85 @@ pub struct GplConfig {
     pub weight_fraction: f64,
     /// Through-thickness pattern.
     pub pattern: Pattern,
+    /// alpha_GPL (1/K), absent: 5e-6
+    /// ([`crate::model::material::DEFAULT_EXPANSION`]); layers mix it with
+    /// the matrix's by the rule of mixtures.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thermal_expansion: Option<f64>,
+}
+
+/// The kind of a `[materials.NAME]` table.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MaterialKind {
+    /// `youngs_modulus`, `poisson_ratio`, `density`, `thermal_expansion`.
+    Isotropic,
+    /// `e1`, `e2`, `g12`, `nu12`, `density`, `g13`, `g23` (Mindlin),
+    /// `alpha1`, `alpha2`.
+    Orthotropic,
+    /// Halpin-Tsai GPL/polymer from `[matrix]` and `[gpl]` at `volume_fraction`.
+    Gpl,
+}
+
+/// `[materials.NAME]`: a ply material (MODEL.md section 10). Which keys a
+/// kind takes is in [`MaterialKind`]; a key of another kind is an error.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MaterialConfig {
+    /// `"isotropic"`, `"orthotropic"` or `"gpl"`.
+    pub kind: MaterialKind,
+    /// E (Pa), isotropic.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub youngs_modulus: Option<f64>,
+    /// nu, isotropic.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub poisson_ratio: Option<f64>,
+    /// rho (kg/m^3), isotropic and orthotropic.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub density: Option<f64>,
+    /// alpha (1/K), isotropic (absent: 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thermal_expansion: Option<f64>,
+    /// E1 (Pa), orthotropic.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub e1: Option<f64>,
+    /// E2 (Pa), orthotropic.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub e2: Option<f64>,
+    /// G12 (Pa), orthotropic.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub g12: Option<f64>,
+    /// nu12, orthotropic (nu12^2 < E1/E2).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub nu12: Option<f64>,
+    /// G13 (Pa), orthotropic, needed by the Mindlin theory.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub g13: Option<f64>,
+    /// G23 (Pa), orthotropic, needed by the Mindlin theory.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub g23: Option<f64>,
+    /// alpha1 (1/K), orthotropic (absent: 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alpha1: Option<f64>,
+    /// alpha2 (1/K), orthotropic (absent: 0).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alpha2: Option<f64>,
+    /// GPL volume fraction V in [0, 1), gpl.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub volume_fraction: Option<f64>,
+}
+
+/// `[[layer]]`: one ply of an explicit stack, bottom to top.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct LayerConfig {
+    /// Thickness t_k (m).
+    pub thickness: f64,
+    /// Fibre angle theta from x (degrees, counter-clockwise seen from +z).
+    #[serde(default)]
+    pub angle: f64,
+    /// The NAME of a `[materials.NAME]` table.
+    pub material: String,
 }
 
 /// `[patch]`: the piezoelectric patch on the top face.
@@ -210,6 +323,13 @@ pub struct Config {
     /// The basis (`[discretization]`, [`DiscretizationConfig`]).
     #[serde(default)]
     pub discretization: DiscretizationConfig,
+    /// `[materials.NAME]`: the ply materials of `[[layer]]`.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub materials: BTreeMap<String, MaterialConfig>,
+    /// `[[layer]]`: an explicit stack, bottom to top (absent: the `[gpl]`
+    /// shorthand of `plate.layers` equal layers over `plate.thickness`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub layer: Vec<LayerConfig>,
 }
 
 /// A deserialisation error as an [`Error::InvalidParameter`] naming the
@@ -275,12 +395,19 @@ fn optional_pair<'de, D: serde::Deserializer<'de>>(d: D) -> std::result::Result<
 
 impl Default for PlateConfig {
     fn default() -> Self {
-        PlateConfig { length: 0.6, width: 0.4, thickness: 0.006, layers: 10, edges: default_edges() }
+        PlateConfig {
+            length: 0.6,
+            width: 0.4,
+            thickness: Some(DEFAULT_THICKNESS),
+            layers: Some(DEFAULT_LAYERS),
+            edges: default_edges(),
+            inplane: InPlane::Immovable,
+        }
     }
 }
 impl Default for MatrixConfig {
     fn default() -> Self {
-        MatrixConfig { youngs_modulus: 3.0e9, density: 1200.0, poisson_ratio: 0.34 }
+        MatrixConfig { youngs_modulus: 3.0e9, density: 1200.0, poisson_ratio: 0.34, thermal_expansion: None }
     }
 }
 impl Default for GplConfig {
@@ -294,6 +421,7 @@ impl Default for GplConfig {
             thickness: 1.5e-9,
             weight_fraction: 0.006,
             pattern: Pattern::X,
+            thermal_expansion: None,
         }
     }
 }
@@ -382,9 +510,17 @@ impl Default for Config {
             modes: ModesConfig::default(),
             analysis: AnalysisConfig::default(),
             discretization: DiscretizationConfig::default(),
+            materials: BTreeMap::new(),
+            layer: Vec::new(),
         }
     }
 }
+
+/// `plate.thickness` of the shorthand stack when absent (m).
+pub const DEFAULT_THICKNESS: f64 = 0.006;
+
+/// `plate.layers` of the shorthand stack when absent.
+pub const DEFAULT_LAYERS: usize = 10;
 
 impl Config {
     /// Parse a case from TOML text. Unknown keys and wrong types are errors

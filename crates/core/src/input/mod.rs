@@ -5,4 +5,5 @@ pub mod config;
 pub mod discretization;
 pub mod overrides;
 pub mod presets;
+pub(crate) mod stack;
 pub(crate) mod validate;

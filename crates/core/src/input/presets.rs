@@ -115,7 +115,8 @@ fn section42() -> Config {
 /// Table 1's plate: Song et al.'s square plate (MODEL.md section 8), no patch.
 fn table1() -> Config {
     let mut c = section42();
-    c.plate = PlateConfig { length: 0.45, width: 0.45, thickness: 0.045, layers: 10, ..PlateConfig::default() };
+    c.plate =
+        PlateConfig { length: 0.45, width: 0.45, thickness: Some(0.045), layers: Some(10), ..PlateConfig::default() };
     c.gpl.weight_fraction = 0.01;
     // No patch: the sine modes are exact, one per (p, q); 6 x 6 holds the table's modes.
     c.modes = ModesConfig { x: 6, y: 6, retained: None, target: None };
@@ -316,7 +317,7 @@ mod tests {
     #[test]
     fn paper_parameters() {
         let t = preset("table1").unwrap().config;
-        assert_eq!((t.plate.length, t.plate.width, t.plate.thickness), (0.45, 0.45, 0.045));
+        assert_eq!((t.plate.length, t.plate.width, t.plate.thickness), (0.45, 0.45, Some(0.045)));
         assert_eq!(t.gpl.weight_fraction, 0.01);
         assert!(t.patch.is_none());
         let f = preset("fig14").unwrap();

@@ -6,12 +6,12 @@ use crate::discretization::spline::basis::{DEFAULT_RETAINED, MAX_SPLINE_DOF};
 use crate::discretization::spline::{Edge, Edges, SplineBasis};
 use crate::discretization::Discretization;
 use crate::error::{num, Error, Result};
-use crate::input::config::{Config, Theory, MAX_MEMORY_BYTES, MAX_MODES, MAX_SEARCH_SOLVES};
+use crate::input::config::{
+    Config, InPlane, Theory, DEFAULT_LAYERS, DEFAULT_THICKNESS, MAX_MEMORY_BYTES, MAX_MODES, MAX_SEARCH_SOLVES,
+};
 use crate::input::discretization::Kind;
 use crate::model::control::Control;
 use crate::model::geometry::Rect;
-use crate::model::laminate::Laminate;
-use crate::model::material::{Gpl, Isotropic, Pattern};
 use crate::model::patch::Patch;
 use crate::model::structure::Structure;
 use crate::model::{Flow, Model, Search};
@@ -72,7 +72,7 @@ pub(crate) fn positive(key: &str, v: f64) -> Result<f64> {
     }
 }
 
-fn poisson(key: &str, v: f64) -> Result<f64> {
+pub(crate) fn poisson(key: &str, v: f64) -> Result<f64> {
     finite(key, v)?;
     if v > -1.0 && v < 0.5 {
         Ok(v)
@@ -133,45 +133,25 @@ impl Config {
         let p = &self.plate;
         let a = positive("plate.length", p.length)?;
         let b = positive("plate.width", p.width)?;
-        let h = positive("plate.thickness", p.thickness)?;
-        if h >= a.min(b) {
-            return Err(Error::invalid("plate.thickness", h, "must be smaller than the plate's length and width"));
-        }
-        if p.layers == 0 || p.layers > 1000 {
-            return Err(Error::invalid("plate.layers", p.layers, "must be between 1 and 1000"));
-        }
-
-        let m = &self.matrix;
-        let matrix = Isotropic {
-            youngs_modulus: positive("matrix.youngs_modulus", m.youngs_modulus)?,
-            density: positive("matrix.density", m.density)?,
-            poisson_ratio: poisson("matrix.poisson_ratio", m.poisson_ratio)?,
-        };
-        let g = &self.gpl;
-        let gpl = Gpl {
-            material: Isotropic {
-                youngs_modulus: positive("gpl.youngs_modulus", g.youngs_modulus)?,
-                density: positive("gpl.density", g.density)?,
-                poisson_ratio: poisson("gpl.poisson_ratio", g.poisson_ratio)?,
-            },
-            length: positive("gpl.length", g.length)?,
-            width: positive("gpl.width", g.width)?,
-            thickness: positive("gpl.thickness", g.thickness)?,
-        };
-        let wf = finite("gpl.weight_fraction", g.weight_fraction)?;
-        if !(0.0..1.0).contains(&wf) {
-            return Err(Error::invalid("gpl.weight_fraction", wf, "must satisfy 0 <= weight_fraction < 1"));
-        }
-        if g.pattern == Pattern::A {
+        let laminate = self.laminate(a, b)?;
+        let h = laminate.thickness();
+        if self.discretization.kind == Kind::Sine && laminate.is_coupled() {
+            let (key, value) = if self.layer.is_empty() {
+                ("gpl.pattern", format!("\"{}\"", self.gpl.pattern.as_str()))
+            } else {
+                ("layer", format!("{} plies", self.layer.len()))
+            };
             return Err(Error::invalid(
-                "gpl.pattern",
-                "\"A\"",
-                "the asymmetric pattern couples stretching and bending (B != 0), which the \
-                 transverse-only Kirchhoff model cannot carry; use \"U\", \"X\" or \"O\"",
+                key,
+                value,
+                format!(
+                    "the stack is unsymmetric: it couples stretching and bending (B != 0, |B| / (A11 sqrt(D11/A11)) \
+                     = {:.3e}), which the sine basis (w only) cannot carry; use [discretization] kind = \"spline\", \
+                     which adds the in-plane displacements u, v",
+                    laminate.coupling_measure()
+                ),
             ));
         }
-        let laminate = Laminate::graded(&matrix, &gpl, wf, g.pattern, p.layers, h);
-
         let patch = match &self.patch {
             None => None,
             Some(pc) => {
@@ -379,16 +359,16 @@ impl Config {
             control,
             theory: an.theory,
             shear_correction,
+            inplane: p.inplane,
         };
         let (basis, retained) = self.basis(&structure)?;
-        Ok(Model::new(
-            self.clone(),
-            structure,
-            flow,
-            basis,
-            Search { mach_min, mach_max, mach_step, tolerance },
-            retained,
-        ))
+        // The printed case shows the shorthand's defaults it used.
+        let mut config = self.clone();
+        if config.layer.is_empty() {
+            config.plate.thickness.get_or_insert(DEFAULT_THICKNESS);
+            config.plate.layers.get_or_insert(DEFAULT_LAYERS);
+        }
+        Ok(Model::new(config, structure, flow, basis, Search { mach_min, mach_max, mach_step, tolerance }, retained))
     }
 
     /// The discretization of `[discretization]` and `plate.edges`, with the
@@ -441,6 +421,23 @@ impl Config {
                         format!("\"{edges_text}\""),
                         "leaves the plate a rigid-body motion (zero frequency): clamp one edge or simply support two",
                     ));
+                }
+                if structure.inplane_fields() == Some(InPlane::Movable) {
+                    // Tangential u held on y = const edges, v on x = const; a
+                    // rotation about a corner is held only by two parallel held edges.
+                    let held = |e: [Edge; 2]| e.iter().filter(|&&e| e != Edge::F).count();
+                    let (hx, hy) = (held(edges.x_ends()), held(edges.y_ends()));
+                    if hx == 0 || hy == 0 || (hx < 2 && hy < 2) {
+                        return Err(Error::invalid(
+                            "plate.inplane",
+                            "\"movable\"",
+                            format!(
+                                "with edges \"{edges_text}\" the in-plane displacements u, v of the unsymmetric stack \
+                                 keep a rigid-body motion (a translation or a rotation): hold two opposite edges and \
+                                 one more, or use \"immovable\""
+                            ),
+                        ));
+                    }
                 }
                 let spec = dc.spec();
                 let min_degree = if structure.theory == Theory::Kirchhoff { 3 } else { 2 };

@@ -65,6 +65,25 @@ pub struct Gpl {
     pub width: f64,
     /// Platelet thickness t_GPL (m) (1.5 nm, not the paper's misprinted 1.5 um).
     pub thickness: f64,
+    /// Thermal expansion of the platelets alpha_GPL (1/K).
+    pub thermal_expansion: f64,
+}
+
+/// Default thermal expansion of the epoxy matrix, alpha_M = 60e-6 /K, and
+/// of the platelets, alpha_GPL = 5e-6 /K: the values of Wu, Kitipornchai
+/// and Yang (Thermal buckling and postbuckling of functionally graded
+/// graphene nanocomposite plates, Materials & Design 132, 2017), who also
+/// combine them by the rule of mixtures ([`Gpl::expansion`]).
+pub const DEFAULT_EXPANSION: (f64, f64) = (60e-6, 5e-6);
+
+impl Gpl {
+    /// Thermal expansion of the composite at GPL volume fraction `v` with a
+    /// matrix of expansion `alpha_matrix`, by the rule of mixtures
+    /// alpha = alpha_GPL V + alpha_M (1 - V) (as Wu, Kitipornchai and Yang
+    /// 2017, [`DEFAULT_EXPANSION`]).
+    pub fn expansion(&self, alpha_matrix: f64, v: f64) -> f64 {
+        self.thermal_expansion * v + alpha_matrix * (1.0 - v)
+    }
 }
 
 /// Total GPL volume fraction from the weight fraction g:
@@ -109,6 +128,7 @@ mod tests {
             length: 2.5e-6,
             width: 1.5e-6,
             thickness: 1.5e-9,
+            thermal_expansion: 5e-6,
         }
     }
 

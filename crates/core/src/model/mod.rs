@@ -8,6 +8,7 @@ pub mod laminate;
 pub mod material;
 pub mod patch;
 pub mod piston;
+pub mod ply;
 pub mod structure;
 
 use crate::discretization::Discretization;
@@ -149,6 +150,24 @@ impl Model {
     /// Bending stiffness D11 of the base plate (N m), the scale of lambda = zeta a^3 / D11.
     pub fn d11(&self) -> f64 {
         self.structure.laminate.d[(0, 0)]
+    }
+    /// Remarks on how far the discretization represents the structure,
+    /// for the flutter report: on the sine basis, a laminate with
+    /// bending-twist coupling (|D16| or |D26| > 1e-12 D11, MODEL.md
+    /// section 10) couples the sine modes of unlike parity, so the series
+    /// converges slowly (docs/laminates.md).
+    pub fn notes(&self) -> Vec<String> {
+        let mut notes = Vec::new();
+        let lam = &self.structure.laminate;
+        if self.discretization.name() == "sine" && lam.bending_twist_measure() > 1e-12 {
+            notes.push(format!(
+                "the laminate has bending-twist coupling (max(|D16|, |D26|) / D11 = {:.3e}): it couples the sine \
+                 modes, so the sine basis converges slowly; check the convergence report or use [discretization] \
+                 kind = \"spline\"",
+                lam.bending_twist_measure()
+            ));
+        }
+        notes
     }
     /// omega_bar = omega h sqrt(rho_M / E_M), the paper's dimensionless frequency.
     pub fn omega_bar(&self, omega: f64) -> f64 {

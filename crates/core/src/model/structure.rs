@@ -2,7 +2,7 @@
 //! extent and laminate, the patch, the feedback law and the plate theory.
 //! Nothing here depends on a basis.
 
-use crate::input::config::Theory;
+use crate::input::config::{InPlane, Theory};
 use crate::model::control::Control;
 use crate::model::geometry::Rect;
 use crate::model::laminate::Laminate;
@@ -25,6 +25,9 @@ pub struct Structure {
     pub theory: Theory,
     /// Shear correction factor kappa (Mindlin only).
     pub shear_correction: f64,
+    /// In-plane condition of held edges (used when the laminate couples
+    /// stretching and bending, on the spline basis).
+    pub inplane: InPlane,
 }
 
 impl Structure {
@@ -35,5 +38,12 @@ impl Structure {
     /// Plate width b (m).
     pub fn width(&self) -> f64 {
         self.plate.y[1]
+    }
+    /// The in-plane condition when the laminate couples stretching and
+    /// bending (B != 0, [`Laminate::is_coupled`]): a basis that can must
+    /// then carry the in-plane displacements u, v. `None` for a
+    /// symmetric stack (u, v decouple from w and are left out).
+    pub fn inplane_fields(&self) -> Option<InPlane> {
+        self.laminate.is_coupled().then_some(self.inplane)
     }
 }

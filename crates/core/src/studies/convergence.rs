@@ -142,6 +142,10 @@ pub struct FlutterReport<'a> {
     pub mach_range: [f64; 2],
     /// The convergence report, when computed.
     pub convergence: Option<ConvergenceReport>,
+    /// What the reader should know about the model behind the result
+    /// ([`crate::Model::notes`]); absent from the JSON when empty.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub notes: Vec<String>,
 }
 
 /// One level of a convergence sequence as reports show it.

@@ -83,6 +83,28 @@ pub(crate) struct Tables {
     pub(crate) scx: Vec<Vec<f64>>,
     pub(crate) ssy: Vec<Vec<f64>>,
     pub(crate) ccy: Vec<Vec<f64>>,
+    pub(crate) scy: Vec<Vec<f64>>,
+}
+
+/// The 1-D factor of a sine-family function along one axis: sin(n pi x / L)
+/// or cos(n pi x / L).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Trig {
+    /// sin.
+    S,
+    /// cos.
+    C,
+}
+
+/// One strain component of a basis function: coef * f_x(i) f_y(j).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Part {
+    /// Constant factor (the derivative's alpha, beta powers).
+    pub(crate) coef: f64,
+    /// Factor along x.
+    pub(crate) x: Trig,
+    /// Factor along y.
+    pub(crate) y: Trig,
 }
 
 fn table(m: usize, f: impl Fn(usize, usize) -> f64) -> Vec<Vec<f64>> {
@@ -99,7 +121,24 @@ impl Tables {
             scx: table(basis.mx, |i, k| sc(i, k, r.x, a)),
             ssy: table(basis.my, |j, l| ss(j, l, r.y, b)),
             ccy: table(basis.my, |j, l| cc(j, l, r.y, b)),
+            scy: table(basis.my, |j, l| sc(j, l, r.y, b)),
         }
+    }
+
+    /// int f(i) g(k) along x (a) or y, f and g sin or cos, from the tables.
+    fn axis(&self, along_x: bool, f: Trig, i: usize, g: Trig, k: usize) -> f64 {
+        let (ss, cc, sc) = if along_x { (&self.ssx, &self.ccx, &self.scx) } else { (&self.ssy, &self.ccy, &self.scy) };
+        match (f, g) {
+            (Trig::S, Trig::S) => ss[i - 1][k - 1],
+            (Trig::C, Trig::C) => cc[i - 1][k - 1],
+            (Trig::S, Trig::C) => sc[i - 1][k - 1],
+            (Trig::C, Trig::S) => sc[k - 1][i - 1],
+        }
+    }
+
+    /// int_R p(i, j) q(k, l) dA of two strain parts, a product of 1-D integrals.
+    pub(crate) fn product(&self, p: Part, (i, j): (usize, usize), q: Part, (k, l): (usize, usize)) -> f64 {
+        p.coef * q.coef * self.axis(true, p.x, i, q.x, k) * self.axis(false, p.y, j, q.y, l)
     }
 }
 
@@ -132,6 +171,31 @@ pub fn bending(basis: &SineBasis, r: &Rect, d11: f64, d12: f64, d22: f64, d66: f
         let c = t.ccx[i - 1][k - 1] * t.ccy[j - 1][l - 1];
         s * (d11 * ai * ai * ak * ak + d12 * (ai * ai * bl * bl + bj * bj * ak * ak) + d22 * bj * bj * bl * bl)
             + 4.0 * d66 * ai * bj * ak * bl * c
+    })
+}
+
+/// The bending-twist part of the bending stiffness over a rectangle of a
+/// plate with constants D16, D26 (MODEL.md section 10): the second
+/// variation of 1/2 int [4 D16 w_xx w_xy + 4 D26 w_yy w_xy] dA,
+///
+/// ```text
+/// int_R [2 D16 (W_xx,p W_xy,q + W_xy,p W_xx,q) + 2 D26 (W_yy,p W_xy,q + W_xy,p W_yy,q)] dA
+/// ```
+///
+/// in closed form with the sin-cos tables (W_xx = -alpha^2 sin sin,
+/// W_yy = -beta^2 sin sin, W_xy = alpha beta cos cos). It couples modes of
+/// unlike parity, so the sine series converges slowly when D16, D26 != 0.
+pub fn bending_twist(basis: &SineBasis, r: &Rect, d16: f64, d26: f64) -> Mat<f64> {
+    let t = Tables::new(basis, r);
+    fill(basis, |i, j, k, l| {
+        let kappa = |i: usize, j: usize| {
+            let (a, b) = (basis.alpha(i), basis.beta(j));
+            let ss = |c: f64| Part { coef: c, x: Trig::S, y: Trig::S };
+            [ss(-a * a), ss(-b * b), Part { coef: 2.0 * a * b, x: Trig::C, y: Trig::C }]
+        };
+        let (p, q) = (kappa(i, j), kappa(k, l));
+        let pr = |a: usize, b: usize| t.product(p[a], (i, j), q[b], (k, l));
+        d16 * (pr(0, 2) + pr(2, 0)) + d26 * (pr(1, 2) + pr(2, 1))
     })
 }
 

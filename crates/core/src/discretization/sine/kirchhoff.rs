@@ -4,7 +4,7 @@
 
 use crate::discretization::matrices::Matrices;
 use crate::discretization::sine::basis::SineBasis;
-use crate::discretization::sine::integrals::{bending, convection, curvature_sum, gram, load};
+use crate::discretization::sine::integrals::{bending, bending_twist, convection, curvature_sum, gram, load};
 use crate::model::control::{active_mass, active_stiffness};
 use crate::model::patch::Patch;
 use crate::model::structure::Structure;
@@ -30,7 +30,8 @@ pub fn patch_coupling(p: &Patch, basis: &SineBasis, h: f64) -> Vec<f64> {
 }
 
 /// Assemble every Mach-independent matrix of `s` in the Kirchhoff sine
-/// basis, in closed form (MODEL.md sections 2-5).
+/// basis, in closed form (MODEL.md sections 2-5; D16, D26 of section 10
+/// by [`bending_twist`]).
 pub fn assemble(s: &Structure, basis: &SineBasis) -> Matrices {
     let basis = *basis;
     let n = basis.len();
@@ -39,6 +40,9 @@ pub fn assemble(s: &Structure, basis: &SineBasis) -> Matrices {
     let ad = gram(&basis, &s.plate);
     let mut m = &ad * lam.i0;
     let mut k = bending(&basis, &s.plate, d[(0, 0)], d[(0, 1)], d[(1, 1)], d[(2, 2)]);
+    if d[(0, 2)] != 0.0 || d[(1, 2)] != 0.0 {
+        k += bending_twist(&basis, &s.plate, d[(0, 2)], d[(1, 2)]);
+    }
     let mut k2 = vec![0.0; n];
     if let Some(p) = &s.patch {
         m += patch_mass(p, &basis);

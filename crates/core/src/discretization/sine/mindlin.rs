@@ -43,7 +43,7 @@
 
 use crate::discretization::matrices::Matrices;
 use crate::discretization::sine::basis::SineBasis;
-use crate::discretization::sine::integrals::{convection, gram, load, s1, Tables};
+use crate::discretization::sine::integrals::{convection, gram, load, s1, Part, Tables, Trig};
 use crate::model::control::{active_mass, active_stiffness};
 use crate::model::geometry::Rect;
 use crate::model::structure::Structure;
@@ -65,9 +65,13 @@ pub enum Field {
 pub struct Section {
     /// Bending stiffnesses (D11, D12, D22, D66) (N m).
     pub d: [f64; 4],
-    /// Transverse shear stiffness S = kappa * sum_k G_k t_k (N/m), the same
-    /// on the xz and yz faces (isotropic layers).
+    /// Transverse shear stiffness S = kappa * sum_k G13_k t_k (N/m) on the xz
+    /// face (kappa A55).
     pub shear: f64,
+    /// Bending-twist and shear-coupling constants (D16, D26, kappa A45),
+    /// and kappa A44 on the yz face (MODEL.md section 10); zero, zero,
+    /// zero and `shear` for isotropic layers.
+    pub twist: [f64; 4],
     /// Mass per unit area I0 (kg/m^2).
     pub i0: f64,
     /// Rotary inertia I2 (kg).
@@ -163,17 +167,51 @@ fn on_w(a: &Mat<f64>) -> Mat<f64> {
     Mat::from_fn(3 * n, 3 * n, |p, q| if p < n && q < n { a[(p, q)] } else { 0.0 })
 }
 
-/// The base plate's section: laminate D, S = kappa A66 (A66 = sum_k G_k t_k,
-/// each layer's G = Q66), I0, I2.
+/// The base plate's section: laminate D, S = kappa A55 on xz and kappa A44
+/// on yz (A55 = sum_k G13 t_k, A44 = sum_k G23 t_k rotated by the ply
+/// angles; for isotropic layers both are A66 = sum_k G_k t_k, bit for bit),
+/// I0, I2.
 pub fn plate_section(s: &Structure) -> Section {
     let lam = &s.laminate;
     let d = &lam.d;
+    let k = s.shear_correction;
     Section {
         d: [d[(0, 0)], d[(0, 1)], d[(1, 1)], d[(2, 2)]],
-        shear: s.shear_correction * lam.a[(2, 2)],
+        shear: k * lam.shear[(0, 0)],
+        twist: [d[(0, 2)], d[(1, 2)], k * lam.shear[(0, 1)], k * lam.shear[(1, 1)]],
         i0: lam.i0,
         i2: lam.i2,
     }
+}
+
+/// The strain parts of coordinate (field, (i, j)): curvatures
+/// (phx_x, phy_y, phx_y + phy_x) and shears (w_x + phx, w_y + phy)
+/// (`None` where the field does not enter).
+fn strains(basis: &SineBasis, f: Field, (i, j): (usize, usize)) -> [Option<Part>; 5] {
+    use Trig::{C, S};
+    let (a, b) = (basis.alpha(i), basis.beta(j));
+    let part = |coef: f64, x: Trig, y: Trig| Some(Part { coef, x, y });
+    match f {
+        Field::W => [None, None, None, part(a, C, S), part(b, S, C)],
+        Field::PhiX => [part(-a, S, S), None, part(b, C, C), part(1.0, C, S), None],
+        Field::PhiY => [None, part(-b, S, S), part(a, C, C), None, part(1.0, S, C)],
+    }
+}
+
+/// The stiffness over rectangle `r` of the couplings a general laminate
+/// adds (MODEL.md section 10): the second variation of
+/// 1/2 int [2 D16 k1 k3 + 2 D26 k2 k3 + 2 S45 g_xz g_yz + (S44 - S55) g_yz^2] dA
+/// (k the curvatures, g the shears; `shear` = S55 is in [`stiffness`]),
+/// closed form with the sin-cos tables. D16, D26 and S45 couple modes of
+/// unlike parity: the sine series then converges slowly.
+pub fn twist_stiffness(basis: &SineBasis, r: &Rect, twist: [f64; 4], shear: f64) -> Mat<f64> {
+    let t = Tables::new(basis, r);
+    let [d16, d26, s45, s44] = twist;
+    let pairs = [(0, 2, d16), (2, 0, d16), (1, 2, d26), (2, 1, d26), (3, 4, s45), (4, 3, s45), (4, 4, s44 - shear)];
+    fill(basis, |fp, p, fq, q| {
+        let (sp, sq) = (strains(basis, fp, p), strains(basis, fq, q));
+        pairs.iter().filter(|e| e.2 != 0.0).filter_map(|&(a, b, c)| Some(c * t.product(sp[a]?, p, sq[b]?, q))).sum()
+    })
 }
 
 /// Assemble every Mach-independent matrix of `model` by FSDT, in closed form.
@@ -183,6 +221,9 @@ pub fn assemble(model: &Structure, basis: &SineBasis) -> Matrices {
     let plate = plate_section(model);
     let mut m = mass(&basis, &model.plate, plate.i0, plate.i2);
     let mut k = stiffness(&basis, &model.plate, plate.d, plate.shear);
+    if plate.twist != [0.0, 0.0, 0.0, plate.shear] {
+        k += twist_stiffness(&basis, &model.plate, plate.twist, plate.shear);
+    }
     let mut k2 = vec![0.0; 3 * n];
     if let Some(p) = &model.patch {
         let h = model.thickness;

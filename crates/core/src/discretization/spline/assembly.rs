@@ -14,8 +14,9 @@
 //!            U = 1/2 int [kappa^T D kappa + S gamma^T gamma],  T = 1/2 int [I0 w_t^2 + I2 (phx_t^2 + phy_t^2)]
 //! ```
 //!
-//! with the laminate's full D (D16, D26 included) and S = kappa A66 on the
-//! plate; on the patch (top face, neutral plane not shifted)
+//! with the laminate's full D (D16, D26 included) and the shear
+//! kappa [[A55, A45], [A45, A44]] on the plate; a coupled laminate (B != 0)
+//! adds the in-plane fields u0, v0 with A and B ([`membrane_terms`]); on the patch (top face, neutral plane not shifted)
 //! D_p = Z3 [[c11, c12, 0], [c12, c11, 0], [0, 0, c66]], mass rho_p h_p, and
 //! for Mindlin rotary inertia rho_p Z3 and shear kappa c66 h_p.
 
@@ -201,6 +202,51 @@ fn scaled(c: &[[f64; 3]; 3], s: f64) -> Vec<Vec<f64>> {
     c.iter().map(|r| r.iter().map(|v| v * s).collect()).collect()
 }
 
+/// The terms a coupled laminate (B != 0) adds with the in-plane fields u0,
+/// v0 of the mid-plane (MODEL.md section 10): stiffness
+/// 1/2 int [eps0^T A eps0 + 2 sign eps0^T B kappa] dA with
+/// eps0 = (u_x, v_y, u_y + v_x) and the theory's `kappa` (`sign` = -1 for
+/// Kirchhoff's kappa = (w_xx, w_yy, 2 w_xy), whose strain is eps0 - z kappa;
+/// +1 for Mindlin's rotations, eps0 + z kappa); mass I0 on u, v, and with
+/// `rotations` (Mindlin) the coupling I1 (u_t phx_t + v_t phy_t). The
+/// Kirchhoff kinetic energy leaves out I1 (u_t w_xt + v_t w_yt) as it
+/// leaves out the rotary inertia I2, both of relative size h^2 / a^2.
+fn membrane_terms(
+    lam: &crate::model::laminate::Laminate,
+    kappa: &[Strain],
+    sign: f64,
+    rotations: Option<(Field, Field)>,
+) -> (Vec<Term>, Vec<Term>) {
+    let (u, v) = (Field::U, Field::V);
+    let eps: Vec<Strain> = vec![vec![(1.0, u, 1, 0)], vec![(1.0, v, 0, 1)], vec![(1.0, u, 0, 1), (1.0, v, 1, 0)]];
+    let a: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| lam.a[(i, j)]));
+    let mut kt = quadratic(&eps, &scaled(&a, 1.0), Region::Plate);
+    // The cross blocks of [[A, sign B], [sign B, D]] over (eps0, kappa).
+    let strains: Vec<Strain> = eps.iter().chain(kappa).cloned().collect();
+    let mut c = vec![vec![0.0; 6]; 6];
+    for i in 0..3 {
+        for j in 0..3 {
+            c[i][3 + j] = sign * lam.b[(i, j)];
+            c[3 + i][j] = sign * lam.b[(j, i)];
+        }
+    }
+    kt.extend(quadratic(&strains, &c, Region::Plate));
+    let mut mt = quadratic(
+        &[vec![(1.0, u, 0, 0)], vec![(1.0, v, 0, 0)]],
+        &[vec![lam.i0, 0.0], vec![0.0, lam.i0]],
+        Region::Plate,
+    );
+    if let Some((px, py)) = rotations {
+        let f: Vec<Strain> =
+            vec![vec![(1.0, u, 0, 0)], vec![(1.0, v, 0, 0)], vec![(1.0, px, 0, 0)], vec![(1.0, py, 0, 0)]];
+        let i1 = lam.i1;
+        let c =
+            vec![vec![0.0, 0.0, i1, 0.0], vec![0.0, 0.0, 0.0, i1], vec![i1, 0.0, 0.0, 0.0], vec![0.0, i1, 0.0, 0.0]];
+        mt.extend(quadratic(&f, &c, Region::Plate));
+    }
+    (kt, mt)
+}
+
 impl SplineMatrices {
     /// Number of coordinates.
     pub fn dof(&self) -> usize {
@@ -228,7 +274,8 @@ impl SplineMatrices {
                 ));
             }
         }
-        let space = SplineSpace::new(a, b, patch.map(|p| &p.rect), model.theory, edges, spec)?;
+        let space = SplineSpace::new(a, b, patch.map(|p| &p.rect), model.theory, edges, spec, model.inplane_fields())?;
+        let membrane = space.inplane.is_some();
         let tables = Tables::new(&space, patch.map(|p| &p.rect));
         let lam = &model.laminate;
         let d: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| lam.d[(i, j)]));
@@ -239,6 +286,12 @@ impl SplineMatrices {
                 let kappa: Vec<Strain> = vec![vec![w(1.0, 2, 0)], vec![w(1.0, 0, 2)], vec![w(2.0, 1, 1)]];
                 kt.extend(quadratic(&kappa, &scaled(&d, 1.0), Region::Plate));
                 mt.extend(quadratic(&[vec![w(1.0, 0, 0)]], &[vec![lam.i0]], Region::Plate));
+                if membrane {
+                    // u = u0 - z w_x: eps = eps0 - z kappa, so B couples eps0 with -kappa.
+                    let (kt_m, mt_m) = membrane_terms(lam, &kappa, -1.0, None);
+                    kt.extend(kt_m);
+                    mt.extend(mt_m);
+                }
                 if let Some(p) = patch {
                     let c = [[p.c11, p.c12, 0.0], [p.c12, p.c11, 0.0], [0.0, 0.0, p.c66]];
                     kt.extend(quadratic(&kappa, &scaled(&c, p.z3(h)), Region::Patch));
@@ -253,10 +306,24 @@ impl SplineMatrices {
                 let fields: Vec<Strain> = vec![vec![w(1.0, 0, 0)], vec![(1.0, px, 0, 0)], vec![(1.0, py, 0, 0)]];
                 let diag3 = |a: f64, b: f64| vec![vec![a, 0.0, 0.0], vec![0.0, b, 0.0], vec![0.0, 0.0, b]];
                 let diag2 = |s: f64| vec![vec![s, 0.0], vec![0.0, s]];
-                let s = model.shear_correction * lam.a[(2, 2)];
+                let k = model.shear_correction;
+                let s = k * lam.shear[(0, 0)];
                 kt.extend(quadratic(&kappa, &scaled(&d, 1.0), Region::Plate));
-                kt.extend(quadratic(&gamma, &diag2(s), Region::Plate));
+                if lam.shear[(0, 1)] == 0.0 && lam.shear[(1, 1)] == lam.shear[(0, 0)] {
+                    kt.extend(quadratic(&gamma, &diag2(s), Region::Plate));
+                } else {
+                    let g = &lam.shear;
+                    let c = vec![vec![s, k * g[(0, 1)]], vec![k * g[(1, 0)], k * g[(1, 1)]]];
+                    kt.extend(quadratic(&gamma, &c, Region::Plate));
+                }
                 mt.extend(quadratic(&fields, &diag3(lam.i0, lam.i2), Region::Plate));
+                if membrane {
+                    // u = u0 + z phi_x: eps = eps0 + z kappa, B couples eps0 with +kappa;
+                    // kinetic 1/2 int [I0 (u0_t^2 + v0_t^2) + 2 I1 (u0_t phx_t + v0_t phy_t)].
+                    let (kt_m, mt_m) = membrane_terms(lam, &kappa, 1.0, Some((px, py)));
+                    kt.extend(kt_m);
+                    mt.extend(mt_m);
+                }
                 if let Some(p) = patch {
                     let z3 = p.z3(h);
                     let c = [[p.c11, p.c12, 0.0], [p.c12, p.c11, 0.0], [0.0, 0.0, p.c66]];

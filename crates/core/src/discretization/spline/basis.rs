@@ -41,7 +41,7 @@ impl SplineBasis {
     pub fn new(structure: &Structure, edges: Edges, spec: SplineSpec) -> Result<Self> {
         let (a, b) = (structure.length(), structure.width());
         let rect = structure.patch.as_ref().map(|p| &p.rect);
-        let space = SplineSpace::new(a, b, rect, structure.theory, edges, spec)?;
+        let space = SplineSpace::new(a, b, rect, structure.theory, edges, spec, structure.inplane_fields())?;
         Ok(SplineBasis { space })
     }
 

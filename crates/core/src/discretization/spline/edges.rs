@@ -12,6 +12,11 @@
 //! | C | w = w_n = 0: drop 2 | drop 1 | = 0: drop 1 | = 0: drop 1 |
 //! | F | nothing | nothing | nothing | nothing |
 //!
+//! The in-plane displacements u, v of a coupled laminate (B != 0) are held
+//! on S and C edges by `plate.inplane`: `"immovable"` drops the end
+//! function of both; `"movable"` only the tangential one (v on x = const,
+//! u on y = const), leaving the normal displacement free. F holds nothing.
+//!
 //! On an edge x = const the normal rotation is phi_x and the tangential one
 //! phi_y; on y = const the other way round. Hard SS is what the sine
 //! basis' Mindlin family (sin/cos, crates/core/src/mindlin.rs) satisfies,
@@ -19,7 +24,7 @@
 
 use super::space::Field;
 use crate::error::{Error, Result};
-use crate::input::config::Theory;
+use crate::input::config::{InPlane, Theory};
 use std::fmt;
 use std::str::FromStr;
 
@@ -60,6 +65,22 @@ impl Edges {
     }
 }
 
+impl Edges {
+    /// How many 1-D functions of the in-plane field `field` (U or V) are
+    /// dropped at each end along x (`along_x`) or y, under the in-plane
+    /// condition `c` (module docs).
+    pub fn dropped_inplane(&self, c: InPlane, field: Field, along_x: bool) -> [usize; 2] {
+        let ends = if along_x { self.x_ends() } else { self.y_ends() };
+        // The normal displacement of an edge x = const is u; of y = const, v.
+        let normal = (field == Field::U) == along_x;
+        ends.map(|e| match (e, c) {
+            (Edge::F, _) => 0,
+            (_, InPlane::Immovable) => 1,
+            (_, InPlane::Movable) => usize::from(!normal),
+        })
+    }
+}
+
 /// Functions dropped at one end, along an axis, for one field (module table).
 fn drop_count(theory: Theory, field: Field, along_x: bool, e: Edge) -> usize {
     match (theory, field, e) {
@@ -72,6 +93,8 @@ fn drop_count(theory: Theory, field: Field, along_x: bool, e: Edge) -> usize {
         // x (edges x = const) that is phi_y; along y it is phi_x.
         (Theory::Mindlin, Field::PhiX, Edge::S) => usize::from(!along_x),
         (Theory::Mindlin, Field::PhiY, Edge::S) => usize::from(along_x),
+        // The in-plane fields use `Edges::dropped_inplane`; held like w here.
+        (_, Field::U | Field::V, _) => 1,
     }
 }
 

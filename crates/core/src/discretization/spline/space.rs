@@ -3,7 +3,9 @@
 //! functions kept after the edge conditions ([`super::edges`]).
 //!
 //! Coordinate ordering: fields in blocks, [w] for Kirchhoff and
-//! [w | phi_x | phi_y] for Mindlin (as crates/core/src/mindlin.rs). Inside a
+//! [w | phi_x | phi_y] for Mindlin (as crates/core/src/mindlin.rs), then
+//! [u | v], the in-plane displacements of the reference (mid-)plane, when
+//! the laminate couples stretching and bending (B != 0, MODEL.md section 10). Inside a
 //! block, x-major: the function X_i(x) Y_j(y) (i, j the kept indices,
 //! counted from 0 within the block's ranges) is coordinate
 //! offset + i * ny + j, ny the block's number of kept y functions, as the
@@ -13,7 +15,7 @@ use super::bspline::BSplineBasis;
 use super::edges::Edges;
 use super::knots::{axis_basis, SplineSpec};
 use crate::error::{Error, Result};
-use crate::input::config::Theory;
+use crate::input::config::{InPlane, Theory};
 use crate::model::geometry::Rect;
 use std::ops::Range;
 
@@ -26,6 +28,10 @@ pub enum Field {
     PhiX,
     /// Rotation phi_y (v = z phi_y), Mindlin only.
     PhiY,
+    /// In-plane displacement u0 of the mid-plane along x (B != 0 only).
+    U,
+    /// In-plane displacement v0 of the mid-plane along y (B != 0 only).
+    V,
 }
 
 /// One field's block of coordinates: the kept 1-D functions along x and y
@@ -74,13 +80,25 @@ pub struct SplineSpace {
     pub edges: Edges,
     /// The refinement it was built from.
     pub spec: SplineSpec,
+    /// The in-plane condition of held edges when the space has u, v.
+    pub inplane: Option<InPlane>,
 }
 
 impl SplineSpace {
     /// The space of an a x b plate whose patch (if any) covers `patch`:
     /// patch edges are breakpoints of continuity C1 (Kirchhoff, knot
-    /// multiplicity p - 1) or C0 (Mindlin, multiplicity p).
-    pub fn new(a: f64, b: f64, patch: Option<&Rect>, theory: Theory, edges: Edges, spec: SplineSpec) -> Result<Self> {
+    /// multiplicity p - 1) or C0 (Mindlin, multiplicity p). With `inplane` (a
+    /// laminate with B != 0) the space also has the in-plane fields u, v,
+    /// held on S and C edges as `inplane` says ([`Edges::dropped_inplane`]).
+    pub fn new(
+        a: f64,
+        b: f64,
+        patch: Option<&Rect>,
+        theory: Theory,
+        edges: Edges,
+        spec: SplineSpec,
+        inplane: Option<InPlane>,
+    ) -> Result<Self> {
         let min_degree = if theory == Theory::Kirchhoff { 3 } else { 2 };
         if spec.degree < min_degree {
             return Err(Error::invalid("spline.degree", spec.degree, format!("must be at least {min_degree}")));
@@ -95,13 +113,18 @@ impl SplineSpace {
         let (ex, ey) = patch.map_or((vec![], vec![]), |r| (r.x.to_vec(), r.y.to_vec()));
         let bx = axis_basis(a, &ex, &spec, mult);
         let by = axis_basis(b, &ey, &spec, mult);
-        let list: &[Field] =
-            if theory == Theory::Kirchhoff { &[Field::W] } else { &[Field::W, Field::PhiX, Field::PhiY] };
+        let mut list: Vec<Field> =
+            if theory == Theory::Kirchhoff { vec![Field::W] } else { vec![Field::W, Field::PhiX, Field::PhiY] };
+        if inplane.is_some() {
+            list.extend([Field::U, Field::V]);
+        }
         let mut fields = Vec::new();
         let mut offset = 0;
-        for &field in list {
-            let [x0, x1] = edges.dropped(theory, field, true);
-            let [y0, y1] = edges.dropped(theory, field, false);
+        for field in list {
+            let ([x0, x1], [y0, y1]) = match inplane.filter(|_| matches!(field, Field::U | Field::V)) {
+                Some(c) => (edges.dropped_inplane(c, field, true), edges.dropped_inplane(c, field, false)),
+                None => (edges.dropped(theory, field, true), edges.dropped(theory, field, false)),
+            };
             if x0 + x1 >= bx.len() || y0 + y1 >= by.len() {
                 return Err(Error::invalid("spline.spans", spec.spans, "too few functions for the edge conditions"));
             }
@@ -109,7 +132,7 @@ impl SplineSpace {
             offset += fs.len();
             fields.push(fs);
         }
-        Ok(SplineSpace { theory, size: [a, b], bx, by, fields, edges, spec })
+        Ok(SplineSpace { theory, size: [a, b], bx, by, fields, edges, spec, inplane })
     }
 
     /// Number of coordinates.
@@ -129,7 +152,7 @@ impl SplineSpace {
         (f.field, f.x.start + r / f.y.len(), f.y.start + r % f.y.len())
     }
 
-    /// Whether each coordinate is a w amplitude (false on rotations).
+    /// Whether each coordinate is a w amplitude (false on rotations and on u, v).
     pub fn is_w(&self) -> Vec<bool> {
         (0..self.dof()).map(|c| c < self.fields[0].len()).collect()
     }
