@@ -176,8 +176,9 @@ fn specially_orthotropic_navier_frequencies() {
     let d = lam.d;
     let navier = |m: f64, n: f64| {
         let (x, y) = (m / a, n / b);
-        (PI.powi(4) / lam.i0 * (d[(0, 0)] * x.powi(4) + 2.0 * (d[(0, 1)] + 2.0 * d[(2, 2)]) * x * x * y * y + d[(1, 1)] * y.powi(4)))
-            .sqrt()
+        (PI.powi(4) / lam.i0
+            * (d[(0, 0)] * x.powi(4) + 2.0 * (d[(0, 1)] + 2.0 * d[(2, 2)]) * x * x * y * y + d[(1, 1)] * y.powi(4)))
+        .sqrt()
     };
     let modes = sine.system().unwrap().natural_modes();
     for m in &modes[..10] {
@@ -207,7 +208,9 @@ fn bending_twist_sine_converges_to_the_spline() {
     let ang = [45.0, -45.0, -45.0, 45.0];
     let sine = |n: usize| stack_case(&ang, h, a, b, &format!("[modes]\nx = {n}\ny = {n}\n")).validate().unwrap();
     let spline = |spans: usize| {
-        stack_case(&ang, h, a, b, &format!("[discretization]\nkind = \"spline\"\nspans = {spans}\n")).validate().unwrap()
+        stack_case(&ang, h, a, b, &format!("[discretization]\nkind = \"spline\"\nspans = {spans}\n"))
+            .validate()
+            .unwrap()
     };
     assert!(sine(4).notes().iter().any(|n| n.contains("bending-twist")), "{:?}", sine(4).notes());
     assert!(spline(8).notes().is_empty());
@@ -296,4 +299,72 @@ fn dixon_mei_unsymmetric_cross_ply() {
     assert!((li / 165.0 - 1.0).abs() < 0.03, "immovable {li}");
     // Coupling softens the panel: dropping B overestimates lambda_cr.
     assert!(l0 > li * 1.05 && l0 > lm, "B dropped {l0} vs {li}, {lm}");
+}
+
+/// B-spline coefficients of x and x^2 (exact: the blossoms of the
+/// polynomials at the knots t_(i+1) .. t_(i+p)).
+fn polynomial_coefficients(knots: &[f64], p: usize, n: usize) -> (Vec<f64>, Vec<f64>) {
+    let mut lin = Vec::with_capacity(n);
+    let mut quad = Vec::with_capacity(n);
+    for i in 0..n {
+        let t = &knots[i + 1..=i + p];
+        lin.push(t.iter().sum::<f64>() / p as f64);
+        let mut s = 0.0;
+        for a in 0..p {
+            for b in a + 1..p {
+                s += t[a] * t[b];
+            }
+        }
+        quad.push(s / (p * (p - 1) / 2) as f64);
+    }
+    (lin, quad)
+}
+
+#[test]
+fn coupling_sign_by_the_energy_of_stretching_and_bending() {
+    // The sign of B: with z up and u = u0 - z w_x (Kirchhoff), the strain
+    // is eps0 + z k with the physical curvature k = -w_xx. The fields
+    // u0 = e x, w = -c x^2 / 2 (k = c, uniform) on a free plate store
+    // U = a b / 2 (A11 e^2 + 2 B11 e c + D11 c^2) exactly: r^T K r = 2 U.
+    // Mindlin, u = u0 + z phi_x, with phi_x = c x (k = c) likewise.
+    use aeroplate::discretization::spline::Field;
+    use aeroplate::discretization::spline::{Edges, SplineMatrices, SplineSpec};
+    for theory in ["kirchhoff", "mindlin"] {
+        let text = format!(
+            "[plate]\nlength = 0.5\nwidth = 0.4\n[materials.gr]\nkind = \"orthotropic\"\ne1 = 207e9\ne2 = 5.17e9\n\
+             g12 = 2.59e9\nnu12 = 0.25\ng13 = 2.59e9\ng23 = 2.59e9\ndensity = 1600.0\n[[layer]]\nthickness = 0.001\n\
+             material = \"gr\"\n[[layer]]\nthickness = 0.002\nangle = 90\nmaterial = \"gr\"\n\
+             [discretization]\nkind = \"spline\"\n[analysis]\ntheory = \"{theory}\"\n"
+        );
+        let model = Config::from_toml_str(&text).unwrap().validate().unwrap();
+        let s = model.structure().clone();
+        let spec = SplineSpec { degree: 3, spans: 4, levels: 0, grading: 0.5 };
+        let free: Edges = "FFFF".parse().unwrap();
+        let mats = SplineMatrices::assemble(&s, free, spec).unwrap();
+        let sp = &mats.space;
+        let (bx, p) = (&sp.bx, spec.degree);
+        let (lin, quad) = polynomial_coefficients(&bx.knots, p, bx.len());
+        let (e, c) = (1e-4, 0.05);
+        let mut r = vec![0.0; mats.dof()];
+        for f in &sp.fields {
+            for i in f.x.clone() {
+                for j in f.y.clone() {
+                    r[f.index(i, j)] = match f.field {
+                        Field::U => e * lin[i],
+                        Field::W => -c / 2.0 * quad[i],
+                        Field::PhiX => c * lin[i],
+                        _ => 0.0,
+                    };
+                }
+            }
+        }
+        let mut kr = vec![0.0; r.len()];
+        aeroplate::discretization::spline::lanczos::spmv(&mats.k, &r, &mut kr);
+        let two_u: f64 = r.iter().zip(&kr).map(|(a, b)| a * b).sum();
+        let lam = &s.laminate;
+        let expect = 0.5 * 0.4 * (lam.a[(0, 0)] * e * e + 2.0 * lam.b[(0, 0)] * e * c + lam.d[(0, 0)] * c * c);
+        let flipped = 0.5 * 0.4 * (lam.a[(0, 0)] * e * e - 2.0 * lam.b[(0, 0)] * e * c + lam.d[(0, 0)] * c * c);
+        assert!(lam.b[(0, 0)].abs() * e * c > 0.1 * lam.d[(0, 0)] * c * c, "the test must see B");
+        assert!((two_u / expect - 1.0).abs() < 1e-9, "{theory}: {two_u} vs {expect} (flipped sign: {flipped})");
+    }
 }

@@ -75,10 +75,13 @@ fn asymmetric_pattern_refused_clearly() {
     match c.validate() {
         Err(Error::InvalidParameter { key, reason, .. }) => {
             assert_eq!(key, "gpl.pattern");
-            assert!(reason.contains("stretching and bending"));
+            assert!(reason.contains("stretching and bending") && reason.contains("kind = \"spline\""), "{reason}");
         }
         other => panic!("{other:?}"),
     }
+    // The spline basis carries u, v and accepts it.
+    let spline = c.with_value("discretization.kind", "\"spline\"").unwrap();
+    assert!(spline.validate().is_ok());
     assert!(matches!(Config::default().with_value("gpl.pattern", "Z"), Err(Error::InvalidParameter { .. })));
 }
 
@@ -286,4 +289,82 @@ fn studies_refuse_absurd_thread_counts_and_empty_axes() {
         Study::new(&base.validate().unwrap(), empty, Compute::CriticalMach, None),
         Err(Error::InvalidParameter { .. })
     ));
+}
+
+/// A [[layer]] case: one orthotropic material "cf" and plies at `angles`,
+/// with `extra` lines in [plate] and `material` overrides in [materials.cf].
+fn layered(extra: &str, material: &str, angles: &[&str]) -> String {
+    let mut t = format!(
+        "[plate]\nlength = 0.5\nwidth = 0.4\n{extra}\n[materials.cf]\nkind = \"orthotropic\"\ne2 = 10e9\ng12 = 5e9\n\
+         density = 1600.0\n{material}\n"
+    );
+    if !material.contains("e1 =") {
+        t.push_str("e1 = 140e9\n");
+    }
+    if !material.contains("nu12 =") {
+        t.push_str("nu12 = 0.3\n");
+    }
+    for a in angles {
+        t.push_str(&format!("[[layer]]\nthickness = 0.001\nangle = {a}\nmaterial = \"cf\"\n"));
+    }
+    t
+}
+
+fn layered_key(text: &str) -> String {
+    key_of(&Config::from_toml_str(text).unwrap_or_else(|e| panic!("{e}\n{text}")))
+}
+
+#[test]
+fn layer_stacks_checked_key_by_key() {
+    assert!(Config::from_toml_str(&layered("", "", &["0", "90", "90", "0"])).unwrap().validate().is_ok());
+    // The stack gives the thickness: plate.thickness or plate.layers with it is an error.
+    assert_eq!(layered_key(&layered("thickness = 0.004", "", &["0", "90"])), "plate.thickness");
+    assert_eq!(layered_key(&layered("layers = 2", "", &["0", "90"])), "plate.layers");
+    // An unknown material, a bad angle, a bad thickness.
+    let mut t = layered("", "", &["0"]);
+    t.push_str("[[layer]]\nthickness = 0.001\nmaterial = \"steel\"\n");
+    let e = Config::from_toml_str(&t).unwrap().validate().unwrap_err();
+    assert_eq!(e.key(), Some("layer[1].material"));
+    assert!(e.to_string().contains("\"steel\"") && e.to_string().contains("cf"), "{e}");
+    assert_eq!(layered_key(&layered("", "", &["0", "nan"])), "layer[1].angle");
+    assert_eq!(layered_key(&layered("", "", &["0", "1000"])), "layer[1].angle");
+    let bad_t = layered("", "", &["0"]).replace("thickness = 0.001", "thickness = -0.001");
+    assert_eq!(layered_key(&bad_t), "layer[0].thickness");
+    // Positive definiteness: nu12^2 < E1/E2 (here E1/E2 = 0.5).
+    let e = Config::from_toml_str(&layered("", "e1 = 5e9\nnu12 = 0.8", &["0"])).unwrap().validate().unwrap_err();
+    assert_eq!(e.key(), Some("materials.cf.nu12"));
+    assert!(e.to_string().contains("nu12^2 < E1/E2"), "{e}");
+    // A key of another kind, a missing key.
+    assert_eq!(layered_key(&layered("", "youngs_modulus = 1e9", &["0"])), "materials.cf.youngs_modulus");
+    assert_eq!(layered_key(&layered("", "", &["0"]).replace("g12 = 5e9\n", "")), "materials.cf.g12");
+    // Mindlin needs the transverse shear moduli.
+    let mut m = layered("", "", &["0"]);
+    m.push_str("[analysis]\ntheory = \"mindlin\"\n");
+    assert_eq!(layered_key(&m), "materials.cf.g13");
+    // Unsymmetric stacks: the sine basis refuses them naming the stack, the spline accepts them.
+    let e = Config::from_toml_str(&layered("", "", &["0", "90"])).unwrap().validate().unwrap_err();
+    assert_eq!(e.key(), Some("layer"));
+    assert!(e.to_string().contains("kind = \"spline\""), "{e}");
+    let mut sp = layered("", "", &["0", "90"]);
+    sp.push_str("[discretization]\nkind = \"spline\"\nspans = 6\n");
+    assert!(Config::from_toml_str(&sp).unwrap().validate().is_ok());
+    // Movable in-plane edges that leave a rigid in-plane motion.
+    let mut mv = layered("edges = \"SFSF\"\ninplane = \"movable\"", "", &["0", "90"]);
+    mv.push_str("[discretization]\nkind = \"spline\"\nspans = 6\n");
+    assert_eq!(layered_key(&mv), "plate.inplane");
+    // An isotropic and a gpl material; the gpl one reads [matrix] and [gpl].
+    let iso = "[plate]\nlength = 0.5\nwidth = 0.4\n[materials.al]\nkind = \"isotropic\"\nyoungs_modulus = 70e9\n\
+               poisson_ratio = 0.3\ndensity = 2700.0\n[materials.g]\nkind = \"gpl\"\nvolume_fraction = 0.01\n\
+               [[layer]]\nthickness = 0.001\nmaterial = \"al\"\n[[layer]]\nthickness = 0.002\nmaterial = \"g\"\n\
+               [[layer]]\nthickness = 0.001\nmaterial = \"al\"\n";
+    let m = Config::from_toml_str(iso).unwrap().validate().unwrap();
+    assert!((m.thickness() - 0.004).abs() < 1e-15);
+    assert_eq!(
+        layered_key(&iso.replace("volume_fraction = 0.01", "volume_fraction = 1.5")),
+        "materials.g.volume_fraction"
+    );
+    assert_eq!(layered_key(&format!("{iso}[matrix]\nthermal_expansion = 1.0\n")).as_str(), "matrix.thermal_expansion");
+    // Printed and read back, a layered case is the same case.
+    let c = Config::from_toml_str(iso).unwrap();
+    assert_eq!(Config::from_toml_str(&c.to_toml_string().unwrap()).unwrap(), c);
 }
