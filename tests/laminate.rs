@@ -368,3 +368,42 @@ fn coupling_sign_by_the_energy_of_stretching_and_bending() {
         assert!((two_u / expect - 1.0).abs() < 1e-9, "{theory}: {two_u} vs {expect} (flipped sign: {flipped})");
     }
 }
+
+#[test]
+fn gpl_pattern_a_on_the_spline_against_panels() {
+    // benches/compare/pattern_a.toml: GPL pattern A, 10 plies (B11 = 6.68e4 N),
+    // SSSS with u = v = 0 on the edges, no damping. panels 0.14.0
+    // (plate_clpt_donnell, 16 x 16 Bardell terms, I1 = I2 = 0, bisection to
+    // 1e-7; benches/compare/laminate_panels.py and RESULTS.md) gives these
+    // six frequencies (rad/s) and lambda_cr.
+    let panels = [
+        520.34496707696,
+        960.0874107502699,
+        1503.9434677219813,
+        1706.704207909088,
+        1972.64441920293,
+        2729.0751069344833,
+    ];
+    let panels_lambda = 590.3077545166016;
+    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/benches/compare/pattern_a.toml")).unwrap();
+    let model = Config::from_toml_str(&text).unwrap().validate().unwrap();
+    assert!(model.laminate().is_coupled());
+    let sys = model.system().unwrap();
+    let modes = sys.natural_modes();
+    for (m, w) in modes.iter().zip(panels) {
+        assert!((m.omega / w - 1.0).abs() < 2e-6, "({},{}): {} vs panels {w}", m.p, m.q, m.omega);
+    }
+    let lambda = sys.critical_mach().unwrap().critical_lambda.unwrap();
+    assert!((lambda / panels_lambda - 1.0).abs() < 1e-4, "lambda_cr {lambda} vs panels {panels_lambda}");
+    // Dropping B stiffens the panel: omega_1 and lambda_cr rise.
+    let dropped = model.with_discretization(DropB::of(&model), Some(60));
+    let sd = dropped.system().unwrap();
+    let w0 = sd.natural_modes()[0].omega;
+    let l0 = sd.critical_mach().unwrap().critical_lambda.unwrap();
+    println!(
+        "pattern A: omega_1 {:.3} (B dropped {w0:.3}, {:+.2} %), lambda_cr {lambda:.3} (B dropped {l0:.3})",
+        modes[0].omega,
+        100.0 * (modes[0].omega / w0 - 1.0)
+    );
+    assert!(w0 > modes[0].omega * 1.01 && l0 > lambda, "B dropped: {w0}, {l0}");
+}
