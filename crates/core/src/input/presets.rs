@@ -10,10 +10,15 @@
 //! | fig3 | Fig. 3 | study: (omega - omega_M)/omega_M vs g, X and O (Section 4.2 plate, no patch) |
 //! | fig4 | Fig. 4 | study: Ma_c vs g, X and O (Section 4.2 plate, no patch) |
 //! | fig5, fig8, fig11, fig14 | Figs. 5, 8, 11, 14 | Mach sweeps, one series per gain set |
+//! | crossply | beyond the paper | a 3 mm carbon/epoxy skin [0/90]6s on the sine basis (D16 = D26 = 0) |
+//! | angleply | beyond the paper | the same skin as [45/-45]6s (D16, D26 != 0) on the spline basis |
 //! | fig6, fig7, fig9, fig10, fig12, fig13, fig15 | the time-response figures | fixed Mach numbers (3.08 below, 3.09 at the paper's flutter point) and, since the computed flutter point differs from the paper's, the same fractions of the computed Ma_c |
 
 use crate::error::{Error, Result};
-use crate::input::config::{Config, ControlConfig, ModesConfig, PatchConfig, PlateConfig};
+use crate::input::config::{
+    Config, ControlConfig, LayerConfig, MaterialConfig, MaterialKind, ModesConfig, PatchConfig, PlateConfig,
+};
+use crate::input::discretization::Kind;
 use crate::input::overrides::{apply, parse_value, Override};
 
 /// One curve or column of a figure: a label and the keys it sets on the preset's config.
@@ -88,7 +93,7 @@ pub struct Preset {
 }
 
 /// Every preset name, in the paper's order.
-pub const NAMES: [&str; 16] = [
+pub const NAMES: [&str; 18] = [
     "default",
     "table1",
     "fig3",
@@ -105,6 +110,8 @@ pub const NAMES: [&str; 16] = [
     "fig14",
     "fig15",
     "section42",
+    "crossply",
+    "angleply",
 ];
 
 /// Section 4.2's plate: the default plate without patch or control.
@@ -120,6 +127,48 @@ fn table1() -> Config {
     c.gpl.weight_fraction = 0.01;
     // No patch: the sine modes are exact, one per (p, q); 6 x 6 holds the table's modes.
     c.modes = ModesConfig { x: 6, y: 6, retained: None, target: None };
+    c
+}
+
+/// A composite skin on the Section 4.2 plate (0.6 x 0.4 m, no patch): 24
+/// plies of 0.125 mm (h = 3 mm) of T300/5208 carbon/epoxy (Tsai and Hahn's
+/// data: E1 = 181, E2 = 10.3, G12 = G13 = 7.17, G23 = 3.5 GPa, nu12 = 0.28,
+/// rho = 1600 kg/m^3, alpha1 = 0.02e-6, alpha2 = 22.5e-6 /K) at `angles`,
+/// mirrored (a symmetric stack, B = 0).
+fn skin(angles: &[f64]) -> Config {
+    let mut c = section42();
+    c.plate.thickness = None;
+    c.plate.layers = None;
+    let cfrp = MaterialConfig {
+        kind: MaterialKind::Orthotropic,
+        youngs_modulus: None,
+        poisson_ratio: None,
+        density: Some(1600.0),
+        thermal_expansion: None,
+        e1: Some(181e9),
+        e2: Some(10.3e9),
+        g12: Some(7.17e9),
+        nu12: Some(0.28),
+        g13: Some(7.17e9),
+        g23: Some(3.5e9),
+        alpha1: Some(0.02e-6),
+        alpha2: Some(22.5e-6),
+        volume_fraction: None,
+    };
+    c.materials.insert("cfrp".into(), cfrp);
+    let half: Vec<f64> = angles.iter().copied().cycle().take(12).collect();
+    c.layer = half
+        .iter()
+        .chain(half.iter().rev())
+        .map(|&angle| LayerConfig { thickness: 0.125e-3, angle, material: "cfrp".into() })
+        .collect();
+    c
+}
+
+fn angle_ply() -> Config {
+    let mut c = skin(&[45.0, -45.0]);
+    c.discretization.kind = Kind::Spline;
+    c.modes.retained = None;
     c
 }
 
@@ -164,6 +213,16 @@ pub fn preset(name: &str) -> Result<Preset> {
             "Section 4.2 plate (a = 0.6, b = 0.4, h = 0.006 m, X-GPL, g = 0.6 %), no patch",
             section42(),
             Figure::Sweep { mach: SWEEP, series: vec![Series::new("no patch", &[])] },
+        ),
+        "crossply" => (
+            "a 3 mm T300/5208 carbon/epoxy skin [0/90]6s on the Section 4.2 plate, sine basis (docs/laminates.md)",
+            skin(&[0.0, 90.0]),
+            Figure::Sweep { mach: SWEEP, series: vec![Series::new("[0/90]6s", &[])] },
+        ),
+        "angleply" => (
+            "the same skin as [45/-45]6s (bending-twist coupling D16, D26), spline basis (docs/laminates.md)",
+            angle_ply(),
+            Figure::Sweep { mach: SWEEP, series: vec![Series::new("[45/-45]6s", &[])] },
         ),
         "table1" => (
             "Table 1: dimensionless frequencies of Song et al.'s square plate, epoxy, X and O (g = 1 %)",
