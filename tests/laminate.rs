@@ -407,3 +407,40 @@ fn gpl_pattern_a_on_the_spline_against_panels() {
     );
     assert!(w0 > modes[0].omega * 1.01 && l0 > lambda, "B dropped: {w0}, {l0}");
 }
+
+#[test]
+fn mindlin_twist_and_shear_coupling_sine_against_spline() {
+    // Mindlin, four plies at 30 degrees with G23 = G13 / 2.59: D16, D26 and the shear
+    // coupling A45 (A44 != A55) in the sine basis' closed forms
+    // (twist_stiffness) against the spline basis (full D and shear
+    // matrices by quadrature of its own): the sine fundamental falls
+    // toward the spline's. a/h = 25 (thick enough for shear to matter).
+    let (a, b, h) = (0.25, 0.25, 0.01);
+    let ang = [30.0; 4];
+    let mk = |extra: &str| {
+        let text = stack_case(&ang, h, a, b, &format!("{extra}[analysis]\ntheory = \"mindlin\"\n"))
+            .to_toml_string()
+            .unwrap()
+            .replace("g23 = 2590000000.0", "g23 = 1000000000.0");
+        let m = Config::from_toml_str(&text).unwrap().validate().unwrap();
+        let g = m.laminate().shear;
+        assert!(g[(0, 1)].abs() > 0.1 * g[(0, 0)] && (g[(1, 1)] / g[(0, 0)] - 1.0).abs() > 0.1, "{g}");
+        m
+    };
+    let w = |m: aeroplate::Model| m.system().unwrap().natural_modes()[0].omega;
+    let sp = w(mk("[discretization]\nkind = \"spline\"\nspans = 14\n"));
+    let ns = [6, 10, 16];
+    let s: Vec<f64> = ns.iter().map(|&n| w(mk(&format!("[modes]\nx = {n}\ny = {n}\n")))).collect();
+    println!("Mindlin [30]4, G23 != G13: sine 6, 10, 16: {s:?}; spline 14 spans {sp:.4}");
+    // Both converge from above. Measured: the sine error against the
+    // 14-span spline is 8.0, 5.1, 3.3 % at n = 6, 10, 16 (n e = 0.48, 0.51,
+    // 0.53: about 1/n); the spline itself moves by -0.43 % and -0.19 % from
+    // 8 to 14 to 20 spans (the corners of an SS plate with D16 != 0). A
+    // limit of the sine series off the spline's by more than ~0.3 % would
+    // make n e grow past the bound below.
+    let e: Vec<f64> = s.iter().map(|v| v / sp - 1.0).collect();
+    let ne: Vec<f64> = e.iter().zip(ns).map(|(e, n)| e * n as f64).collect();
+    println!("n * error: {ne:?}");
+    assert!(e[0] > e[1] && e[1] > e[2] && e[2] > 0.0, "sine errors {e:?}");
+    assert!(ne[2] < 1.15 * ne[0], "the error falls as 1/n: {ne:?}");
+}

@@ -176,6 +176,14 @@ impl PyModel {
         self.system.model().discretization().size()
     }
 
+    /// Remarks on how far the discretization represents the structure
+    /// (e.g. the sine basis' slow convergence with bending-twist coupling
+    /// D16, D26): the ``notes`` of ``aeroplate flutter --format json``.
+    #[getter]
+    fn notes(&self) -> Vec<String> {
+        self.system.model().notes()
+    }
+
     /// The structure's natural modes (plate + patch; no flow, no control).
     fn frequencies(&self) -> PyNaturalModes {
         PyNaturalModes(self.system.natural_modes())
