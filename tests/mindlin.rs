@@ -15,8 +15,8 @@ fn table1(theory: Theory, pattern: Pattern, g: f64) -> Config {
     let mut c = Config::default();
     c.plate.length = 0.45;
     c.plate.width = 0.45;
-    c.plate.thickness = 0.045;
-    c.plate.layers = 10;
+    c.plate.thickness = Some(0.045);
+    c.plate.layers = Some(10);
     c.gpl.weight_fraction = g;
     c.gpl.pattern = pattern;
     c.patch = None;
@@ -33,8 +33,8 @@ fn isotropic(theory: Theory, a_over_h: f64) -> Config {
     let mut c = table1(theory, Pattern::U, 0.0);
     c.plate.length = 1.0;
     c.plate.width = 1.0;
-    c.plate.thickness = 1.0 / a_over_h;
-    c.plate.layers = 1;
+    c.plate.thickness = Some(1.0 / a_over_h);
+    c.plate.layers = Some(1);
     c.matrix.youngs_modulus = 70e9;
     c.matrix.density = 2700.0;
     c.matrix.poisson_ratio = 0.3;

@@ -14,8 +14,8 @@ fn table1(theory: Theory, pattern: Pattern, g: f64) -> Config {
     let mut c = Config::default();
     c.plate.length = 0.45;
     c.plate.width = 0.45;
-    c.plate.thickness = 0.045;
-    c.plate.layers = 10;
+    c.plate.thickness = Some(0.045);
+    c.plate.layers = Some(10);
     c.gpl.weight_fraction = g;
     c.gpl.pattern = pattern;
     c.patch = None;
@@ -73,7 +73,7 @@ fn main() {
         (err(&omega_bar(&cx, &PQ), &sx), err(&omega_bar(&co, &PQ), &so))
     };
     for nl in [2, 4, 5, 6, 8, 10, 20, 100] {
-        println!("layers {nl}: {:?}", run(&|c| c.plate.layers = nl));
+        println!("layers {nl}: {:?}", run(&|c| c.plate.layers = Some(nl)));
     }
     for t in [1.0e-9, 1.375e-9, 1.5e-9, 2.0e-9] {
         println!("t_GPL {t:e}: {:?}", run(&|c| c.gpl.thickness = t));
@@ -87,7 +87,7 @@ fn main() {
     println!(
         "layers 5, t_GPL 1.375 nm: {:?}",
         run(&|c| {
-            c.plate.layers = 5;
+            c.plate.layers = Some(5);
             c.gpl.thickness = 1.375e-9;
         })
     );

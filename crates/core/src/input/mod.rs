@@ -7,4 +7,5 @@ pub mod discretization;
 pub mod overrides;
 pub(crate) mod patches;
 pub mod presets;
+pub(crate) mod stack;
 pub(crate) mod validate;

@@ -3,7 +3,7 @@
 //! in-plane prestress and the direction of the flow over it. Nothing here
 //! depends on a basis.
 
-use crate::input::config::Theory;
+use crate::input::config::{InPlane, Theory};
 use crate::model::control::Control;
 use crate::model::geometry::Rect;
 use crate::model::laminate::Laminate;
@@ -32,6 +32,9 @@ pub struct Structure {
     /// Flow angle L from the x axis (degrees; MODEL.md section 12): the
     /// aerodynamic stiffness shape is cos L Ax + sin L Ay.
     pub flow_angle: f64,
+    /// In-plane condition of held edges (used when the laminate couples
+    /// stretching and bending, on the spline basis).
+    pub inplane: InPlane,
 }
 
 impl Structure {
@@ -59,5 +62,13 @@ impl Structure {
             let r = self.flow_angle.to_radians();
             (r.cos(), r.sin())
         }
+    }
+
+    /// The in-plane condition when the laminate couples stretching and
+    /// bending (B != 0, [`Laminate::is_coupled`]): a basis that can must
+    /// then carry the in-plane displacements u, v. `None` for a
+    /// symmetric stack (u, v decouple from w and are left out).
+    pub fn inplane_fields(&self) -> Option<InPlane> {
+        self.laminate.is_coupled().then_some(self.inplane)
     }
 }

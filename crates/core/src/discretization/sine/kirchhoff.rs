@@ -4,7 +4,7 @@
 
 use crate::discretization::matrices::Matrices;
 use crate::discretization::sine::basis::SineBasis;
-use crate::discretization::sine::integrals::{bending, convection_along, curvature_sum, geometric, gram, load};
+use crate::discretization::sine::integrals::{bending, bending_twist, convection_along, curvature_sum, geometric, gram, load};
 use crate::model::control::{active_damping, active_mass, active_stiffness, sensor_rows};
 use crate::model::patch::Patch;
 use crate::model::structure::Structure;
@@ -31,8 +31,9 @@ pub fn patch_coupling(p: &Patch, basis: &SineBasis, h: f64) -> Vec<f64> {
 }
 
 /// Assemble every Mach-independent matrix of `s` in the Kirchhoff sine
-/// basis, in closed form (MODEL.md sections 2-5; the prestress's geometric
-/// stiffness, section 11, and the yawed flow's Ax, section 12).
+/// basis, in closed form (MODEL.md sections 2-5; D16, D26 of section 10
+/// by [`bending_twist`]; the prestress's geometric stiffness, section 11,
+/// and the yawed flow's Ax, section 12).
 pub fn assemble(s: &Structure, basis: &SineBasis) -> Matrices {
     let basis = *basis;
     let n = basis.len();
@@ -41,6 +42,9 @@ pub fn assemble(s: &Structure, basis: &SineBasis) -> Matrices {
     let ad = gram(&basis, &s.plate);
     let mut m = &ad * lam.i0;
     let mut k = bending(&basis, &s.plate, d[(0, 0)], d[(0, 1)], d[(1, 1)], d[(2, 2)]);
+    if d[(0, 2)] != 0.0 || d[(1, 2)] != 0.0 {
+        k += bending_twist(&basis, &s.plate, d[(0, 2)], d[(1, 2)]);
+    }
     let mut k2 = Vec::new();
     for p in &s.patches {
         m += patch_mass(p, &basis);

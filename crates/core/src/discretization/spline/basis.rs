@@ -41,7 +41,7 @@ impl SplineBasis {
     pub fn new(structure: &Structure, edges: Edges, spec: SplineSpec) -> Result<Self> {
         let (a, b) = (structure.length(), structure.width());
         let rects: Vec<_> = structure.patches.iter().map(|p| p.rect).collect();
-        let space = SplineSpace::new(a, b, &rects, structure.theory, edges, spec)?;
+        let space = SplineSpace::new(a, b, &rects, structure.theory, edges, spec, structure.inplane_fields())?;
         Ok(SplineBasis { space })
     }
 
