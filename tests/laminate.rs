@@ -444,3 +444,40 @@ fn mindlin_twist_and_shear_coupling_sine_against_spline() {
     assert!(e[0] > e[1] && e[1] > e[2] && e[2] > 0.0, "sine errors {e:?}");
     assert!(ne[2] < 1.15 * ne[0], "the error falls as 1/n: {ne:?}");
 }
+
+#[test]
+fn mindlin_twist_integrals_against_quadrature() {
+    // twist_stiffness: the second variation of 1/2 int [2 D16 k1 k3 + 2 D26 k2 k3
+    // + 2 S45 g_xz g_yz + (S44 - S55) g_yz^2] dA, closed form vs Gauss quadrature.
+    use aeroplate::discretization::sine::mindlin::{coordinate, twist_stiffness, Field};
+    let (a, b) = (0.6, 0.4);
+    let basis = SineBasis { a, b, mx: 4, my: 3 };
+    let (d16, d26, s45, s44, s55) = (0.37, -0.81, 1.3e3, 2.1e3, 1.7e3);
+    // (k1, k2, k3, g_xz, g_yz) of coordinate c at (x, y).
+    let strain = |c: usize, x: f64, y: f64| -> [f64; 5] {
+        let (f, n) = coordinate(&basis, c);
+        let (i, j) = basis.label(n);
+        let (al, be) = (i as f64 * PI / a, j as f64 * PI / b);
+        let (sx, cx, sy, cy) = ((al * x).sin(), (al * x).cos(), (be * y).sin(), (be * y).cos());
+        match f {
+            Field::W => [0.0, 0.0, 0.0, al * cx * sy, be * sx * cy],
+            Field::PhiX => [-al * sx * sy, 0.0, be * cx * cy, cx * sy, 0.0],
+            Field::PhiY => [0.0, -be * sx * sy, al * cx * cy, 0.0, sx * cy],
+        }
+    };
+    for r in [Rect::plate(a, b), Rect { x: [0.07, 0.31], y: [0.23, 0.39] }] {
+        let k = twist_stiffness(&basis, &r, [d16, d26, s45, s44], s55);
+        let n = 3 * basis.len();
+        for (p, q) in [(0, 0), (0, 13), (13, 0), (5, 17), (14, 26), (25, 30), (n - 1, 2), (3, n - 1), (20, 20)] {
+            let quad = integrate2(r.x, r.y, |x, y| {
+                let (u, v) = (strain(p, x, y), strain(q, x, y));
+                d16 * (u[0] * v[2] + u[2] * v[0])
+                    + d26 * (u[1] * v[2] + u[2] * v[1])
+                    + s45 * (u[3] * v[4] + u[4] * v[3])
+                    + (s44 - s55) * u[4] * v[4]
+            });
+            let scale = 1e3 * (PI / 0.4).powi(2) * a * b;
+            assert!((k[(p, q)] - quad).abs() < 1e-10 * scale, "{p},{q} over {r:?}: {} vs {quad}", k[(p, q)]);
+        }
+    }
+}
