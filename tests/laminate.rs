@@ -385,7 +385,8 @@ fn gpl_pattern_a_on_the_spline_against_panels() {
         2729.0751069344833,
     ];
     let panels_lambda = 590.3077545166016;
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/benches/compare/pattern_a.toml")).unwrap();
+    let text =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../benches/compare/pattern_a.toml")).unwrap();
     let model = Config::from_toml_str(&text).unwrap().validate().unwrap();
     assert!(model.laminate().is_coupled());
     let sys = model.system().unwrap();

@@ -273,3 +273,37 @@ fn no_compressive_load_is_an_error_naming_load() {
     let s = spline(&loaded(&c, 500.0, 0.0, 0.0), 8);
     assert!(matches!(s.validate().unwrap().buckling(), Err(Error::InvalidParameter { key, .. }) if key == "load"));
 }
+
+/// Held edges, uniform heating (MODEL.md section 11): an isotropic SSSS
+/// plate buckles at dT_cr = pi^2 h^2 (1/a^2 + 1/b^2) / (12 (1 + nu) alpha),
+/// mode (1,1). `load_factor` is the factor on the whole [load]: with
+/// delta_t = 1 K it is dT_cr itself; with a mechanical part too it scales both.
+#[test]
+fn thermal_buckling_of_a_held_isotropic_plate() {
+    let (a, b, h, nu, alpha) = (0.3, 0.2, 0.002, 0.3, 23e-6);
+    let text = |load: &str| {
+        format!(
+            "[plate]\nlength = {a}\nwidth = {b}\n[modes]\nx = 6\ny = 6\n\
+             [materials.al]\nkind = \"isotropic\"\nyoungs_modulus = 70e9\npoisson_ratio = {nu}\ndensity = 2700.0\n\
+             thermal_expansion = {alpha:e}\n[[layer]]\nthickness = {h}\nmaterial = \"al\"\n[load]\n{load}\n"
+        )
+    };
+    let closed = PI * PI * h * h * (1.0 / (a * a) + 1.0 / (b * b)) / (12.0 * (1.0 + nu) * alpha);
+    let r = Config::from_toml_str(&text("delta_t = 1.0")).unwrap().validate().unwrap().buckling().unwrap();
+    assert!((r.load_factor / closed - 1.0).abs() < 1e-12, "{} vs {closed}", r.load_factor);
+    assert_eq!(r.mode, (1, 1));
+    // Heating by half of dT_cr lowers the fundamental frequency as
+    // omega^2 (1 - dT/dT_cr) (the (1,1) mode under equal biaxial compression).
+    let freq = |load: &str| {
+        let m = Config::from_toml_str(&text(load)).unwrap().validate().unwrap();
+        m.system().unwrap().natural_modes()[0].omega
+    };
+    let (w0, w) = (freq("delta_t = 0.0"), freq(&format!("delta_t = {}", 0.5 * closed)));
+    assert!((w * w / (w0 * w0) - 0.5).abs() < 1e-10, "{}", w * w / (w0 * w0));
+    // Past dT_cr every analysis refuses, naming `load`.
+    let past = Config::from_toml_str(&text(&format!("delta_t = {}", 1.1 * closed))).unwrap().validate().unwrap();
+    match past.system() {
+        Err(Error::InvalidParameter { key, .. }) => assert_eq!(key, "load"),
+        other => panic!("{other:?}"),
+    }
+}

@@ -40,6 +40,7 @@ pub const PHYSICAL_RANGE: &[(&str, f64, f64)] = &[
     ("load.nx", 0.0, 1e12),
     ("load.ny", 0.0, 1e12),
     ("load.nxy", 0.0, 1e12),
+    ("load.delta_t", 0.0, 1e4),
 ];
 
 fn physical_range(key: &str, v: f64) -> Result<f64> {
@@ -94,4 +95,3 @@ pub(crate) fn interval(key: &str, v: [f64; 2], lo: f64, hi: f64, what: &str) -> 
     }
     Ok(v)
 }
-

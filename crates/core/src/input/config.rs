@@ -407,6 +407,11 @@ pub struct LoadConfig {
     pub ny: f64,
     /// Nxy (N/m), in-plane shear resultant.
     pub nxy: f64,
+    /// Uniform temperature rise dT (K) of a plate whose edges are held:
+    /// the plies' thermal expansion gives N = -N_T = -sum_k Qbar_k alpha_k
+    /// dT t_k (MODEL.md section 11), added to nx, ny, nxy.
+    #[serde(skip_serializing_if = "is_zero")]
+    pub delta_t: f64,
 }
 
 /// `[modes]`: the sine basis.

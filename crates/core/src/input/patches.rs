@@ -5,8 +5,8 @@
 //! for the one patch, `patch.2.x`, `patch.2.kd` for the second entry.
 
 use crate::error::{num, Error, Result};
-use crate::input::config::{Config, ControlConfig, PatchConfig, Patches, SensorConfig};
 use crate::input::checks::{finite, interval, positive};
+use crate::input::config::{Config, ControlConfig, PatchConfig, Patches, SensorConfig};
 use crate::model::control::{Control, Sensor};
 use crate::model::geometry::Rect;
 use crate::model::patch::Patch;

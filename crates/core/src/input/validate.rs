@@ -97,7 +97,15 @@ impl Config {
                 nxy: finite("load.nxy", l.nxy)?,
             },
         };
-        let prestress = Prestress::total(&[mechanical]);
+        // A uniform temperature rise on held edges: N = -N_T (MODEL.md section 11).
+        let delta_t = finite("load.delta_t", self.load.as_ref().map_or(0.0, |l| l.delta_t))?;
+        let thermal = if delta_t == 0.0 {
+            Prestress::default()
+        } else {
+            let nt = laminate.thermal_resultants(delta_t);
+            Prestress { nx: -nt[0], ny: -nt[1], nxy: -nt[2] }
+        };
+        let prestress = Prestress::total(&[mechanical, thermal]);
 
         let md = &self.modes;
         if md.x == 0 {

@@ -8,8 +8,8 @@ pub mod laminate;
 pub mod material;
 pub mod patch;
 pub mod piston;
-pub mod prestress;
 pub mod ply;
+pub mod prestress;
 pub mod structure;
 
 use crate::discretization::Discretization;

@@ -4,7 +4,9 @@
 
 use crate::discretization::matrices::Matrices;
 use crate::discretization::sine::basis::SineBasis;
-use crate::discretization::sine::integrals::{bending, bending_twist, convection_along, curvature_sum, geometric, gram, load};
+use crate::discretization::sine::integrals::{
+    bending, bending_twist, convection_along, curvature_sum, geometric, gram, load,
+};
 use crate::model::control::{active_damping, active_mass, active_stiffness, sensor_rows};
 use crate::model::patch::Patch;
 use crate::model::structure::Structure;
