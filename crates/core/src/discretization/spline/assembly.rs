@@ -16,7 +16,7 @@
 //!
 //! with the laminate's full D (D16, D26 included) and the shear
 //! kappa [[A55, A45], [A45, A44]] on the plate; a coupled laminate (B != 0)
-//! adds the in-plane fields u0, v0 with A and B ([`membrane_terms`]); on the patch (top face, neutral plane not shifted)
+//! adds the in-plane fields u0, v0 with A and B (`membrane_terms`); on the patch (top face, neutral plane not shifted)
 //! D_p = Z3 [[c11, c12, 0], [c12, c11, 0], [0, 0, c66]], mass rho_p h_p, and
 //! for Mindlin rotary inertia rho_p Z3 and shear kappa c66 h_p.
 
