@@ -53,6 +53,6 @@ def test_spillover_is_reported_with_a_gain() -> None:
 
 def test_entry_keys() -> None:
     m = aeroplate.Model.from_toml_str(TWO)
-    assert m.with_(**{"patch.2.kd": 0.0}).config["patch"][1]["kd"] == 0.0
+    assert m.with_(**{"patch.2.kd": 0.0}).to_dict()["patch"][1]["kd"] == 0.0
     with pytest.raises(ValueError, match="patch.3.kd"):
         m.with_(**{"patch.3.kd": 1.0})
