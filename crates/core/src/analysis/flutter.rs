@@ -114,12 +114,24 @@ impl AeroelasticSystem {
     /// Search [mach_min, mach_max] of `s` for the critical flutter Mach
     /// number (the model's other settings unchanged).
     pub fn critical_mach_with(&self, s: &Search) -> Result<FlutterResult> {
-        self.search_with(s, Sensitivities::Refinement)
+        self.with_spillover(self.search_with(s, Sensitivities::Refinement)?)
     }
 
     /// [`Self::critical_mach`] with the branches' slopes taken from `how`.
     pub fn critical_mach_using(&self, how: Sensitivities) -> Result<FlutterResult> {
-        self.search_with(&self.model().search(), how)
+        self.with_spillover(self.search_with(&self.model().search(), how)?)
+    }
+
+    /// [`Self::critical_mach`] without the spillover check: for the levels
+    /// of a convergence report, whose checks would be discarded.
+    pub(crate) fn critical_mach_search_only(&self) -> Result<FlutterResult> {
+        self.search_with(&self.model().search(), Sensitivities::Refinement)
+    }
+
+    /// `r` with this system's spillover check ([`Self::spillover`]).
+    fn with_spillover(&self, mut r: FlutterResult) -> Result<FlutterResult> {
+        r.spillover = self.spillover()?;
+        Ok(r)
     }
 
     fn search_with(&self, s: &Search, how: Sensitivities) -> Result<FlutterResult> {
@@ -145,16 +157,13 @@ impl AeroelasticSystem {
         };
         let modes = self.model().discretization().size();
         let n = report.evaluations;
-        let spillover = self.spillover()?;
-        let mut r = match report.outcome {
+        Ok(match report.outcome {
             Outcome::BelowRange => self.describe(&blocks, FlutterStatus::BelowRange, None, s.mach_min, n, modes),
             Outcome::NoneInRange => self.describe(&blocks, FlutterStatus::NoneInRange, None, s.mach_max, n, modes),
             Outcome::Crossing { lo, hi } => {
                 self.describe(&blocks, FlutterStatus::Flutter, Some(0.5 * (lo + hi)), hi, n, modes)
             }
-        };
-        r.spillover = spillover;
-        Ok(r)
+        })
     }
 
     fn describe(
@@ -187,14 +196,10 @@ impl AeroelasticSystem {
         if let Ok(Some((lam, q))) = blocks.critical_mode(self, at) {
             r.critical_eigenvalue = Some(lam);
             r.flutter_frequency_hz = Some(lam.im / (2.0 * PI));
-            let w = &self.modes().omega;
-            let mut energy: Vec<(f64, usize)> =
-                q.iter().enumerate().map(|(k, z)| (z.norm_sqr() * (w[k] * w[k] + lam.norm_sqr()), k)).collect();
-            energy.sort_by(|a, b| b.0.total_cmp(&a.0));
-            if energy.len() >= 2 {
-                let (a, b) = (self.modes().labels[energy[0].1], self.modes().labels[energy[1].1]);
+            if let [i, j, ..] = self.by_energy(&q, lam)[..] {
+                let (a, b) = (self.modes().labels[i], self.modes().labels[j]);
                 // Lower-frequency mode first.
-                r.coalescing_modes = Some(if energy[0].1 < energy[1].1 { [a, b] } else { [b, a] });
+                r.coalescing_modes = Some(if i < j { [a, b] } else { [b, a] });
             }
         }
         r

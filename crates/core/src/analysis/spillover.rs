@@ -48,14 +48,7 @@ impl AeroelasticSystem {
         let t = INSTABILITY_THRESHOLD;
         let first = |z: c64, best: c64| z.re > t && (best.re <= t || z.im < best.im);
         if let (false, Some((lam, q))) = (stable, blocks.select_mode(self, 0.0, 0.0, first)?) {
-            let w = &self.modes().omega;
-            let k = (0..q.len())
-                .max_by(|&i, &j| {
-                    let e = |k: usize| q[k].norm_sqr() * (w[k] * w[k] + lam.norm_sqr());
-                    e(i).total_cmp(&e(j))
-                })
-                .unwrap_or(0);
-            unstable_mode = Some(self.modes().labels[k]);
+            unstable_mode = self.by_energy(&q, lam).first().map(|&k| self.modes().labels[k]);
             unstable_frequency_hz = Some(lam.im / (2.0 * PI));
         }
         Ok(Some(Spillover { stable, max_growth_rate: top.re, unstable_mode, unstable_frequency_hz }))

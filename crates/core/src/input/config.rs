@@ -263,13 +263,7 @@ impl<'de> Deserialize<'de> for SensorConfig {
                 }
             }
             fn visit_seq<A: serde::de::SeqAccess<'de>>(self, seq: A) -> std::result::Result<SensorConfig, A::Error> {
-                let v = Vec::<f64>::deserialize(serde::de::value::SeqAccessDeserializer::new(seq))?;
-                <[f64; 2]>::try_from(v.as_slice()).map(SensorConfig::Point).map_err(|_| {
-                    serde::de::Error::custom(format!(
-                        "expected an array of exactly 2 numbers, got {} elements",
-                        v.len()
-                    ))
-                })
+                pair(serde::de::value::SeqAccessDeserializer::new(seq)).map(SensorConfig::Point)
             }
         }
         d.deserialize_any(V)

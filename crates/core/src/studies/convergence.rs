@@ -251,7 +251,9 @@ pub fn critical_mach_converged(model: &Model) -> Result<(FlutterResult, FlutterC
                 r
             }
             None => match model.with_discretization(level.discretization.clone(), retained).system() {
-                Ok(sys) => sys.critical_mach()?,
+                Ok(sys) if is_finest => sys.critical_mach()?,
+                // A coarser level's value only: no spillover check of its own.
+                Ok(sys) => sys.critical_mach_search_only()?,
                 // A coarser level refused as buckled: the error the requested
                 // discretization gives (its own load factor and mode) is the
                 // one to report.
@@ -276,7 +278,7 @@ pub fn critical_mach_converged(model: &Model) -> Result<(FlutterResult, FlutterC
     }
     let mut retained_check = None;
     if let (Some((k, doubled)), Some(big), FlutterStatus::Flutter) = (check, &doubled_system, result.status) {
-        let r2 = big.critical_mach()?;
+        let r2 = big.critical_mach_search_only()?;
         if let Some(m) = r2.critical_mach.filter(|_| r2.status == FlutterStatus::Flutter) {
             retained_check = Some(RetainedCheck { retained: k, doubled, critical_mach: m });
         }

@@ -188,6 +188,17 @@ impl AeroelasticSystem {
         (0..nb).map(|r| (0..n).map(|i| q[i] * self.modes.phi[(r, i)]).sum()).collect()
     }
 
+    /// The modal coordinates of mode `q` (eigenvalue `lambda`, 1/s),
+    /// largest share of its energy first: |q_k|^2 (omega_k^2 + |lambda|^2),
+    /// the strain and kinetic energy each coordinate carries.
+    pub(crate) fn by_energy(&self, q: &[faer::c64], lambda: faer::c64) -> Vec<usize> {
+        let w = &self.modes.omega;
+        let mut energy: Vec<(f64, usize)> =
+            q.iter().enumerate().map(|(k, z)| (z.norm_sqr() * (w[k] * w[k] + lambda.norm_sqr()), k)).collect();
+        energy.sort_by(|a, b| b.0.total_cmp(&a.0));
+        energy.into_iter().map(|e| e.1).collect()
+    }
+
     /// Modal coordinates q of a state eigenvector y.
     pub fn modal_of_state(&self, y: &[faer::c64]) -> Vec<faer::c64> {
         (0..self.dof()).map(|i| y[i] / self.modes.omega[i]).collect()
