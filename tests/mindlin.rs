@@ -6,27 +6,8 @@
 use aeroplate::discretization::sine::mindlin::{coordinate, mass, rotation_curvature_sum, stiffness, Field};
 use aeroplate::{Config, Error, FlutterStatus, Pattern, Theory};
 use aeroplate::{Rect, SineBasis};
-use aeroplate_suite::integrate2;
+use aeroplate_suite::{integrate2, omega_bar, table1, table1_row, PQ};
 use std::f64::consts::PI;
-
-/// The Table 1 plate (MODEL.md section 8): square, a = b = 0.45 m,
-/// h = 0.045 m, 10 layers, Song et al.'s materials, no patch.
-fn table1(theory: Theory, pattern: Pattern, g: f64) -> Config {
-    let mut c = Config::default();
-    c.plate.length = 0.45;
-    c.plate.width = 0.45;
-    c.plate.thickness = Some(0.045);
-    c.plate.layers = Some(10);
-    c.gpl.weight_fraction = g;
-    c.gpl.pattern = pattern;
-    c.patch = None;
-    c.control = None;
-    c.modes.x = 4;
-    c.modes.y = 4;
-    c.modes.retained = None;
-    c.analysis.theory = theory;
-    c
-}
 
 /// An isotropic single-layer square plate (g = 0) of side 1 m, a/h given.
 fn isotropic(theory: Theory, a_over_h: f64) -> Config {
@@ -39,28 +20,6 @@ fn isotropic(theory: Theory, a_over_h: f64) -> Config {
     c.matrix.density = 2700.0;
     c.matrix.poisson_ratio = 0.3;
     c
-}
-
-/// omega_bar of the natural modes labelled (p, q), in the order asked.
-fn omega_bar(c: &Config, pq: &[(usize, usize)]) -> Vec<f64> {
-    let sys = c.validate().unwrap().system().unwrap();
-    let modes = sys.natural_modes();
-    pq.iter().map(|&(p, q)| modes.iter().find(|m| (m.p, m.q) == (p, q)).expect("mode present").omega_bar).collect()
-}
-
-const PQ: [(usize, usize); 5] = [(1, 1), (2, 1), (2, 2), (3, 1), (3, 2)];
-
-/// Rows of data/table1.csv for one pattern and source, in the order of PQ.
-fn table1_row(pattern: &str, source: &str) -> Vec<f64> {
-    let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../data/table1.csv")).unwrap();
-    let rows: Vec<(usize, usize, f64)> = text
-        .lines()
-        .filter(|l| !l.starts_with('#') && !l.starts_with("pattern"))
-        .map(|l| l.split(',').collect::<Vec<_>>())
-        .filter(|f| f[0] == pattern && f[1] == source)
-        .map(|f| (f[2].parse().unwrap(), f[3].parse().unwrap(), f[4].parse().unwrap()))
-        .collect();
-    PQ.iter().map(|&(p, q)| rows.iter().find(|r| (r.0, r.1) == (p, q)).unwrap().2).collect()
 }
 
 #[test]

@@ -5,7 +5,7 @@
 use aeroplate::discretization::spline::lanczos::{dense_modes, lowest_modes, LanczosOptions};
 use aeroplate::discretization::spline::{Edges, SplineMatrices, SplineSpec};
 use aeroplate::{Config, Model, Pattern, Theory};
-use aeroplate_suite::isotropic_plate;
+use aeroplate_suite::{isotropic_plate, table1};
 use std::f64::consts::PI;
 use std::time::Instant;
 
@@ -31,24 +31,6 @@ fn leissa(edges: &str, k: usize, s: SplineSpec) -> Vec<f64> {
     let mats = SplineMatrices::assemble(m.structure(), edges.parse().unwrap(), s).unwrap();
     let modes = mats.modes(k, &LanczosOptions::default()).unwrap();
     modes.omega.iter().map(|w| w / plate_speed(&m)).collect()
-}
-
-/// The Table 1 plate (MODEL.md section 8), pure epoxy, no patch (tests/mindlin.rs).
-fn table1(theory: Theory) -> Config {
-    let mut c = Config::default();
-    c.plate.length = 0.45;
-    c.plate.width = 0.45;
-    c.plate.thickness = Some(0.045);
-    c.plate.layers = Some(10);
-    c.gpl.weight_fraction = 0.0;
-    c.gpl.pattern = Pattern::X;
-    c.patch = None;
-    c.control = None;
-    c.modes.x = 4;
-    c.modes.y = 4;
-    c.modes.retained = None;
-    c.analysis.theory = theory;
-    c
 }
 
 /// Closed form of the SSSS isotropic plate: omega_mn = pi^2 ((m/a)^2 + (n/b)^2)
@@ -116,7 +98,7 @@ fn leissa_square_plates_to_the_printed_digits() {
 fn mindlin_splines_reproduce_song_and_the_thick_plate() {
     // Song, Kitipornchai, Yang 2017 (Compos. Struct. 159), Table 1 pure epoxy
     // row, FSDT, kappa = 5/6, rotary inertia (tests/mindlin.rs, data/table1.csv).
-    let m = table1(Theory::Mindlin).validate().unwrap();
+    let m = table1(Theory::Mindlin, Pattern::X, 0.0).validate().unwrap();
     let mats = SplineMatrices::assemble(m.structure(), Edges::SSSS, spec(4, 12)).unwrap();
     let modes = mats.modes(8, &LanczosOptions::default()).unwrap();
     let song = [((1, 1), 0.0584), ((2, 1), 0.1391), ((2, 2), 0.2132), ((3, 1), 0.2595), ((3, 2), 0.3251)];
