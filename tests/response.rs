@@ -423,7 +423,7 @@ fn refuses_bad_input() {
     let pulse = Some(Load { shape: LoadShape::Pulse { duration: 0.0 }, pressure: 1.0, start: 0.0 });
     assert_eq!(key(&with(&|s| s.load = pulse)), "load.duration");
     let harm = Some(Load { shape: LoadShape::Harmonic { frequency_hz: -5.0, phase: 0.0 }, pressure: 1.0, start: 0.0 });
-    assert_eq!(key(&with(&|s| s.load = harm)), "load.frequency");
+    assert_eq!(key(&with(&|s| s.load = harm)), "load.frequency_hz");
     assert_eq!(key(&with(&|s| s.initial = InitialState::Mode { p: 9, q: 1, amplitude: 1e-3 })), "initial.mode");
     assert_eq!(key(&with(&|s| s.initial = InitialState::Mode { p: 0, q: 1, amplitude: 1e-3 })), "initial.mode");
     let short = InitialState::Coordinates { displacement: vec![0.0; 3], velocity: vec![0.0; 8] };

@@ -305,6 +305,40 @@ fn analyses_refuse_subsonic_or_non_finite_mach_numbers() {
     assert!(sys.eigenvalues(1.5).is_ok());
 }
 
+/// One Mach rule: every analysis refuses the same Mach numbers with the same
+/// reason, and accepts the top of the range.
+#[test]
+fn every_analysis_applies_the_same_mach_rule() {
+    use aeroplate::ResponseSpec;
+    let sys = aeroplate_suite::paper_plate(4, 2, None).validate().unwrap().system().unwrap();
+    let reason_of = |r: Result<(), Error>| match r {
+        Err(Error::InvalidParameter { key, reason, .. }) => Some((key, reason)),
+        _ => None,
+    };
+    for m in [0.9, 1.0, f64::NAN, 1000.5, 2000.0] {
+        let eig = reason_of(sys.eigenvalues(m).map(|_| ())).expect("eigenvalues");
+        let track = reason_of(sys.track_branches(&[1.5, m]).map(|_| ())).expect("tracking");
+        let resp = reason_of(sys.response(&ResponseSpec::new(m, 0.01, 3)).map(|_| ())).expect("response");
+        assert_eq!(eig, track, "{m}");
+        assert_eq!(eig, resp, "{m}");
+        assert_eq!(eig.0, "mach");
+        let range = Config::default().with_value("analysis.mach_max", &format!("{m}")).and_then(|c| c.validate());
+        match range {
+            Err(Error::InvalidParameter { key, reason, .. }) => {
+                assert_eq!(key, "analysis.mach_max");
+                // Below 1 the range check may fire first (mach_max > mach_min); above, the rule's reason.
+                if m > 1.0 {
+                    assert_eq!(reason, eig.1, "{m}");
+                }
+            }
+            other => panic!("analysis.mach_max = {m}: {other:?}"),
+        }
+    }
+    assert!(sys.track_branches(&[999.0, 1000.0]).is_ok());
+    assert!(sys.response(&ResponseSpec::new(1000.0, 0.001, 3)).is_ok());
+    assert!(sys.eigenvalues(1000.0).is_ok());
+}
+
 #[test]
 fn studies_refuse_absurd_thread_counts_and_empty_axes() {
     use aeroplate::studies::study::{Axis, Compute, Study};

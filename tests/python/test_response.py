@@ -70,6 +70,8 @@ def test_loads_and_mach_ratio(small: aeroplate.Model) -> None:
         ({"load": {"shape": "saw", "pressure": 1.0}}, "load.shape"),
         ({"load": {"shape": "pulse", "pressure": 1.0}}, "load.duration"),
         ({"load": {"pressure": float("nan")}}, "load.pressure"),
+        ({"load": {"pressure": 1.0, "duration": 0.1}}, "load.duration"),
+        ({"initial": {"static_pressure": 1.0, "impulse": 1.0}}, "initial.impulse"),
         ({"probes": [(5.0, 5.0)]}, None),
     ],
 )

@@ -265,12 +265,8 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
                     }
                 });
             let machs = mach_list(mach.as_deref().or(preset_range.as_deref()), &model)?;
-            if let Some(m) = machs.iter().find(|m| **m <= 1.0) {
-                return Err(load::CliError::from(aeroplate::Error::invalid(
-                    "--mach",
-                    m,
-                    "piston theory needs supersonic flow, Mach > 1",
-                )));
+            for &m in &machs {
+                aeroplate::model::piston::check_mach("--mach", m)?;
             }
             // The Mach list is checked before the structural solve.
             let sys = model.system()?;

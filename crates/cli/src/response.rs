@@ -15,8 +15,11 @@ use crate::load::{self, CliError};
 use crate::output::{self, csv_field};
 use crate::plot::{self, Curve, Panel};
 use crate::{CaseArgs, Format};
+use aeroplate::analysis::excitation::ShapeName;
 use aeroplate::input::presets::{self, Figure};
-use aeroplate::{AeroelasticSystem, Config, Error, InitialState, Load, LoadShape, Response, ResponseSpec};
+use aeroplate::{
+    AeroelasticSystem, Config, Error, InitialOptions, InitialState, Load, LoadOptions, Response, ResponseSpec,
+};
 use clap::ValueEnum;
 use serde_json::{json, Value};
 use std::fmt::Write;
@@ -57,9 +60,9 @@ pub struct ResponseArgs {
     /// Initial state: sine mode P,Q displaced by --amplitude, from rest [default: 1,1].
     #[arg(long, value_name = "P,Q", conflicts_with_all = ["initial_static", "initial_impulse"], help_heading = "Initial state")]
     initial_mode: Option<String>,
-    /// Initial modal displacement of --initial-mode (m).
-    #[arg(allow_negative_numbers = true, long, default_value_t = aeroplate::analysis::response::DEFAULT_AMPLITUDE, help_heading = "Initial state")]
-    amplitude: f64,
+    /// Initial modal displacement of --initial-mode (m) [default: 0.001].
+    #[arg(allow_negative_numbers = true, long, help_heading = "Initial state")]
+    amplitude: Option<f64>,
     /// Initial state: the static deflection under this uniform pressure (Pa), released at t = 0.
     #[arg(
         allow_negative_numbers = true,
@@ -87,9 +90,9 @@ pub struct ResponseArgs {
     /// Frequency of a harmonic load (Hz).
     #[arg(allow_negative_numbers = true, long, value_name = "HZ", requires = "load", help_heading = "Load")]
     frequency: Option<f64>,
-    /// Phase of a harmonic load (rad): q = P sin(2 pi f (t - start) + phase).
-    #[arg(allow_negative_numbers = true, long, value_name = "RAD", default_value_t = 0.0, help_heading = "Load")]
-    phase: f64,
+    /// Phase of a harmonic load (rad): q = P sin(2 pi f (t - start) + phase) [default: 0].
+    #[arg(allow_negative_numbers = true, long, value_name = "RAD", requires = "load", help_heading = "Load")]
+    phase: Option<f64>,
     /// Draw w(t) at the first probe and V0(t) into FILE.svg or FILE.png.
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
@@ -154,60 +157,64 @@ fn probes(args: &ResponseArgs) -> Result<Vec<[f64; 2]>, CliError> {
 }
 
 fn initial(args: &ResponseArgs) -> Result<InitialState, CliError> {
-    if let Some(p) = args.initial_static {
-        return Ok(InitialState::StaticPressure { pressure: p });
-    }
-    if let Some(i) = args.initial_impulse {
-        return Ok(InitialState::Impulse { impulse: i });
-    }
-    let (p, q) = match &args.initial_mode {
-        None => (1, 1),
+    let mode = match &args.initial_mode {
+        None => None,
         Some(s) => {
+            let bad =
+                || CliError::from(Error::invalid("--initial-mode", s, "expected P,Q half-wave numbers, e.g. 1,1"));
             let (p, q) = pair("--initial-mode", s, "P,Q half-wave numbers, e.g. 1,1")?;
-            match (p.parse::<usize>(), q.parse::<usize>()) {
-                (Ok(p), Ok(q)) => (p, q),
-                _ => {
-                    return Err(CliError::from(Error::invalid(
-                        "--initial-mode",
-                        s,
-                        "expected P,Q half-wave numbers, e.g. 1,1",
-                    )))
-                }
-            }
+            Some((p.parse::<usize>().map_err(|_| bad())?, q.parse::<usize>().map_err(|_| bad())?))
         }
     };
-    Ok(InitialState::Mode { p, q, amplitude: args.amplitude })
+    let options = InitialOptions {
+        mode,
+        amplitude: args.amplitude,
+        static_pressure: args.initial_static,
+        impulse: args.initial_impulse,
+        ..InitialOptions::default()
+    };
+    options.state().map_err(as_flags)
+}
+
+/// The core names the flat options (`initial.KEY`, `load.KEY`, as Python
+/// writes them); the CLI's user typed flags: name those.
+fn as_flags(e: Error) -> CliError {
+    let flag = |key: &str| match key {
+        "initial.mode" => "--initial-mode",
+        "initial.amplitude" => "--amplitude",
+        "initial.static_pressure" => "--initial-static",
+        "initial.impulse" => "--initial-impulse",
+        "load.pressure" => "--pressure",
+        "load.start" => "--load-start",
+        "load.duration" => "--load-duration",
+        "load.frequency_hz" => "--frequency",
+        "load.phase" => "--phase",
+        _ => "",
+    };
+    CliError::from(match e {
+        Error::InvalidParameter { key, value, reason } if !flag(&key).is_empty() => {
+            Error::InvalidParameter { key: flag(&key).to_string(), value, reason }
+        }
+        e => e,
+    })
 }
 
 fn load_of(args: &ResponseArgs) -> Result<Option<Load>, CliError> {
-    let misplaced = |flag: &str, v: f64, shape: &str| {
-        CliError::from(Error::invalid(flag, v, format!("applies only to --load {shape}")))
-    };
     let Some(kind) = args.load else { return Ok(None) };
-    let pressure = args.pressure.ok_or_else(|| {
-        CliError::from(Error::invalid("--pressure", "(missing)", "a --load needs its amplitude (Pa)"))
-    })?;
-    if let (Some(d), false) = (args.load_duration, kind == LoadArg::Pulse) {
-        return Err(misplaced("--load-duration", d, "pulse"));
-    }
-    if let (Some(f), false) = (args.frequency, kind == LoadArg::Harmonic) {
-        return Err(misplaced("--frequency", f, "harmonic"));
-    }
     let shape = match kind {
-        LoadArg::Step => LoadShape::Step,
-        LoadArg::Pulse => LoadShape::Pulse {
-            duration: args.load_duration.ok_or_else(|| {
-                CliError::from(Error::invalid("--load-duration", "(missing)", "a pulse needs its length (s)"))
-            })?,
-        },
-        LoadArg::Harmonic => LoadShape::Harmonic {
-            frequency_hz: args.frequency.ok_or_else(|| {
-                CliError::from(Error::invalid("--frequency", "(missing)", "a harmonic load needs its frequency (Hz)"))
-            })?,
-            phase: args.phase,
-        },
+        LoadArg::Step => ShapeName::Step,
+        LoadArg::Pulse => ShapeName::Pulse,
+        LoadArg::Harmonic => ShapeName::Harmonic,
     };
-    Ok(Some(Load { shape, pressure, start: args.load_start }))
+    let options = LoadOptions {
+        shape,
+        pressure: args.pressure,
+        start: Some(args.load_start),
+        duration: args.load_duration,
+        frequency_hz: args.frequency,
+        phase: args.phase,
+    };
+    options.load().map(Some).map_err(as_flags)
 }
 
 /// Run `aeroplate response`.

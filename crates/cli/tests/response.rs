@@ -134,6 +134,8 @@ fn bad_input_exits_2_naming_the_field() {
         (vec!["--mach", "0.8"], "mach"),
         (vec!["--mach", "3", "--load", "pulse", "--pressure", "10"], "--load-duration"),
         (vec!["--mach", "3", "--load", "step"], "--pressure"),
+        (vec!["--mach", "3", "--load", "step", "--pressure", "10", "--phase", "1"], "--phase"),
+        (vec!["--mach", "3", "--initial-static", "10", "--amplitude", "1e-3"], "--initial-static"),
         (vec!["--mach", "3", "--initial-mode", "9,9"], "initial.mode"),
         (vec!["--duration", "0.1"], "--mach"),
     ] {

@@ -44,6 +44,7 @@ pub mod studies;
 pub mod system;
 
 pub use analysis::buckling::Buckling;
+pub use analysis::excitation::{InitialOptions, LoadOptions};
 pub use analysis::flutter::{FlutterResult, FlutterStatus};
 pub use analysis::response::{InitialState, Load, LoadShape, ProbeResponse, Response, ResponseSpec};
 pub use analysis::spectrum::{NaturalMode, Spectrum};

@@ -4,52 +4,14 @@
 use crate::convert::vec_f64;
 use crate::error::to_py_err;
 use crate::results::reduce;
-use aeroplate::analysis::response::{ProbeResponse, DEFAULT_AMPLITUDE};
-use aeroplate::{Error, InitialState, Load, LoadShape, Response, ResponseSpec};
+use aeroplate::analysis::response::ProbeResponse;
+use aeroplate::{Error, InitialOptions, InitialState, Load, LoadOptions, Response, ResponseSpec};
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use pythonize::{depythonize, Depythonizer};
 use serde::de::DeserializeOwned;
-use serde::Deserialize;
-
-/// `initial=` as Python gives it: `mode` + `amplitude`, `static_pressure`,
-/// `impulse` or `displacement` + `velocity`.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct InitialDict {
-    mode: Option<(usize, usize)>,
-    amplitude: Option<f64>,
-    static_pressure: Option<f64>,
-    impulse: Option<f64>,
-    displacement: Option<Vec<f64>>,
-    velocity: Option<Vec<f64>>,
-}
-
-#[derive(Deserialize, Default)]
-#[serde(rename_all = "lowercase")]
-enum Shape {
-    #[default]
-    Step,
-    Pulse,
-    Harmonic,
-}
-
-/// `load=` as Python gives it (the shape's own keys flat beside the others).
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct LoadDict {
-    #[serde(default)]
-    shape: Shape,
-    pressure: Option<f64>,
-    #[serde(default)]
-    start: f64,
-    duration: Option<f64>,
-    frequency_hz: Option<f64>,
-    #[serde(default)]
-    phase: f64,
-}
 
 /// Deserialize a dict of options; an error names its key as `table.key`.
 fn from_dict<T: DeserializeOwned>(table: &str, d: &Bound<'_, PyDict>) -> Result<T, Error> {
@@ -66,40 +28,14 @@ fn from_dict<T: DeserializeOwned>(table: &str, d: &Bound<'_, PyDict>) -> Result<
     })
 }
 
-fn required(key: &str, v: Option<f64>) -> Result<f64, Error> {
-    v.ok_or_else(|| Error::invalid(key, "(missing)", "is required for this shape"))
-}
-
 /// Read `initial=` (None: 1 mm of r_(1,1) from rest).
 pub fn initial_of(d: Option<&Bound<'_, PyDict>>) -> Result<InitialState, Error> {
-    let Some(d) = d else { return Ok(InitialState::default()) };
-    let d: InitialDict = from_dict("initial", d)?;
-    Ok(match (d.static_pressure, d.impulse) {
-        (Some(pressure), _) => InitialState::StaticPressure { pressure },
-        (None, Some(impulse)) => InitialState::Impulse { impulse },
-        _ if d.displacement.is_some() || d.velocity.is_some() => InitialState::Coordinates {
-            displacement: d.displacement.unwrap_or_default(),
-            velocity: d.velocity.unwrap_or_default(),
-        },
-        _ => {
-            let (p, q) = d.mode.unwrap_or((1, 1));
-            InitialState::Mode { p, q, amplitude: d.amplitude.unwrap_or(DEFAULT_AMPLITUDE) }
-        }
-    })
+    d.map_or(Ok(InitialState::default()), |d| from_dict::<InitialOptions>("initial", d)?.state())
 }
 
 /// Read `load=` (None: no load).
 pub fn load_of(d: Option<&Bound<'_, PyDict>>) -> Result<Option<Load>, Error> {
-    let Some(d) = d else { return Ok(None) };
-    let d: LoadDict = from_dict("load", d)?;
-    let shape = match d.shape {
-        Shape::Step => LoadShape::Step,
-        Shape::Pulse => LoadShape::Pulse { duration: required("load.duration", d.duration)? },
-        Shape::Harmonic => {
-            LoadShape::Harmonic { frequency_hz: required("load.frequency_hz", d.frequency_hz)?, phase: d.phase }
-        }
-    };
-    Ok(Some(Load { shape, pressure: required("load.pressure", d.pressure)?, start: d.start }))
+    d.map(|d| from_dict::<LoadOptions>("load", d)?.load()).transpose()
 }
 
 /// Build the core's spec from the Python arguments.

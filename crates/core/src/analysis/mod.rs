@@ -3,6 +3,7 @@
 //! under the in-plane prestress.
 
 pub mod buckling;
+pub mod excitation;
 pub mod flutter;
 pub mod response;
 pub mod search;

@@ -180,10 +180,7 @@ impl ResponseSpec {
     /// solve, so a bad value is refused at once.
     pub fn check(&self) -> Result<()> {
         if self.aerodynamics {
-            let m = finite("mach", self.mach)?;
-            if m <= 1.0 {
-                return Err(Error::invalid("mach", m, "piston theory needs supersonic flow, Mach > 1"));
-            }
+            AeroelasticSystem::check_mach(self.mach)?;
         }
         positive("duration", self.duration)?;
         let ns = self.samples;
@@ -306,7 +303,7 @@ impl Load {
                 positive("load.duration", duration)?;
             }
             LoadShape::Harmonic { frequency_hz, phase } => {
-                positive("load.frequency", frequency_hz)?;
+                positive("load.frequency_hz", frequency_hz)?;
                 finite("load.phase", phase)?;
             }
         }
@@ -383,11 +380,14 @@ impl AeroelasticSystem {
             ));
         };
         let mach = ratio * mc;
-        if mach <= 1.0 {
+        if !(mach > 1.0 && mach <= crate::model::piston::MAX_MACH) {
             return Err(Error::invalid(
                 "mach_ratio",
                 ratio,
-                format!("gives Mach {mach} = {ratio} x {mc}, not supersonic (piston theory needs Mach > 1)"),
+                format!(
+                    "gives Mach {mach} = {ratio} x {mc}, outside piston theory's range (Mach > 1 and at most {})",
+                    crate::model::piston::MAX_MACH
+                ),
             ));
         }
         Ok(mach)

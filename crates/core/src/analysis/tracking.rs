@@ -137,14 +137,14 @@ impl AeroelasticSystem {
     /// order given; a sweep is normally ascending with a small step). See
     /// the module docs for the rule. One eigen-solve with eigenvectors per
     /// Mach number.
-    /// Mach numbers must be finite and supersonic (Ma > 1, piston theory);
+    /// Every Mach number must pass [`AeroelasticSystem::check_mach`];
     /// otherwise an input error naming `mach`.
     pub fn track_branches(&self, machs: &[f64]) -> Result<BranchSweep> {
         if machs.is_empty() {
             return Err(Error::invalid("mach", "[]", "no Mach numbers to sweep"));
         }
-        if let Some(&m) = machs.iter().find(|m| !(m.is_finite() && **m > 1.0)) {
-            return Err(Error::invalid("mach", m, "piston theory needs supersonic flow, Mach > 1"));
+        for &m in machs {
+            Self::check_mach(m)?;
         }
         let n = self.dof();
         let omega_1 = self.time_scale();

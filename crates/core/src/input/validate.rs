@@ -11,6 +11,7 @@ use crate::input::config::{
 };
 use crate::input::discretization::Kind;
 use crate::model::geometry::Rect;
+use crate::model::piston::check_mach;
 use crate::model::prestress::Prestress;
 use crate::model::structure::Structure;
 use crate::model::{Flow, Model, Search};
@@ -177,20 +178,14 @@ impl Config {
         }
 
         let an = &self.analysis;
-        let mach_min = finite("analysis.mach_min", an.mach_min)?;
-        if mach_min <= 1.0 {
-            return Err(Error::invalid("analysis.mach_min", mach_min, "piston theory needs supersonic flow, Mach > 1"));
-        }
-        let mach_max = finite("analysis.mach_max", an.mach_max)?;
+        let mach_min = check_mach("analysis.mach_min", an.mach_min)?;
+        let mach_max = check_mach("analysis.mach_max", an.mach_max)?;
         if mach_max <= mach_min {
             return Err(Error::invalid(
                 "analysis.mach_max",
                 mach_max,
                 format!("must exceed analysis.mach_min = {mach_min}"),
             ));
-        }
-        if mach_max > 1000.0 {
-            return Err(Error::invalid("analysis.mach_max", mach_max, "must not exceed 1000"));
         }
         let mach_step = positive("analysis.mach_step", an.mach_step)?;
         let tolerance = positive("analysis.tolerance", an.tolerance)?;

@@ -1,7 +1,29 @@
 //! First-order piston theory: Delta p = -(zeta dw/dx + mu dw/dt)
 //! (MODEL.md section 4).
 
+use crate::error::{Error, Result};
 use crate::model::Flow;
+
+/// Highest Mach number any analysis accepts. First-order piston theory is a
+/// high-Mach approximation with no upper validity bound of its own; the cap
+/// keeps zeta ~ Ma (and the state matrix's norm) within what the
+/// eigen-solvers' tolerances were checked on.
+pub const MAX_MACH: f64 = 1000.0;
+
+/// The one Mach rule of every analysis (search range, sweep, eigenvalues,
+/// tracking, response): `mach` must be finite, supersonic (Ma > 1: piston
+/// theory's zeta = rho U^2 / sqrt(Ma^2 - 1) is not real below) and at most
+/// [`MAX_MACH`]. The error names `key` and the value.
+pub fn check_mach(key: &str, mach: f64) -> Result<f64> {
+    if !mach.is_finite() || mach <= 1.0 || mach > MAX_MACH {
+        return Err(Error::invalid(
+            key,
+            mach,
+            format!("piston theory needs a finite supersonic Mach number: Mach > 1 and at most {MAX_MACH}"),
+        ));
+    }
+    Ok(mach)
+}
 
 /// Piston-theory coefficients at one Mach number.
 #[derive(Debug, Clone, Copy, PartialEq)]

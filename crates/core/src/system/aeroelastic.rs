@@ -231,17 +231,11 @@ impl AeroelasticSystem {
         self.gc.as_ref()
     }
 
-    /// Check that `mach` is a Mach number piston theory accepts: finite and
-    /// in (1, 1000]; the error names the key `mach`.
+    /// Check that `mach` is a Mach number piston theory accepts
+    /// ([`crate::model::piston::check_mach`], the rule of every analysis);
+    /// the error names the key `mach`.
     pub fn check_mach(mach: f64) -> Result<()> {
-        if !mach.is_finite() || mach <= 1.0 || mach > 1000.0 {
-            return Err(Error::invalid(
-                "mach",
-                mach,
-                "piston theory needs a finite supersonic Mach number in (1, 1000]",
-            ));
-        }
-        Ok(())
+        crate::model::piston::check_mach("mach", mach).map(|_| ())
     }
 
     /// The physical matrices at `mach` in the discretization's coordinates: mass M + Mp,
