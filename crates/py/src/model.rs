@@ -343,8 +343,9 @@ impl PyModel {
         Ok(d)
     }
 
-    /// The (p, q) half-wave labels of the sine basis's coordinates, in the
-    /// order of the rows of ``matrices()``.
+    /// The labels of the discretization's coordinates, in the order of the
+    /// rows of ``matrices()``: the (p, q) half-wave numbers of the sine
+    /// basis, the (i, j) function indices (1-based) of the spline basis.
     fn labels(&self) -> Vec<(usize, usize)> {
         self.system.assembled().labels.clone()
     }

@@ -50,7 +50,8 @@ pub struct Matrices {
     pub sensors: Vec<Vec<f64>>,
     /// Uniform-pressure load vector F_p = int_A W_p dA.
     pub f: Vec<f64>,
-    /// The (p, q) half-wave label of each generalised coordinate.
+    /// The label of each generalised coordinate: (p, q) half-wave numbers on
+    /// the sine basis, (i, j) function indices (1-based) on the spline basis.
     pub labels: Vec<(usize, usize)>,
     /// Whether each generalised coordinate is a transverse-displacement (w)
     /// amplitude; a theory with rotations (Mindlin) marks those false.

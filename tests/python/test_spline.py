@@ -1,0 +1,131 @@
+"""The B-spline basis through Python: the classical free-vibration tables
+(Leissa 1969, NASA SP-160, Tables 4.23 and 4.50; the converged digits as
+in Bardell 1992), the closed-form SSSS frequencies, the CLI's numbers to the
+last bit, and every analysis of a clamped plate with a patch."""
+
+from __future__ import annotations
+
+import json
+import math
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import aeroplate
+
+E, NU, RHO, H, A = 70e9, 0.3, 2700.0, 0.01, 1.0
+D = E * H**3 / (12 * (1 - NU**2))
+
+
+def iso_square(edges: str, spans: int) -> aeroplate.Model:
+    """A 1 m square isotropic plate, no patch, on the spline basis."""
+    return aeroplate.Model.from_dict(
+        {
+            "plate": {"length": A, "width": A, "edges": edges},
+            "materials": {
+                "al": {"kind": "isotropic", "youngs_modulus": E, "poisson_ratio": NU, "density": RHO},
+            },
+            "layer": [{"thickness": H, "material": "al"}],
+            "discretization": {"kind": "spline", "degree": 5, "spans": spans},
+        }
+    )
+
+
+def omega_nd(m: aeroplate.Model, k: int) -> np.ndarray:
+    """Omega = omega a^2 sqrt(rho h / D) of the lowest k modes."""
+    return m.frequencies().omega[:k] * A**2 * math.sqrt(RHO * H / D)
+
+
+@pytest.mark.parametrize(
+    ("edges", "printed"),
+    [("CCCC", [35.985, 73.394, 73.394, 108.217]), ("SFSF", [9.631, 16.135, 36.726, 38.945])],
+)
+def test_leissa_square_plates_to_the_printed_digits(edges: str, printed: list[float]) -> None:
+    ours = omega_nd(iso_square(edges, 16), len(printed))
+    # Within half a unit of the printed last digit.
+    assert np.all(np.abs(ours - printed) <= 0.5e-3), ours
+
+
+def test_ssss_equals_the_closed_form_with_half_wave_labels() -> None:
+    f = iso_square("SSSS", 16).frequencies()
+    exact = sorted((math.pi**2 * (p**2 + q**2), (p, q)) for p in range(1, 8) for q in range(1, 8))
+    for i in range(6):
+        w = f.omega[i] * A**2 * math.sqrt(RHO * H / D)
+        assert w == pytest.approx(exact[i][0], rel=1e-8)
+        # Degenerate pairs (p, q) / (q, p) may come in either order.
+        assert {(f.p[i], f.q[i]), (f.q[i], f.p[i])} & {exact[i][1], exact[i][1][::-1]}
+
+
+CASE = """
+[plate]
+edges = "CCSS"
+
+[discretization]
+kind = "spline"
+spans = 6
+levels = 1
+
+[patch]
+x = [0.2, 0.4]
+y = [0.1, 0.3]
+
+[control]
+kd = 1.5e5
+
+[modes]
+retained = 16
+
+[analysis]
+mach_max = 20.0
+"""
+
+
+@pytest.fixture(scope="module")
+def case(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    f = tmp_path_factory.mktemp("spline") / "case.toml"
+    f.write_text(CASE)
+    return f
+
+
+def run(cli: Path, *args: str) -> str:
+    return subprocess.run([str(cli), *args], check=True, capture_output=True, text=True, timeout=300).stdout
+
+
+def test_frequencies_and_flutter_equal_the_cli(cli: Path, case: Path) -> None:
+    m = aeroplate.Model.from_toml(case)
+    assert m.frequencies().to_list() == json.loads(run(cli, "frequencies", str(case), "--format", "json"))["modes"]
+    ours = m.critical_mach().to_dict()
+    theirs = json.loads(run(cli, "flutter", str(case), "--format", "json"))
+    for key, value in ours.items():
+        assert theirs[key] == value, key
+    assert theirs["critical_mach"] is not None
+
+
+def test_every_analysis_on_a_clamped_plate_with_a_patch(case: Path) -> None:
+    m = aeroplate.Model.from_toml(case)
+    r = m.critical_mach(convergence=False)
+    assert r.is_flutter
+    mc = r.critical_mach
+    # The tracked sweep straddles the crossing: its first crossing lies
+    # between the two samples around Ma_c.
+    s = m.sweep(np.array([mc - 0.05, mc + 0.05]))
+    assert s.first_crossing() is not None
+    assert s.values[0].real.max() < 0 < s.values[1].real.max()
+    # The time response grows above Ma_c and decays below it.
+    omega_1 = m.frequencies().omega[0]
+    t = 40 * 2 * math.pi / omega_1
+    below = m.response(0.95 * mc, t, 401)
+    above = m.response(1.05 * mc, t, 401)
+    envelope = lambda w: np.abs(w[-100:]).max() / np.abs(w[:100]).max()  # noqa: E731
+    assert envelope(below.w[0]) < 1 < envelope(above.w[0])
+    assert below.voltages is not None and below.voltages.shape == (1, 401)
+    # A study at the case's own gain equals the single search.
+    st = aeroplate.study(m, {"control.kd": [1.5e5]}, convergence=False)
+    assert st.critical_mach[0] == mc
+    # The coordinate labels are the spline functions' (i, j) indices: the
+    # clamped edges x = 0 and y = 0 drop the first two functions each way.
+    labels = m.labels()
+    assert len(labels) == m.matrices(2.0)["M"].shape[0] == len(set(labels))
+    assert labels[0] == (3, 3)
