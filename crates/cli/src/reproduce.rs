@@ -2,7 +2,9 @@
 //! paper (Table 1, Figs. 3 to 15), each as a CSV and an SVG plot, and
 //! `report.md` setting the computed numbers beside the paper's
 //! (`data/*.csv`, compiled in), with the basis used and a convergence
-//! column: the same result with a larger basis.
+//! column: the same result with a larger basis; the patch figures also
+//! carry a converged column, the spline basis graded to the patch edges
+//! with its own error estimate.
 //!
 //! Bases ([`Plan::full`]): with the patch, 24 x 8 sine modes reduced to
 //! their lowest 24 structural modes (`modes.retained`), checked against
@@ -40,6 +42,10 @@ pub struct Plan {
     pub plain: (Basis, Basis),
     /// Figs. 5, 8, 11, 14 (with the patch).
     pub patch: (Basis, Basis),
+    /// Figs. 5, 8, 11, 14 again on the spline basis graded to the patch
+    /// edges (spans, grading levels): the converged column (`None`: not
+    /// computed, as in the quick plan).
+    pub spline: Option<(usize, usize)>,
     /// Mach step of the sweeps.
     pub step: f64,
     /// Whether this is the quick plan (said in the report).
@@ -55,6 +61,7 @@ impl Plan {
             table1: ((6, 6, None), (10, 10, None)),
             plain: ((10, 3, None), (20, 6, None)),
             patch: ((24, 8, Some(24)), (48, 16, Some(40))),
+            spline: Some((12, 2)),
             step: 0.05,
             quick: false,
             sets: Vec::new(),
@@ -67,6 +74,7 @@ impl Plan {
             table1: ((6, 6, None), (8, 8, None)),
             plain: ((6, 2, None), (8, 3, None)),
             patch: ((8, 4, Some(12)), (10, 4, Some(16))),
+            spline: None,
             step: 0.25,
             quick: true,
             sets: Vec::new(),
@@ -374,7 +382,18 @@ struct GainCase {
     larger: FlutterResult,
     /// Extrapolation in the basis size from coarser levels of the larger basis.
     extrapolated: Option<aeroplate::studies::convergence::Extrapolation>,
+    /// The spline basis' result and its own report (the converged column).
+    spline: Option<(FlutterResult, Option<aeroplate::studies::convergence::Extrapolation>)>,
     sweep: Option<SweepData>,
+}
+
+/// `c` on the spline basis of `plan` (40 retained modes, the spline default).
+fn on_spline(c: &Config, (spans, levels): (usize, usize)) -> Config {
+    let mut c = c.clone();
+    c.discretization.kind = aeroplate::input::discretization::Kind::Spline;
+    (c.discretization.spans, c.discretization.levels) = (Some(spans), Some(levels));
+    c.modes.retained = None;
+    c
 }
 
 fn eigen_figures(w: &mut Written, md: &mut String, threads: Option<usize>, plan: &Plan) -> Result<(), CliError> {
@@ -415,7 +434,22 @@ fn eigen_figures(w: &mut Written, md: &mut String, threads: Option<usize>, plan:
                 let flutter = sys.critical_mach()?;
                 let (larger, conv) =
                     aeroplate::studies::convergence::critical_mach_converged(&with_basis(c, plan.patch.1).validate()?)?;
-                Ok(GainCase { series: s.clone(), flutter, larger, extrapolated: conv.extrapolation, sweep: None })
+                let spline = match plan.spline {
+                    Some(sp) => {
+                        let (r, conv) =
+                            aeroplate::studies::convergence::critical_mach_converged(&on_spline(c, sp).validate()?)?;
+                        Some((r, conv.extrapolation))
+                    }
+                    None => None,
+                };
+                Ok(GainCase {
+                    series: s.clone(),
+                    flutter,
+                    larger,
+                    extrapolated: conv.extrapolation,
+                    spline,
+                    sweep: None,
+                })
             })
             .collect::<aeroplate::Result<Vec<_>>>()
     })?;
@@ -536,10 +570,18 @@ fn eigen_figure(
     let _ = write!(
         md,
         "## {title}\n\nBasis {} (larger: {}; extrapolated: from four levels of the larger basis at the same x:y ratio, \
-         fitted order, see docs/convergence.md).\n\n| gains | computed Ma_c | larger basis | change | extrapolated | \
-         flutter frequency [Hz] | coalescing modes | paper Ma_c |\n|---|---|---|---|---|---|---|---|\n",
+         fitted order, see docs/convergence.md). Converged: {}.\n\n\
+         | gains | computed Ma_c | larger basis | change | extrapolated | converged (spline) | \
+         flutter frequency [Hz] | coalescing modes | paper Ma_c |\n|---|---|---|---|---|---|---|---|---|\n",
         basis_text(plan.patch.0),
-        basis_text(plan.patch.1)
+        basis_text(plan.patch.1),
+        match plan.spline {
+            Some((spans, levels)) => format!(
+                "the spline basis graded to the patch edges ({spans} base spans, {levels} grading levels, 40 retained \
+                 modes) with its own report (docs/spline.md)"
+            ),
+            None => "not computed in the quick plan".into(),
+        }
     );
     let mut csv = sweep::csv_header(true);
     let mut runs: Vec<(String, &SweepData)> = Vec::new();
@@ -555,14 +597,20 @@ fn eigen_figure(
         };
         let pair = fl.coalescing_modes.map(|m| format!("({},{}) + ({},{})", m[0].0, m[0].1, m[1].0, m[1].1));
         let ext = c.extrapolated.map(|e| format!("{:.3} +- {:.3}", e.limit, e.error)).unwrap_or_else(|| "-".into());
+        let converged = match &c.spline {
+            Some((_, Some(e))) => format!("{:.4} +- {:.4}", e.limit, e.error),
+            Some((r, None)) => opt(r.critical_mach, 4),
+            None => "-".into(),
+        };
         let _ = writeln!(
             md,
-            "| {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             s.label,
             opt(fl.critical_mach, 3),
             opt(large.critical_mach, 3),
             change,
             ext,
+            converged,
             opt(fl.flutter_frequency_hz, 1),
             pair.unwrap_or_else(|| "-".into()),
             paper_mach(kd, ka)
