@@ -598,6 +598,13 @@ fn eigen_figure(
         let pair = fl.coalescing_modes.map(|m| format!("({},{}) + ({},{})", m[0].0, m[0].1, m[1].0, m[1].1));
         let ext = c.extrapolated.map(|e| format!("{:.3} +- {:.3}", e.limit, e.error)).unwrap_or_else(|| "-".into());
         let converged = match &c.spline {
+            Some((r, _)) if r.spillover.as_ref().is_some_and(|s| !s.stable) => {
+                let s = r.spillover.as_ref().expect("checked");
+                match (s.unstable_mode, s.unstable_frequency_hz) {
+                    (Some((p, q)), Some(f)) => format!("spillover: ({p},{q}) unstable without flow, {f:.0} Hz"),
+                    _ => "spillover: unstable without flow".into(),
+                }
+            }
             Some((_, Some(e))) => format!("{:.4} +- {:.4}", e.limit, e.error),
             Some((r, None)) => opt(r.critical_mach, 4),
             None => "-".into(),
