@@ -2,8 +2,10 @@
 //! what every stage from the structural modes up consumes, whichever basis
 //! produced them.
 
+use crate::discretization::spline::basis::dense;
 use crate::discretization::spline::lanczos::spmv;
 use crate::discretization::spline::SplineMatrices;
+use crate::model::control::{active_damping, active_mass, active_stiffness, Control};
 use faer::sparse::SparseColMat;
 use faer::Mat;
 use std::sync::Arc;
@@ -143,6 +145,56 @@ impl Matrices {
                 };
                 phi.transpose() * a * phi
             }
+        }
+    }
+
+    /// These matrices with the active matrices Mp, Kp, Cp of the feedback
+    /// law `c` (MODEL.md section 13) in place of the assembled ones, formed
+    /// from the gain-free coupling vectors [`Matrices::k2`] and sensor rows
+    /// [`Matrices::sensors`] as every discretization forms them at assembly
+    /// (so to the bit what assembling the structure with `c` gives). The
+    /// matrices must have been assembled with a law that has `c`'s sensors
+    /// (its gains may differ): M, K, Kg, Ax, Ad, K2 and the sensor rows do
+    /// not depend on the gains.
+    pub fn with_gains(&self, c: &Control) -> Matrices {
+        if let Some(s) = &self.sparse {
+            let s = s.with_gains(c);
+            let small = self.has_dense();
+            let d = |a: &SparseColMat<usize, f64>| if small { dense(a) } else { Mat::zeros(0, 0) };
+            return Matrices {
+                mp: d(&s.mp),
+                kp: d(&s.kp),
+                cp: s.cp.as_ref().map(d),
+                sparse: Some(Arc::new(s)),
+                ..self.without_active()
+            };
+        }
+        Matrices {
+            mp: active_mass(c, &self.k2, &self.sensors),
+            kp: active_stiffness(c, &self.k2, &self.sensors),
+            cp: c.has_damping().then(|| active_damping(c, &self.k2, &self.sensors)),
+            ..self.without_active()
+        }
+    }
+
+    /// A copy without the active matrices (empty Mp, Kp, no Cp), to be
+    /// filled by [`Matrices::with_gains`].
+    fn without_active(&self) -> Matrices {
+        Matrices {
+            m: self.m.clone(),
+            k: self.k.clone(),
+            kg: self.kg.clone(),
+            mp: Mat::zeros(0, 0),
+            kp: Mat::zeros(0, 0),
+            cp: None,
+            ax: self.ax.clone(),
+            ad: self.ad.clone(),
+            k2: self.k2.clone(),
+            sensors: self.sensors.clone(),
+            f: self.f.clone(),
+            labels: self.labels.clone(),
+            is_w: self.is_w.clone(),
+            sparse: self.sparse.clone(),
         }
     }
 

@@ -26,6 +26,7 @@
 use crate::analysis::flutter::{FlutterResult, FlutterStatus};
 use crate::error::{Error, Result};
 use crate::model::Model;
+use crate::system::aeroelastic::AeroelasticSystem;
 use serde::{Deserialize, Serialize};
 
 /// A fitted extrapolation of a sequence v(m).
@@ -227,6 +228,15 @@ impl FlutterConvergence {
 /// it is smaller than the level's coordinates), with the truncation effect
 /// of `retained` measured by doubling it on the requested discretization.
 pub fn critical_mach_converged(model: &Model) -> Result<(FlutterResult, FlutterConvergence)> {
+    critical_mach_converged_with(model, &Model::system)
+}
+
+/// How a report builds the system of each level's model ([`Model::system`],
+/// or a study's shared structures).
+pub(crate) type Build<'a> = &'a (dyn Fn(&Model) -> Result<AeroelasticSystem> + Sync);
+
+/// [`critical_mach_converged`] with each level's system from `build`.
+pub(crate) fn critical_mach_converged_with(model: &Model, build: Build) -> Result<(FlutterResult, FlutterConvergence)> {
     let disc = model.discretization();
     let structure = model.structure();
     let refinement = disc.refinement(structure);
@@ -245,12 +255,12 @@ pub fn critical_mach_converged(model: &Model) -> Result<(FlutterResult, FlutterC
         let is_finest = level.size == size;
         let r = match check.filter(|_| is_finest) {
             Some((k, doubled)) => {
-                let big = model.with_discretization(level.discretization.clone(), Some(doubled)).system()?;
+                let big = build(&model.with_discretization(level.discretization.clone(), Some(doubled)))?;
                 let r = big.truncated(k)?.critical_mach()?;
                 doubled_system = Some(big);
                 r
             }
-            None => match model.with_discretization(level.discretization.clone(), retained).system() {
+            None => match build(&model.with_discretization(level.discretization.clone(), retained)) {
                 Ok(sys) if is_finest => sys.critical_mach()?,
                 // A coarser level's value only: no spillover check of its own.
                 Ok(sys) => sys.critical_mach_search_only()?,
@@ -258,7 +268,7 @@ pub fn critical_mach_converged(model: &Model) -> Result<(FlutterResult, FlutterC
                 // discretization gives (its own load factor and mode) is the
                 // one to report.
                 Err(e @ Error::InvalidParameter { .. }) if !is_finest && e.key() == Some("load") => {
-                    return Err(model.system().err().unwrap_or(e));
+                    return Err(build(model).err().unwrap_or(e));
                 }
                 Err(e) => return Err(e),
             },
@@ -304,10 +314,15 @@ pub fn critical_mach_converged(model: &Model) -> Result<(FlutterResult, FlutterC
 /// target, [`critical_mach_converged`] on the discretization as given.
 /// Returns the last attempt's result and report.
 pub fn critical_mach_to_target(model: &Model) -> Result<(FlutterResult, FlutterConvergence)> {
-    let Some(target) = model.config().modes.target else { return critical_mach_converged(model) };
+    critical_mach_to_target_with(model, &Model::system)
+}
+
+/// [`critical_mach_to_target`] with each level's system from `build`.
+pub(crate) fn critical_mach_to_target_with(model: &Model, build: Build) -> Result<(FlutterResult, FlutterConvergence)> {
+    let Some(target) = model.config().modes.target else { return critical_mach_converged_with(model, build) };
     let mut m = model.clone();
     loop {
-        let (r, conv) = critical_mach_converged(&m)?;
+        let (r, conv) = critical_mach_converged_with(&m, build)?;
         let met = conv.extrapolation.is_some_and(|e| e.error <= target.relative_error * e.limit.abs());
         let next = m.discretization().grown(m.structure());
         match next {

@@ -13,6 +13,29 @@
 //! Product order: the first axis varies slowest (nested loops in the order
 //! the axes are given), so point `i` has axis `k` at index
 //! `(i / prod_{l>k} n_l) mod n_k`.
+//!
+//! Reuse (on unless [`Study::with_reuse`] turns it off): points that
+//! differ only in keys the structure does not depend on (the feedback
+//! gains, the air's density and speed of sound, the search settings) share
+//! one assembly, one buckling check, one structural solve per pattern of
+//! independent blocks and the gain-free projections, on every level of
+//! their convergence reports ([`crate::studies::reuse`]). Each point's
+//! result is to the bit the one computed alone ([`Study::point_without_reuse`]).
+//! The points run in the order of [`Schedule`]: the axes that enter the
+//! structure slowest, so the points sharing a structure run together and
+//! each structure is dropped once its last point is done; with one worker
+//! thread the rows then come in that order (the index order when the
+//! structural axes come first, as usual).
+//!
+//! No warm start: every point's search scans from `mach_min`, even when a
+//! neighbouring point (another gain, another air density) has found its
+//! critical Mach number. The scan from `mach_min` is what guarantees that
+//! no crossing below the one reported is missed
+//! ([`crate::analysis::search`]); a neighbour's Ma_c bounds nothing about
+//! a new point's lower crossings (a gain can move a crossing down, or open
+//! a new one below), so starting there could report a higher crossing
+//! than the first. It would also change `eigen_solves` and the last digits
+//! of the result, which must not depend on what else a study holds.
 
 use crate::analysis::flutter::FlutterResult;
 use crate::analysis::spectrum::NaturalMode;
@@ -20,8 +43,9 @@ use crate::error::{Error, Result};
 use crate::input::config::Config;
 use crate::input::overrides::{apply, parse_value, Override};
 use crate::model::Model;
-use crate::studies::convergence::{critical_mach_to_target, FlutterConvergence};
-use rayon::prelude::*;
+use crate::studies::convergence::{critical_mach_to_target_with, Build, FlutterConvergence};
+use crate::studies::reuse::{GroupCaches, Schedule, StructureCache};
+use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 /// Largest worker-thread count a study accepts.
 pub const MAX_THREADS: usize = 1024;
@@ -215,6 +239,10 @@ pub struct Study {
     /// [`Study::new`]; it multiplies the cost of a point by about the number
     /// of levels.
     pub convergence: bool,
+    /// Share the structure among points that differ only in keys it does
+    /// not depend on (see the module docs). On after [`Study::new`]; the
+    /// results are the same to the bit either way.
+    pub reuse: bool,
 }
 
 impl Study {
@@ -259,13 +287,26 @@ impl Study {
         if let Some(t) = threads.filter(|&t| t > MAX_THREADS) {
             return Err(Error::invalid("threads", t, format!("must not exceed {MAX_THREADS}")));
         }
-        Ok(Study { base, axes, compute, threads, convergence: false })
+        Ok(Study { base, axes, compute, threads, convergence: false, reuse: true })
     }
 
     /// This study with convergence reports on (`true`) or off.
     pub fn with_convergence(mut self, on: bool) -> Study {
         self.convergence = on;
         self
+    }
+
+    /// This study with the structure shared among its points (`true`, the
+    /// default) or built again for every point and level (`false`).
+    pub fn with_reuse(mut self, on: bool) -> Study {
+        self.reuse = on;
+        self
+    }
+
+    /// The order the points run in ([`Schedule`]).
+    pub fn schedule(&self) -> Schedule {
+        let axes: Vec<(&str, usize)> = self.axes.iter().map(|a| (a.key.as_str(), a.values.len())).collect();
+        Schedule::new(&axes)
     }
 
     /// Number of points (the product of the axes' lengths; 1 with no axes).
@@ -296,24 +337,46 @@ impl Study {
         apply(&self.base, &overrides)
     }
 
-    /// Compute point `index` (sequentially, in the calling thread).
+    /// Compute point `index` (sequentially, in the calling thread): with
+    /// reuse on, its levels share their structures among themselves (the
+    /// retained-mode check and the result share one assembly).
     pub fn point(&self, index: usize) -> StudyPoint {
+        if self.reuse {
+            self.point_in(index, &StructureCache::default())
+        } else {
+            self.point_without_reuse(index)
+        }
+    }
+
+    /// Compute point `index` building every system from scratch
+    /// ([`Model::system`]): the reference the reusing path equals to the bit.
+    pub fn point_without_reuse(&self, index: usize) -> StudyPoint {
+        self.point_with(index, &Model::system)
+    }
+
+    /// Compute point `index` with its systems from `cache` (shared with the
+    /// other points of its group).
+    pub fn point_in(&self, index: usize, cache: &StructureCache) -> StudyPoint {
+        self.point_with(index, &|m: &Model| cache.system(m))
+    }
+
+    fn point_with(&self, index: usize, build: Build) -> StudyPoint {
         let outcome = self.config_at(index).and_then(|cfg| {
             let model = cfg.validate()?;
             let mach_min = model.search().mach_min;
             if self.convergence && self.compute.flutter() {
-                let (flutter, conv) = critical_mach_to_target(&model)?;
+                let (flutter, conv) = critical_mach_to_target_with(&model, build)?;
                 let frequencies = if self.compute.frequencies() {
                     // On the basis the flutter result used (grown to a target, if any).
                     let mut c = cfg.clone();
                     (c.modes.x, c.modes.y) = flutter.modes;
-                    Some(c.validate()?.system()?.natural_modes())
+                    Some(build(&c.validate()?)?.natural_modes())
                 } else {
                     None
                 };
                 return Ok(PointResult { flutter: Some(flutter), frequencies, mach_min, convergence: Some(conv) });
             }
-            let sys = model.system()?;
+            let sys = build(&model)?;
             let flutter = if self.compute.flutter() { Some(sys.critical_mach()?) } else { None };
             let frequencies = if self.compute.frequencies() { Some(sys.natural_modes()) } else { None };
             Ok(PointResult { flutter, frequencies, mach_min, convergence: None })
@@ -322,8 +385,9 @@ impl Study {
     }
 
     /// Run every point in parallel and hand each to `on_point` as it
-    /// finishes (from the worker threads, in completion order). Fails only
-    /// when the thread pool cannot be built.
+    /// finishes (from the worker threads, in completion order; the points
+    /// start in the order of [`Study::schedule`]). Fails only when the
+    /// thread pool cannot be built.
     pub fn run<F>(&self, on_point: F) -> Result<()>
     where
         F: Fn(StudyPoint) + Sync + Send,
@@ -341,10 +405,10 @@ impl Study {
     where
         F: Fn(StudyPoint) -> bool + Sync + Send,
     {
-        let stop = std::sync::atomic::AtomicBool::new(false);
+        let stop = AtomicBool::new(false);
         let on_point = |p: StudyPoint| {
             if !on_point(p) {
-                stop.store(true, std::sync::atomic::Ordering::Relaxed);
+                stop.store(true, Ordering::Relaxed);
             }
         };
         let mut builder = rayon::ThreadPoolBuilder::new();
@@ -353,12 +417,34 @@ impl Study {
         }
         let pool = builder.build().map_err(|e| Error::Solver(format!("cannot start the worker threads: {e}")))?;
         let n = self.len();
-        pool.install(|| {
-            (0..n).into_par_iter().with_max_len(1).for_each(|i| {
-                if !stop.load(std::sync::atomic::Ordering::Relaxed) {
-                    on_point(self.point(i));
-                }
-            })
+        let schedule = self.schedule();
+        let groups = GroupCaches::default();
+        // Each worker takes the next position: the points start in schedule
+        // order, so a group's points run together and its cache is dropped
+        // soon after its first point.
+        let next = AtomicUsize::new(0);
+        let work = || loop {
+            let pos = next.fetch_add(1, Ordering::Relaxed);
+            if pos >= n || stop.load(Ordering::Relaxed) {
+                break;
+            }
+            let i = schedule.index_at(pos);
+            if self.reuse {
+                let g = schedule.group_at(pos);
+                let cache = groups.acquire(g, schedule.group_size());
+                let p = self.point_in(i, &cache);
+                drop(cache);
+                groups.release(g);
+                on_point(p);
+            } else {
+                on_point(self.point_without_reuse(i));
+            }
+        };
+        let workers = pool.current_num_threads().clamp(1, n.max(1));
+        pool.scope(|s| {
+            for _ in 0..workers {
+                s.spawn(|_| work());
+            }
         });
         Ok(())
     }

@@ -20,9 +20,11 @@ use crate::discretization::Matrices;
 use crate::error::{Error, Result};
 use crate::model::piston::Piston;
 use crate::model::Model;
+use crate::system::shared::{SharedModes, SharedStructure};
 use crate::system::structural::StructuralModes;
 use faer::prelude::*;
 use faer::Mat;
+use std::sync::Arc;
 
 /// The assembled model, ready for any Mach number.
 #[derive(Debug, Clone)]
@@ -30,9 +32,13 @@ pub struct AeroelasticSystem {
     /// The validated model.
     model: Model,
     /// The Mach-independent matrices of the model's discretization.
-    matrices: Matrices,
+    matrices: Arc<Matrices>,
     /// The structural modes used as coordinates.
     modes: StructuralModes,
+    /// The shared structural modes these modes are (the lowest columns
+    /// of), with their cached gain-free projections, when the system was
+    /// built from shared parts ([`AeroelasticSystem::with_structure`]).
+    shared: Option<Arc<SharedModes>>,
     /// (I + Phi^T Mp Phi)^-1 (Omega^2 + Phi^T Kp Phi).
     gk: Mat<f64>,
     /// (I + Phi^T Mp Phi)^-1 Phi^T Ax Phi.
@@ -54,7 +60,22 @@ impl AeroelasticSystem {
         let matrices = model.discretization().assemble(model.structure());
         check_not_buckled(&matrices, &model.structure().prestress)?;
         let modes = StructuralModes::compute(&matrices, model.retained())?;
-        Self::from_parts(model.clone(), matrices, modes)
+        Self::from_parts(model.clone(), Arc::new(matrices), modes, None)
+    }
+
+    /// The system of `model` from the parts it shares with other models of
+    /// the same structure ([`SharedStructure`]: one assembly, one buckling
+    /// check, one structural solve per pattern of independent blocks): only
+    /// the active matrices of `model`'s feedback gains (MODEL.md section
+    /// 13) and the projections that depend on them are formed again. The
+    /// result is to the bit [`AeroelasticSystem::new`] of `model`. An
+    /// error names the mismatch when `shared` was built for another
+    /// structure, discretization or retained count.
+    pub fn with_structure(model: &Model, shared: &SharedStructure) -> Result<Self> {
+        shared.check_fits(model)?;
+        let matrices = shared.matrices_for(model.control());
+        let sm = shared.modes(&matrices)?;
+        Self::from_parts(model.clone(), matrices, sm.modes.clone(), Some(sm))
     }
 
     /// The validated model.
@@ -82,11 +103,17 @@ impl AeroelasticSystem {
     /// `modes.retained = k`, without assembling or solving the structure again.
     pub fn truncated(&self, k: usize) -> Result<Self> {
         let model = self.model.with_discretization(self.model.discretization_arc(), Some(k));
-        Self::from_parts(model, self.matrices.clone(), self.modes.lowest(k))
+        Self::from_parts(model, self.matrices.clone(), self.modes.lowest(k), self.shared.clone())
     }
 
-    /// The projections of the discretization's matrices onto `modes`.
-    fn from_parts(model: Model, sine: Matrices, modes: StructuralModes) -> Result<Self> {
+    /// The projections of the discretization's matrices onto `modes`; the
+    /// gain-free ones (Ax, Ad) from `shared`'s cache when given.
+    fn from_parts(
+        model: Model,
+        sine: Arc<Matrices>,
+        modes: StructuralModes,
+        shared: Option<Arc<SharedModes>>,
+    ) -> Result<Self> {
         let k = modes.omega.len();
         let phi = &modes.phi;
         let mut mt = sine.project(Operator::Mp, phi);
@@ -117,11 +144,16 @@ impl AeroelasticSystem {
         }
         let lu = mt.partial_piv_lu();
         let gk = lu.solve(&kt);
-        let ga = lu.solve(sine.project(Operator::Ax, phi));
-        let gd = lu.solve(sine.project(Operator::Ad, phi));
+        let (ga, gd) = match &shared {
+            Some(s) => {
+                let p = s.aero_projections(&sine, phi);
+                (lu.solve(&p.0), lu.solve(&p.1))
+            }
+            None => (lu.solve(sine.project(Operator::Ax, phi)), lu.solve(sine.project(Operator::Ad, phi))),
+        };
         let gc = sine.cp.is_some().then(|| lu.solve(sine.project(Operator::Cp, phi)));
         let omega_ref = modes.omega[0];
-        Ok(AeroelasticSystem { model, matrices: sine, modes, gk, ga, gd, gc, omega_ref })
+        Ok(AeroelasticSystem { model, matrices: sine, modes, shared, gk, ga, gd, gc, omega_ref })
     }
 
     /// Number of generalised coordinates N.

@@ -33,16 +33,35 @@ impl StructuralModes {
         if let Some(s) = &mats.sparse {
             return Self::sparse(s, retained);
         }
-        let n = mats.dof();
-        // Independent blocks of the generalised coordinates (e.g. even and
-        // odd j with a patch centred in y), from the coupling pattern of every
-        // matrix: each block is solved alone, so its modes have exact zeros
-        // outside it and the aeroelastic blocks stay visible downstream.
+        Self::compute_in_blocks(mats, &Self::blocks(mats), retained)
+    }
+
+    /// The independent blocks of the generalised coordinates of a dense
+    /// discretization (e.g. even and odd j with a patch centred in y), from
+    /// the coupling pattern of every matrix, the active ones included: each
+    /// block is solved alone, so its modes have exact zeros outside it and
+    /// the aeroelastic blocks stay visible downstream. Empty for a sparse
+    /// discretization (its modes come from Lanczos on the whole space).
+    pub(crate) fn blocks(mats: &Matrices) -> Vec<Vec<usize>> {
+        if mats.sparse.is_some() {
+            return Vec::new();
+        }
         let all = [&mats.m, &mats.k, &mats.mp, &mats.kp, &mats.ax, &mats.ad];
         let tol: Vec<f64> = all.iter().map(|m| max_abs(m) * COUPLING_TOLERANCE).collect();
-        let groups = partition(n, |i, j| all.iter().zip(&tol).any(|(m, t)| m[(i, j)].abs() > *t));
+        partition(mats.dof(), |i, j| all.iter().zip(&tol).any(|(m, t)| m[(i, j)].abs() > *t))
+    }
+
+    /// [`StructuralModes::compute`] on the given independent blocks
+    /// ([`StructuralModes::blocks`] of `mats`): the modes depend on M and K
+    /// and on these blocks alone, so discretizations that differ only in
+    /// their active matrices and share the blocks share the modes.
+    pub(crate) fn compute_in_blocks(mats: &Matrices, groups: &[Vec<usize>], retained: Option<usize>) -> Result<Self> {
+        if let Some(s) = &mats.sparse {
+            return Self::sparse(s, retained);
+        }
+        let n = mats.dof();
         let mut found: Vec<(f64, usize, Vec<f64>)> = Vec::with_capacity(n);
-        for idx in &groups {
+        for idx in groups {
             let nb = idx.len();
             let mb = Mat::from_fn(nb, nb, |i, j| mats.m[(idx[i], idx[j])]);
             let kb = Mat::from_fn(nb, nb, |i, j| mats.k[(idx[i], idx[j])]);

@@ -26,7 +26,7 @@ use super::knots::SplineSpec;
 use super::space::{Field, SplineSpace};
 use crate::error::{Error, Result};
 use crate::input::config::Theory;
-use crate::model::control::sensor_rows;
+use crate::model::control::{sensor_rows, Control};
 use crate::model::structure::Structure;
 use faer::sparse::{SparseColMat, Triplet};
 
@@ -192,6 +192,24 @@ pub struct SplineMatrices {
     pub is_w: Vec<bool>,
     /// The 1-D integrals (for [`SplineMatrices::geometric_stiffness`]).
     pub tables: Tables,
+}
+
+impl SplineMatrices {
+    /// These matrices with the active matrices Kp, Mp, Cp of the feedback
+    /// law `c` (MODEL.md section 13) in place of the assembled ones, formed
+    /// from the gain-free K2 and sensor rows exactly as
+    /// [`SplineMatrices::assemble`] forms them. The sensors must be the
+    /// ones `c` reads (the same sensors as the law assembled with).
+    pub fn with_gains(&self, c: &Control) -> SplineMatrices {
+        let n = self.dof();
+        let (k2, sensors) = (&self.k2, &self.sensors);
+        SplineMatrices {
+            kp: active_sparse(1.0, &c.kd, k2, sensors, n),
+            mp: active_sparse(-1.0, &c.ka, k2, sensors, n),
+            cp: c.has_damping().then(|| active_sparse(1.0, &c.kv, k2, sensors, n)),
+            ..self.clone()
+        }
+    }
 }
 
 /// sum_kj sign G_kj K2_k s_j^T as a sparse matrix (only nonzero products

@@ -71,7 +71,7 @@ impl SplineBasis {
     }
 }
 
-fn dense(a: &faer::sparse::SparseColMat<usize, f64>) -> Mat<f64> {
+pub(crate) fn dense(a: &faer::sparse::SparseColMat<usize, f64>) -> Mat<f64> {
     a.to_dense()
 }
 

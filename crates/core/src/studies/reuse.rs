@@ -1,0 +1,221 @@
+//! What the points of a study share: the structures (assembled matrices,
+//! buckling check, structural modes, gain-free projections;
+//! [`SharedStructure`]) of points that differ only in keys the structure
+//! does not depend on, and the order that runs such points together.
+//!
+//! Correctness rests on the key ([`StructureKey`]: the validated structure
+//! with the gains set to zero, the discretization, the retained count),
+//! not on the names of the varied keys: two models share a structure only
+//! when their keys are equal, whatever was varied. The names only decide
+//! the order and the lifetime: the axes whose keys do not enter the
+//! structure ([`enters_structure`]) are run fastest, so the points of one
+//! combination of the other axes (a *group*) run one after the other; a
+//! group's structures live while its points run and are dropped when its
+//! last point is done, so at most about one group per worker thread is
+//! held (a Monte Carlo over a structural key holds a few structures, not
+//! thousands).
+
+use crate::error::{Error, Result};
+use crate::model::Model;
+use crate::system::aeroelastic::AeroelasticSystem;
+use crate::system::shared::{cell_of, Cell, SharedStructure, StructureKey};
+use std::collections::HashMap;
+use std::sync::{Arc, Mutex, PoisonError};
+
+/// Whether the dotted config key `key` may enter the structure (the
+/// matrices, the buckling check or the structural modes). `false` only for
+/// the keys that enter the active matrices alone (`control.kd`, `.kv`,
+/// `.ka`, their `_matrix` forms, `patch.kd`/`.kv`/`.ka` and
+/// `patch.N.kd`/`.kv`/`.ka`), the piston rates (`flow.air_density`,
+/// `flow.speed_of_sound`, `flow.aerodynamic_damping`; not `flow.angle`,
+/// which enters Ax) and the search (`analysis.mach_min`, `.mach_max`,
+/// `.mach_step`, `.tolerance`; not `analysis.theory` or
+/// `.shear_correction`).
+pub fn enters_structure(key: &str) -> bool {
+    let gain = |k: &str| matches!(k, "kd" | "kv" | "ka");
+    let parts: Vec<&str> = key.split('.').collect();
+    let free = match parts.as_slice() {
+        ["control", k] => gain(k) || matches!(*k, "kd_matrix" | "kv_matrix" | "ka_matrix"),
+        ["patch", k] => gain(k),
+        ["patch", n, k] => n.parse::<usize>().is_ok() && gain(k),
+        ["flow", k] => matches!(*k, "air_density" | "speed_of_sound" | "aerodynamic_damping"),
+        ["analysis", k] => matches!(*k, "mach_min" | "mach_max" | "mach_step" | "tolerance"),
+        _ => false,
+    };
+    !free
+}
+
+/// The structures of one group of points, built once each.
+#[derive(Debug, Default)]
+pub struct StructureCache {
+    entries: Mutex<Vec<(StructureKey, Cell<Result<Arc<SharedStructure>>>)>>,
+}
+
+impl StructureCache {
+    /// The system of `model` (as [`Model::system`], to the bit, errors
+    /// included), from the shared structure of its key, built on first use
+    /// (a second thread needing it meanwhile waits for it).
+    pub fn system(&self, model: &Model) -> Result<AeroelasticSystem> {
+        let cell = cell_of(&self.entries, StructureKey::of(model));
+        let shared = cell.get_or_init(|| SharedStructure::new(model).map(Arc::new)).clone();
+        shared.and_then(|s| AeroelasticSystem::with_structure(model, &s)).map_err(|e| match e {
+            Error::Solver(what) => model.config().out_of_range(&what),
+            other => other,
+        })
+    }
+
+    /// Number of structures built or being built.
+    pub fn len(&self) -> usize {
+        self.entries.lock().unwrap_or_else(PoisonError::into_inner).len()
+    }
+
+    /// Whether no structure has been built.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
+/// The order a study runs its points in: the axes that enter the structure
+/// slowest (in their given order), the others fastest, so that each group
+/// (one combination of the structural axes' values) is a run of
+/// consecutive positions. With the structural axes already first it is the
+/// index order.
+#[derive(Debug, Clone)]
+pub struct Schedule {
+    /// Length of each axis, in the study's order.
+    lens: Vec<usize>,
+    /// The axes in running order (structural first).
+    order: Vec<usize>,
+    /// Points per group (the product of the non-structural axes' lengths).
+    group_size: usize,
+}
+
+impl Schedule {
+    /// The schedule of axes with these keys and lengths.
+    pub fn new(axes: &[(&str, usize)]) -> Schedule {
+        let lens: Vec<usize> = axes.iter().map(|a| a.1).collect();
+        let (mut order, free): (Vec<usize>, Vec<usize>) = (0..axes.len()).partition(|&k| enters_structure(axes[k].0));
+        let group_size = free.iter().map(|&k| lens[k]).product();
+        order.extend(free);
+        Schedule { lens, order, group_size }
+    }
+
+    /// The point index run at position `pos` (first axis slowest in the index).
+    pub fn index_at(&self, pos: usize) -> usize {
+        let mut value = vec![0; self.lens.len()];
+        let mut rest = pos;
+        for &k in self.order.iter().rev() {
+            value[k] = rest % self.lens[k];
+            rest /= self.lens[k];
+        }
+        value.iter().zip(&self.lens).fold(0, |i, (v, n)| i * n + v)
+    }
+
+    /// The group of position `pos`.
+    pub fn group_at(&self, pos: usize) -> usize {
+        pos / self.group_size.max(1)
+    }
+
+    /// Points per group.
+    pub fn group_size(&self) -> usize {
+        self.group_size
+    }
+}
+
+/// The caches of the groups being run: a group's cache is made by its
+/// first point and dropped when its last point is done.
+#[derive(Debug, Default)]
+pub struct GroupCaches {
+    open: Mutex<HashMap<usize, (Arc<StructureCache>, usize)>>,
+}
+
+impl GroupCaches {
+    /// The cache of `group` (of `size` points), for one of its points.
+    pub fn acquire(&self, group: usize, size: usize) -> Arc<StructureCache> {
+        let mut open = self.open.lock().unwrap_or_else(PoisonError::into_inner);
+        open.entry(group).or_insert_with(|| (Arc::default(), size)).0.clone()
+    }
+
+    /// One point of `group` is done; its cache is dropped after its last.
+    pub fn release(&self, group: usize) {
+        let mut open = self.open.lock().unwrap_or_else(PoisonError::into_inner);
+        if let Some(e) = open.get_mut(&group) {
+            e.1 = e.1.saturating_sub(1);
+            if e.1 == 0 {
+                open.remove(&group);
+            }
+        }
+    }
+
+    /// Number of groups whose caches are held.
+    pub fn held(&self) -> usize {
+        self.open.lock().unwrap_or_else(PoisonError::into_inner).len()
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gains_flow_rates_and_search_keys_do_not_enter_the_structure() {
+        for k in [
+            "control.kd",
+            "control.kv_matrix",
+            "patch.ka",
+            "patch.2.kd",
+            "flow.air_density",
+            "flow.aerodynamic_damping",
+            "analysis.mach_step",
+        ] {
+            assert!(!enters_structure(k), "{k}");
+        }
+        for k in [
+            "gpl.weight_fraction",
+            "flow.angle",
+            "analysis.theory",
+            "analysis.shear_correction",
+            "patch.x",
+            "patch.2.x",
+            "control.sensor",
+            "modes.x",
+        ] {
+            assert!(enters_structure(k), "{k}");
+        }
+    }
+
+    #[test]
+    fn a_schedule_runs_each_group_together_and_visits_every_point_once() {
+        // control.kd (3 values) slowest, gpl.weight_fraction (4) fastest:
+        // the schedule runs the weight fraction slowest.
+        let s = Schedule::new(&[("control.kd", 3), ("gpl.weight_fraction", 4)]);
+        assert_eq!(s.group_size(), 3);
+        let idx: Vec<usize> = (0..12).map(|p| s.index_at(p)).collect();
+        // Position 1 is kd index 1, weight index 0: point 1 * 4 + 0.
+        assert_eq!(&idx[..4], &[0, 4, 8, 1]);
+        let mut sorted = idx.clone();
+        sorted.sort_unstable();
+        assert_eq!(sorted, (0..12).collect::<Vec<_>>());
+        // Every point of a group has the same weight fraction (index % 4).
+        for p in 0..12 {
+            assert_eq!(idx[p] % 4, s.group_at(p));
+        }
+        // Structural axes first: the index order.
+        let s = Schedule::new(&[("gpl.weight_fraction", 4), ("control.kd", 3)]);
+        assert!((0..12).all(|p| s.index_at(p) == p));
+        assert_eq!(s.group_at(5), 1);
+    }
+
+    #[test]
+    fn a_group_cache_lives_until_its_last_point() {
+        let g = GroupCaches::default();
+        let a = g.acquire(0, 2);
+        let b = g.acquire(0, 2);
+        assert!(Arc::ptr_eq(&a, &b));
+        g.release(0);
+        assert_eq!(g.held(), 1);
+        g.release(0);
+        assert_eq!(g.held(), 0);
+    }
+}
