@@ -1,0 +1,130 @@
+//! Studies that share the structure among their points
+//! (crates/core/src/studies/reuse.rs) against the same studies with every
+//! point and level built from scratch (`Study::with_reuse(false)`): the
+//! serialised rows (the JSON Lines of `aeroplate study`, every digit,
+//! `eigen_solves` included where a row carries it) must be identical, and
+//! the sharing must actually happen (fewer structures than points x levels).
+
+use aeroplate::studies::reuse::StructureCache;
+use aeroplate::studies::study::{Axis, Compute, Study, StudyPoint, StudyRow};
+use aeroplate::Config;
+use std::sync::Mutex;
+
+/// The built-in case (its patch and point sensor) on a small sine basis
+/// (12 x 4, 16 retained modes, as the golden study), with `set` overrides.
+fn case(set: &[(&str, &str)]) -> Config {
+    let mut c = Config::default();
+    for (k, v) in [("modes.x", "12"), ("modes.y", "4"), ("modes.retained", "16")].iter().chain(set) {
+        c = c.with_value(k, v).unwrap();
+    }
+    c
+}
+
+fn study(base: &Config, axes: &[&str], compute: Compute, convergence: bool, threads: usize) -> Study {
+    let axes = axes.iter().map(|a| Axis::parse(a).unwrap()).collect();
+    Study::new(&base.validate().unwrap(), axes, compute, Some(threads)).unwrap().with_convergence(convergence)
+}
+
+/// Every row of `s` run in parallel, serialised, in index order.
+fn rows(s: &Study) -> Vec<String> {
+    let seen = Mutex::new(Vec::<StudyPoint>::new());
+    s.run(|p| seen.lock().unwrap().push(p)).unwrap();
+    let mut seen = seen.into_inner().unwrap();
+    seen.sort_by_key(|p| p.index);
+    assert_eq!(seen.len(), s.len());
+    seen.iter().map(|p| serde_json::to_string(&StudyRow { study: s, point: p }).unwrap()).collect()
+}
+
+/// The rows with reuse (2 threads) equal the rows without (1 thread), and
+/// each equals the point computed alone without reuse; returns the rows.
+fn same_bits(base: &Config, axes: &[&str], compute: Compute, convergence: bool) -> Vec<String> {
+    let reuse = study(base, axes, compute, convergence, 2);
+    assert!(reuse.reuse, "reuse is the default");
+    let plain = study(base, axes, compute, convergence, 1).with_reuse(false);
+    let (a, b) = (rows(&reuse), rows(&plain));
+    for (x, y) in a.iter().zip(&b) {
+        assert_eq!(x, y);
+    }
+    // Every point computed (an error row would compare only messages).
+    assert!(a.iter().all(|r| !r.contains("\"status\":\"error\"")), "{a:?}");
+    let alone = serde_json::to_string(&StudyRow { study: &plain, point: &plain.point_without_reuse(1) }).unwrap();
+    assert_eq!(alone, a[1]);
+    a
+}
+
+/// Structures built when every point of `s` runs through one cache.
+fn structures(s: &Study) -> usize {
+    let cache = StructureCache::default();
+    for i in 0..s.len() {
+        assert!(s.point_in(i, &cache).outcome.is_ok(), "point {i}");
+    }
+    cache.len()
+}
+
+#[test]
+fn a_displacement_gain_study_with_convergence_is_bit_identical_and_shares_its_levels() {
+    let base = case(&[]);
+    let rows = same_bits(&base, &["control.kd=0,1.5e5,3e5"], Compute::Both, true);
+    assert!(rows.iter().all(|r| r.contains("\"status\":\"flutter\"") && r.contains("\"convergence\":{")), "{rows:?}");
+    // One nonzero gain or three: the same structures (its levels and the
+    // doubled retained count), not three times as many.
+    let one = structures(&study(&base, &["control.kd=1.5e5"], Compute::Both, true, 1));
+    let three = structures(&study(&base, &["control.kd=1e5,1.5e5,3e5"], Compute::Both, true, 1));
+    assert_eq!(one, three);
+    assert!(one >= 3, "{one} structures: the levels and the retained check");
+}
+
+#[test]
+fn a_velocity_gain_study_is_bit_identical() {
+    // Direct velocity feedback: an active damping Cp formed again per point.
+    let rows = same_bits(&case(&[]), &["control.kv=0,20,40"], Compute::CriticalMach, true);
+    assert!(rows[2].contains("spillover"), "{}", rows[2]);
+}
+
+#[test]
+fn an_acceleration_gain_study_is_bit_identical() {
+    // An active mass Mp: the closed-loop mass check per point.
+    same_bits(&case(&[]), &["control.ka=0,0.1,0.2"], Compute::CriticalMach, false);
+}
+
+#[test]
+fn the_second_patch_s_gain_is_bit_identical() {
+    // Two patches (the built-in section), the first with a point sensor at
+    // its centre and a gain, the second reading its own strain.
+    let base = Config::from_toml_str(
+        "[modes]\nx = 12\ny = 4\nretained = 16\n\
+         [[patch]]\nx = [0.1, 0.2]\ny = [0.1, 0.3]\nkd = 50000\n\
+         [[patch]]\nx = [0.35, 0.45]\ny = [0.1, 0.3]\nsensor = \"patch\"\n",
+    )
+    .unwrap();
+    same_bits(&base, &["patch.2.kd=0,1e4,2e4"], Compute::Both, true);
+    let s = study(&base, &["patch.2.kd=1e4,2e4"], Compute::CriticalMach, true, 1);
+    let one = structures(&study(&base, &["patch.2.kd=1e4"], Compute::CriticalMach, true, 1));
+    assert_eq!(structures(&s), one);
+}
+
+#[test]
+fn flow_and_search_axes_are_bit_identical() {
+    let base = case(&[("control.kd", "150000")]);
+    same_bits(&base, &["flow.air_density=0.3,0.4135,0.5"], Compute::CriticalMach, true);
+    same_bits(&base, &["analysis.mach_step=0.25,0.5,1"], Compute::CriticalMach, true);
+}
+
+#[test]
+fn a_mixed_structural_and_gain_study_is_bit_identical_in_either_axis_order() {
+    let base = case(&[]);
+    same_bits(&base, &["gpl.weight_fraction=0,0.005", "control.kd=0,1.5e5"], Compute::Both, true);
+    // The gain slowest: the schedule runs the weight fraction slowest.
+    same_bits(&base, &["control.kd=0,1.5e5", "gpl.weight_fraction=0,0.005"], Compute::Both, true);
+    // Different weight fractions share nothing.
+    let one = structures(&study(&base, &["gpl.weight_fraction=0.005"], Compute::CriticalMach, true, 1));
+    let two = structures(&study(&base, &["gpl.weight_fraction=0,0.005"], Compute::CriticalMach, true, 1));
+    assert_eq!(two, 2 * one);
+}
+
+#[test]
+fn a_spline_basis_gain_study_is_bit_identical() {
+    let base = case(&[("discretization.kind", "\"spline\""), ("discretization.spans", "4"), ("modes.retained", "12")]);
+    same_bits(&base, &["control.kd=0,1.5e5,3e5"], Compute::Both, false);
+    same_bits(&base, &["control.kv=0,30"], Compute::CriticalMach, false);
+}
