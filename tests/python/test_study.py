@@ -78,3 +78,21 @@ def test_unknown_key_and_bad_options(small: aeroplate.Model) -> None:
         aeroplate.study(small, {"control.kd": [0.0]}, compute="nope")
     empty = aeroplate.study(small, [])
     assert len(empty) == 0 and empty.critical_mach.shape == (0,)
+
+
+def test_a_gain_study_shares_the_structure_and_equals_each_point_alone(small: aeroplate.Model) -> None:
+    # The points differ only in their gains: the study assembles and solves
+    # the structure once per level and block pattern; each result (its
+    # convergence report, spillover check and eigen-solve count included)
+    # is the one of the model solved alone, to the bit.
+    kd = [0.0, 1.5e5, 3e5]
+    kv = [0.0, 20.0]
+    s = aeroplate.study(small, {"control.kd": kd, "control.kv": kv}, threads=2)
+    assert s.shape == (3, 2) and s.errors == [None] * 6
+    for point, r in zip(s.points, s.results):
+        alone = small.with_(**point).critical_mach()
+        assert r is not None and r == alone
+        assert r.to_dict() == alone.to_dict()
+    plain = aeroplate.study(small, {"control.kd": kd, "control.kv": kv}, convergence=False)
+    for point, r in zip(plain.points, plain.results):
+        assert r == small.with_(**point).critical_mach(convergence=False)

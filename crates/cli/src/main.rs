@@ -292,8 +292,12 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
                 ComputeArg::Frequencies => Compute::Frequencies,
                 ComputeArg::Both => Compute::Both,
             };
-            let study =
-                Study::new(&base.validate()?, axes, compute, threads_of(*threads)?)?.with_convergence(!no_convergence);
+            // AEROPLATE_STUDY_REUSE=0 (undocumented, for measurements) builds
+            // every point from scratch; the rows are the same to the bit.
+            let reuse = std::env::var("AEROPLATE_STUDY_REUSE").map_or(true, |v| v != "0");
+            let study = Study::new(&base.validate()?, axes, compute, threads_of(*threads)?)?
+                .with_convergence(!no_convergence)
+                .with_reuse(reuse);
             let out = output::Stream::open(case.output.as_deref())?;
             let points = study::run(&study, case.format, out)?;
             if let Some(p) = plot {
