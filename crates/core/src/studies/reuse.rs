@@ -18,7 +18,7 @@
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::system::aeroelastic::AeroelasticSystem;
-use crate::system::shared::{cell_of, Cell, SharedStructure, StructureKey};
+use crate::system::shared::{cell_of, Cells, SharedStructure, StructureKey};
 use std::collections::HashMap;
 use std::sync::{Arc, Mutex, PoisonError};
 
@@ -48,7 +48,7 @@ pub fn enters_structure(key: &str) -> bool {
 /// The structures of one group of points, built once each.
 #[derive(Debug, Default)]
 pub struct StructureCache {
-    entries: Mutex<Vec<(StructureKey, Cell<Result<Arc<SharedStructure>>>)>>,
+    entries: Cells<StructureKey, Result<Arc<SharedStructure>>>,
 }
 
 impl StructureCache {
@@ -198,8 +198,8 @@ mod tests {
         sorted.sort_unstable();
         assert_eq!(sorted, (0..12).collect::<Vec<_>>());
         // Every point of a group has the same weight fraction (index % 4).
-        for p in 0..12 {
-            assert_eq!(idx[p] % 4, s.group_at(p));
+        for (p, i) in idx.iter().enumerate() {
+            assert_eq!(i % 4, s.group_at(p));
         }
         // Structural axes first: the index order.
         let s = Schedule::new(&[("gpl.weight_fraction", 4), ("control.kd", 3)]);

@@ -53,8 +53,11 @@ impl StructureKey {
 /// A cell built at most once, shared by the threads that need it.
 pub(crate) type Cell<T> = Arc<OnceLock<T>>;
 
+/// Cells by key, looked up by equality (a handful of entries each).
+pub(crate) type Cells<K, T> = Mutex<Vec<(K, Cell<T>)>>;
+
 /// The cell of `key` in `list`, added when absent.
-pub(crate) fn cell_of<K: PartialEq, T>(list: &Mutex<Vec<(K, Cell<T>)>>, key: K) -> Cell<T> {
+pub(crate) fn cell_of<K: PartialEq, T>(list: &Cells<K, T>, key: K) -> Cell<T> {
     let mut list = list.lock().unwrap_or_else(PoisonError::into_inner);
     if let Some((_, c)) = list.iter().find(|(k, _)| *k == key) {
         return c.clone();
@@ -74,7 +77,7 @@ pub struct SharedStructure {
     /// The feedback law the matrices were assembled with.
     control: Option<Control>,
     matrices: Arc<Matrices>,
-    modes: Mutex<Vec<(Vec<Vec<usize>>, Cell<Result<Arc<SharedModes>>>)>>,
+    modes: Cells<Vec<Vec<usize>>, Result<Arc<SharedModes>>>,
 }
 
 impl SharedStructure {
@@ -133,6 +136,9 @@ impl SharedStructure {
     }
 }
 
+/// (Phi^T Ax Phi, Phi^T Ad Phi) of some columns Phi of the structural modes.
+pub(crate) type AeroProjections = (Mat<f64>, Mat<f64>);
+
 /// Structural modes shared by several systems, with the gain-free
 /// projections (Phi_k^T Ax Phi_k, Phi_k^T Ad Phi_k) of their lowest k
 /// columns, per k.
@@ -140,13 +146,13 @@ impl SharedStructure {
 pub struct SharedModes {
     /// The modes (as [`StructuralModes::compute`] gives them).
     pub modes: StructuralModes,
-    projections: Mutex<Vec<(usize, Cell<Arc<(Mat<f64>, Mat<f64>)>>)>>,
+    projections: Cells<usize, Arc<AeroProjections>>,
 }
 
 impl SharedModes {
     /// (Phi^T Ax Phi, Phi^T Ad Phi) for `phi`, the lowest columns of these
     /// modes, computed once per column count.
-    pub(crate) fn aero_projections(&self, mats: &Matrices, phi: &Mat<f64>) -> Arc<(Mat<f64>, Mat<f64>)> {
+    pub(crate) fn aero_projections(&self, mats: &Matrices, phi: &Mat<f64>) -> Arc<AeroProjections> {
         let cell = cell_of(&self.projections, phi.ncols());
         cell.get_or_init(|| Arc::new((mats.project(Operator::Ax, phi), mats.project(Operator::Ad, phi)))).clone()
     }
