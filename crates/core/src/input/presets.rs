@@ -14,10 +14,11 @@
 //! | angleply | beyond the paper | the same skin as [45/-45]6s (D16, D26 != 0) on the spline basis |
 //! | fig6, fig7, fig9, fig10, fig12, fig13, fig15 | the time-response figures | fixed Mach numbers (3.08 below, 3.09 at the paper's flutter point) and, since the computed flutter point differs from the paper's, the same fractions of the computed Ma_c |
 //! | yawed | (beyond the paper) | study: Ma_c vs flow angle 0 to 90 degrees, Section 4.2 plate with the flow at 30 degrees (MODEL.md section 12) |
+//! | thermal | (beyond the paper) | study: Ma_c vs the temperature rise of the `crossply` skin on held edges, 0 to 24 K (it buckles at 25.86 K; MODEL.md section 11) |
 
 use crate::error::{Error, Result};
 use crate::input::config::{
-    Config, ControlConfig, LayerConfig, MaterialConfig, MaterialKind, ModesConfig, PatchConfig, PlateConfig,
+    Config, ControlConfig, LayerConfig, LoadConfig, MaterialConfig, MaterialKind, ModesConfig, PatchConfig, PlateConfig,
 };
 use crate::input::discretization::Kind;
 use crate::input::overrides::{apply, parse_value, Override};
@@ -94,7 +95,7 @@ pub struct Preset {
 }
 
 /// Every preset name, in the paper's order.
-pub const NAMES: [&str; 19] = [
+pub const NAMES: [&str; 20] = [
     "default",
     "table1",
     "fig3",
@@ -114,6 +115,7 @@ pub const NAMES: [&str; 19] = [
     "yawed",
     "crossply",
     "angleply",
+    "thermal",
 ];
 
 /// Section 4.2's plate: the default plate without patch or control.
@@ -121,7 +123,6 @@ fn section42() -> Config {
     Config { patch: None, control: None, ..Config::default() }
 }
 
-/// Table 1's plate: Song et al.'s square plate (MODEL.md section 8), no patch.
 /// The Section 4.2 plate with the flow yawed 30 degrees from x (MODEL.md section 12).
 fn yawed() -> Config {
     let mut c = section42();
@@ -129,6 +130,7 @@ fn yawed() -> Config {
     c
 }
 
+/// Table 1's plate: Song et al.'s square plate (MODEL.md section 8), no patch.
 fn table1() -> Config {
     let mut c = section42();
     c.plate =
@@ -171,6 +173,16 @@ fn skin(angles: &[f64]) -> Config {
         .chain(half.iter().rev())
         .map(|&angle| LayerConfig { thickness: 0.125e-3, angle, material: "cfrp".into() })
         .collect();
+    c
+}
+
+/// The `crossply` skin heated by 20 K on held edges (MODEL.md section 11):
+/// N = -N_T, an equal biaxial compression of 9050 N/m for this balanced
+/// stack (Nxy = 0); it buckles at 25.86 K in mode (1,1), so the study's
+/// range 0 to 24 K stays below buckling.
+fn heated() -> Config {
+    let mut c = skin(&[0.0, 90.0]);
+    c.load = Some(LoadConfig { delta_t: 20.0, ..LoadConfig::default() });
     c
 }
 
@@ -237,6 +249,12 @@ pub fn preset(name: &str) -> Result<Preset> {
             "the same skin as [45/-45]6s (bending-twist coupling D16, D26), spline basis (docs/laminates.md)",
             angle_ply(),
             Figure::Sweep { mach: SWEEP, series: vec![Series::new("[45/-45]6s", &[])] },
+        ),
+        "thermal" => (
+            "a heated panel: the crossply skin 20 K above its stress-free temperature on held edges \
+             (buckles at 25.86 K); study: Ma_c vs load.delta_t (docs/loads.md)",
+            heated(),
+            Figure::Study { vary: vec!["load.delta_t=0:24:2".into()], critical_mach: true },
         ),
         "table1" => (
             "Table 1: dimensionless frequencies of Song et al.'s square plate, epoxy, X and O (g = 1 %)",

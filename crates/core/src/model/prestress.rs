@@ -5,9 +5,9 @@
 //! is added to the elastic stiffness by every discretization.
 //!
 //! The resultants are the sum of their parts, computed once in the
-//! validation: today the mechanical `[load]` resultants; a thermal part
-//! (-N_T of a uniform temperature rise on held edges, section 11) is one
-//! more term of [`Prestress::total`].
+//! validation ([`Prestress::total`]): the mechanical `[load]` resultants
+//! and the thermal part -N_T of a uniform temperature rise `delta_t` on
+//! held edges (section 11; [`crate::Laminate::thermal_resultants`]).
 
 use serde::{Deserialize, Serialize};
 
@@ -24,7 +24,7 @@ pub struct Prestress {
 
 impl Prestress {
     /// The sum of the parts of the prestress (MODEL.md section 11): the
-    /// mechanical resultants of `[load]`, plus any further part.
+    /// mechanical resultants of `[load]` and the thermal -N_T.
     pub fn total(parts: &[Prestress]) -> Prestress {
         parts.iter().fold(Prestress::default(), |acc, p| Prestress {
             nx: acc.nx + p.nx,
