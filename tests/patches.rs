@@ -260,3 +260,118 @@ fn several_patches_on_every_basis_and_theory() {
     let rm = mindlin.validate().unwrap().system().unwrap().critical_mach().unwrap();
     assert!(rm.spillover.is_some() && rm.critical_mach.is_some(), "{rm:?}");
 }
+
+fn mindlin(c: Config) -> Config {
+    let mut c = c;
+    c.analysis.theory = aeroplate::Theory::Mindlin;
+    c
+}
+
+fn max_abs(a: &faer::Mat<f64>) -> f64 {
+    (0..a.nrows()).flat_map(|i| (0..a.ncols()).map(move |j| (i, j))).fold(0.0, |m, (i, j)| m.max(a[(i, j)].abs()))
+}
+
+fn same_matrix(a: &faer::Mat<f64>, b: &faer::Mat<f64>, what: &str) {
+    let scale = max_abs(a).max(max_abs(b));
+    assert!(scale > 0.0, "{what} is zero");
+    for i in 0..a.nrows() {
+        for j in 0..a.ncols() {
+            assert!(
+                (a[(i, j)] - b[(i, j)]).abs() <= 1e-12 * scale,
+                "{what} at {i} {j}: {} vs {}",
+                a[(i, j)],
+                b[(i, j)]
+            );
+        }
+    }
+}
+
+#[test]
+fn mindlin_two_patches_that_tile_a_rectangle_are_one_patch_of_the_union() {
+    // Mindlin (sine, FSDT) has the patch integrals of the Kirchhoff plate on
+    // the rotations, additive over rectangles: to rounding, as there.
+    let (left, right) = (([0.2, 0.3], [0.1, 0.3]), ([0.3, 0.4], [0.1, 0.3]));
+    let two = |more: &str| {
+        mindlin(case(&(entry(left.0, left.1, more) + &entry(right.0, right.1, more)), "[analysis]\nmach_max = 30.0"))
+    };
+    let one = |more: &str| {
+        mindlin(case(&format!("[patch]\nx = [0.2, 0.4]\ny = [0.1, 0.3]\n{more}\n"), "[analysis]\nmach_max = 30.0"))
+    };
+    let (st, so) = (two("").validate().unwrap().system().unwrap(), one("").validate().unwrap().system().unwrap());
+    let (mt, mo) = (st.assembled(), so.assembled());
+    same_matrix(&mt.m, &mo.m, "M");
+    same_matrix(&mt.k, &mo.k, "K");
+    let k2: Vec<f64> = mt.k2[0].iter().zip(&mt.k2[1]).map(|(l, r)| l + r).collect();
+    let scale = mo.k2[0].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(k2.iter().zip(&mo.k2[0]).all(|(x, y)| (x - y).abs() <= 1e-12 * scale), "K2_l + K2_r vs K2");
+    // The frequencies agree to rounding amplified by the eigen-solve (the
+    // shear stiffness S ~ kappa G h is ~1e4 times the bending terms here):
+    // measured 6e-11.
+    let (a, b) = (frequencies(&two("")), frequencies(&one("")));
+    for (x, y) in a.iter().zip(&b) {
+        assert!((x / y - 1.0).abs() < 1e-9, "{x} vs {y}");
+    }
+    let ma = |c: &Config| c.validate().unwrap().system().unwrap().critical_mach().unwrap().critical_mach.unwrap();
+    let (m2, m1) = (ma(&two("")), ma(&one("")));
+    assert!((m2 - m1).abs() < 1e-6, "Ma_c {m2} vs {m1}");
+    // Gains. A point sensor at the union's centre on both halves: Kp =
+    // Kd (K2_l + K2_r) s^T = Kd K2 s^T, and likewise Mp.
+    // (Mindlin with Ka keeps the bending modes only: 32 of the 96.)
+    let sensor = "sensor = [0.3, 0.2]\nkd = 1e5\nka = 0.1";
+    let bending =
+        |c: Config| Config { modes: aeroplate::input::config::ModesConfig { retained: Some(32), ..c.modes }, ..c };
+    let (t, o) = (bending(two(sensor)), bending(one(sensor)));
+    let (st, so) = (t.validate().unwrap().system().unwrap(), o.validate().unwrap().system().unwrap());
+    same_matrix(&st.assembled().kp, &so.assembled().kp, "Kp");
+    same_matrix(&st.assembled().mp, &so.assembled().mp, "Mp");
+    let (m2, m1) =
+        (st.critical_mach().unwrap().critical_mach.unwrap(), so.critical_mach().unwrap().critical_mach.unwrap());
+    assert!((m2 - m1).abs() < 1e-6, "with gains: Ma_c {m2} vs {m1}");
+    // Strain sensors: the union's K2 K2^T = (K2_l + K2_r)(K2_l + K2_r)^T needs
+    // the cross terms, which the cross-feedback matrices supply.
+    let g = "sensor = \"patch\"\nkd = 2e-3\nkv = 1e-5";
+    let cross = "[control]\nkd_matrix = [[0.0, 2e-3], [2e-3, 0.0]]\nkv_matrix = [[0.0, 1e-5], [1e-5, 0.0]]\n";
+    let t = mindlin(case(&(entry(left.0, left.1, g) + &entry(right.0, right.1, g)), cross));
+    let (st, so) = (t.validate().unwrap().system().unwrap(), one(g).validate().unwrap().system().unwrap());
+    same_matrix(&st.assembled().kp, &so.assembled().kp, "strain Kp");
+    same_matrix(st.assembled().cp.as_ref().unwrap(), so.assembled().cp.as_ref().unwrap(), "strain Cp");
+    // On the spline basis the shared edge is a breakpoint of one space only:
+    // to its discretization error, as for Kirchhoff.
+    let spline = |c: Config| {
+        let mut c = c;
+        c.discretization.kind = aeroplate::input::discretization::Kind::Spline;
+        c.modes.retained = Some(12);
+        c
+    };
+    let (a, b) = (frequencies(&spline(two(""))), frequencies(&spline(one(""))));
+    let worst = a.iter().zip(&b).take(6).map(|(x, y)| (x / y - 1.0).abs()).fold(0.0, f64::max);
+    println!("spline Mindlin tiling: {worst:e}"); // measured 1.9e-6 (degree 4, 12 spans)
+    assert!(worst < 2e-5, "spline Mindlin {a:?} vs {b:?}");
+}
+
+#[test]
+fn thin_mindlin_plates_with_two_patches_approach_kirchhoff() {
+    // With phi = -grad w (which the sine rotation fields contain) Mindlin's
+    // strain energy is Kirchhoff's and its kinetic energy Kirchhoff's plus
+    // rotary inertia, so by the min-max principle every Mindlin frequency is
+    // at most the Kirchhoff one; the gap (shear and rotary inertia) falls as
+    // h^2. The plate and the patches are thinned together.
+    let gap = |h: f64| {
+        let hp = format!("thickness = {:e}\n", h / 6.0);
+        let two = entry([0.1, 0.25], [0.1, 0.3], &format!("{hp}kd = 1e5"))
+            + &entry([0.35, 0.5], [0.1, 0.3], &format!("{hp}face = \"bottom\"\nsensor = \"patch\"\nkv = 1e-5"));
+        let k = case(&two, &format!("[plate]\nthickness = {h:e}\n[analysis]\nmach_max = 100.0"));
+        let m = mindlin(k.clone());
+        let (fk, fm) = (frequencies(&k), frequencies(&m));
+        for (i, (x, y)) in fk.iter().zip(&fm).take(10).enumerate() {
+            assert!(y <= &(x * (1.0 + 1e-12)), "h = {h}: Mindlin mode {i} {y} above Kirchhoff {x}");
+        }
+        let ma = |c: &Config| c.validate().unwrap().system().unwrap().critical_mach().unwrap().critical_mach.unwrap();
+        (1.0 - fm[0] / fk[0], (ma(&m) / ma(&k) - 1.0).abs())
+    };
+    let (coarse, fine) = (gap(0.008), gap(0.004));
+    println!("h = 8 mm: gaps {coarse:?}; h = 4 mm: {fine:?}");
+    let (r_freq, r_mach) = (coarse.0 / fine.0, coarse.1 / fine.1);
+    assert!(r_freq > 3.5 && r_freq < 4.5, "omega_1 gap ratio {r_freq} (h^2: 4)");
+    assert!(r_mach > 3.0 && r_mach < 5.0, "Ma_c gap ratio {r_mach} (h^2: 4)");
+}
