@@ -307,3 +307,27 @@ fn thermal_buckling_of_a_held_isotropic_plate() {
         other => panic!("{other:?}"),
     }
 }
+
+/// The preset `thermal` (the crossply skin at 20 K on held edges): its
+/// study's whole range of delta_t lies below the critical temperature
+/// dT_cr = 20 s of its own buckling run, and over it Ma_c falls (the
+/// compression softens the flutter pair) and stays a flutter point.
+#[test]
+fn the_thermal_preset_studies_a_heated_panel_below_buckling() {
+    use aeroplate::input::presets::{preset, Figure};
+    use aeroplate::studies::study::{Axis, Compute, Study};
+    let p = preset("thermal").unwrap();
+    let model = p.config.validate().unwrap();
+    let dt_cr = p.config.load.as_ref().unwrap().delta_t * model.buckling().unwrap().load_factor;
+    let Figure::Study { vary, critical_mach: true } = &p.figure else { panic!("a study of Ma_c") };
+    let axes: Vec<Axis> = vary.iter().map(|v| Axis::parse(v).unwrap()).collect();
+    assert_eq!(axes[0].key, "load.delta_t");
+    let top = axes[0].values.iter().map(|v| v.as_float().unwrap()).fold(f64::MIN, f64::max);
+    assert!(top < dt_cr, "the study reaches {top} K, the plate buckles at {dt_cr} K");
+    // (The trend on a 24 x 8 basis, a quarter of the preset's cost.)
+    let small = p.config.with_value("modes.x", "24").unwrap().with_value("modes.y", "8").unwrap();
+    let study = Study::new(&small.validate().unwrap(), axes, Compute::CriticalMach, Some(1)).unwrap();
+    let mach: Vec<f64> =
+        (0..study.len()).map(|i| study.point(i).outcome.unwrap().flutter.unwrap().critical_mach.unwrap()).collect();
+    assert!(mach.windows(2).all(|w| w[1] < w[0]), "{mach:?}");
+}

@@ -90,3 +90,13 @@ def test_the_real_panel_equals_the_cli(cli: Path, panel: aeroplate.Model) -> Non
     rc = cli_json(cli, "response", p, "--mach", "2.0", "--duration", "0.01", "--samples", "11", "--format", "json")
     assert rc["probes"][0]["w"] == r.w[0].tolist()
     assert rc["peak_voltages"] == r.peak_voltages
+
+
+def test_the_thermal_preset_is_a_study_of_the_temperature_rise() -> None:
+    assert "thermal" in aeroplate.preset_names()
+    info = aeroplate.preset_info("thermal")
+    assert info["kind"] == "study" and info["critical_mach"]
+    temps = info["grid"]["load.delta_t"]
+    m = aeroplate.preset("thermal")
+    dt_cr = m.to_dict()["load"]["delta_t"] * m.buckling()["load_factor"]
+    assert temps[0] == 0.0 and max(temps) < dt_cr
