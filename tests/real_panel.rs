@@ -68,6 +68,7 @@ fn buckling_and_the_lowest_frequency_bracket_the_critical_temperature() {
     let hot = system(&c);
     let kg = hot.assembled().kg.as_ref().expect("a dense Kg at this size");
     let phi = &cold.modes().phi;
+    assert_eq!(phi.nrows(), kg.nrows());
     let v: Vec<f64> = (0..phi.nrows()).map(|i| phi[(i, 0)]).collect();
     let vkv: f64 = (0..v.len()).map(|i| v[i] * (0..v.len()).map(|j| kg[(i, j)] * v[j]).sum::<f64>()).sum();
     for t in [0.25, 0.5, 0.9, 0.999] {
