@@ -27,6 +27,7 @@ use crate::analysis::flutter::{FlutterResult, FlutterStatus};
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::system::aeroelastic::AeroelasticSystem;
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 /// A fitted extrapolation of a sequence v(m).
@@ -248,33 +249,48 @@ pub(crate) fn critical_mach_converged_with(model: &Model, build: Build) -> Resul
     // The requested discretization with twice its retained modes: assembled
     // once, its lowest k modes give the result itself.
     let check = model.retained().filter(|&k| k < dof).map(|k| (k, (2 * k).min(dof)));
-    let mut doubled_system = None;
-    for level in &refinement.levels {
-        let level_dof = level.discretization.dof(structure);
-        let retained = model.retained().filter(|&k| k < level_dof);
-        let is_finest = level.size == size;
-        let r = match check.filter(|_| is_finest) {
-            Some((k, doubled)) => {
-                let big = build(&model.with_discretization(level.discretization.clone(), Some(doubled)))?;
-                let r = big.truncated(k)?.critical_mach()?;
-                doubled_system = Some(big);
-                r
-            }
-            None => match build(&model.with_discretization(level.discretization.clone(), retained)) {
-                Ok(sys) if is_finest => sys.critical_mach()?,
-                // A coarser level's value only: no spillover check of its own.
-                Ok(sys) => sys.critical_mach_search_only()?,
-                // A coarser level refused as buckled: the error the requested
-                // discretization gives (its own load factor and mode) is the
-                // one to report.
-                Err(e @ Error::InvalidParameter { .. }) if !is_finest && e.key() == Some("load") => {
-                    return Err(build(model).err().unwrap_or(e));
+    // The levels are independent: they run in parallel (on the caller's
+    // rayon pool; a study's one-thread pool runs them in turn), and their
+    // outcomes are read in order below, so the report and the first error
+    // are those of the sequential loop. On the requested level with a
+    // reduction, the retained-mode check's search runs beside the result's.
+    let outcomes: Vec<Result<(FlutterResult, Option<Result<FlutterResult>>)>> = refinement
+        .levels
+        .par_iter()
+        .map(|level| {
+            let level_dof = level.discretization.dof(structure);
+            let retained = model.retained().filter(|&k| k < level_dof);
+            let is_finest = level.size == size;
+            match check.filter(|_| is_finest) {
+                Some((k, doubled)) => {
+                    let big = build(&model.with_discretization(level.discretization.clone(), Some(doubled)))?;
+                    let (r, r2) = rayon::join(
+                        || big.truncated(k).and_then(|small| small.critical_mach()),
+                        || big.critical_mach_search_only(),
+                    );
+                    Ok((r?, Some(r2)))
                 }
-                Err(e) => return Err(e),
-            },
-        };
-        if is_finest {
+                None => match build(&model.with_discretization(level.discretization.clone(), retained)) {
+                    Ok(sys) if is_finest => Ok((sys.critical_mach()?, None)),
+                    // A coarser level's value only: no spillover check of its own.
+                    Ok(sys) => Ok((sys.critical_mach_search_only()?, None)),
+                    // A coarser level refused as buckled: the error the requested
+                    // discretization gives (its own load factor and mode) is the
+                    // one to report.
+                    Err(e @ Error::InvalidParameter { .. }) if !is_finest && e.key() == Some("load") => {
+                        Err(build(model).err().unwrap_or(e))
+                    }
+                    Err(e) => Err(e),
+                },
+            }
+        })
+        .collect();
+    let mut doubled_result = None;
+    for (level, outcome) in refinement.levels.iter().zip(outcomes) {
+        let (r, r2) = outcome?;
+        if level.size == size {
             finest = Some(r.clone());
+            doubled_result = r2;
         }
         if let (FlutterStatus::Flutter, Some(m)) = (r.status, r.critical_mach) {
             sequence.push((level.size, m));
@@ -287,8 +303,8 @@ pub(crate) fn critical_mach_converged_with(model: &Model, build: Build) -> Resul
         measures.clear();
     }
     let mut retained_check = None;
-    if let (Some((k, doubled)), Some(big), FlutterStatus::Flutter) = (check, &doubled_system, result.status) {
-        let r2 = big.critical_mach_search_only()?;
+    if let (Some((k, doubled)), Some(r2), FlutterStatus::Flutter) = (check, doubled_result, result.status) {
+        let r2 = r2?;
         if let Some(m) = r2.critical_mach.filter(|_| r2.status == FlutterStatus::Flutter) {
             retained_check = Some(RetainedCheck { retained: k, doubled, critical_mach: m });
         }
