@@ -17,7 +17,7 @@ use crate::error::{Error, Result};
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::Llt;
 use faer::sparse::{SparseColMat, Triplet};
-use faer::{Mat, Side};
+use faer::{Mat, MatRef, Side};
 
 /// Settings of [`lowest_modes`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -186,8 +186,9 @@ pub fn lowest_modes(
     let block = opts.block.clamp(1, n);
     let cap = opts.max_dim.unwrap_or(8 * count + 80).clamp(count.min(n), n);
     let mut state = opts.seed;
-    // The Krylov basis Q and its images M Q, K Q, column by column.
-    let (mut q, mut mq, mut kq) = (Vec::<Vec<f64>>::new(), Vec::<Vec<f64>>::new(), Vec::<Vec<f64>>::new());
+    // The Krylov basis Q and its images M Q, K Q: the first `dim` columns.
+    let (mut q, mut mq, mut kq) = (Mat::<f64>::zeros(n, cap), Mat::<f64>::zeros(n, cap), Mat::<f64>::zeros(n, cap));
+    let mut dim = 0;
     let mut next: Vec<Vec<f64>> = (0..block).map(|_| random(n, &mut state)).collect();
     let mut next_check = 0;
     let (mut previous, mut stalls) = (None, 0);
@@ -196,7 +197,7 @@ pub fn lowest_modes(
     loop {
         let mut added = Vec::new();
         for v0 in next.drain(..) {
-            if q.len() >= cap {
+            if dim >= cap {
                 break;
             }
             let mut v = v0;
@@ -207,10 +208,7 @@ pub fn lowest_modes(
                 let before = dot(&v, &mv).sqrt();
                 for _ in 0..2 {
                     // v -= Q (MQ^T v), twice (classical Gram-Schmidt, reorthogonalised).
-                    let c: Vec<f64> = mq.iter().map(|mqj| dot(mqj, &v)).collect();
-                    for (qj, cj) in q.iter().zip(&c) {
-                        v.iter_mut().zip(qj).for_each(|(a, b)| *a -= cj * b);
-                    }
+                    project_out(q.as_ref().subcols(0, dim), mq.as_ref().subcols(0, dim), &mut v);
                 }
                 spmv(m, &v, &mut mv);
                 let after = dot(&v, &mv).sqrt();
@@ -229,18 +227,21 @@ pub fn lowest_modes(
             }
             let mut kv = vec![0.0; n];
             spmv(k, &v, &mut kv);
-            q.push(v);
-            mq.push(mv);
-            kq.push(kv);
-            let i = q.len() - 1;
-            hrows.push((0..=i).map(|j| 0.5 * (dot(&q[i], &kq[j]) + dot(&q[j], &kq[i]))).collect());
-            added.push(q.len() - 1);
+            let i = dim;
+            for r in 0..n {
+                (q[(r, i)], mq[(r, i)], kq[(r, i)]) = (v[r], mv[r], kv[r]);
+            }
+            dim += 1;
+            // Row i of Q^T K Q, symmetrised: (Q^T K q_i + (K Q)^T q_i) / 2.
+            let (a, b) = (q.as_ref().subcols(0, dim), kq.as_ref().subcols(0, dim));
+            let (qa, ka) = (a.transpose() * b.col(i), b.transpose() * a.col(i));
+            hrows.push((0..dim).map(|j| 0.5 * (qa[j] + ka[j])).collect());
+            added.push(i);
         }
-        let dim = q.len();
         let done = dim >= cap || added.is_empty();
         if dim >= count && (dim >= next_check || done) {
             next_check = dim + block.max(dim / 4);
-            let ritz = ritz_vectors(&q, &hrows, count)?;
+            let ritz = ritz_vectors(q.as_ref().subcols(0, dim), &hrows, count)?;
             let pairs = polish(k, m, &llt, &ritz)?;
             let accepted = pairs.residuals.iter().zip(&pairs.floors).all(|(&r, &f)| r <= opts.tolerance.max(10.0 * f));
             // Converged to rounding: the values no longer move.
@@ -254,7 +255,7 @@ pub fn lowest_modes(
             previous = Some(pairs.values);
         }
         // Next block: T applied to the vectors just added.
-        let mut rhs = Mat::<f64>::from_fn(n, added.len(), |r, c| mq[added[c]][r]);
+        let mut rhs = Mat::<f64>::from_fn(n, added.len(), |r, c| mq[(r, added[c])]);
         llt.solve_in_place(rhs.as_mut());
         next = (0..added.len()).map(|c| (0..n).map(|r| rhs[(r, c)]).collect()).collect();
     }
@@ -262,20 +263,24 @@ pub fn lowest_modes(
 
 /// The lowest `count` Ritz vectors Q y of (K, M) in the M-orthonormal
 /// basis q, from the lower triangle `hrows` of Q^T K Q.
-fn ritz_vectors(q: &[Vec<f64>], hrows: &[Vec<f64>], count: usize) -> Result<Vec<Vec<f64>>> {
-    let (dim, n) = (q.len(), q[0].len());
+fn ritz_vectors(q: MatRef<'_, f64>, hrows: &[Vec<f64>], count: usize) -> Result<Vec<Vec<f64>>> {
+    let (n, dim) = (q.nrows(), q.ncols());
     let h = Mat::<f64>::from_fn(dim, dim, |i, j| if j <= i { hrows[i][j] } else { hrows[j][i] });
     let (_, y) = crate::linalg::eigen::symmetric_eigen(h.as_ref())?;
-    Ok((0..count)
-        .map(|c| {
-            let mut x = vec![0.0; n];
-            for (j, qj) in q.iter().enumerate() {
-                let s = y[(j, c)];
-                x.iter_mut().zip(qj).for_each(|(a, b)| *a += s * b);
-            }
-            x
-        })
-        .collect())
+    let x = q * y.as_ref().subcols(0, count);
+    Ok((0..count).map(|c| (0..n).map(|r| x[(r, c)]).collect()).collect())
+}
+
+/// v -= Q (MQ^T v): one classical Gram-Schmidt pass against the
+/// M-orthonormal columns of Q (MQ = M Q).
+fn project_out(q: MatRef<'_, f64>, mq: MatRef<'_, f64>, v: &mut [f64]) {
+    if q.ncols() == 0 {
+        return;
+    }
+    let vc = faer::ColRef::from_slice(v);
+    let c = mq.transpose() * vc;
+    let qc = q * &c;
+    v.iter_mut().enumerate().for_each(|(r, a)| *a -= qc[r]);
 }
 
 /// One shift-invert step X' = (K - sigma M)^-1 M X on the Ritz vectors,
