@@ -306,14 +306,12 @@ fn polish(
     }
     llt.solve_in_place(rhs.as_mut());
     // M-orthonormalise the polished block (classical Gram-Schmidt, twice).
-    let (mut p, mut mp, mut kp) = (Vec::<Vec<f64>>::new(), Vec::<Vec<f64>>::new(), Vec::<Vec<f64>>::new());
+    let (mut p, mut mp, mut kp) =
+        (Mat::<f64>::zeros(n, count), Mat::<f64>::zeros(n, count), Mat::<f64>::zeros(n, count));
     for c in 0..count {
         let mut v: Vec<f64> = (0..n).map(|r| rhs[(r, c)]).collect();
         for _ in 0..2 {
-            let cs: Vec<f64> = mp.iter().map(|mj| dot(mj, &v)).collect();
-            for (pj, cj) in p.iter().zip(&cs) {
-                v.iter_mut().zip(pj).for_each(|(a, b)| *a -= cj * b);
-            }
+            project_out(p.as_ref().subcols(0, c), mp.as_ref().subcols(0, c), &mut v);
         }
         let mut mv = vec![0.0; n];
         spmv(m, &v, &mut mv);
@@ -321,28 +319,23 @@ fn polish(
         if !(nv > 0.0 && nv.is_finite()) {
             return Err(Error::Solver("the polished Ritz block is rank deficient".into()));
         }
+        let mut kv = vec![0.0; n];
         v.iter_mut().for_each(|a| *a /= nv);
         mv.iter_mut().for_each(|a| *a /= nv);
-        let mut kv = vec![0.0; n];
         spmv(k, &v, &mut kv);
-        p.push(v);
-        mp.push(mv);
-        kp.push(kv);
+        for r in 0..n {
+            (p[(r, c)], mp[(r, c)], kp[(r, c)]) = (v[r], mv[r], kv[r]);
+        }
     }
-    let h = Mat::<f64>::from_fn(count, count, |i, j| 0.5 * (dot(&p[i], &kp[j]) + dot(&p[j], &kp[i])));
+    let pk = p.transpose() * &kp;
+    let h = Mat::<f64>::from_fn(count, count, |i, j| 0.5 * (pk[(i, j)] + pk[(j, i)]));
     let (_, y) = crate::linalg::eigen::symmetric_eigen(h.as_ref())?;
+    let (xs, kxs, mxs) = (&p * &y, &kp * &y, &mp * &y);
     let mut vectors = Mat::<f64>::zeros(n, count);
     let (mut values, mut residuals, mut floors) = (vec![], vec![], vec![]);
     for c in 0..count {
-        let (mut x, mut kx, mut mx) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
-        for j in 0..count {
-            let s = y[(j, c)];
-            for r in 0..n {
-                x[r] += s * p[j][r];
-                kx[r] += s * kp[j][r];
-                mx[r] += s * mp[j][r];
-            }
-        }
+        let col = |a: &Mat<f64>| -> Vec<f64> { (0..n).map(|r| a[(r, c)]).collect() };
+        let (x, kx, mx) = (col(&xs), col(&kxs), col(&mxs));
         // The Rayleigh quotient of the vector (as [`dense_modes`]).
         let lambda = dot(&x, &kx) / dot(&x, &mx);
         let res: Vec<f64> = kx.iter().zip(&mx).map(|(a, b)| a - lambda * b).collect();
