@@ -184,24 +184,43 @@ fn hqr(a: &mut [Vec<f64>], n: usize, wr: &mut [f64], wi: &mut [f64]) -> Option<(
                             let z = r / s;
                             q /= p;
                             r /= p;
-                            for j in k..=nu {
-                                p = a[k][j] + q * a[k + 1][j];
-                                if k != nu - 1 {
-                                    p += r * a[k + 2][j];
-                                    a[k + 2][j] -= p * z;
+                            // Rows k, k+1 (and k+2) as slices: the same arithmetic, in
+                            // the same order, without a bounds check per entry.
+                            let (upper, lower) = a.split_at_mut(k + 1);
+                            let row0 = &mut upper[k][k..=nu];
+                            let (next, rest) = lower.split_at_mut(1);
+                            let row1 = &mut next[0][k..=nu];
+                            if k != nu - 1 {
+                                let row2 = &mut rest[0][k..=nu];
+                                for ((a0, a1), a2) in row0.iter_mut().zip(row1.iter_mut()).zip(row2.iter_mut()) {
+                                    p = *a0 + q * *a1;
+                                    p += r * *a2;
+                                    *a2 -= p * z;
+                                    *a1 -= p * y;
+                                    *a0 -= p * x;
                                 }
-                                a[k + 1][j] -= p * y;
-                                a[k][j] -= p * x;
+                            } else {
+                                for (a0, a1) in row0.iter_mut().zip(row1.iter_mut()) {
+                                    p = *a0 + q * *a1;
+                                    *a1 -= p * y;
+                                    *a0 -= p * x;
+                                }
                             }
                             let mmin = nu.min(k + 3);
-                            for i in l..=mmin {
-                                p = x * a[i][k] + y * a[i][k + 1];
+                            for row in &mut a[l..=mmin] {
                                 if k != nu - 1 {
-                                    p += z * a[i][k + 2];
-                                    a[i][k + 2] -= p * r;
+                                    let c = &mut row[k..k + 3];
+                                    p = x * c[0] + y * c[1];
+                                    p += z * c[2];
+                                    c[2] -= p * r;
+                                    c[1] -= p * q;
+                                    c[0] -= p;
+                                } else {
+                                    let c = &mut row[k..k + 2];
+                                    p = x * c[0] + y * c[1];
+                                    c[1] -= p * q;
+                                    c[0] -= p;
                                 }
-                                a[i][k + 1] -= p * q;
-                                a[i][k] -= p;
                             }
                         }
                         k += 1;
