@@ -91,12 +91,13 @@ enum Command {
     Study {
         #[command(flatten)]
         case: CaseArgs,
-        /// KEY=START:STOP:STEP or KEY=v1,v2,... (repeatable; the first varies slowest).
-        #[arg(long, value_name = "KEY=VALUES", required = true)]
+        /// KEY=START:STOP:STEP or KEY=v1,v2,... (repeatable; the first varies slowest)
+        /// [default: the axes of a study preset given by --preset, e.g. fig4, thermal].
+        #[arg(long, value_name = "KEY=VALUES")]
         vary: Vec<String>,
-        /// What each point computes.
-        #[arg(long, value_enum, default_value_t = ComputeArg::CriticalMach)]
-        compute: ComputeArg,
+        /// What each point computes [default: critical-mach, or what a study preset computes].
+        #[arg(long, value_enum)]
+        compute: Option<ComputeArg>,
         /// Worker threads [default: one per core].
         #[arg(long)]
         threads: Option<usize>,
@@ -282,11 +283,28 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
                 plot::check_path(p)?;
             }
             let base = load::config(case.config.as_deref(), case.preset.as_deref(), &case.set)?;
+            // Without --vary, a study preset's own axes (and what it computes).
+            let figure = case.preset.as_deref().map(aeroplate::input::presets::preset).transpose()?.map(|p| p.figure);
+            let (vary, preset_compute) = match (vary.is_empty(), figure) {
+                (true, Some(aeroplate::input::presets::Figure::Study { vary, critical_mach })) => {
+                    (vary, if critical_mach { Compute::CriticalMach } else { Compute::Frequencies })
+                }
+                (true, _) => {
+                    return Err(load::CliError::from(aeroplate::Error::invalid(
+                        "--vary",
+                        "(none)",
+                        "give at least one --vary KEY=VALUES, or --preset a study preset (fig3, fig4, yawed, \
+                         thermal: see `aeroplate preset list`)",
+                    )))
+                }
+                (false, _) => (vary.clone(), Compute::CriticalMach),
+            };
             let axes = vary.iter().map(|v| Axis::parse(v)).collect::<aeroplate::Result<Vec<_>>>()?;
             let compute = match compute {
-                ComputeArg::CriticalMach => Compute::CriticalMach,
-                ComputeArg::Frequencies => Compute::Frequencies,
-                ComputeArg::Both => Compute::Both,
+                Some(ComputeArg::CriticalMach) => Compute::CriticalMach,
+                Some(ComputeArg::Frequencies) => Compute::Frequencies,
+                Some(ComputeArg::Both) => Compute::Both,
+                None => preset_compute,
             };
             // AEROPLATE_STUDY_REUSE=0 (undocumented, for measurements) builds
             // every point from scratch; the rows are the same to the bit.

@@ -240,6 +240,55 @@ fn a_failing_point_is_an_error_row_and_the_others_finish() {
 }
 
 #[test]
+fn a_study_preset_brings_its_own_axes() {
+    // `--preset thermal` alone equals the same study with its axis written out.
+    let base = [
+        "--preset",
+        "thermal",
+        "--set",
+        "modes.x=6",
+        "--set",
+        "modes.y=2",
+        "--set",
+        "modes.retained=12",
+        "--no-convergence",
+    ];
+    let json = |extra: &[&str]| {
+        let mut args = vec!["study"];
+        args.extend(base);
+        args.extend(extra);
+        args.extend(["--format", "json", "--threads", "1"]);
+        let mut rows: Vec<serde_json::Value> =
+            run_ok(&args).lines().map(|l| serde_json::from_str(l).expect("a JSON row")).collect();
+        rows.sort_by_key(|r| r["index"].as_u64());
+        rows
+    };
+    let own = json(&[]);
+    assert_eq!(own.len(), 13, "load.delta_t = 0:24:2");
+    assert_eq!(own, json(&["--vary", "load.delta_t=0:24:2"]));
+    assert!(own.iter().all(|r| r["status"] == "flutter"));
+    // fig3 is a frequency study: without --compute its rows carry frequencies.
+    let f = run_ok(&[
+        "study",
+        "--preset",
+        "fig3",
+        "--set",
+        "modes.x=4",
+        "--set",
+        "modes.y=2",
+        "--set",
+        "modes.retained=8",
+        "--format",
+        "csv",
+    ]);
+    assert!(f.lines().next().unwrap().contains("f1_hz"), "{f}");
+    // Neither --vary nor a study preset: refused, naming --vary.
+    let (code, err) = run_err(&["study"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("`--vary`") && err.contains("study preset"), "{err}");
+}
+
+#[test]
 fn vary_grammar_errors_name_the_key_and_exit_2() {
     for (spec, needles) in [
         ("gpl.weight_fraction=0:0.01:0", vec!["gpl.weight_fraction", "zero"]),
