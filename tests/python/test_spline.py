@@ -129,3 +129,15 @@ def test_every_analysis_on_a_clamped_plate_with_a_patch(case: Path) -> None:
     labels = m.labels()
     assert len(labels) == m.matrices(2.0)["M"].shape[0] == len(set(labels))
     assert labels[0] == (3, 3)
+
+
+def test_the_flutter_point_is_refined_in_every_coordinate(case: Path) -> None:
+    # The search runs on the retained structural modes; Newton on the whole
+    # space's equations then removes their truncation (docs/spline.md).
+    m = aeroplate.Model.from_toml(case)
+    r = m.critical_mach(convergence=False)
+    assert r.modal_mach is not None and r.modal_mach != r.critical_mach
+    assert r.to_dict()["modal_mach"] == r.modal_mach
+    more = m.with_(**{"modes.retained": 24}).critical_mach(convergence=False)
+    assert more.modal_mach != r.modal_mach
+    assert more.critical_mach == pytest.approx(r.critical_mach, rel=1e-8)

@@ -182,6 +182,13 @@ impl PyFlutterResult {
     fn eigen_solves(&self) -> usize {
         self.r.eigen_solves
     }
+    /// On the spline basis: Ma_c of the reduction to ``modes.retained``
+    /// structural modes, from which ``critical_mach`` was refined to the
+    /// critical point of every coordinate; None when not refined.
+    #[getter]
+    fn modal_mach(&self) -> Option<f64> {
+        self.r.modal_mach
+    }
     /// True when the search found a crossing in the range.
     #[getter]
     fn is_flutter(&self) -> bool {

@@ -13,6 +13,7 @@
 //! any physical damping, so an undamped (neutral) spectrum does not read as
 //! flutter.
 
+use crate::analysis::refine::refine_critical_point;
 use crate::analysis::search::{
     first_crossing, first_crossing_newton, first_crossing_with_slopes, Outcome, SearchSettings,
 };
@@ -84,6 +85,12 @@ pub struct FlutterResult {
     /// not 0 (absent from the JSON for flow along x).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub flow_angle: Option<f64>,
+    /// On a sparse (spline) discretization: Ma_c of the modal reduction to
+    /// `modes.retained` structural modes, from which `critical_mach` was
+    /// refined to the critical point of the whole discretization
+    /// ([`crate::analysis::refine`]); absent when no refinement was made.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modal_mach: Option<f64>,
 }
 
 /// Where the search takes each branch's slope dlambda/dMa from.
@@ -186,6 +193,7 @@ impl AeroelasticSystem {
             eigen_solves: solves,
             spillover: None,
             flow_angle: Some(self.model().structure().flow_angle).filter(|&l| l != 0.0),
+            modal_mach: None,
         };
         if status == FlutterStatus::NoneInRange {
             return r;
@@ -201,7 +209,36 @@ impl AeroelasticSystem {
                 // Lower-frequency mode first.
                 r.coalescing_modes = Some(if i < j { [a, b] } else { [b, a] });
             }
+            if let (Some(m), FlutterStatus::Flutter) = (mach, status) {
+                self.refine_in_whole_space(&mut r, m, lam, &q);
+            }
         }
         r
+    }
+
+    /// On a sparse discretization reduced to fewer structural modes than
+    /// it has coordinates: move the critical point (`mach`, `lam`, modal
+    /// mode `q`) of the reduction to that of the whole discretization
+    /// ([`refine_critical_point`]), keeping the reduced Ma_c in
+    /// `modal_mach`. The refined point is accepted within 5 % of the
+    /// reduced one (a truncation of the lowest modes moves it by far less;
+    /// a larger move would be another branch); otherwise, or when Newton
+    /// fails, the result stays the reduction's.
+    fn refine_in_whole_space(&self, r: &mut FlutterResult, mach: f64, lam: c64, q: &[c64]) {
+        let Some(s) = &self.assembled().sparse else { return };
+        if self.dof() >= s.dof() || lam.im <= 0.0 {
+            return;
+        }
+        let phi = &self.modes().phi;
+        let r0: Vec<c64> = (0..s.dof()).map(|row| (0..q.len()).map(|k| q[k] * phi[(row, k)]).sum()).collect();
+        let Some(p) = refine_critical_point(s, self.model().flow(), mach, lam.im, &r0) else { return };
+        if (p.mach - mach).abs() > 0.05 * mach || (p.omega - lam.im).abs() > 0.05 * lam.im {
+            return;
+        }
+        r.modal_mach = Some(mach);
+        r.critical_mach = Some(p.mach);
+        r.critical_eigenvalue = Some(c64::new(0.0, p.omega));
+        r.flutter_frequency_hz = Some(p.omega / (2.0 * PI));
+        r.critical_lambda = Some(self.piston(p.mach).zeta * self.model().length().powi(3) / self.model().d11());
     }
 }

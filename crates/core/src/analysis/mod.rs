@@ -5,6 +5,7 @@
 pub mod buckling;
 pub mod excitation;
 pub mod flutter;
+pub mod refine;
 pub mod response;
 pub mod search;
 pub mod spectrum;

@@ -36,6 +36,15 @@ pub trait Discretization: Debug + Send + Sync {
     /// The next larger discretization when a convergence target is not
     /// met; `None` past the discretization's size limit.
     fn grown(&self, structure: &Structure) -> Option<Arc<dyn Discretization>>;
+    /// Whether its matrices are sparse, so that a flutter search on a
+    /// reduction to the lowest structural modes is refined to the critical
+    /// point of the whole discretization
+    /// ([`crate::analysis::refine`]): then the retained modes leave no
+    /// truncation in Ma_c and a convergence report needs no doubled-mode
+    /// check. False unless a discretization says otherwise.
+    fn refines_in_whole_space(&self) -> bool {
+        false
+    }
 }
 
 /// One level of a refinement sequence.

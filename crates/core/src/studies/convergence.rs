@@ -24,6 +24,7 @@
 //! limit and the last difference as the error.
 
 use crate::analysis::flutter::{FlutterResult, FlutterStatus};
+use crate::analysis::refine::STEP_TOLERANCE;
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::system::aeroelastic::AeroelasticSystem;
@@ -248,7 +249,10 @@ pub(crate) fn critical_mach_converged_with(model: &Model, build: Build) -> Resul
     let mut finest = None;
     // The requested discretization with twice its retained modes: assembled
     // once, its lowest k modes give the result itself.
-    let check = model.retained().filter(|&k| k < dof).map(|k| (k, (2 * k).min(dof)));
+    // (None when the search's result is refined in the whole space: the
+    // retained modes then leave no truncation to measure.)
+    let refines = disc.refines_in_whole_space();
+    let check = model.retained().filter(|&k| k < dof && !refines).map(|k| (k, (2 * k).min(dof)));
     // The levels are independent: they run in parallel (on the caller's
     // rayon pool; a study's one-thread pool runs them in turn), and their
     // outcomes are read in order below, so the report and the first error
@@ -309,6 +313,18 @@ pub(crate) fn critical_mach_converged_with(model: &Model, build: Build) -> Resul
             retained_check = Some(RetainedCheck { retained: k, doubled, critical_mach: m });
         }
     }
+    // A whole-space refinement that failed on the requested level leaves
+    // the reduction's value: measure its truncation after all.
+    if let (true, Some(k), FlutterStatus::Flutter, None) =
+        (refines, model.retained().filter(|&k| k < dof), result.status, result.modal_mach)
+    {
+        let doubled = (2 * k).min(dof);
+        let r2 = build(&model.with_discretization(model.discretization_arc(), Some(doubled)))?
+            .critical_mach_search_only()?;
+        if let Some(m) = r2.critical_mach.filter(|_| r2.status == FlutterStatus::Flutter) {
+            retained_check = Some(RetainedCheck { retained: k, doubled, critical_mach: m });
+        }
+    }
     let vs: Vec<f64> = sequence.iter().map(|s| s.1).collect();
     let mut extrapolation = extrapolate(&measures, &vs);
     // Every level keeps the same k modes: once the basis is converged below
@@ -319,6 +335,27 @@ pub(crate) fn critical_mach_converged_with(model: &Model, build: Build) -> Resul
     if let (Some(e), Some(c), Some(&v)) = (extrapolation.as_mut(), retained_check, vs.last()) {
         let truncation = 2.0 * (c.critical_mach - v).abs() + model.search().tolerance;
         e.error = e.error.max(truncation);
+    }
+    // Levels whose meshes are not scaled copies of one another scatter about
+    // their trend, and a fitted order can then claim far too much (measured:
+    // 12, 16, 20, 24 spans on the built-in case fit order 5.4 and +- 2e-6,
+    // 2e-4 from the converged value). No extrapolation is claimed then: the
+    // value itself, with the distance to the limit of an order-1 law through
+    // the coarsest and finest levels (every order measured on scaled
+    // meshes is above 1, so this over-estimates the trend's tail) plus the
+    // spread of the last three levels (the scatter). (The sine basis'
+    // unaligned levels keep their fit: its oscillation is measured in its
+    // own tests.)
+    if let (true, false, Some(e), [first, .., last]) = (refines, refinement.aligned, extrapolation.as_mut(), &vs[..]) {
+        let (m0, m1) = (measures[0], measures[measures.len() - 1]);
+        let tail = (first - last).abs() * m0 / (m1 - m0);
+        let spread = vs[vs.len().saturating_sub(3)..].iter().fold(0.0f64, |s, x| s.max((x - last).abs()));
+        *e = Extrapolation { limit: *last, order: None, error: tail + spread };
+    }
+    // A refined value is the whole space's critical point to the Newton
+    // step tolerance, not to the search's.
+    if let (Some(e), Some(&v), Some(_)) = (extrapolation.as_mut(), vs.last(), result.modal_mach) {
+        e.error = e.error.max(STEP_TOLERANCE * v.abs());
     }
     let (periods, aligned) = (refinement.periods, refinement.aligned);
     Ok((result, FlutterConvergence { sequence, extrapolation, periods, aligned, retained_check }))

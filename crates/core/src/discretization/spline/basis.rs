@@ -6,7 +6,7 @@
 
 use super::assembly::SplineMatrices;
 use super::edges::Edges;
-use super::knots::SplineSpec;
+use super::knots::{divides_pieces, SplineSpec};
 use super::space::{Field, SplineSpace};
 use crate::discretization::{Discretization, Level, Matrices, Refinement};
 use crate::error::Result;
@@ -60,14 +60,36 @@ impl SplineBasis {
         SplineBasis::new(structure, self.edges(), SplineSpec { spans, ..self.spec() })
     }
 
-    /// The span counts of a refinement sequence ending at `spans`:
-    /// spans/2, 2 spans/3, 5 spans/6, spans (distinct, at least 2).
-    pub fn refinement_spans(spans: usize) -> Vec<usize> {
+    /// Whether `spans` base spans divide every piece between the patch
+    /// edges of `structure` on both axes ([`divides_pieces`]).
+    fn divides(structure: &Structure, spans: usize) -> bool {
+        let ex: Vec<f64> = structure.patches.iter().flat_map(|p| p.rect.x).collect();
+        let ey: Vec<f64> = structure.patches.iter().flat_map(|p| p.rect.y).collect();
+        divides_pieces(structure.length(), &ex, spans) && divides_pieces(structure.width(), &ey, spans)
+    }
+
+    /// The span counts of a refinement sequence ending at `spans`, and
+    /// whether its meshes are scaled copies of one another
+    /// ([`divides_pieces`] on both axes for every level, `structure`'s
+    /// patch edges as the pieces' ends): spans/4, spans/2, 3 spans/4,
+    /// spans when spans/4 base spans divide every piece (the built-in
+    /// patch at a/3, 2a/3 and b/4, 3b/4: spans a multiple of 48 / 4 = 12,
+    /// e.g. 48 -> 12, 24, 36, 48); otherwise spans/2, 2 spans/3,
+    /// 5 spans/6, spans (distinct, at least 2), whose meshes may round
+    /// differently in each piece (measured on the built-in case: level
+    /// values that scatter by 1e-5 about their trend, 8 -> 10 spans moving
+    /// Ma_c by 1.1e-5 and 10 -> 12 by 2.6e-4).
+    pub fn refinement_spans(structure: &Structure, spans: usize) -> (Vec<usize>, bool) {
+        let divides = |n: usize| Self::divides(structure, n);
+        if spans.is_multiple_of(4) && divides(spans / 4) {
+            return ((1..=4).map(|j| j * spans / 4).collect(), true);
+        }
         let mut s: Vec<usize> =
             [(1, 2), (2, 3), (5, 6), (1, 1)].iter().map(|&(n, d)| ((spans * n + d / 2) / d).max(2)).collect();
         s.dedup();
         s.retain(|&v| v <= spans);
-        s
+        let aligned = s.iter().all(|&n| divides(n));
+        (s, aligned)
     }
 }
 
@@ -78,6 +100,11 @@ pub(crate) fn dense(a: &faer::sparse::SparseColMat<usize, f64>) -> Mat<f64> {
 impl Discretization for SplineBasis {
     fn name(&self) -> &'static str {
         "spline"
+    }
+
+    /// Sparse matrices: flutter is refined in all coordinates.
+    fn refines_in_whole_space(&self) -> bool {
+        true
     }
 
     /// The numbers of w functions along x and y.
@@ -133,9 +160,11 @@ impl Discretization for SplineBasis {
 
     /// The same basis at [`SplineBasis::refinement_spans`] base spans; the
     /// size measure is the number of base spans. Every level has the patch
-    /// edges as breakpoints (aligned, no sine periods).
+    /// edges as breakpoints (no sine periods); `aligned` says whether the
+    /// levels' meshes are scaled copies of one another.
     fn refinement(&self, structure: &Structure) -> Refinement {
-        let levels = Self::refinement_spans(self.spec().spans)
+        let (spans, aligned) = Self::refinement_spans(structure, self.spec().spans);
+        let levels = spans
             .into_iter()
             .filter_map(|spans| {
                 let basis =
@@ -147,12 +176,20 @@ impl Discretization for SplineBasis {
                 })
             })
             .collect();
-        Refinement { levels, periods: None, aligned: true }
+        Refinement { levels, periods: None, aligned }
     }
 
     /// 3/2 the base spans; `None` past [`MAX_SPLINE_DOF`] coordinates.
     fn grown(&self, structure: &Structure) -> Option<Arc<dyn Discretization>> {
-        let spans = (self.spec().spans * 3).div_ceil(2);
+        let at_least = (self.spec().spans * 3).div_ceil(2);
+        // The next multiple of 4 u at or past 3/2 spans, u the smallest
+        // span count that divides every piece (then the grown basis' levels
+        // are scaled copies, [`SplineBasis::refinement_spans`]); 3/2 spans
+        // when no u up to 100 does.
+        let spans = match (1..=100).find(|&u| Self::divides(structure, u)) {
+            Some(u) => at_least.div_ceil(4 * u) * 4 * u,
+            None => at_least,
+        };
         let next = self.with_spans(structure, spans).ok()?;
         (next.space.dof() <= MAX_SPLINE_DOF).then(|| Arc::new(next) as Arc<dyn Discretization>)
     }

@@ -65,6 +65,24 @@ pub fn breakpoints(length: f64, edges: &[f64], spec: &SplineSpec) -> Vec<f64> {
     out
 }
 
+/// Whether `spans` base spans divide every piece of [0, length] between
+/// the ends and the interior `edges` into a whole number of equal spans of
+/// width length / spans exactly (within 1e-9 of an integer): then the
+/// breakpoints of `spans` and of any multiple of it are the same mesh
+/// scaled about every patch edge (graded spans included), the condition
+/// for a refinement sequence v(h) = L + C h^p without rounding noise.
+pub fn divides_pieces(length: f64, edges: &[f64], spans: usize) -> bool {
+    let tol = 1e-12 * length;
+    let mut special: Vec<f64> = vec![0.0, length];
+    special.extend(edges.iter().copied().filter(|&e| e > tol && e < length - tol));
+    special.sort_by(f64::total_cmp);
+    special.dedup_by(|a, b| (*a - *b).abs() <= tol);
+    special.windows(2).all(|w| {
+        let n = spans as f64 * (w[1] - w[0]) / length;
+        n.round() >= 1.0 && (n - n.round()).abs() <= 1e-9
+    })
+}
+
 /// The open knot vector of degree p on `breaks`: p + 1 copies of each end,
 /// `reduced_multiplicity` copies of each breakpoint within 1e-12 L of one of
 /// `reduced` (continuity C^(p - multiplicity) there), one copy of every
@@ -98,6 +116,16 @@ pub fn axis_basis(length: f64, edges: &[f64], spec: &SplineSpec, edge_multiplici
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn whole_spans_per_piece() {
+        // Pieces a/3 and b/4, b/2, b/4 (the built-in patch): multiples of 3 and 4.
+        assert!(divides_pieces(0.3, &[0.1, 0.2], 3) && divides_pieces(0.3, &[0.1, 0.2], 12));
+        assert!(!divides_pieces(0.3, &[0.1, 0.2], 4));
+        assert!(divides_pieces(0.3, &[0.075, 0.225], 4) && !divides_pieces(0.3, &[0.075, 0.225], 6));
+        assert!(!divides_pieces(0.3, &[0.1, 0.2], 1));
+        assert!(divides_pieces(1.0, &[], 1));
+    }
 
     #[test]
     fn breakpoints_hold_the_patch_edges_and_the_grading() {

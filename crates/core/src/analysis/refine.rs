@@ -1,0 +1,175 @@
+//! The critical point of a whole sparse discretization, from that of its
+//! modal reduction.
+//!
+//! The flutter search runs on the lowest k structural modes (a 2k-state
+//! system). That reduction truncates: on the spline basis with a patch,
+//! 40 -> 80 retained modes moves Ma_c by 2.5e-5 (relative), and the
+//! doubling check converges too slowly to bound it at the 1e-5 level. The
+//! reduced critical point is, however, an excellent starting guess for the
+//! critical point of the unreduced equations (MODEL.md section 6)
+//!
+//! ```text
+//! T(s, Ma) r = [s^2 (M + Mp) + s (mu(Ma) Ad + Cp) + K + Kp + zeta(Ma) Ax] r = 0,   s = i omega,
+//! ```
+//!
+//! a nonlinear eigenproblem in the N coordinates of the discretization
+//! with two real unknowns beside the mode r: the flutter frequency omega
+//! and the critical Mach number (Re s = 0 is the stability boundary).
+//! Newton's method on (r, omega, Ma) with the normalisation c^H r = 1
+//! (c the starting mode) needs per step one sparse complex LU of T and two
+//! solves: with z1 = T^-1 (i T_s r), z2 = T^-1 (T_Ma r), the 2 x 2 real
+//! system (c^H z1) d_omega + (c^H z2) d_Ma = -1 gives the steps and the new
+//! mode r = -(z1 d_omega + z2 d_Ma) (inverse iteration in the
+//! bordered-Newton form of Ruhe 1973, "Algorithms for the nonlinear
+//! algebraic eigenvalue problem", SIAM J. Numer. Anal. 10).
+//!
+//! It converges quadratically from the reduced point (3-5 steps), and what
+//! it converges to does not depend on k: the retained-mode truncation is
+//! gone from the result (tested against the 2k reduction and a dense solve
+//! of the whole space).
+
+use crate::discretization::spline::lanczos::spmv;
+use crate::discretization::spline::SplineMatrices;
+use crate::model::piston::Piston;
+use crate::model::Flow;
+use crate::system::blocks::piston_rates;
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::sparse::{SparseColMat, Triplet};
+use faer::{c64, Mat};
+
+/// Newton steps allowed before the refinement gives up.
+const MAX_STEPS: usize = 25;
+
+/// Relative size of the last Newton step in omega and Ma at which the
+/// refinement stops: the steps fall quadratically to ~1e-10 in 3-4 steps
+/// and then wander at the rounding level of the sparse LU (measured on the
+/// built-in case: Ma_c to +- 5e-10, omega to +- 3e-8 rad/s, i.e. relative
+/// 6e-11 and 3e-11), so this is the refined point's accuracy.
+pub const STEP_TOLERANCE: f64 = 1e-9;
+
+/// A critical point of the whole discretization.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CriticalPoint {
+    /// Critical Mach number.
+    pub mach: f64,
+    /// Flutter frequency omega = Im(s) (rad/s).
+    pub omega: f64,
+    /// Newton steps taken.
+    pub steps: usize,
+}
+
+/// A complex vector applied to a real sparse matrix: A (x_re + i x_im).
+fn apply(a: &SparseColMat<usize, f64>, x: &[c64]) -> Vec<c64> {
+    let n = x.len();
+    let (re, im): (Vec<f64>, Vec<f64>) = x.iter().map(|z| (z.re, z.im)).unzip();
+    let (mut yr, mut yi) = (vec![0.0; n], vec![0.0; n]);
+    spmv(a, &re, &mut yr);
+    spmv(a, &im, &mut yi);
+    yr.into_iter().zip(yi).map(|(r, i)| c64::new(r, i)).collect()
+}
+
+/// sum_k w_k A_k as a complex sparse matrix (the union of the patterns).
+fn combine(n: usize, terms: &[(&SparseColMat<usize, f64>, c64)]) -> Option<SparseColMat<usize, c64>> {
+    let mut trip = Vec::with_capacity(terms.iter().map(|t| t.0.val().len()).sum());
+    for (a, w) in terms {
+        let (cp, ri, val) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
+        for j in 0..a.ncols() {
+            for t in cp[j]..cp[j + 1] {
+                trip.push(Triplet::new(ri[t], j, *w * val[t]));
+            }
+        }
+    }
+    SparseColMat::try_new_from_triplets(n, n, &trip).ok()
+}
+
+/// Refine the critical point (`mach0`, `omega0`, mode `r0` in the
+/// discretization's coordinates) of a modal reduction of `s` to the
+/// critical point of the whole discretization, by Newton's method on
+/// T(i omega, Ma) r = 0 (module docs). `None` when Newton does not
+/// converge, leaves Ma > 1, or the matrix cannot be factored: the caller
+/// keeps the reduced point.
+pub fn refine_critical_point(
+    s: &SplineMatrices,
+    flow: &Flow,
+    mach0: f64,
+    omega0: f64,
+    r0: &[c64],
+) -> Option<CriticalPoint> {
+    let n = s.dof();
+    if r0.len() != n || !(mach0 > 1.0 && omega0.is_finite()) {
+        return None;
+    }
+    let norm2: f64 = r0.iter().map(|z| z.norm_sqr()).sum();
+    if !(norm2 > 0.0 && norm2.is_finite()) {
+        return None;
+    }
+    // c^H r0 = 1.
+    let c: Vec<c64> = r0.iter().map(|z| z / norm2).collect();
+    let dot = |u: &[c64]| -> c64 { c.iter().zip(u).map(|(a, b)| a.conj() * b).sum() };
+    let (mut r, mut omega, mut mach) = (r0.to_vec(), omega0, mach0);
+    let one = c64::new(1.0, 0.0);
+    let zero = c64::new(0.0, 0.0);
+    // The pattern of T is the same at every step: one symbolic analysis.
+    let mut symbolic: Option<SymbolicLu<usize>> = None;
+    let mut previous = None;
+    for step in 1..=MAX_STEPS {
+        let p = Piston::new(flow, mach);
+        let (dzeta, dmu) = piston_rates(flow, mach);
+        let sv = c64::new(0.0, omega);
+        let mut terms = vec![
+            (&s.m, sv * sv),
+            (&s.mp, sv * sv),
+            (&s.ad, sv * p.mu),
+            (&s.k, one),
+            (&s.kp, one),
+            (&s.ax, c64::new(p.zeta, 0.0)),
+        ];
+        if let Some(cp) = &s.cp {
+            terms.push((cp, sv));
+        }
+        let t = combine(n, &terms)?;
+        if symbolic.is_none() {
+            symbolic = Some(SymbolicLu::try_new(t.symbolic()).ok()?);
+        }
+        let lu = Lu::try_new_with_symbolic(symbolic.clone()?, t.as_ref()).ok()?;
+        // i T_s r = i (2 s (M + Mp) + mu Ad + Cp) r and T_Ma r = (s dmu Ad + dzeta Ax) r.
+        let (mr, mpr, adr, axr) = (apply(&s.m, &r), apply(&s.mp, &r), apply(&s.ad, &r), apply(&s.ax, &r));
+        let cpr = s.cp.as_ref().map(|cp| apply(cp, &r));
+        let i = c64::new(0.0, 1.0);
+        let rhs = Mat::from_fn(n, 2, |row, col| {
+            if col == 0 {
+                let cv = cpr.as_ref().map_or(zero, |v| v[row]);
+                i * ((2.0 * sv) * (mr[row] + mpr[row]) + p.mu * adr[row] + cv)
+            } else {
+                sv * dmu * adr[row] + dzeta * axr[row]
+            }
+        });
+        let z = lu.solve(&rhs);
+        let z1: Vec<c64> = (0..n).map(|k| z[(k, 0)]).collect();
+        let z2: Vec<c64> = (0..n).map(|k| z[(k, 1)]).collect();
+        let (alpha, beta) = (dot(&z1), dot(&z2));
+        // [Re a, Re b; Im a, Im b] [d_omega; d_Ma] = [-1; 0].
+        let det = alpha.re * beta.im - beta.re * alpha.im;
+        if !(det.is_finite() && det != 0.0) {
+            return None;
+        }
+        let d_omega = -beta.im / det;
+        let d_mach = alpha.im / det;
+        r = (0..n).map(|k| -(z1[k] * d_omega + z2[k] * d_mach)).collect();
+        omega += d_omega;
+        mach += d_mach;
+        if !(mach.is_finite() && omega.is_finite() && mach > 1.0) {
+            return None;
+        }
+        // The relative step, and the next one quadratic convergence predicts
+        // from the last two (|d_k|^2 / |d_(k-1)|).
+        let size = (d_mach.abs() / mach).max(d_omega.abs() / omega.abs().max(1.0));
+        let predicted = previous.map_or(f64::INFINITY, |p: f64| size * size / p);
+        if size <= STEP_TOLERANCE || (size <= 1e-4 && predicted <= STEP_TOLERANCE) {
+            return Some(CriticalPoint { mach, omega, steps: step });
+        }
+        previous = Some(size);
+    }
+    None
+}
