@@ -1,7 +1,8 @@
 //! Criterion benchmarks of the hot paths: assembly, one dense eigenvalue
 //! solve of the state matrix, one critical-Mach search (both sources of
 //! eigenvalue slopes), a tracked Mach sweep against its eigen-solves alone,
-//! a Fig. 4 study, and the spline basis beside the sine basis.
+//! a Fig. 4 study, the spline basis beside the sine basis, and the
+//! converged critical Mach number on each.
 //! Each benchmark's name says what it measures. Run: `cargo bench --bench solver`.
 
 use aeroplate::analysis::flutter::Sensitivities;
@@ -122,7 +123,8 @@ fn fig4_study(c: &mut Criterion) {
 }
 
 /// The spline basis on the built-in case (40 retained modes): assembly +
-/// Lanczos + sparse projections, and one critical-Mach search; beside the
+/// Lanczos + sparse projections, and one critical-Mach search (refined in
+/// the whole space); beside the
 /// sine basis' 48 x 16 -> 40 (its 0.2 % extrapolation's top level).
 fn spline(c: &mut Criterion) {
     let mut g = c.benchmark_group("spline basis/built-in case, 40 retained modes");
@@ -142,5 +144,27 @@ fn spline(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, assembly, eigen_solve, search, sweep, fig4_study, spline);
+/// The built-in case's converged Ma_c with its report: the spline basis at
+/// 48 base spans (levels 12, 24, 36, 48 on scaled meshes, each refined in
+/// the whole space; reported relative error 6.2e-6) beside the sine basis'
+/// default report (48 x 16 -> 40, extrapolated to 0.19 %).
+fn converged(c: &mut Criterion) {
+    use aeroplate::studies::convergence::critical_mach_converged;
+    let mut g = c.benchmark_group("converged critical Mach, built-in case");
+    g.sample_size(10);
+    let mut cfg = Config::default();
+    cfg.discretization.kind = aeroplate::input::discretization::Kind::Spline;
+    cfg.discretization.spans = Some(48);
+    let spline = cfg.validate().unwrap();
+    g.bench_function("spline 48 spans (report 6.2e-6)", |b| {
+        b.iter(|| black_box(critical_mach_converged(&spline).unwrap()))
+    });
+    let sine = Config::default().validate().unwrap();
+    g.bench_function("sine 48x16 -> 40 (report 0.19 %)", |b| {
+        b.iter(|| black_box(critical_mach_converged(&sine).unwrap()))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, assembly, eigen_solve, search, sweep, fig4_study, spline, converged);
 criterion_main!(benches);

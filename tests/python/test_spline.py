@@ -108,9 +108,12 @@ def test_every_analysis_on_a_clamped_plate_with_a_patch(case: Path) -> None:
     r = m.critical_mach(convergence=False)
     assert r.is_flutter
     mc = r.critical_mach
-    # The tracked sweep straddles the crossing: its first crossing lies
-    # between the two samples around Ma_c.
-    s = m.sweep(np.array([mc - 0.05, mc + 0.05]))
+    # The tracked sweep runs in the retained modes: it straddles the
+    # crossing of the reduction (modal_mach; critical_mach is refined in
+    # every coordinate from it).
+    mr = r.modal_mach
+    assert mr is not None
+    s = m.sweep(np.array([mr - 0.05, mr + 0.05]))
     assert s.first_crossing() is not None
     assert s.values[0].real.max() < 0 < s.values[1].real.max()
     # The time response grows above Ma_c and decays below it.

@@ -61,7 +61,7 @@ impl Plan {
             table1: ((6, 6, None), (10, 10, None)),
             plain: ((10, 3, None), (20, 6, None)),
             patch: ((24, 8, Some(24)), (48, 16, Some(40))),
-            spline: Some((12, 2)),
+            spline: Some((48, 2)),
             step: 0.05,
             quick: false,
             sets: Vec::new(),
@@ -605,7 +605,7 @@ fn eigen_figure(
                     _ => "spillover: unstable without flow".into(),
                 }
             }
-            Some((_, Some(e))) => format!("{:.4} +- {:.4}", e.limit, e.error),
+            Some((_, Some(e))) => format!("{:.6} +- {:.6}", e.limit, e.error),
             Some((r, None)) => opt(r.critical_mach, 4),
             None => "-".into(),
         };
