@@ -8,6 +8,8 @@
 //!     timings        Lanczos against the dense solve of the same matrices
 //!     mindlin        Mindlin on the built-in case: spline vs sine
 //!     flutter        the built-in case's Ma_c on spline spaces
+//!     converged      the structural solve of the converged space (48 spans,
+//!                    40 modes): Lanczos against the dense solve
 //! ```
 
 use aeroplate::discretization::spline::lanczos::{dense_modes, lowest_modes, LanczosOptions};
@@ -24,8 +26,9 @@ fn main() -> ExitCode {
         Some("timings") => measure_timings(),
         Some("mindlin") => measure_mindlin(),
         Some("flutter") => measure_flutter(),
+        Some("converged") => measure_converged(),
         _ => {
-            eprintln!("usage: spline_measurements sine SIZE... | convergence | timings | mindlin | flutter");
+            eprintln!("usage: spline_measurements sine SIZE... | convergence | timings | mindlin | flutter | converged");
             return ExitCode::from(2);
         }
     }
@@ -105,6 +108,23 @@ fn measure_timings() {
         let d = a.values.iter().zip(&b.values).map(|(x, y)| (x / y - 1.0).abs()).fold(0.0, f64::max);
         println!("| {} | {tl:.3} | {td:.2} | {:.0} | {d:.0e} |", mats.dof(), td / tl);
     }
+}
+
+/// The structural solve behind the built-in case's converged Ma_c (the
+/// default grading at 48 base spans, the 40 retained modes): Lanczos
+/// against the dense solve of the same matrices (RESULTS.md).
+fn measure_converged() {
+    let m = Config::default().validate().unwrap();
+    let spec = SplineSpec { spans: 48, ..SplineSpec::default() };
+    let mats = SplineMatrices::assemble(m.structure(), Edges::SSSS, spec).unwrap();
+    let t = Instant::now();
+    let a = lowest_modes(&mats.k, &mats.m, 40, &LanczosOptions::default()).unwrap();
+    let tl = t.elapsed().as_secs_f64();
+    let t = Instant::now();
+    let b = dense_modes(&mats.k, &mats.m, 40).unwrap();
+    let td = t.elapsed().as_secs_f64();
+    let d = a.values.iter().zip(&b.values).map(|(x, y)| (x / y - 1.0).abs()).fold(0.0, f64::max);
+    println!("| {} | {tl:.2} | {td:.1} | {:.0} | {d:.0e} |", mats.dof(), td / tl);
 }
 
 /// Mindlin on the built-in case (a/h = 100): spline vs the sine basis
