@@ -1,7 +1,7 @@
 //! The convergence report's error bar covers every truncation: the basis
 //! (the refinement sequence), the retained structural modes
-//! (`modes.retained`, measured by the retained check) and the search
-//! tolerance. A plain aluminium plate converges in the sine basis far
+//! (`modes.retained`, measured by the retained check; on the spline basis
+//! refined away in the whole space) and the search tolerance. A plain aluminium plate converges in the sine basis far
 //! below the retained-mode truncation, so every level of 48 x 16 -> 40
 //! freezes at the truncated value; the report used to say +- 0 there.
 #![allow(clippy::unwrap_used)]
@@ -62,7 +62,9 @@ fn section42_error_bar_covers_the_converged_lambda() {
 }
 
 #[test]
-fn spline_report_includes_the_retained_truncation() {
+fn spline_report_covers_the_converged_value() {
+    // 12 retained modes of 8 spans: the search's reduction is refined in
+    // the whole space, so the bar is the levels' (no retained-mode check).
     let mut c = aluminium(0.3, 0.3);
     c.discretization.kind = aeroplate::input::discretization::Kind::Spline;
     c.discretization.spans = Some(8);

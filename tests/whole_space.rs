@@ -108,3 +108,16 @@ fn unscaled_meshes_claim_no_order_and_cover_the_converged_value() {
         );
     }
 }
+
+#[test]
+fn a_refined_point_outside_the_searched_range_is_not_taken() {
+    // 20 modes: the reduction crosses at 7.8893, the whole space at 7.9076.
+    let mut c = spline(12, 20);
+    c.analysis.mach_max = 7.9;
+    let r = c.validate().unwrap().system().unwrap().critical_mach().unwrap();
+    let m = r.critical_mach.unwrap();
+    assert!(r.modal_mach.is_none() && m < 7.9 && (m - 7.8893).abs() < 1e-3, "{m} {:?}", r.modal_mach);
+    c.analysis.mach_max = 8.0;
+    let r = c.validate().unwrap().system().unwrap().critical_mach().unwrap();
+    assert!((r.critical_mach.unwrap() - 7.907648).abs() < 1e-5 && r.modal_mach.is_some());
+}

@@ -28,7 +28,9 @@ fn main() -> ExitCode {
         Some("flutter") => measure_flutter(),
         Some("converged") => measure_converged(),
         _ => {
-            eprintln!("usage: spline_measurements sine SIZE... | convergence | timings | mindlin | flutter | converged");
+            eprintln!(
+                "usage: spline_measurements sine SIZE... | convergence | timings | mindlin | flutter | converged"
+            );
             return ExitCode::from(2);
         }
     }

@@ -162,13 +162,12 @@ impl AeroelasticSystem {
                 &settings,
             )?,
         };
-        let modes = self.model().discretization().size();
         let n = report.evaluations;
         Ok(match report.outcome {
-            Outcome::BelowRange => self.describe(&blocks, FlutterStatus::BelowRange, None, s.mach_min, n, modes),
-            Outcome::NoneInRange => self.describe(&blocks, FlutterStatus::NoneInRange, None, s.mach_max, n, modes),
+            Outcome::BelowRange => self.describe(&blocks, FlutterStatus::BelowRange, None, s.mach_min, n, &s),
+            Outcome::NoneInRange => self.describe(&blocks, FlutterStatus::NoneInRange, None, s.mach_max, n, &s),
             Outcome::Crossing { lo, hi } => {
-                self.describe(&blocks, FlutterStatus::Flutter, Some(0.5 * (lo + hi)), hi, n, modes)
+                self.describe(&blocks, FlutterStatus::Flutter, Some(0.5 * (lo + hi)), hi, n, &s)
             }
         })
     }
@@ -180,8 +179,9 @@ impl AeroelasticSystem {
         mach: Option<f64>,
         at: f64,
         solves: usize,
-        modes: (usize, usize),
+        range: &Search,
     ) -> FlutterResult {
+        let modes = self.model().discretization().size();
         let mut r = FlutterResult {
             status,
             critical_mach: mach,
@@ -210,7 +210,7 @@ impl AeroelasticSystem {
                 r.coalescing_modes = Some(if i < j { [a, b] } else { [b, a] });
             }
             if let (Some(m), FlutterStatus::Flutter) = (mach, status) {
-                self.refine_in_whole_space(&mut r, m, lam, &q);
+                self.refine_in_whole_space(&mut r, m, lam, &q, range);
             }
         }
         r
@@ -222,9 +222,10 @@ impl AeroelasticSystem {
     /// ([`refine_critical_point`]), keeping the reduced Ma_c in
     /// `modal_mach`. The refined point is accepted within 5 % of the
     /// reduced one (a truncation of the lowest modes moves it by far less;
-    /// a larger move would be another branch); otherwise, or when Newton
-    /// fails, the result stays the reduction's.
-    fn refine_in_whole_space(&self, r: &mut FlutterResult, mach: f64, lam: c64, q: &[c64]) {
+    /// a larger move would be another branch) and inside the searched Mach
+    /// range; otherwise, or when Newton fails, the result stays the
+    /// reduction's.
+    fn refine_in_whole_space(&self, r: &mut FlutterResult, mach: f64, lam: c64, q: &[c64], range: &Search) {
         let Some(s) = &self.assembled().sparse else { return };
         if self.dof() >= s.dof() || lam.im <= 0.0 {
             return;
@@ -233,6 +234,11 @@ impl AeroelasticSystem {
         let r0: Vec<c64> = (0..s.dof()).map(|row| (0..q.len()).map(|k| q[k] * phi[(row, k)]).sum()).collect();
         let Some(p) = refine_critical_point(s, self.model().flow(), mach, lam.im, &r0) else { return };
         if (p.mach - mach).abs() > 0.05 * mach || (p.omega - lam.im).abs() > 0.05 * lam.im {
+            return;
+        }
+        // A refined point outside the searched range is not this range's
+        // crossing (status `flutter` promises mach_min < Ma_c <= mach_max).
+        if !(p.mach > range.mach_min && p.mach <= range.mach_max) {
             return;
         }
         r.modal_mach = Some(mach);
