@@ -95,20 +95,8 @@ fn measure_timings() {
     let m = Config::default().validate().unwrap();
     println!("| dof | Lanczos (s) | dense (s) | ratio | max rel. diff of 6 |");
     for (p, s) in [(4, 8), (4, 16), (4, 24), (4, 36), (4, 48)] {
-        let mats = SplineMatrices::assemble(
-            m.structure(),
-            Edges::SSSS,
-            SplineSpec { degree: p, spans: s, levels: 1, grading: 0.5 },
-        )
-        .unwrap();
-        let t = Instant::now();
-        let a = lowest_modes(&mats.k, &mats.m, 6, &LanczosOptions::default()).unwrap();
-        let tl = t.elapsed().as_secs_f64();
-        let t = Instant::now();
-        let b = dense_modes(&mats.k, &mats.m, 6).unwrap();
-        let td = t.elapsed().as_secs_f64();
-        let d = a.values.iter().zip(&b.values).map(|(x, y)| (x / y - 1.0).abs()).fold(0.0, f64::max);
-        println!("| {} | {tl:.3} | {td:.2} | {:.0} | {d:.0e} |", mats.dof(), td / tl);
+        let spec = SplineSpec { degree: p, spans: s, levels: 1, grading: 0.5 };
+        lanczos_against_dense(&SplineMatrices::assemble(m.structure(), Edges::SSSS, spec).unwrap(), 6);
     }
 }
 
@@ -118,15 +106,20 @@ fn measure_timings() {
 fn measure_converged() {
     let m = Config::default().validate().unwrap();
     let spec = SplineSpec { spans: 48, ..SplineSpec::default() };
-    let mats = SplineMatrices::assemble(m.structure(), Edges::SSSS, spec).unwrap();
+    lanczos_against_dense(&SplineMatrices::assemble(m.structure(), Edges::SSSS, spec).unwrap(), 40);
+}
+
+/// One table row: the lowest `k` modes of `mats` by Lanczos and by the
+/// dense solve, their times, ratio and largest relative difference.
+fn lanczos_against_dense(mats: &SplineMatrices, k: usize) {
     let t = Instant::now();
-    let a = lowest_modes(&mats.k, &mats.m, 40, &LanczosOptions::default()).unwrap();
+    let a = lowest_modes(&mats.k, &mats.m, k, &LanczosOptions::default()).unwrap();
     let tl = t.elapsed().as_secs_f64();
     let t = Instant::now();
-    let b = dense_modes(&mats.k, &mats.m, 40).unwrap();
+    let b = dense_modes(&mats.k, &mats.m, k).unwrap();
     let td = t.elapsed().as_secs_f64();
     let d = a.values.iter().zip(&b.values).map(|(x, y)| (x / y - 1.0).abs()).fold(0.0, f64::max);
-    println!("| {} | {tl:.2} | {td:.1} | {:.0} | {d:.0e} |", mats.dof(), td / tl);
+    println!("| {} | {tl:.3} | {td:.2} | {:.0} | {d:.0e} |", mats.dof(), td / tl);
 }
 
 /// Mindlin on the built-in case (a/h = 100): spline vs the sine basis
