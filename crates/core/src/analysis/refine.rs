@@ -2,9 +2,10 @@
 //! modal reduction.
 //!
 //! The flutter search runs on the lowest k structural modes (a 2k-state
-//! system). That reduction truncates: on the spline basis with a patch,
-//! 40 -> 80 retained modes moves Ma_c by 2.5e-5 (relative), and the
-//! doubling check converges too slowly to bound it at the 1e-5 level. The
+//! system). That reduction truncates, and not monotonically: on the
+//! built-in case's default spline space 20, 40 and 80 modes give Ma_c
+//! 7.889296, 7.907690 and 7.907490 around the whole space's 7.907648, so
+//! doubling k bounds nothing at the 1e-5 level. The
 //! reduced critical point is, however, an excellent starting guess for the
 //! critical point of the unreduced equations (MODEL.md section 6)
 //!
@@ -23,10 +24,11 @@
 //! bordered-Newton form of Ruhe 1973, "Algorithms for the nonlinear
 //! algebraic eigenvalue problem", SIAM J. Numer. Anal. 10).
 //!
-//! It converges quadratically from the reduced point (3-5 steps), and what
+//! It converges quadratically from the reduced point (2-4 steps), and what
 //! it converges to does not depend on k: the retained-mode truncation is
-//! gone from the result (tested against the 2k reduction and a dense solve
-//! of the whole space).
+//! gone from the result (tests/whole_space.rs: against the search on every
+//! structural mode, an exact change of basis, and the smallest singular
+//! value of the dense T).
 
 use crate::discretization::spline::lanczos::spmv;
 use crate::discretization::spline::SplineMatrices;
