@@ -121,3 +121,20 @@ fn a_refined_point_outside_the_searched_range_is_not_taken() {
     let r = c.validate().unwrap().system().unwrap().critical_mach().unwrap();
     assert!((r.critical_mach.unwrap() - 7.907648).abs() < 1e-5 && r.modal_mach.is_some());
 }
+
+#[test]
+fn a_spline_grows_to_a_span_count_with_scaled_levels() {
+    let spans = |c: &Config| {
+        let m = c.validate().unwrap();
+        let r = m.discretization().grown(m.structure()).unwrap().refinement(m.structure());
+        (r.levels.iter().map(|l| l.measure as usize).collect::<Vec<_>>(), r.aligned)
+    };
+    // The built-in patch (a/3, 2a/3; b/4, 3b/4): 12 -> the next multiple of 4 x 12 at or past 18.
+    assert_eq!(spans(&spline(12, 40)), (vec![12, 24, 36, 48], true));
+    assert_eq!(spans(&spline(48, 40)), (vec![24, 48, 72, 96], true));
+    // No patch: every count divides the plate; 12 -> 20.
+    let mut plain = spline(12, 40);
+    plain.patch = None;
+    plain.control = None;
+    assert_eq!(spans(&plain), (vec![5, 10, 15, 20], true));
+}
