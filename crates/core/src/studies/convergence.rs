@@ -67,6 +67,13 @@ fn triple(m: [f64; 3], v: [f64; 3]) -> Option<(f64, f64)> {
     Some((limit, p))
 }
 
+/// The largest distance of the last three of `values` (fewer when there
+/// are fewer) from the last one.
+fn spread_of_last_three(values: &[f64]) -> f64 {
+    let last = values.last().copied().unwrap_or(0.0);
+    values[values.len().saturating_sub(3)..].iter().fold(0.0f64, |s, v| s.max((v - last).abs()))
+}
+
 /// Richardson extrapolation of `values` at basis sizes `m` (ascending, at
 /// least three).
 pub fn extrapolate(m: &[f64], values: &[f64]) -> Option<Extrapolation> {
@@ -76,7 +83,7 @@ pub fn extrapolate(m: &[f64], values: &[f64]) -> Option<Extrapolation> {
     }
     let last = values[n - 1];
     // Spread of the last three levels: the error of a non-monotone sequence.
-    let spread = values[n - 3..].iter().fold(0.0f64, |s, v| s.max((v - last).abs()));
+    let spread = spread_of_last_three(values);
     if (values[n - 2] - last).abs() <= 1e-9 * last.abs().max(1e-300) {
         return Some(Extrapolation { limit: last, order: None, error: (values[n - 2] - last).abs() });
     }
@@ -306,12 +313,14 @@ pub(crate) fn critical_mach_converged_with(model: &Model, build: Build) -> Resul
         sequence.clear();
         measures.clear();
     }
+    // The check's Ma_c, when the doubled search flutters.
+    let check_of = |retained: usize, doubled: usize, r2: FlutterResult| {
+        let m = r2.critical_mach.filter(|_| r2.status == FlutterStatus::Flutter)?;
+        Some(RetainedCheck { retained, doubled, critical_mach: m })
+    };
     let mut retained_check = None;
     if let (Some((k, doubled)), Some(r2), FlutterStatus::Flutter) = (check, doubled_result, result.status) {
-        let r2 = r2?;
-        if let Some(m) = r2.critical_mach.filter(|_| r2.status == FlutterStatus::Flutter) {
-            retained_check = Some(RetainedCheck { retained: k, doubled, critical_mach: m });
-        }
+        retained_check = check_of(k, doubled, r2?);
     }
     // A whole-space refinement that failed on the requested level leaves
     // the reduction's value: measure its truncation after all.
@@ -321,9 +330,7 @@ pub(crate) fn critical_mach_converged_with(model: &Model, build: Build) -> Resul
         let doubled = (2 * k).min(dof);
         let r2 = build(&model.with_discretization(model.discretization_arc(), Some(doubled)))?
             .critical_mach_search_only()?;
-        if let Some(m) = r2.critical_mach.filter(|_| r2.status == FlutterStatus::Flutter) {
-            retained_check = Some(RetainedCheck { retained: k, doubled, critical_mach: m });
-        }
+        retained_check = check_of(k, doubled, r2);
     }
     let vs: Vec<f64> = sequence.iter().map(|s| s.1).collect();
     let mut extrapolation = extrapolate(&measures, &vs);
@@ -349,8 +356,7 @@ pub(crate) fn critical_mach_converged_with(model: &Model, build: Build) -> Resul
     if let (true, false, Some(e), [first, .., last]) = (refines, refinement.aligned, extrapolation.as_mut(), &vs[..]) {
         let (m0, m1) = (measures[0], measures[measures.len() - 1]);
         let tail = (first - last).abs() * m0 / (m1 - m0);
-        let spread = vs[vs.len().saturating_sub(3)..].iter().fold(0.0f64, |s, x| s.max((x - last).abs()));
-        *e = Extrapolation { limit: *last, order: None, error: tail + spread };
+        *e = Extrapolation { limit: *last, order: None, error: tail + spread_of_last_three(&vs) };
     }
     // A refined value is the whole space's critical point to the Newton
     // step tolerance, not to the search's.

@@ -29,15 +29,23 @@ impl Default for SplineSpec {
     }
 }
 
-/// Sorted distinct breakpoints on [0, length]: the ends, the interior
-/// `edges` (patch edges strictly inside), the base spans and the graded
-/// spans of [`SplineSpec`].
-pub fn breakpoints(length: f64, edges: &[f64], spec: &SplineSpec) -> Vec<f64> {
+/// The ends of the pieces of [0, length]: 0, the interior `edges` (patch
+/// edges strictly inside, within 1e-12 length), length; sorted, distinct.
+fn piece_ends(length: f64, edges: &[f64]) -> Vec<f64> {
     let tol = 1e-12 * length;
     let mut special: Vec<f64> = vec![0.0, length];
     special.extend(edges.iter().copied().filter(|&e| e > tol && e < length - tol));
     special.sort_by(f64::total_cmp);
     special.dedup_by(|a, b| (*a - *b).abs() <= tol);
+    special
+}
+
+/// Sorted distinct breakpoints on [0, length]: the ends, the interior
+/// `edges` (patch edges strictly inside), the base spans and the graded
+/// spans of [`SplineSpec`].
+pub fn breakpoints(length: f64, edges: &[f64], spec: &SplineSpec) -> Vec<f64> {
+    let tol = 1e-12 * length;
+    let special = piece_ends(length, edges);
     let mut out = Vec::new();
     // Width of the uniform spans of each piece, for the grading.
     let mut widths = Vec::new();
@@ -72,12 +80,7 @@ pub fn breakpoints(length: f64, edges: &[f64], spec: &SplineSpec) -> Vec<f64> {
 /// scaled about every patch edge (graded spans included), the condition
 /// for a refinement sequence v(h) = L + C h^p without rounding noise.
 pub fn divides_pieces(length: f64, edges: &[f64], spans: usize) -> bool {
-    let tol = 1e-12 * length;
-    let mut special: Vec<f64> = vec![0.0, length];
-    special.extend(edges.iter().copied().filter(|&e| e > tol && e < length - tol));
-    special.sort_by(f64::total_cmp);
-    special.dedup_by(|a, b| (*a - *b).abs() <= tol);
-    special.windows(2).all(|w| {
+    piece_ends(length, edges).windows(2).all(|w| {
         let n = spans as f64 * (w[1] - w[0]) / length;
         n.round() >= 1.0 && (n - n.round()).abs() <= 1e-9
     })
