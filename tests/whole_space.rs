@@ -138,3 +138,37 @@ fn a_spline_grows_to_a_span_count_with_scaled_levels() {
     plain.control = None;
     assert_eq!(spans(&plain), (vec![5, 10, 15, 20], true));
 }
+
+#[test]
+fn continued_levels_equal_their_own_search_and_refinement() {
+    // A convergence report searches only its coarsest level and continues
+    // that critical point to the finer ones (Newton from inverse iteration,
+    // no structural modes of their own). Each level searched and refined
+    // on its own is a second method for the same point.
+    let model = spline(16, 40).validate().unwrap();
+    let (r, conv) = critical_mach_converged(&model).unwrap();
+    let levels = model.discretization().refinement(model.structure()).levels;
+    assert_eq!(conv.sequence.len(), levels.len());
+    for (level, &(size, continued)) in levels.iter().zip(&conv.sequence) {
+        assert_eq!(level.size, size);
+        let own = model.with_discretization(level.discretization.clone(), Some(40)).system().unwrap();
+        let alone = own.critical_mach().unwrap();
+        assert!(alone.modal_mach.is_some(), "refined on its own");
+        let m = alone.critical_mach.unwrap();
+        assert!((continued - m).abs() < 1e-8 * m, "{size:?}: continued {continued} vs own {m}");
+    }
+    // The requested level's result is its own point, with the coarsest
+    // level's search behind it.
+    let finest = levels.last().unwrap();
+    let own = model.with_discretization(finest.discretization.clone(), Some(40)).system().unwrap();
+    let alone = own.critical_mach().unwrap();
+    assert_eq!(r.modes, finest.size);
+    assert_eq!(r.coalescing_modes, alone.coalescing_modes);
+    let (f, g) = (r.flutter_frequency_hz.unwrap(), alone.flutter_frequency_hz.unwrap());
+    assert!((f / g - 1.0).abs() < 1e-8, "{f} vs {g} Hz");
+    let (l, l2) = (r.critical_lambda.unwrap(), alone.critical_lambda.unwrap());
+    assert!((l / l2 - 1.0).abs() < 1e-8, "lambda {l} vs {l2}");
+    let first = levels[0].discretization.clone();
+    let coarse = model.with_discretization(first, Some(40)).system().unwrap().critical_mach().unwrap();
+    assert_eq!(r.modal_mach, coarse.modal_mach, "the search ran on the coarsest level");
+}

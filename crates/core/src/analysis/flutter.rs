@@ -13,13 +13,14 @@
 //! any physical damping, so an undamped (neutral) spectrum does not read as
 //! flutter.
 
-use crate::analysis::refine::refine_critical_point;
+use crate::analysis::refine::{refine_critical_point, CriticalPoint};
 use crate::analysis::search::{
     first_crossing, first_crossing_newton, first_crossing_with_slopes, Outcome, SearchSettings,
 };
 use crate::analysis::spillover::Spillover;
 use crate::error::Result;
-use crate::model::Search;
+use crate::model::piston::Piston;
+use crate::model::{Model, Search};
 use crate::system::aeroelastic::AeroelasticSystem;
 use crate::system::blocks::Blocks;
 use faer::c64;
@@ -199,7 +200,7 @@ impl AeroelasticSystem {
             return r;
         }
         if let Some(m) = mach {
-            r.critical_lambda = Some(self.piston(m).zeta * self.model().length().powi(3) / self.model().d11());
+            r.critical_lambda = Some(critical_lambda(self.model(), m));
         }
         if let Ok(Some((lam, q))) = blocks.critical_mode(self, at) {
             r.critical_eigenvalue = Some(lam);
@@ -220,11 +221,8 @@ impl AeroelasticSystem {
     /// it has coordinates: move the critical point (`mach`, `lam`, modal
     /// mode `q`) of the reduction to that of the whole discretization
     /// ([`refine_critical_point`]), keeping the reduced Ma_c in
-    /// `modal_mach`. The refined point is accepted within 5 % of the
-    /// reduced one (a truncation of the lowest modes moves it by far less;
-    /// a larger move would be another branch) and inside the searched Mach
-    /// range; otherwise, or when Newton fails, the result stays the
-    /// reduction's.
+    /// `modal_mach`, when [`accepts`] takes the refined point; otherwise, or
+    /// when Newton fails, the result stays the reduction's.
     fn refine_in_whole_space(&self, r: &mut FlutterResult, mach: f64, lam: c64, q: &[c64], range: &Search) {
         let Some(s) = &self.assembled().sparse else { return };
         if self.dof() >= s.dof() || lam.im <= 0.0 {
@@ -233,18 +231,38 @@ impl AeroelasticSystem {
         let phi = &self.modes().phi;
         let r0: Vec<c64> = (0..s.dof()).map(|row| (0..q.len()).map(|k| q[k] * phi[(row, k)]).sum()).collect();
         let Some(p) = refine_critical_point(s, self.model().flow(), mach, lam.im, &r0) else { return };
-        if (p.mach - mach).abs() > 0.05 * mach || (p.omega - lam.im).abs() > 0.05 * lam.im {
-            return;
+        if accepts(&p, mach, lam.im, range) {
+            r.modal_mach = Some(mach);
+            r.move_to(&p, self.model());
         }
-        // A refined point outside the searched range is not this range's
-        // crossing (status `flutter` promises mach_min < Ma_c <= mach_max).
-        if !(p.mach > range.mach_min && p.mach <= range.mach_max) {
-            return;
-        }
-        r.modal_mach = Some(mach);
-        r.critical_mach = Some(p.mach);
-        r.critical_eigenvalue = Some(c64::new(0.0, p.omega));
-        r.flutter_frequency_hz = Some(p.omega / (2.0 * PI));
-        r.critical_lambda = Some(self.piston(p.mach).zeta * self.model().length().powi(3) / self.model().d11());
     }
+}
+
+/// Whether a whole-space critical point `p` refined or continued from
+/// (`mach`, `omega`) is that point's: within 5 % of it in Ma and omega (a
+/// truncation of the lowest modes or a coarser level moves it by far less;
+/// a larger move would be another branch) and inside the searched Mach
+/// range (status `flutter` promises mach_min < Ma_c <= mach_max).
+pub(crate) fn accepts(p: &CriticalPoint, mach: f64, omega: f64, range: &Search) -> bool {
+    (p.mach - mach).abs() <= 0.05 * mach
+        && (p.omega - omega).abs() <= 0.05 * omega
+        && p.mach > range.mach_min
+        && p.mach <= range.mach_max
+}
+
+impl FlutterResult {
+    /// This result with its critical point moved to `p` of the whole
+    /// discretization of `model`: Ma_c, the flutter frequency, lambda_cr
+    /// and the (neutral) critical eigenvalue i omega.
+    pub(crate) fn move_to(&mut self, p: &CriticalPoint, model: &Model) {
+        self.critical_mach = Some(p.mach);
+        self.critical_eigenvalue = Some(c64::new(0.0, p.omega));
+        self.flutter_frequency_hz = Some(p.omega / (2.0 * PI));
+        self.critical_lambda = Some(critical_lambda(model, p.mach));
+    }
+}
+
+/// lambda_cr = zeta(Ma) a^3 / D11 of `model` at `mach`.
+fn critical_lambda(model: &Model, mach: f64) -> f64 {
+    Piston::new(model.flow(), mach).zeta * model.length().powi(3) / model.d11()
 }

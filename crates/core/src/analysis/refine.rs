@@ -85,6 +85,41 @@ fn combine(n: usize, terms: &[(&SparseColMat<usize, f64>, c64)]) -> Option<Spars
     SparseColMat::try_new_from_triplets(n, n, &trip).ok()
 }
 
+/// T(i omega, Ma) of one discretization, factored at the points Newton
+/// visits: the pattern of T is the same at every point, so its symbolic
+/// analysis (the fill-reducing ordering) is made once.
+struct Pencil<'a> {
+    s: &'a SplineMatrices,
+    flow: &'a Flow,
+    symbolic: Option<SymbolicLu<usize>>,
+}
+
+impl Pencil<'_> {
+    /// The sparse LU of T(i omega, Ma).
+    fn factor(&mut self, omega: f64, mach: f64) -> Option<Lu<usize, c64>> {
+        let s = self.s;
+        let p = Piston::new(self.flow, mach);
+        let sv = c64::new(0.0, omega);
+        let one = c64::new(1.0, 0.0);
+        let mut terms = vec![
+            (&s.m, sv * sv),
+            (&s.mp, sv * sv),
+            (&s.ad, sv * p.mu),
+            (&s.k, one),
+            (&s.kp, one),
+            (&s.ax, c64::new(p.zeta, 0.0)),
+        ];
+        if let Some(cp) = &s.cp {
+            terms.push((cp, sv));
+        }
+        let t = combine(s.dof(), &terms)?;
+        if self.symbolic.is_none() {
+            self.symbolic = Some(SymbolicLu::try_new(t.symbolic()).ok()?);
+        }
+        Lu::try_new_with_symbolic(self.symbolic.clone()?, t.as_ref()).ok()
+    }
+}
+
 /// Refine the critical point (`mach0`, `omega0`, mode `r0` in the
 /// discretization's coordinates) of a modal reduction of `s` to the
 /// critical point of the whole discretization, by Newton's method on
@@ -98,10 +133,60 @@ pub fn refine_critical_point(
     omega0: f64,
     r0: &[c64],
 ) -> Option<CriticalPoint> {
-    let n = s.dof();
-    if r0.len() != n || !(mach0 > 1.0 && omega0.is_finite()) {
+    if r0.len() != s.dof() || !(mach0 > 1.0 && omega0.is_finite()) {
         return None;
     }
+    newton(&mut Pencil { s, flow, symbolic: None }, mach0, omega0, r0.to_vec(), None)
+}
+
+/// Inverse iterations that turn a generic start into the mode of the
+/// eigenvalue nearest i omega0 before Newton starts: each divides the other
+/// modes' share by |s - i omega0| / |s' - i omega0| (the critical
+/// eigenvalue against its nearest neighbour, at least 1e-2 from a critical
+/// point within 1e-3 of the target's).
+const INVERSE_ITERATIONS: usize = 3;
+
+/// The critical point of the whole discretization `s` near (`mach0`,
+/// `omega0`), a critical point of another discretization of the same
+/// structure (a coarser level of a convergence sequence), with no mode to
+/// start from: inverse iteration with T(i omega0, Ma0) from a generic
+/// vector finds the mode ([`INVERSE_ITERATIONS`]), whose Newton refinement
+/// ([`refine_critical_point`]) reuses that factorization for its first
+/// step. No structural modes of `s` are needed: a convergence level costs
+/// one sparse symbolic analysis and 3-5 numeric LUs. `None` as for
+/// [`refine_critical_point`].
+pub fn continue_critical_point(s: &SplineMatrices, flow: &Flow, mach0: f64, omega0: f64) -> Option<CriticalPoint> {
+    if !(mach0 > 1.0 && omega0.is_finite() && omega0 > 0.0) {
+        return None;
+    }
+    let n = s.dof();
+    let mut pencil = Pencil { s, flow, symbolic: None };
+    let lu = pencil.factor(omega0, mach0)?;
+    // A generic start: no symmetry of the plate makes it orthogonal to a mode.
+    let mut x: Vec<c64> = (0..n).map(|k| c64::new(1.0 + 0.5 * (1.7 * k as f64).sin(), 0.0)).collect();
+    for _ in 0..INVERSE_ITERATIONS {
+        let mx = apply(&s.m, &x);
+        let z = lu.solve(&Mat::from_fn(n, 1, |r, _| mx[r]));
+        let norm = (0..n).map(|k| z[(k, 0)].norm_sqr()).sum::<f64>().sqrt();
+        if !(norm > 0.0 && norm.is_finite()) {
+            return None;
+        }
+        x = (0..n).map(|k| z[(k, 0)] / norm).collect();
+    }
+    newton(&mut pencil, mach0, omega0, x, Some(lu))
+}
+
+/// Newton's method on (r, omega, Ma) from (`mach0`, `omega0`, `r0`);
+/// `first` is T's LU at the start when the caller has it.
+fn newton(
+    pencil: &mut Pencil,
+    mach0: f64,
+    omega0: f64,
+    r0: Vec<c64>,
+    mut first: Option<Lu<usize, c64>>,
+) -> Option<CriticalPoint> {
+    let s = pencil.s;
+    let n = s.dof();
     let norm2: f64 = r0.iter().map(|z| z.norm_sqr()).sum();
     if !(norm2 > 0.0 && norm2.is_finite()) {
         return None;
@@ -109,32 +194,17 @@ pub fn refine_critical_point(
     // c^H r0 = 1.
     let c: Vec<c64> = r0.iter().map(|z| z / norm2).collect();
     let dot = |u: &[c64]| -> c64 { c.iter().zip(u).map(|(a, b)| a.conj() * b).sum() };
-    let (mut r, mut omega, mut mach) = (r0.to_vec(), omega0, mach0);
-    let one = c64::new(1.0, 0.0);
+    let (mut r, mut omega, mut mach) = (r0, omega0, mach0);
     let zero = c64::new(0.0, 0.0);
-    // The pattern of T is the same at every step: one symbolic analysis.
-    let mut symbolic: Option<SymbolicLu<usize>> = None;
     let mut previous = None;
     for step in 1..=MAX_STEPS {
-        let p = Piston::new(flow, mach);
-        let (dzeta, dmu) = piston_rates(flow, mach);
+        let p = Piston::new(pencil.flow, mach);
+        let (dzeta, dmu) = piston_rates(pencil.flow, mach);
         let sv = c64::new(0.0, omega);
-        let mut terms = vec![
-            (&s.m, sv * sv),
-            (&s.mp, sv * sv),
-            (&s.ad, sv * p.mu),
-            (&s.k, one),
-            (&s.kp, one),
-            (&s.ax, c64::new(p.zeta, 0.0)),
-        ];
-        if let Some(cp) = &s.cp {
-            terms.push((cp, sv));
-        }
-        let t = combine(n, &terms)?;
-        if symbolic.is_none() {
-            symbolic = Some(SymbolicLu::try_new(t.symbolic()).ok()?);
-        }
-        let lu = Lu::try_new_with_symbolic(symbolic.clone()?, t.as_ref()).ok()?;
+        let lu = match first.take() {
+            Some(lu) => lu,
+            None => pencil.factor(omega, mach)?,
+        };
         // i T_s r = i (2 s (M + Mp) + mu Ad + Cp) r and T_Ma r = (s dmu Ad + dzeta Ax) r.
         let (mr, mpr, adr, axr) = (apply(&s.m, &r), apply(&s.mp, &r), apply(&s.ad, &r), apply(&s.ax, &r));
         let cpr = s.cp.as_ref().map(|cp| apply(cp, &r));

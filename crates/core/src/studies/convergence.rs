@@ -23,13 +23,16 @@
 //! sequence converged to rounding gets order `None`, the finest value as the
 //! limit and the last difference as the error.
 
-use crate::analysis::flutter::{FlutterResult, FlutterStatus};
-use crate::analysis::refine::STEP_TOLERANCE;
+use crate::analysis::buckling::check_not_buckled;
+use crate::analysis::flutter::{accepts, FlutterResult, FlutterStatus};
+use crate::analysis::refine::{continue_critical_point, STEP_TOLERANCE};
+use crate::discretization::{Level, Matrices, Refinement};
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::system::aeroelastic::AeroelasticSystem;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+use std::sync::Arc;
 
 /// A fitted extrapolation of a sequence v(m).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -236,15 +239,106 @@ impl FlutterConvergence {
 /// ([`crate::Discretization::refinement`]; each level keeps `modes.retained` where
 /// it is smaller than the level's coordinates), with the truncation effect
 /// of `retained` measured by doubling it on the requested discretization.
+/// On a discretization refined in the whole space
+/// ([`crate::Discretization::refines_in_whole_space`]) only the coarsest
+/// level is searched; the others continue its critical point
+/// ([`continued_levels`]).
 pub fn critical_mach_converged(model: &Model) -> Result<(FlutterResult, FlutterConvergence)> {
-    critical_mach_converged_with(model, &Model::system)
+    critical_mach_converged_with(model, &Fresh)
 }
 
-/// How a report builds the system of each level's model ([`Model::system`],
-/// or a study's shared structures).
-pub(crate) type Build<'a> = &'a (dyn Fn(&Model) -> Result<AeroelasticSystem> + Sync);
+/// Where a report takes each level's parts from: assembled afresh
+/// ([`Fresh`]) or from a study's shared structures.
+pub(crate) trait Parts: Sync {
+    /// The aeroelastic system of `model` ([`Model::system`]).
+    fn system(&self, model: &Model) -> Result<AeroelasticSystem>;
+    /// The assembled matrices of `model`, checked not buckled, without its
+    /// structural modes.
+    fn matrices(&self, model: &Model) -> Result<Arc<Matrices>>;
+}
 
-/// [`critical_mach_converged`] with each level's system from `build`.
+/// Every level assembled from scratch.
+pub(crate) struct Fresh;
+
+impl Parts for Fresh {
+    fn system(&self, model: &Model) -> Result<AeroelasticSystem> {
+        model.system()
+    }
+    fn matrices(&self, model: &Model) -> Result<Arc<Matrices>> {
+        let matrices = model.discretization().assemble(model.structure());
+        check_not_buckled(&matrices, &model.structure().prestress)?;
+        Ok(Arc::new(matrices))
+    }
+}
+
+/// How a report builds the parts of each level's model.
+pub(crate) type Build<'a> = &'a dyn Parts;
+
+/// One level's outcome: its result and, on the requested level, the
+/// retained-mode check's.
+type LevelOutcome = Result<(FlutterResult, Option<Result<FlutterResult>>)>;
+
+/// The levels of a whole-space refinement by continuation: the coarsest
+/// level is searched in its retained modes and refined
+/// ([`crate::analysis::refine`]); every finer level's critical point is
+/// then found by [`continue_critical_point`] from the coarsest one, with
+/// no structural modes and no search of its own (the levels' values are
+/// those of their own searches and refinements to the Newton tolerance:
+/// both converge to the same point of the same equations;
+/// tests/whole_space.rs). The requested level's result is the coarsest
+/// one's (its coalescing modes, search count, spillover check and
+/// `modal_mach`) moved to its own critical point. A level whose
+/// continuation fails or leaves [`accepts`] is searched as usual. `None`
+/// (the usual path for every level) when the coarsest level does not
+/// flutter, cannot be built, or was not refined.
+fn continued_levels(model: &Model, refinement: &Refinement, build: Build) -> Option<Vec<LevelOutcome>> {
+    let structure = model.structure();
+    let (coarsest, finer) = refinement.levels.split_first()?;
+    if finer.is_empty() {
+        return None;
+    }
+    let size = model.discretization().size();
+    let level_model = |level: &Level| {
+        let retained = model.retained().filter(|&k| k < level.discretization.dof(structure));
+        model.with_discretization(level.discretization.clone(), retained)
+    };
+    let first = build.system(&level_model(coarsest)).ok()?.critical_mach().ok()?;
+    let (Some(mach0), Some(lam0), Some(_)) = (first.critical_mach, first.critical_eigenvalue, first.modal_mach) else {
+        return None;
+    };
+    if first.status != FlutterStatus::Flutter {
+        return None;
+    }
+    let range = model.search();
+    let outcomes: Vec<LevelOutcome> = finer
+        .par_iter()
+        .map(|level| -> LevelOutcome {
+            let lm = level_model(level);
+            let is_finest = level.size == size;
+            let continued = build.matrices(&lm).ok().and_then(|mats| {
+                let s = mats.sparse.as_ref()?;
+                continue_critical_point(s, lm.flow(), mach0, lam0.im).filter(|p| accepts(p, mach0, lam0.im, &range))
+            });
+            match continued {
+                Some(p) => {
+                    let mut r = first.clone();
+                    r.modes = level.size;
+                    r.move_to(&p, &lm);
+                    Ok((r, None))
+                }
+                None => {
+                    let sys = build.system(&lm)?;
+                    Ok((if is_finest { sys.critical_mach()? } else { sys.critical_mach_search_only()? }, None))
+                }
+            }
+        })
+        .collect();
+    let mut all = vec![Ok((first, None))];
+    all.extend(outcomes);
+    Some(all)
+}
+
+/// [`critical_mach_converged`] with each level's parts from `build`.
 pub(crate) fn critical_mach_converged_with(model: &Model, build: Build) -> Result<(FlutterResult, FlutterConvergence)> {
     let disc = model.discretization();
     let structure = model.structure();
@@ -260,42 +354,47 @@ pub(crate) fn critical_mach_converged_with(model: &Model, build: Build) -> Resul
     // retained modes then leave no truncation to measure.)
     let refines = disc.refines_in_whole_space();
     let check = model.retained().filter(|&k| k < dof && !refines).map(|k| (k, (2 * k).min(dof)));
+    let continued = if refines { continued_levels(model, &refinement, build) } else { None };
     // The levels are independent: they run in parallel (on the caller's
     // rayon pool; a study's one-thread pool runs them in turn), and their
     // outcomes are read in order below, so the report and the first error
     // are those of the sequential loop. On the requested level with a
     // reduction, the retained-mode check's search runs beside the result's.
-    let outcomes: Vec<Result<(FlutterResult, Option<Result<FlutterResult>>)>> = refinement
-        .levels
-        .par_iter()
-        .map(|level| {
-            let level_dof = level.discretization.dof(structure);
-            let retained = model.retained().filter(|&k| k < level_dof);
-            let is_finest = level.size == size;
-            match check.filter(|_| is_finest) {
-                Some((k, doubled)) => {
-                    let big = build(&model.with_discretization(level.discretization.clone(), Some(doubled)))?;
-                    let (r, r2) = rayon::join(
-                        || big.truncated(k).and_then(|small| small.critical_mach()),
-                        || big.critical_mach_search_only(),
-                    );
-                    Ok((r?, Some(r2)))
-                }
-                None => match build(&model.with_discretization(level.discretization.clone(), retained)) {
-                    Ok(sys) if is_finest => Ok((sys.critical_mach()?, None)),
-                    // A coarser level's value only: no spillover check of its own.
-                    Ok(sys) => Ok((sys.critical_mach_search_only()?, None)),
-                    // A coarser level refused as buckled: the error the requested
-                    // discretization gives (its own load factor and mode) is the
-                    // one to report.
-                    Err(e @ Error::InvalidParameter { .. }) if !is_finest && e.key() == Some("load") => {
-                        Err(build(model).err().unwrap_or(e))
+    let outcomes: Vec<LevelOutcome> = match continued {
+        Some(outcomes) => outcomes,
+        None => refinement
+            .levels
+            .par_iter()
+            .map(|level| {
+                let level_dof = level.discretization.dof(structure);
+                let retained = model.retained().filter(|&k| k < level_dof);
+                let is_finest = level.size == size;
+                match check.filter(|_| is_finest) {
+                    Some((k, doubled)) => {
+                        let big =
+                            build.system(&model.with_discretization(level.discretization.clone(), Some(doubled)))?;
+                        let (r, r2) = rayon::join(
+                            || big.truncated(k).and_then(|small| small.critical_mach()),
+                            || big.critical_mach_search_only(),
+                        );
+                        Ok((r?, Some(r2)))
                     }
-                    Err(e) => Err(e),
-                },
-            }
-        })
-        .collect();
+                    None => match build.system(&model.with_discretization(level.discretization.clone(), retained)) {
+                        Ok(sys) if is_finest => Ok((sys.critical_mach()?, None)),
+                        // A coarser level's value only: no spillover check of its own.
+                        Ok(sys) => Ok((sys.critical_mach_search_only()?, None)),
+                        // A coarser level refused as buckled: the error the requested
+                        // discretization gives (its own load factor and mode) is the
+                        // one to report.
+                        Err(e @ Error::InvalidParameter { .. }) if !is_finest && e.key() == Some("load") => {
+                            Err(build.system(model).err().unwrap_or(e))
+                        }
+                        Err(e) => Err(e),
+                    },
+                }
+            })
+            .collect(),
+    };
     let mut doubled_result = None;
     for (level, outcome) in refinement.levels.iter().zip(outcomes) {
         let (r, r2) = outcome?;
@@ -328,7 +427,8 @@ pub(crate) fn critical_mach_converged_with(model: &Model, build: Build) -> Resul
         (refines, model.retained().filter(|&k| k < dof), result.status, result.modal_mach)
     {
         let doubled = (2 * k).min(dof);
-        let r2 = build(&model.with_discretization(model.discretization_arc(), Some(doubled)))?
+        let r2 = build
+            .system(&model.with_discretization(model.discretization_arc(), Some(doubled)))?
             .critical_mach_search_only()?;
         retained_check = check_of(k, doubled, r2);
     }
@@ -373,7 +473,7 @@ pub(crate) fn critical_mach_converged_with(model: &Model, build: Build) -> Resul
 /// target, [`critical_mach_converged`] on the discretization as given.
 /// Returns the last attempt's result and report.
 pub fn critical_mach_to_target(model: &Model) -> Result<(FlutterResult, FlutterConvergence)> {
-    critical_mach_to_target_with(model, &Model::system)
+    critical_mach_to_target_with(model, &Fresh)
 }
 
 /// [`critical_mach_to_target`] with each level's system from `build`.

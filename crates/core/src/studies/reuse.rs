@@ -15,8 +15,10 @@
 //! held (a Monte Carlo over a structural key holds a few structures, not
 //! thousands).
 
+use crate::discretization::Matrices;
 use crate::error::{Error, Result};
 use crate::model::Model;
+use crate::studies::convergence::Parts;
 use crate::system::aeroelastic::AeroelasticSystem;
 use crate::system::shared::{cell_of, Cells, SharedStructure, StructureKey};
 use std::collections::HashMap;
@@ -56,12 +58,16 @@ impl StructureCache {
     /// included), from the shared structure of its key, built on first use
     /// (a second thread needing it meanwhile waits for it).
     pub fn system(&self, model: &Model) -> Result<AeroelasticSystem> {
-        let cell = cell_of(&self.entries, StructureKey::of(model));
-        let shared = cell.get_or_init(|| SharedStructure::new(model).map(Arc::new)).clone();
-        shared.and_then(|s| AeroelasticSystem::with_structure(model, &s)).map_err(|e| match e {
+        self.shared(model).and_then(|s| AeroelasticSystem::with_structure(model, &s)).map_err(|e| match e {
             Error::Solver(what) => model.config().out_of_range(&what),
             other => other,
         })
+    }
+
+    /// The shared structure of `model`'s key, built on first use.
+    fn shared(&self, model: &Model) -> Result<Arc<SharedStructure>> {
+        let cell = cell_of(&self.entries, StructureKey::of(model));
+        cell.get_or_init(|| SharedStructure::new(model).map(Arc::new)).clone()
     }
 
     /// Number of structures built or being built.
@@ -150,6 +156,17 @@ impl GroupCaches {
     /// Number of groups whose caches are held.
     pub fn held(&self) -> usize {
         self.open.lock().unwrap_or_else(PoisonError::into_inner).len()
+    }
+}
+
+impl Parts for StructureCache {
+    fn system(&self, model: &Model) -> Result<AeroelasticSystem> {
+        StructureCache::system(self, model)
+    }
+    /// The shared structure's matrices with `model`'s gains (as
+    /// assembling `model` gives, to the bit; [`SharedStructure::matrices_for`]).
+    fn matrices(&self, model: &Model) -> Result<Arc<Matrices>> {
+        Ok(self.shared(model)?.matrices_for(model.control()))
     }
 }
 

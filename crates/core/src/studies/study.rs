@@ -43,7 +43,7 @@ use crate::error::{Error, Result};
 use crate::input::config::Config;
 use crate::input::overrides::{apply, parse_value, Override};
 use crate::model::Model;
-use crate::studies::convergence::{critical_mach_to_target_with, Build, FlutterConvergence};
+use crate::studies::convergence::{critical_mach_to_target_with, Build, FlutterConvergence, Fresh};
 use crate::studies::reuse::{GroupCaches, Schedule, StructureCache};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
@@ -351,13 +351,13 @@ impl Study {
     /// Compute point `index` building every system from scratch
     /// ([`Model::system`]): the reference the reusing path equals to the bit.
     pub fn point_without_reuse(&self, index: usize) -> StudyPoint {
-        self.point_with(index, &Model::system)
+        self.point_with(index, &Fresh)
     }
 
     /// Compute point `index` with its systems from `cache` (shared with the
     /// other points of its group).
     pub fn point_in(&self, index: usize, cache: &StructureCache) -> StudyPoint {
-        self.point_with(index, &|m: &Model| cache.system(m))
+        self.point_with(index, cache)
     }
 
     fn point_with(&self, index: usize, build: Build) -> StudyPoint {
@@ -370,13 +370,13 @@ impl Study {
                     // On the basis the flutter result used (grown to a target, if any).
                     let mut c = cfg.clone();
                     (c.modes.x, c.modes.y) = flutter.modes;
-                    Some(build(&c.validate()?)?.natural_modes())
+                    Some(build.system(&c.validate()?)?.natural_modes())
                 } else {
                     None
                 };
                 return Ok(PointResult { flutter: Some(flutter), frequencies, mach_min, convergence: Some(conv) });
             }
-            let sys = build(&model)?;
+            let sys = build.system(&model)?;
             let flutter = if self.compute.flutter() { Some(sys.critical_mach()?) } else { None };
             let frequencies = if self.compute.frequencies() { Some(sys.natural_modes()) } else { None };
             Ok(PointResult { flutter, frequencies, mach_min, convergence: None })
