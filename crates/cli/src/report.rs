@@ -117,18 +117,25 @@ pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergenc
                         let _ = writeln!(out, "flow angle             {l} deg from x");
                     }
                     if let Some(c) = conv {
+                        // Enough decimals to show the estimated error (4 at least).
+                        let decimals = c
+                            .extrapolation
+                            .map_or(4, |e| ((-e.error.max(1e-12).log10()).ceil() as usize + 1).clamp(4, 9));
                         let seq: Vec<String> =
-                            c.sequence.iter().map(|((x, y), v)| format!("{x}x{y}: {v:.4}")).collect();
+                            c.sequence.iter().map(|((x, y), v)| format!("{x}x{y}: {v:.decimals$}")).collect();
                         let _ = writeln!(out, "convergence            {}", seq.join(", "));
                         if let Some(e) = c.extrapolation {
                             let order =
                                 e.order.map(|p| format!("fitted order {p:.2}")).unwrap_or("no order fitted".into());
+                            let off = 100.0 * c.relative_error_of_value().unwrap_or(0.0);
+                            let off =
+                                if off == 0.0 || off >= 0.005 { format!("{off:.2}") } else { format!("{off:.1e}") };
                             let _ = writeln!(
                                 out,
-                                "extrapolated           {:.4} +- {:.4} ({order}; this basis is {:.2} % off)",
+                                "extrapolated           {:.decimals$} +- {:.decimals$} (relative {:.1e}; {order}; this basis is {off} % off)",
                                 e.limit,
                                 e.error,
-                                100.0 * c.relative_error_of_value().unwrap_or(0.0)
+                                e.error / e.limit.abs()
                             );
                         }
                         if !c.aligned {
@@ -152,11 +159,13 @@ pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergenc
                             );
                         }
                         if let (Some(m0), None) = (r.modal_mach, c.retained_check) {
+                            let searched = c.sequence.first().map_or(r.modes, |s| s.0);
                             let _ = writeln!(
                                 out,
-                                "retained modes         {} for the search; Ma_c refined in all {} coordinates from {m0:.6}",
+                                "retained modes         {} for the search on {}x{}; Ma_c refined in every coordinate of each level from {m0:.6}",
                                 model.retained().unwrap_or(0),
-                                model.discretization().dof(model.structure())
+                                searched.0,
+                                searched.1
                             );
                         }
                     }

@@ -21,6 +21,7 @@ use crate::plot::{self, Curve, Panel};
 use crate::response::{self, MachChoice};
 use crate::study as rows;
 use crate::sweep::{self, SweepData};
+use aeroplate::input::discretization::Kind;
 use aeroplate::input::presets::{self, Figure, Series};
 use aeroplate::studies::study::{Axis, Compute, Study, StudyPoint};
 use aeroplate::{Config, FlutterResult, FlutterStatus};
@@ -81,9 +82,14 @@ impl Plan {
         }
     }
 
-    /// A preset's config with the overrides applied.
+    /// A preset's config on the paper's method (the sine basis, unless the
+    /// overrides say otherwise), with the overrides applied.
     fn base(&self, c: &Config) -> Result<Config, CliError> {
-        crate::load::apply(c.clone(), &self.sets)
+        let mut c = c.clone();
+        if c.discretization.kind == Kind::Auto {
+            c.discretization.kind = Kind::Sine;
+        }
+        crate::load::apply(c, &self.sets)
     }
 }
 
@@ -390,7 +396,7 @@ struct GainCase {
 /// `c` on the spline basis of `plan` (40 retained modes, the spline default).
 fn on_spline(c: &Config, (spans, levels): (usize, usize)) -> Config {
     let mut c = c.clone();
-    c.discretization.kind = aeroplate::input::discretization::Kind::Spline;
+    c.discretization.kind = Kind::Spline;
     (c.discretization.spans, c.discretization.levels) = (Some(spans), Some(levels));
     c.modes.retained = None;
     c

@@ -37,7 +37,7 @@ use crate::model::Flow;
 use crate::system::blocks::piston_rates;
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 use faer::{c64, Mat};
 
 /// Newton steps allowed before the refinement gives up.
@@ -71,18 +71,60 @@ fn apply(a: &SparseColMat<usize, f64>, x: &[c64]) -> Vec<c64> {
     yr.into_iter().zip(yi).map(|(r, i)| c64::new(r, i)).collect()
 }
 
-/// sum_k w_k A_k as a complex sparse matrix (the union of the patterns).
-fn combine(n: usize, terms: &[(&SparseColMat<usize, f64>, c64)]) -> Option<SparseColMat<usize, c64>> {
-    let mut trip = Vec::with_capacity(terms.iter().map(|t| t.0.val().len()).sum());
-    for (a, w) in terms {
-        let (cp, ri, val) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
-        for j in 0..a.ncols() {
-            for t in cp[j]..cp[j + 1] {
-                trip.push(Triplet::new(ri[t], j, *w * val[t]));
+/// The union of the patterns of some sparse matrices, with where each
+/// matrix's entries sit in it: sum_k w_k A_k is then a sum into one value
+/// array, with no sorting at each Newton step.
+struct Union {
+    symbolic: SymbolicSparseColMat<usize>,
+    /// For each matrix, the union position of each of its entries.
+    positions: Vec<Vec<usize>>,
+}
+
+impl Union {
+    fn of(n: usize, matrices: &[&SparseColMat<usize, f64>]) -> Union {
+        let mut col_ptr = Vec::with_capacity(n + 1);
+        let mut row_idx = Vec::new();
+        col_ptr.push(0);
+        let mut rows = Vec::new();
+        for j in 0..n {
+            rows.clear();
+            for a in matrices {
+                let cp = a.symbolic().col_ptr();
+                rows.extend_from_slice(&a.symbolic().row_idx()[cp[j]..cp[j + 1]]);
+            }
+            rows.sort_unstable();
+            rows.dedup();
+            row_idx.extend_from_slice(&rows);
+            col_ptr.push(row_idx.len());
+        }
+        let positions = matrices
+            .iter()
+            .map(|a| {
+                let (cp, ri) = (a.symbolic().col_ptr(), a.symbolic().row_idx());
+                let mut at = Vec::with_capacity(ri.len());
+                for j in 0..n {
+                    let column = &row_idx[col_ptr[j]..col_ptr[j + 1]];
+                    for &r in &ri[cp[j]..cp[j + 1]] {
+                        // Every row of every matrix is in the union's column.
+                        at.push(col_ptr[j] + column.binary_search(&r).unwrap_or_default());
+                    }
+                }
+                at
+            })
+            .collect();
+        Union { symbolic: SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx), positions }
+    }
+
+    /// sum_k w_k A_k, the matrices in the order given to [`Union::of`].
+    fn combine(&self, terms: &[(&SparseColMat<usize, f64>, c64)]) -> SparseColMat<usize, c64> {
+        let mut val = vec![c64::new(0.0, 0.0); self.symbolic.row_idx().len()];
+        for ((a, w), at) in terms.iter().zip(&self.positions) {
+            for (&p, &v) in at.iter().zip(a.val()) {
+                val[p] += *w * v;
             }
         }
+        SparseColMat::new(self.symbolic.clone(), val)
     }
-    SparseColMat::try_new_from_triplets(n, n, &trip).ok()
 }
 
 /// T(i omega, Ma) of one discretization, factored at the points Newton
@@ -91,10 +133,15 @@ fn combine(n: usize, terms: &[(&SparseColMat<usize, f64>, c64)]) -> Option<Spars
 struct Pencil<'a> {
     s: &'a SplineMatrices,
     flow: &'a Flow,
+    union: Option<Union>,
     symbolic: Option<SymbolicLu<usize>>,
 }
 
-impl Pencil<'_> {
+impl<'a> Pencil<'a> {
+    fn new(s: &'a SplineMatrices, flow: &'a Flow) -> Self {
+        Pencil { s, flow, union: None, symbolic: None }
+    }
+
     /// The sparse LU of T(i omega, Ma).
     fn factor(&mut self, omega: f64, mach: f64) -> Option<Lu<usize, c64>> {
         let s = self.s;
@@ -112,7 +159,11 @@ impl Pencil<'_> {
         if let Some(cp) = &s.cp {
             terms.push((cp, sv));
         }
-        let t = combine(s.dof(), &terms)?;
+        let union = self.union.get_or_insert_with(|| {
+            let matrices: Vec<&SparseColMat<usize, f64>> = terms.iter().map(|t| t.0).collect();
+            Union::of(s.dof(), &matrices)
+        });
+        let t = union.combine(&terms);
         if self.symbolic.is_none() {
             self.symbolic = Some(SymbolicLu::try_new(t.symbolic()).ok()?);
         }
@@ -136,7 +187,7 @@ pub fn refine_critical_point(
     if r0.len() != s.dof() || !(mach0 > 1.0 && omega0.is_finite()) {
         return None;
     }
-    newton(&mut Pencil { s, flow, symbolic: None }, mach0, omega0, r0.to_vec(), None)
+    newton(&mut Pencil::new(s, flow), mach0, omega0, r0.to_vec(), None)
 }
 
 /// Inverse iterations that turn a generic start into the mode of the
@@ -160,7 +211,7 @@ pub fn continue_critical_point(s: &SplineMatrices, flow: &Flow, mach0: f64, omeg
         return None;
     }
     let n = s.dof();
-    let mut pencil = Pencil { s, flow, symbolic: None };
+    let mut pencil = Pencil::new(s, flow);
     let lu = pencil.factor(omega0, mach0)?;
     // A generic start: no symmetry of the plate makes it orthogonal to a mode.
     let mut x: Vec<c64> = (0..n).map(|k| c64::new(1.0 + 0.5 * (1.7 * k as f64).sin(), 0.0)).collect();

@@ -9,14 +9,30 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Kind {
-    /// The simply supported sine basis (`[modes] x, y`), SSSS only.
+    /// The simply supported sine basis (`[modes] x, y`), SSSS only: the
+    /// paper's method, and the default.
     #[default]
     Sine,
     /// Tensor-product B-splines for any S/C/F edges (`plate.edges`).
     Spline,
+    /// The basis the case needs, converged
+    /// ([`DiscretizationConfig::resolved`]): the spline basis, grown to
+    /// [`AUTO_TARGET`] unless `modes.target` says otherwise, for a case
+    /// with a patch (whose corners limit the sine series to O(1/m),
+    /// docs/spline.md), edges other than SSSS, a stack that couples
+    /// stretching and bending or a spline key; the sine basis otherwise
+    /// (exact modes and fast convergence without a patch).
+    Auto,
 }
 
-/// `[discretization]`: `kind = "sine" | "spline"`, and for the spline
+/// The relative error in Ma_c a case on the spline basis chosen by
+/// `kind = "auto"` is converged to when it gives no `modes.target`: the
+/// spline grows from `spans` until its convergence report's estimated
+/// error meets it (docs/spline.md, "Defaults").
+pub const AUTO_TARGET: f64 = 1e-5;
+
+/// `[discretization]`: `kind = "sine" | "spline" | "auto"` (default
+/// `sine`; `auto`: [`DiscretizationConfig::resolved`]), and for the spline
 /// `degree` (>= 3 Kirchhoff, >= 2 Mindlin; default 4), `spans` (base spans
 /// over each side, default 12), `levels` (geometric refinement levels at
 /// each patch edge, default 2) and `grading` (ratio of successive graded
@@ -41,6 +57,20 @@ pub struct DiscretizationConfig {
 }
 
 impl DiscretizationConfig {
+    /// The basis `kind` stands for, for a case with or without a patch,
+    /// with SSSS edges or not, and with a stack that couples stretching and
+    /// bending or not: `auto` is the spline basis when any of `patch`,
+    /// `!ssss`, `coupled` holds or a spline key (`degree`, `spans`,
+    /// `levels`, `grading`) is given, else the sine basis; `sine` and
+    /// `spline` stand for themselves.
+    pub fn resolved(&self, patch: bool, ssss: bool, coupled: bool) -> Kind {
+        match self.kind {
+            Kind::Auto if patch || !ssss || coupled || self.has_spline_keys() => Kind::Spline,
+            Kind::Auto => Kind::Sine,
+            k => k,
+        }
+    }
+
     /// The spline spec these keys give (unchecked).
     pub fn spec(&self) -> SplineSpec {
         let d = SplineSpec::default();

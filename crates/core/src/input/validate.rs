@@ -7,9 +7,10 @@ use crate::discretization::spline::{Edge, Edges, SplineBasis};
 use crate::discretization::Discretization;
 use crate::error::{Error, Result};
 use crate::input::config::{
-    Config, InPlane, Theory, DEFAULT_LAYERS, DEFAULT_THICKNESS, MAX_MEMORY_BYTES, MAX_MODES, MAX_SEARCH_SOLVES,
+    Config, ConvergenceTarget, InPlane, Theory, DEFAULT_LAYERS, DEFAULT_THICKNESS, MAX_MEMORY_BYTES, MAX_MODES,
+    MAX_SEARCH_SOLVES,
 };
-use crate::input::discretization::Kind;
+use crate::input::discretization::{Kind, AUTO_TARGET};
 use crate::model::geometry::Rect;
 use crate::model::piston::check_mach;
 use crate::model::prestress::Prestress;
@@ -60,7 +61,11 @@ impl Config {
         let b = positive("plate.width", p.width)?;
         let laminate = self.laminate(a, b)?;
         let h = laminate.thickness();
-        if self.discretization.kind == Kind::Sine && laminate.is_coupled() {
+        let patches = crate::input::patches::patches(self, a, b)?;
+        let control = crate::input::patches::control(self, &patches, a, b)?;
+        let ssss = self.plate.edges.parse::<Edges>().map_or(true, |e| e == Edges([Edge::S; 4]));
+        let kind = self.discretization.resolved(!patches.is_empty(), ssss, laminate.is_coupled());
+        if kind == Kind::Sine && laminate.is_coupled() {
             let (key, value) = if self.layer.is_empty() {
                 ("gpl.pattern", format!("\"{}\"", self.gpl.pattern.as_str()))
             } else {
@@ -77,8 +82,6 @@ impl Config {
                 ),
             ));
         }
-        let patches = crate::input::patches::patches(self, a, b)?;
-        let control = crate::input::patches::control(self, &patches, a, b)?;
 
         let f = &self.flow;
         let flow = Flow {
@@ -140,7 +143,7 @@ impl Config {
         }
         // (Mindlin has 3 coordinates per sine mode: w, phi_x, phi_y.) The
         // spline basis checks its own size below.
-        let sine = self.discretization.kind == Kind::Sine;
+        let sine = kind == Kind::Sine;
         let coordinates = md.x * md.y * if self.analysis.theory == Theory::Mindlin { 3 } else { 1 };
         // A retained count equal to the basis size keeps the whole basis; a
         // larger one is an error (it was once clamped silently).
@@ -250,9 +253,16 @@ impl Config {
             flow_angle,
             inplane: p.inplane,
         };
-        let (basis, retained) = self.basis(&structure)?;
-        // The printed case shows the shorthand's defaults it used.
+        let (basis, retained) = self.basis(&structure, kind)?;
+        // The printed case shows the shorthand's defaults it used, and the
+        // basis `auto` chose (with its convergence target, on a patch).
         let mut config = self.clone();
+        if self.discretization.kind == Kind::Auto {
+            config.discretization.kind = kind;
+            if kind == Kind::Spline && !structure.patches.is_empty() && config.modes.target.is_none() {
+                config.modes.target = Some(ConvergenceTarget { relative_error: AUTO_TARGET });
+            }
+        }
         if config.layer.is_empty() {
             config.plate.thickness.get_or_insert(DEFAULT_THICKNESS);
             config.plate.layers.get_or_insert(DEFAULT_LAYERS);
@@ -262,7 +272,7 @@ impl Config {
 
     /// The discretization of `[discretization]` and `plate.edges`, with the
     /// structural modes it keeps (`None`: all).
-    fn basis(&self, structure: &Structure) -> Result<(Arc<dyn Discretization>, Option<usize>)> {
+    fn basis(&self, structure: &Structure, kind: Kind) -> Result<(Arc<dyn Discretization>, Option<usize>)> {
         let dc = &self.discretization;
         let edges_text = &self.plate.edges;
         let edges: Edges = edges_text.parse().map_err(|_| {
@@ -273,8 +283,8 @@ impl Config {
             )
         })?;
         let md = &self.modes;
-        match dc.kind {
-            Kind::Sine => {
+        match kind {
+            Kind::Sine | Kind::Auto => {
                 if edges != Edges([Edge::S; 4]) {
                     return Err(Error::invalid(
                         "plate.edges",
