@@ -146,10 +146,12 @@ fn spline(c: &mut Criterion) {
 
 /// The built-in case's converged Ma_c with its report: the spline basis at
 /// 48 base spans (levels 12, 24, 36, 48 on scaled meshes, each refined in
-/// the whole space; reported relative error 6.2e-6) beside the sine basis'
-/// default report (48 x 16 -> 40, extrapolated to 0.19 %).
+/// the whole space; reported relative error 6.2e-6), the same reached by
+/// `kind = "auto"` (a 12-span report first, 1.1e-4, then grown to 48),
+/// beside the sine basis' default report (48 x 16 -> 40, extrapolated to
+/// 0.19 %).
 fn converged(c: &mut Criterion) {
-    use aeroplate::studies::convergence::critical_mach_converged;
+    use aeroplate::studies::convergence::{critical_mach_converged, critical_mach_to_target};
     let mut g = c.benchmark_group("converged critical Mach, built-in case");
     g.sample_size(10);
     let mut cfg = Config::default();
@@ -158,6 +160,12 @@ fn converged(c: &mut Criterion) {
     let spline = cfg.validate().unwrap();
     g.bench_function("spline 48 spans (report 6.2e-6)", |b| {
         b.iter(|| black_box(critical_mach_converged(&spline).unwrap()))
+    });
+    let mut cfg = Config::default();
+    cfg.discretization.kind = aeroplate::input::discretization::Kind::Auto;
+    let auto = cfg.validate().unwrap();
+    g.bench_function("auto: spline 12 -> 48 spans (report 6.2e-6)", |b| {
+        b.iter(|| black_box(critical_mach_to_target(&auto).unwrap()))
     });
     let sine = Config::default().validate().unwrap();
     g.bench_function("sine 48x16 -> 40 (report 0.19 %)", |b| {

@@ -44,11 +44,15 @@ use faer::{c64, Mat};
 const MAX_STEPS: usize = 25;
 
 /// Relative size of the last Newton step in omega and Ma at which the
-/// refinement stops: the steps fall quadratically to ~1e-10 in 3-4 steps
-/// and then wander at the rounding level of the sparse LU (measured on the
-/// built-in case: Ma_c to +- 5e-10, omega to +- 3e-8 rad/s, i.e. relative
-/// 6e-11 and 3e-11), so this is the refined point's accuracy.
-pub const STEP_TOLERANCE: f64 = 1e-9;
+/// refinement stops, and the bound it claims on the refined point's error:
+/// the step after it is smaller still (the built-in case's default grading,
+/// 48 spans: relative steps 7e-5, 2.7e-8, 4.2e-9, 1.9e-11, so the point
+/// taken after the second is 4e-9 from the converged one). Deeper grading
+/// makes T ill-conditioned and the iterates then wander at the rounding of
+/// its solves (3 grading levels at 36 spans: steps of 1e-9 to 4e-8 after
+/// the third, 5e-7 without the solves' iterative refinement): this bound
+/// holds there too. A convergence report adds it (times Ma_c) to its bar.
+pub const STEP_TOLERANCE: f64 = 1e-7;
 
 /// A critical point of the whole discretization.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -143,7 +147,7 @@ impl<'a> Pencil<'a> {
     }
 
     /// The sparse LU of T(i omega, Ma).
-    fn factor(&mut self, omega: f64, mach: f64) -> Option<Lu<usize, c64>> {
+    fn factor(&mut self, omega: f64, mach: f64) -> Option<Factored> {
         let s = self.s;
         let p = Piston::new(self.flow, mach);
         let sv = c64::new(0.0, omega);
@@ -167,7 +171,38 @@ impl<'a> Pencil<'a> {
         if self.symbolic.is_none() {
             self.symbolic = Some(SymbolicLu::try_new(t.symbolic()).ok()?);
         }
-        Lu::try_new_with_symbolic(self.symbolic.clone()?, t.as_ref()).ok()
+        let lu = Lu::try_new_with_symbolic(self.symbolic.clone()?, t.as_ref()).ok()?;
+        Some(Factored { t, lu })
+    }
+}
+
+/// T at one point with its sparse LU.
+struct Factored {
+    t: SparseColMat<usize, c64>,
+    lu: Lu<usize, c64>,
+}
+
+impl Factored {
+    /// T^-1 b with one step of iterative refinement (the residual
+    /// b - T x in working precision, solved again): the graded spans make
+    /// T ill-conditioned, and without it Newton's iterates wander at the
+    /// solves' error (measured with 3 grading levels at 36 spans: +- 5e-7
+    /// in Ma_c; with it, +- 1e-9).
+    fn solve(&self, b: &Mat<c64>) -> Mat<c64> {
+        let mut x = self.lu.solve(b);
+        let mut residual = b.clone();
+        let (cp, ri, val) = (self.t.symbolic().col_ptr(), self.t.symbolic().row_idx(), self.t.val());
+        for c in 0..b.ncols() {
+            for j in 0..self.t.ncols() {
+                let xj = x[(j, c)];
+                for k in cp[j]..cp[j + 1] {
+                    residual[(ri[k], c)] -= val[k] * xj;
+                }
+            }
+        }
+        let dx = self.lu.solve(&residual);
+        x += &dx;
+        x
     }
 }
 
@@ -217,7 +252,7 @@ pub fn continue_critical_point(s: &SplineMatrices, flow: &Flow, mach0: f64, omeg
     let mut x: Vec<c64> = (0..n).map(|k| c64::new(1.0 + 0.5 * (1.7 * k as f64).sin(), 0.0)).collect();
     for _ in 0..INVERSE_ITERATIONS {
         let mx = apply(&s.m, &x);
-        let z = lu.solve(&Mat::from_fn(n, 1, |r, _| mx[r]));
+        let z = lu.lu.solve(&Mat::from_fn(n, 1, |r, _| mx[r]));
         let norm = (0..n).map(|k| z[(k, 0)].norm_sqr()).sum::<f64>().sqrt();
         if !(norm > 0.0 && norm.is_finite()) {
             return None;
@@ -234,7 +269,7 @@ fn newton(
     mach0: f64,
     omega0: f64,
     r0: Vec<c64>,
-    mut first: Option<Lu<usize, c64>>,
+    mut first: Option<Factored>,
 ) -> Option<CriticalPoint> {
     let s = pencil.s;
     let n = s.dof();
@@ -247,7 +282,6 @@ fn newton(
     let dot = |u: &[c64]| -> c64 { c.iter().zip(u).map(|(a, b)| a.conj() * b).sum() };
     let (mut r, mut omega, mut mach) = (r0, omega0, mach0);
     let zero = c64::new(0.0, 0.0);
-    let mut previous = None;
     for step in 1..=MAX_STEPS {
         let p = Piston::new(pencil.flow, mach);
         let (dzeta, dmu) = piston_rates(pencil.flow, mach);
@@ -285,14 +319,11 @@ fn newton(
         if !(mach.is_finite() && omega.is_finite() && mach > 1.0) {
             return None;
         }
-        // The relative step, and the next one quadratic convergence predicts
-        // from the last two (|d_k|^2 / |d_(k-1)|).
+        // The relative step.
         let size = (d_mach.abs() / mach).max(d_omega.abs() / omega.abs().max(1.0));
-        let predicted = previous.map_or(f64::INFINITY, |p: f64| size * size / p);
-        if size <= STEP_TOLERANCE || (size <= 1e-4 && predicted <= STEP_TOLERANCE) {
+        if size <= STEP_TOLERANCE {
             return Some(CriticalPoint { mach, omega, steps: step });
         }
-        previous = Some(size);
     }
     None
 }
