@@ -150,12 +150,13 @@ def test_auto_runs_a_patch_case_converged_and_a_plain_plate_on_sine() -> None:
     # kind = "auto": the built-in case (a patch) goes to the spline basis,
     # grown until its reported relative error in Ma_c is <= 1e-5; its
     # converged value is 7.907000 +- 1e-6 (docs/spline.md, 12 ... 96 spans).
-    m = aeroplate.Model.from_dict({"discretization": {"kind": "auto"}})
+    m = aeroplate.Model().with_(**{"discretization.kind": "auto"})
     r = m.critical_mach()
     c = r.convergence
     assert c is not None and c.aligned and c.order is not None
     assert c.estimated_error <= 1e-5 * c.extrapolated
     assert abs(c.extrapolated - 7.907000) <= c.estimated_error + 1e-6
     assert r.modal_mach is not None
-    plain = aeroplate.Model.from_dict({"discretization": {"kind": "auto"}, "patch": None, "control": None})
+    # A case file without [patch]: the plain plate, on the sine basis.
+    plain = aeroplate.Model.from_dict({"discretization": {"kind": "auto"}})
     assert plain.critical_mach(convergence=False).modes == (48, 16), "the sine basis' default size"
