@@ -236,7 +236,7 @@ const INVERSE_ITERATIONS: usize = 3;
 /// `omega0`), a critical point of another discretization of the same
 /// structure (a coarser level of a convergence sequence), with no mode to
 /// start from: inverse iteration with T(i omega0, Ma0) from a generic
-/// vector finds the mode ([`INVERSE_ITERATIONS`]), whose Newton refinement
+/// vector finds the mode (three iterations), whose Newton refinement
 /// ([`refine_critical_point`]) reuses that factorization for its first
 /// step. No structural modes of `s` are needed: a convergence level costs
 /// one sparse symbolic analysis and 3-5 numeric LUs. `None` as for

@@ -242,7 +242,7 @@ impl FlutterConvergence {
 /// On a discretization refined in the whole space
 /// ([`crate::Discretization::refines_in_whole_space`]) only the coarsest
 /// level is searched; the others continue its critical point
-/// ([`continued_levels`]).
+/// ([`crate::analysis::refine::continue_critical_point`]).
 pub fn critical_mach_converged(model: &Model) -> Result<(FlutterResult, FlutterConvergence)> {
     critical_mach_converged_with(model, &Fresh)
 }
