@@ -39,6 +39,7 @@ use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
 use faer::{c64, Mat};
+use std::sync::Arc;
 
 /// Newton steps allowed before the refinement gives up.
 const MAX_STEPS: usize = 25;
@@ -78,6 +79,7 @@ fn apply(a: &SparseColMat<usize, f64>, x: &[c64]) -> Vec<c64> {
 /// The union of the patterns of some sparse matrices, with where each
 /// matrix's entries sit in it: sum_k w_k A_k is then a sum into one value
 /// array, with no sorting at each Newton step.
+#[derive(Debug)]
 struct Union {
     symbolic: SymbolicSparseColMat<usize>,
     /// For each matrix, the union position of each of its entries.
@@ -132,47 +134,92 @@ impl Union {
 }
 
 /// T(i omega, Ma) of one discretization, factored at the points Newton
-/// visits: the pattern of T is the same at every point, so its symbolic
-/// analysis (the fill-reducing ordering) is made once.
-struct Pencil<'a> {
-    s: &'a SplineMatrices,
-    flow: &'a Flow,
+/// visits: the pattern of T is the same at every point, so its union
+/// pattern and symbolic analysis (the fill-reducing ordering) are made
+/// once ([`Pencil::analyse`], which needs no point: a convergence report
+/// makes it while the coarsest level is searched).
+#[derive(Debug)]
+pub struct Pencil {
+    s: Arc<SplineMatrices>,
+    flow: Flow,
     union: Option<Union>,
     symbolic: Option<SymbolicLu<usize>>,
 }
 
-impl<'a> Pencil<'a> {
-    fn new(s: &'a SplineMatrices, flow: &'a Flow) -> Self {
+impl Pencil {
+    /// The pencil of the sparse matrices `s` in the flow `flow`.
+    pub fn new(s: Arc<SplineMatrices>, flow: Flow) -> Self {
         Pencil { s, flow, union: None, symbolic: None }
+    }
+
+    /// The matrices of T in the order of [`Pencil::weights`].
+    fn matrices(s: &SplineMatrices) -> Vec<&SparseColMat<usize, f64>> {
+        let mut a = vec![&s.m, &s.mp, &s.ad, &s.k, &s.kp, &s.ax];
+        a.extend(s.cp.as_ref());
+        a
+    }
+
+    /// T = -omega^2 (M + Mp) + i omega (mu Ad + Cp) + K + Kp + zeta Ax: the
+    /// weight of each of [`Pencil::matrices`].
+    fn weights(&self, omega: f64, mach: f64) -> Vec<c64> {
+        let p = Piston::new(&self.flow, mach);
+        let sv = c64::new(0.0, omega);
+        let one = c64::new(1.0, 0.0);
+        let mut w = vec![sv * sv, sv * sv, sv * p.mu, one, one, c64::new(p.zeta, 0.0)];
+        if self.s.cp.is_some() {
+            w.push(sv);
+        }
+        w
+    }
+
+    /// The union pattern of T and its symbolic LU analysis; `None` when
+    /// the analysis fails.
+    pub fn analyse(&mut self) -> Option<()> {
+        if self.symbolic.is_none() {
+            let union = Union::of(self.s.dof(), &Self::matrices(&self.s));
+            self.symbolic = Some(SymbolicLu::try_new(union.symbolic.as_ref()).ok()?);
+            self.union = Some(union);
+        }
+        Some(())
     }
 
     /// The sparse LU of T(i omega, Ma).
     fn factor(&mut self, omega: f64, mach: f64) -> Option<Factored> {
-        let s = self.s;
-        let p = Piston::new(self.flow, mach);
-        let sv = c64::new(0.0, omega);
-        let one = c64::new(1.0, 0.0);
-        let mut terms = vec![
-            (&s.m, sv * sv),
-            (&s.mp, sv * sv),
-            (&s.ad, sv * p.mu),
-            (&s.k, one),
-            (&s.kp, one),
-            (&s.ax, c64::new(p.zeta, 0.0)),
-        ];
-        if let Some(cp) = &s.cp {
-            terms.push((cp, sv));
-        }
-        let union = self.union.get_or_insert_with(|| {
-            let matrices: Vec<&SparseColMat<usize, f64>> = terms.iter().map(|t| t.0).collect();
-            Union::of(s.dof(), &matrices)
-        });
-        let t = union.combine(&terms);
-        if self.symbolic.is_none() {
-            self.symbolic = Some(SymbolicLu::try_new(t.symbolic()).ok()?);
-        }
+        self.analyse()?;
+        let w = self.weights(omega, mach);
+        let terms: Vec<(&SparseColMat<usize, f64>, c64)> = Self::matrices(&self.s).into_iter().zip(w).collect();
+        let t = self.union.as_ref()?.combine(&terms);
         let lu = Lu::try_new_with_symbolic(self.symbolic.clone()?, t.as_ref()).ok()?;
         Some(Factored { t, lu })
+    }
+
+    /// The critical point of this discretization near (`mach0`, `omega0`),
+    /// a critical point of another discretization of the same structure (a
+    /// coarser level of a convergence sequence), with no mode to start
+    /// from: inverse iteration with T(i omega0, Ma0) from a generic vector
+    /// finds the mode (three iterations), and Newton
+    /// ([`refine_critical_point`]) starts from it, reusing that
+    /// factorization for its first step. No structural modes are needed: a
+    /// level costs one symbolic analysis and 2-4 numeric LUs. `None` as
+    /// for [`refine_critical_point`].
+    pub fn continue_from(&mut self, mach0: f64, omega0: f64) -> Option<CriticalPoint> {
+        if !(mach0 > 1.0 && omega0.is_finite() && omega0 > 0.0) {
+            return None;
+        }
+        let n = self.s.dof();
+        let lu = self.factor(omega0, mach0)?;
+        // A generic start: no symmetry of the plate makes it orthogonal to a mode.
+        let mut x: Vec<c64> = (0..n).map(|k| c64::new(1.0 + 0.5 * (1.7 * k as f64).sin(), 0.0)).collect();
+        for _ in 0..INVERSE_ITERATIONS {
+            let mx = apply(&self.s.m, &x);
+            let z = lu.lu.solve(&Mat::from_fn(n, 1, |r, _| mx[r]));
+            let norm = (0..n).map(|k| z[(k, 0)].norm_sqr()).sum::<f64>().sqrt();
+            if !(norm > 0.0 && norm.is_finite()) {
+                return None;
+            }
+            x = (0..n).map(|k| z[(k, 0)] / norm).collect();
+        }
+        newton(self, mach0, omega0, x, Some(lu))
     }
 }
 
@@ -213,7 +260,7 @@ impl Factored {
 /// converge, leaves Ma > 1, or the matrix cannot be factored: the caller
 /// keeps the reduced point.
 pub fn refine_critical_point(
-    s: &SplineMatrices,
+    s: &Arc<SplineMatrices>,
     flow: &Flow,
     mach0: f64,
     omega0: f64,
@@ -222,7 +269,7 @@ pub fn refine_critical_point(
     if r0.len() != s.dof() || !(mach0 > 1.0 && omega0.is_finite()) {
         return None;
     }
-    newton(&mut Pencil::new(s, flow), mach0, omega0, r0.to_vec(), None)
+    newton(&mut Pencil::new(s.clone(), *flow), mach0, omega0, r0.to_vec(), None)
 }
 
 /// Inverse iterations that turn a generic start into the mode of the
@@ -231,36 +278,6 @@ pub fn refine_critical_point(
 /// eigenvalue against its nearest neighbour, at least 1e-2 from a critical
 /// point within 1e-3 of the target's).
 const INVERSE_ITERATIONS: usize = 3;
-
-/// The critical point of the whole discretization `s` near (`mach0`,
-/// `omega0`), a critical point of another discretization of the same
-/// structure (a coarser level of a convergence sequence), with no mode to
-/// start from: inverse iteration with T(i omega0, Ma0) from a generic
-/// vector finds the mode (three iterations), whose Newton refinement
-/// ([`refine_critical_point`]) reuses that factorization for its first
-/// step. No structural modes of `s` are needed: a convergence level costs
-/// one sparse symbolic analysis and 3-5 numeric LUs. `None` as for
-/// [`refine_critical_point`].
-pub fn continue_critical_point(s: &SplineMatrices, flow: &Flow, mach0: f64, omega0: f64) -> Option<CriticalPoint> {
-    if !(mach0 > 1.0 && omega0.is_finite() && omega0 > 0.0) {
-        return None;
-    }
-    let n = s.dof();
-    let mut pencil = Pencil::new(s, flow);
-    let lu = pencil.factor(omega0, mach0)?;
-    // A generic start: no symmetry of the plate makes it orthogonal to a mode.
-    let mut x: Vec<c64> = (0..n).map(|k| c64::new(1.0 + 0.5 * (1.7 * k as f64).sin(), 0.0)).collect();
-    for _ in 0..INVERSE_ITERATIONS {
-        let mx = apply(&s.m, &x);
-        let z = lu.lu.solve(&Mat::from_fn(n, 1, |r, _| mx[r]));
-        let norm = (0..n).map(|k| z[(k, 0)].norm_sqr()).sum::<f64>().sqrt();
-        if !(norm > 0.0 && norm.is_finite()) {
-            return None;
-        }
-        x = (0..n).map(|k| z[(k, 0)] / norm).collect();
-    }
-    newton(&mut pencil, mach0, omega0, x, Some(lu))
-}
 
 /// Newton's method on (r, omega, Ma) from (`mach0`, `omega0`, `r0`);
 /// `first` is T's LU at the start when the caller has it.
@@ -271,7 +288,7 @@ fn newton(
     r0: Vec<c64>,
     mut first: Option<Factored>,
 ) -> Option<CriticalPoint> {
-    let s = pencil.s;
+    let s = pencil.s.clone();
     let n = s.dof();
     let norm2: f64 = r0.iter().map(|z| z.norm_sqr()).sum();
     if !(norm2 > 0.0 && norm2.is_finite()) {
@@ -283,8 +300,8 @@ fn newton(
     let (mut r, mut omega, mut mach) = (r0, omega0, mach0);
     let zero = c64::new(0.0, 0.0);
     for step in 1..=MAX_STEPS {
-        let p = Piston::new(pencil.flow, mach);
-        let (dzeta, dmu) = piston_rates(pencil.flow, mach);
+        let p = Piston::new(&pencil.flow, mach);
+        let (dzeta, dmu) = piston_rates(&pencil.flow, mach);
         let sv = c64::new(0.0, omega);
         let lu = match first.take() {
             Some(lu) => lu,

@@ -25,7 +25,7 @@
 
 use crate::analysis::buckling::check_not_buckled;
 use crate::analysis::flutter::{accepts, FlutterResult, FlutterStatus};
-use crate::analysis::refine::{continue_critical_point, STEP_TOLERANCE};
+use crate::analysis::refine::{Pencil, STEP_TOLERANCE};
 use crate::discretization::{Level, Matrices, Refinement};
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -242,7 +242,7 @@ impl FlutterConvergence {
 /// On a discretization refined in the whole space
 /// ([`crate::Discretization::refines_in_whole_space`]) only the coarsest
 /// level is searched; the others continue its critical point
-/// ([`crate::analysis::refine::continue_critical_point`]).
+/// ([`crate::analysis::refine::Pencil::continue_from`]).
 pub fn critical_mach_converged(model: &Model) -> Result<(FlutterResult, FlutterConvergence)> {
     critical_mach_converged_with(model, &Fresh)
 }
@@ -281,7 +281,7 @@ type LevelOutcome = Result<(FlutterResult, Option<Result<FlutterResult>>)>;
 /// The levels of a whole-space refinement by continuation: the coarsest
 /// level is searched in its retained modes and refined
 /// ([`crate::analysis::refine`]); every finer level's critical point is
-/// then found by [`continue_critical_point`] from the coarsest one, with
+/// then found by [`Pencil::continue_from`] from the coarsest one, with
 /// no structural modes and no search of its own (the levels' values are
 /// those of their own searches and refinements to the Newton tolerance:
 /// both converge to the same point of the same equations;
@@ -302,7 +302,24 @@ fn continued_levels(model: &Model, refinement: &Refinement, build: Build) -> Opt
         let retained = model.retained().filter(|&k| k < level.discretization.dof(structure));
         model.with_discretization(level.discretization.clone(), retained)
     };
-    let first = build.system(&level_model(coarsest)).ok()?.critical_mach().ok()?;
+    // The finer levels' assembly and symbolic LU analysis need no point:
+    // they run beside the coarsest level's search.
+    let (first, pencils) = rayon::join(
+        || build.system(&level_model(coarsest)).ok()?.critical_mach().ok(),
+        || {
+            finer
+                .par_iter()
+                .map(|level| {
+                    let lm = level_model(level);
+                    let mats = build.matrices(&lm).ok()?;
+                    let mut pencil = Pencil::new(mats.sparse.clone()?, *lm.flow());
+                    pencil.analyse()?;
+                    Some(pencil)
+                })
+                .collect::<Vec<_>>()
+        },
+    );
+    let first = first?;
     let (Some(mach0), Some(lam0), Some(_)) = (first.critical_mach, first.critical_eigenvalue, first.modal_mach) else {
         return None;
     };
@@ -312,13 +329,12 @@ fn continued_levels(model: &Model, refinement: &Refinement, build: Build) -> Opt
     let range = model.search();
     let outcomes: Vec<LevelOutcome> = finer
         .par_iter()
-        .map(|level| -> LevelOutcome {
+        .zip(pencils)
+        .map(|(level, pencil)| -> LevelOutcome {
             let lm = level_model(level);
             let is_finest = level.size == size;
-            let continued = build.matrices(&lm).ok().and_then(|mats| {
-                let s = mats.sparse.as_ref()?;
-                continue_critical_point(s, lm.flow(), mach0, lam0.im).filter(|p| accepts(p, mach0, lam0.im, &range))
-            });
+            let continued =
+                pencil.and_then(|mut p| p.continue_from(mach0, lam0.im)).filter(|p| accepts(p, mach0, lam0.im, &range));
             match continued {
                 Some(p) => {
                     let mut r = first.clone();
