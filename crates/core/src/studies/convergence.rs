@@ -303,7 +303,9 @@ fn continued_levels(model: &Model, refinement: &Refinement, build: Build) -> Opt
         model.with_discretization(level.discretization.clone(), retained)
     };
     // The finer levels' assembly and symbolic LU analysis need no point:
-    // they run beside the coarsest level's search.
+    // they run beside the coarsest level's search (and are wasted when the
+    // coarsest level does not flutter: the usual path then builds them
+    // again, unless `build` shares them).
     let (first, pencils) = rayon::join(
         || build.system(&level_model(coarsest)).ok()?.critical_mach().ok(),
         || {
