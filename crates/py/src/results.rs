@@ -184,7 +184,9 @@ impl PyFlutterResult {
     }
     /// On the spline basis: Ma_c of the reduction to ``modes.retained``
     /// structural modes, from which ``critical_mach`` was refined to the
-    /// critical point of every coordinate; None when not refined.
+    /// critical point of every coordinate (with a convergence report: the
+    /// coarsest level's reduction, whose refined point every finer level
+    /// continues); None when not refined.
     #[getter]
     fn modal_mach(&self) -> Option<f64> {
         self.r.modal_mach

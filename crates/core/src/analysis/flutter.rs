@@ -89,7 +89,9 @@ pub struct FlutterResult {
     /// On a sparse (spline) discretization: Ma_c of the modal reduction to
     /// `modes.retained` structural modes, from which `critical_mach` was
     /// refined to the critical point of the whole discretization
-    /// ([`crate::analysis::refine`]); absent when no refinement was made.
+    /// ([`crate::analysis::refine`]); in a convergence report, the
+    /// coarsest level's reduction, whose refined point every finer level
+    /// continues. Absent when no refinement was made.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub modal_mach: Option<f64>,
 }
