@@ -127,4 +127,7 @@ fn a_spline_basis_gain_study_is_bit_identical() {
     let base = case(&[("discretization.kind", "\"spline\""), ("discretization.spans", "4"), ("modes.retained", "12")]);
     same_bits(&base, &["control.kd=0,1.5e5,3e5"], Compute::Both, false);
     same_bits(&base, &["control.kv=0,30"], Compute::CriticalMach, false);
+    // With the convergence report: the finer levels continue the coarsest
+    // level's critical point on the shared structures' matrices.
+    same_bits(&base, &["control.kd=0,1.5e5"], Compute::CriticalMach, true);
 }
