@@ -36,9 +36,10 @@ use crate::model::piston::Piston;
 use crate::model::Flow;
 use crate::system::blocks::piston_rates;
 use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::matmul::sparse_dense_matmul;
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::sparse::{SparseColMat, SymbolicSparseColMat};
-use faer::{c64, Mat};
+use faer::{c64, Accum, Mat, Par};
 use std::sync::Arc;
 
 /// Newton steps allowed before the refinement gives up.
@@ -50,9 +51,9 @@ const MAX_STEPS: usize = 25;
 /// 48 spans: relative steps 7e-5, 2.7e-8, 4.2e-9, 1.9e-11, so the point
 /// taken after the second is 4e-9 from the converged one). Deeper grading
 /// makes T ill-conditioned and the iterates then wander at the rounding of
-/// its solves (3 grading levels at 36 spans: steps of 1e-9 to 4e-8 after
-/// the third, 5e-7 without the solves' iterative refinement): this bound
-/// holds there too. A convergence report adds it (times Ma_c) to its bar.
+/// its solves (3 grading levels at 36 spans: relative steps of 1e-9 to
+/// 4e-8 after the third, up to 1.1e-7 without the solves' iterative
+/// refinement): this bound holds there too. A convergence report adds it (times Ma_c) to its bar.
 pub const STEP_TOLERANCE: f64 = 1e-7;
 
 /// A critical point of the whole discretization.
@@ -233,22 +234,14 @@ impl Factored {
     /// T^-1 b with one step of iterative refinement (the residual
     /// b - T x in working precision, solved again): the graded spans make
     /// T ill-conditioned, and without it Newton's iterates wander at the
-    /// solves' error (measured with 3 grading levels at 36 spans: +- 5e-7
-    /// in Ma_c; with it, +- 1e-9).
+    /// solves' error (measured with 3 grading levels at 36 spans: Ma_c over
+    /// 7.9070887-7.9070902 in 25 steps without it, 7.9070893-7.9070896
+    /// after the third step with it).
     fn solve(&self, b: &Mat<c64>) -> Mat<c64> {
         let mut x = self.lu.solve(b);
         let mut residual = b.clone();
-        let (cp, ri, val) = (self.t.symbolic().col_ptr(), self.t.symbolic().row_idx(), self.t.val());
-        for c in 0..b.ncols() {
-            for j in 0..self.t.ncols() {
-                let xj = x[(j, c)];
-                for k in cp[j]..cp[j + 1] {
-                    residual[(ri[k], c)] -= val[k] * xj;
-                }
-            }
-        }
-        let dx = self.lu.solve(&residual);
-        x += &dx;
+        sparse_dense_matmul(residual.as_mut(), Accum::Add, self.t.as_ref(), x.as_ref(), c64::new(-1.0, 0.0), Par::Seq);
+        x += self.lu.solve(&residual);
         x
     }
 }
