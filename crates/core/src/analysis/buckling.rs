@@ -252,3 +252,12 @@ pub fn check_not_buckled(mats: &Matrices, prestress: &Prestress) -> Result<()> {
     };
     Err(Error::invalid("load", shown(prestress), reason))
 }
+
+/// The matrices of `model`'s discretization, refused first when the
+/// structure has buckled under its prestress ([`check_not_buckled`]): what
+/// every analysis that needs the structural modes starts from.
+pub fn assemble_unbuckled(model: &Model) -> Result<Matrices> {
+    let matrices = model.discretization().assemble(model.structure());
+    check_not_buckled(&matrices, &model.structure().prestress)?;
+    Ok(matrices)
+}

@@ -23,7 +23,7 @@
 //! sequence converged to rounding gets order `None`, the finest value as the
 //! limit and the last difference as the error.
 
-use crate::analysis::buckling::check_not_buckled;
+use crate::analysis::buckling::assemble_unbuckled;
 use crate::analysis::flutter::{accepts, FlutterResult, FlutterStatus};
 use crate::analysis::refine::{Pencil, STEP_TOLERANCE};
 use crate::discretization::{Level, Matrices, Refinement};
@@ -265,9 +265,7 @@ impl Parts for Fresh {
         model.system()
     }
     fn matrices(&self, model: &Model) -> Result<Arc<Matrices>> {
-        let matrices = model.discretization().assemble(model.structure());
-        check_not_buckled(&matrices, &model.structure().prestress)?;
-        Ok(Arc::new(matrices))
+        Ok(Arc::new(assemble_unbuckled(model)?))
     }
 }
 
@@ -278,6 +276,43 @@ pub(crate) type Build<'a> = &'a dyn Parts;
 /// retained-mode check's.
 type LevelOutcome = Result<(FlutterResult, Option<Result<FlutterResult>>)>;
 
+/// `model` on the discretization of `level`, keeping `modes.retained`
+/// where it is smaller than the level's coordinates.
+fn at_level(model: &Model, level: &Level) -> Model {
+    let retained = model.retained().filter(|&k| k < level.discretization.dof(model.structure()));
+    model.with_discretization(level.discretization.clone(), retained)
+}
+
+/// One level searched on its own (its structural modes, the search and,
+/// on a sparse discretization, the refinement): with the retained-mode
+/// check (`check` = (k, doubled)) beside the result's on the requested
+/// level, the spillover check on the requested level only.
+fn searched_level(model: &Model, level: &Level, check: Option<(usize, usize)>, build: Build) -> LevelOutcome {
+    let is_finest = level.size == model.discretization().size();
+    match check.filter(|_| is_finest) {
+        Some((k, doubled)) => {
+            let big = build.system(&model.with_discretization(level.discretization.clone(), Some(doubled)))?;
+            let (r, r2) = rayon::join(
+                || big.truncated(k).and_then(|small| small.critical_mach()),
+                || big.critical_mach_search_only(),
+            );
+            Ok((r?, Some(r2)))
+        }
+        None => match build.system(&at_level(model, level)) {
+            Ok(sys) if is_finest => Ok((sys.critical_mach()?, None)),
+            // A coarser level's value only: no spillover check of its own.
+            Ok(sys) => Ok((sys.critical_mach_search_only()?, None)),
+            // A coarser level refused as buckled: the error the requested
+            // discretization gives (its own load factor and mode) is the
+            // one to report.
+            Err(e @ Error::InvalidParameter { .. }) if !is_finest && e.key() == Some("load") => {
+                Err(build.system(model).err().unwrap_or(e))
+            }
+            Err(e) => Err(e),
+        },
+    }
+}
+
 /// The levels of a whole-space refinement by continuation: the coarsest
 /// level is searched in its retained modes and refined
 /// ([`crate::analysis::refine`]); every finer level's critical point is
@@ -287,32 +322,27 @@ type LevelOutcome = Result<(FlutterResult, Option<Result<FlutterResult>>)>;
 /// both converge to the same point of the same equations;
 /// tests/whole_space.rs). The requested level's result is the coarsest
 /// one's (its coalescing modes, search count, spillover check and
-/// `modal_mach`) moved to its own critical point. A level whose
-/// continuation fails or leaves [`accepts`] is searched as usual. `None`
-/// (the usual path for every level) when the coarsest level does not
-/// flutter, cannot be built, or was not refined.
+/// `modal_mach`) moved to its own critical point. A level is searched on
+/// its own ([`searched_level`]) when the coarsest level gives no refined
+/// critical point to continue (it does not flutter, or its refinement
+/// failed), or when its continuation fails or leaves [`accepts`]. `None`
+/// (the usual path for every level) when the coarsest level cannot be
+/// built or searched: the usual path reports that error.
 fn continued_levels(model: &Model, refinement: &Refinement, build: Build) -> Option<Vec<LevelOutcome>> {
-    let structure = model.structure();
     let (coarsest, finer) = refinement.levels.split_first()?;
     if finer.is_empty() {
         return None;
     }
-    let size = model.discretization().size();
-    let level_model = |level: &Level| {
-        let retained = model.retained().filter(|&k| k < level.discretization.dof(structure));
-        model.with_discretization(level.discretization.clone(), retained)
-    };
     // The finer levels' assembly and symbolic LU analysis need no point:
-    // they run beside the coarsest level's search (and are wasted when the
-    // coarsest level does not flutter: the usual path then builds them
-    // again, unless `build` shares them).
+    // they run beside the coarsest level's search (and are wasted when it
+    // gives no point to continue).
     let (first, pencils) = rayon::join(
-        || build.system(&level_model(coarsest)).ok()?.critical_mach().ok(),
+        || build.system(&at_level(model, coarsest)).ok()?.critical_mach().ok(),
         || {
             finer
                 .par_iter()
                 .map(|level| {
-                    let lm = level_model(level);
+                    let lm = at_level(model, level);
                     let mats = build.matrices(&lm).ok()?;
                     let mut pencil = Pencil::new(mats.sparse.clone()?, *lm.flow());
                     pencil.analyse()?;
@@ -322,32 +352,26 @@ fn continued_levels(model: &Model, refinement: &Refinement, build: Build) -> Opt
         },
     );
     let first = first?;
-    let (Some(mach0), Some(lam0), Some(_)) = (first.critical_mach, first.critical_eigenvalue, first.modal_mach) else {
-        return None;
+    let point = match (first.status, first.critical_mach, first.critical_eigenvalue, first.modal_mach) {
+        (FlutterStatus::Flutter, Some(mach), Some(lam), Some(_)) => Some((mach, lam.im)),
+        _ => None,
     };
-    if first.status != FlutterStatus::Flutter {
-        return None;
-    }
     let range = model.search();
     let outcomes: Vec<LevelOutcome> = finer
         .par_iter()
         .zip(pencils)
         .map(|(level, pencil)| -> LevelOutcome {
-            let lm = level_model(level);
-            let is_finest = level.size == size;
-            let continued =
-                pencil.and_then(|mut p| p.continue_from(mach0, lam0.im)).filter(|p| accepts(p, mach0, lam0.im, &range));
+            let continued = point.and_then(|(mach0, omega0)| {
+                pencil?.continue_from(mach0, omega0).filter(|p| accepts(p, mach0, omega0, &range))
+            });
             match continued {
                 Some(p) => {
                     let mut r = first.clone();
                     r.modes = level.size;
-                    r.move_to(&p, &lm);
+                    r.move_to(&p, &at_level(model, level));
                     Ok((r, None))
                 }
-                None => {
-                    let sys = build.system(&lm)?;
-                    Ok((if is_finest { sys.critical_mach()? } else { sys.critical_mach_search_only()? }, None))
-                }
+                None => searched_level(model, level, None, build),
             }
         })
         .collect();
@@ -380,38 +404,7 @@ pub(crate) fn critical_mach_converged_with(model: &Model, build: Build) -> Resul
     // reduction, the retained-mode check's search runs beside the result's.
     let outcomes: Vec<LevelOutcome> = match continued {
         Some(outcomes) => outcomes,
-        None => refinement
-            .levels
-            .par_iter()
-            .map(|level| {
-                let level_dof = level.discretization.dof(structure);
-                let retained = model.retained().filter(|&k| k < level_dof);
-                let is_finest = level.size == size;
-                match check.filter(|_| is_finest) {
-                    Some((k, doubled)) => {
-                        let big =
-                            build.system(&model.with_discretization(level.discretization.clone(), Some(doubled)))?;
-                        let (r, r2) = rayon::join(
-                            || big.truncated(k).and_then(|small| small.critical_mach()),
-                            || big.critical_mach_search_only(),
-                        );
-                        Ok((r?, Some(r2)))
-                    }
-                    None => match build.system(&model.with_discretization(level.discretization.clone(), retained)) {
-                        Ok(sys) if is_finest => Ok((sys.critical_mach()?, None)),
-                        // A coarser level's value only: no spillover check of its own.
-                        Ok(sys) => Ok((sys.critical_mach_search_only()?, None)),
-                        // A coarser level refused as buckled: the error the requested
-                        // discretization gives (its own load factor and mode) is the
-                        // one to report.
-                        Err(e @ Error::InvalidParameter { .. }) if !is_finest && e.key() == Some("load") => {
-                            Err(build.system(model).err().unwrap_or(e))
-                        }
-                        Err(e) => Err(e),
-                    },
-                }
-            })
-            .collect(),
+        None => refinement.levels.par_iter().map(|level| searched_level(model, level, check, build)).collect(),
     };
     let mut doubled_result = None;
     for (level, outcome) in refinement.levels.iter().zip(outcomes) {

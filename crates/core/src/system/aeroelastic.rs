@@ -13,7 +13,7 @@
 //! (a modal reduction of a large sine basis): the analyses then work on a
 //! 2k-state system whatever the basis size.
 
-use crate::analysis::buckling::check_not_buckled;
+use crate::analysis::buckling::assemble_unbuckled;
 use crate::discretization::matrices::Operator;
 use crate::discretization::spline::basis::DENSE_LIMIT;
 use crate::discretization::Matrices;
@@ -55,10 +55,9 @@ impl AeroelasticSystem {
     /// Assemble `model` once: its discretization's matrices, the structural
     /// modes and their projections. A structure that has buckled under its
     /// prestress is refused first, with an error naming `load`
-    /// ([`check_not_buckled`]).
+    /// ([`assemble_unbuckled`]).
     pub fn new(model: &Model) -> Result<Self> {
-        let matrices = model.discretization().assemble(model.structure());
-        check_not_buckled(&matrices, &model.structure().prestress)?;
+        let matrices = assemble_unbuckled(model)?;
         let modes = StructuralModes::compute(&matrices, model.retained())?;
         Self::from_parts(model.clone(), Arc::new(matrices), modes, None)
     }

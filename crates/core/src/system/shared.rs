@@ -14,7 +14,7 @@
 //! [`AeroelasticSystem::new`](crate::AeroelasticSystem::new) computes it,
 //! so a system built from shared parts is the same system to the bit.
 
-use crate::analysis::buckling::check_not_buckled;
+use crate::analysis::buckling::assemble_unbuckled;
 use crate::discretization::matrices::Operator;
 use crate::discretization::Matrices;
 use crate::error::{Error, Result};
@@ -82,11 +82,10 @@ pub struct SharedStructure {
 
 impl SharedStructure {
     /// Assemble `model`'s discretization and refuse a structure that has
-    /// buckled under its prestress ([`check_not_buckled`]), as
+    /// buckled under its prestress ([`assemble_unbuckled`]), as
     /// [`AeroelasticSystem::new`](crate::AeroelasticSystem::new) does first.
     pub fn new(model: &Model) -> Result<SharedStructure> {
-        let matrices = model.discretization().assemble(model.structure());
-        check_not_buckled(&matrices, &model.structure().prestress)?;
+        let matrices = assemble_unbuckled(model)?;
         Ok(SharedStructure {
             key: StructureKey::of(model),
             control: model.control().cloned(),
