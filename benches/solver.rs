@@ -14,8 +14,8 @@ use std::hint::black_box;
 
 fn paper(mx: usize, my: usize) -> Config {
     let mut c = Config::default();
-    c.modes.x = mx;
-    c.modes.y = my;
+    c.modes.x = Some(mx);
+    c.modes.y = Some(my);
     c.modes.retained = None;
     c
 }

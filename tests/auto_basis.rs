@@ -29,9 +29,8 @@ fn auto() -> Config {
 fn a_patch_case_runs_on_the_spline_basis_to_a_relative_error_of_1e5() {
     let model = auto().validate().unwrap();
     assert_eq!(model.discretization().name(), "spline");
-    let cfg = model.config();
-    assert_eq!(cfg.discretization.kind, Kind::Spline, "the printed case shows the basis auto chose");
-    assert_eq!(cfg.modes.target.map(|t| t.relative_error), Some(AUTO_TARGET));
+    assert_eq!(model.config().discretization.kind, Kind::Auto, "the case as given: a changed copy chooses again");
+    assert_eq!(model.target().map(|t| t.relative_error), Some(AUTO_TARGET));
     let (r, conv) = critical_mach_to_target(&model).unwrap();
     assert_eq!(r.status, FlutterStatus::Flutter);
     let e = conv.extrapolation.unwrap();
@@ -53,13 +52,12 @@ fn a_plain_plate_stays_on_the_sine_basis_and_other_cases_go_to_the_spline() {
     c.control = None;
     let m = c.validate().unwrap();
     assert_eq!(m.discretization().name(), "sine");
-    assert_eq!(m.config().discretization.kind, Kind::Sine);
-    assert!(m.config().modes.target.is_none(), "no target is implied without a patch");
+    assert!(m.target().is_none(), "no target is implied without a patch");
     // Clamped edges: the sine basis cannot carry them.
     c.plate.edges = "CCCC".into();
     let m = c.validate().unwrap();
     assert_eq!(m.discretization().name(), "spline");
-    assert!(m.config().modes.target.is_none());
+    assert!(m.target().is_none());
     // A spline key says which basis is meant.
     let mut c = auto();
     c.patch = None;
@@ -69,7 +67,64 @@ fn a_plain_plate_stays_on_the_sine_basis_and_other_cases_go_to_the_spline() {
     // The user's own target wins.
     let mut c = auto();
     c.modes.target = Some(aeroplate::input::config::ConvergenceTarget { relative_error: 1e-3 });
-    assert_eq!(c.validate().unwrap().config().modes.target.unwrap().relative_error, 1e-3);
-    // Without auto, nothing changes: the default is the paper's sine basis.
-    assert_eq!(Config::default().validate().unwrap().discretization().name(), "sine");
+    assert_eq!(c.validate().unwrap().target().unwrap().relative_error, 1e-3);
+    // The default is auto: the built-in case (a patch) is on the spline basis.
+    assert_eq!(Config::default().validate().unwrap().discretization().name(), "spline");
+    // The sine basis' size asks for the sine basis, patch or not.
+    let mut c = auto();
+    (c.modes.x, c.modes.y) = (Some(12), Some(4));
+    let m = c.validate().unwrap();
+    assert_eq!(m.discretization().name(), "sine");
+    assert!(m.target().is_none(), "no spline target on the sine basis");
+    // ... unless a spline key says otherwise: then the sine size is an error naming it.
+    c.discretization.spans = Some(8);
+    let err = c.validate().unwrap_err().to_string();
+    assert!(err.contains("modes.x") && err.contains("sine basis only"), "{err}");
+    // On clamped edges, modes.x under auto asks for the sine basis, which refuses them by name.
+    let mut c = auto();
+    c.discretization.spans = None;
+    c.modes.x = Some(12);
+    c.plate.edges = "CCCC".into();
+    let err = c.validate().unwrap_err().to_string();
+    assert!(err.contains("plate.edges") && err.contains("drop modes.x"), "{err}");
+}
+
+#[test]
+fn every_patch_preset_reports_a_relative_error_of_1e5_by_default_or_its_spillover() {
+    // Each gain set of the presets with a patch (Figs. 5-15), on the
+    // default basis (auto: the spline, grown to AUTO_TARGET). The
+    // displacement-feedback sets flutter with a reported relative error
+    // <= 1e-5 (measured 6.2e-6 to 6.3e-6); the acceleration-feedback sets
+    // (Ka = 0.3, 0.5) spill over in vacuo on the converged space (mode
+    // (7,3) near 1890 Hz, docs/patches.md), which the result says.
+    use aeroplate::input::presets::{all, Figure};
+    let mut seen = Vec::new();
+    for p in all().into_iter().filter(|p| p.config.patch.is_some()) {
+        let series = match &p.figure {
+            Figure::Sweep { series, .. } | Figure::Response { series, .. } | Figure::Frequencies { series, .. } => {
+                series.clone()
+            }
+            Figure::Study { .. } => Vec::new(),
+        };
+        for s in series {
+            if seen.contains(&s.set) {
+                continue;
+            }
+            seen.push(s.set.clone());
+            let model = s.apply(&p.config).unwrap().validate().unwrap();
+            assert_eq!(model.discretization().name(), "spline", "{}: {}", p.name, s.label);
+            assert_eq!(model.target().map(|t| t.relative_error), Some(AUTO_TARGET));
+            let (r, conv) = critical_mach_to_target(&model).unwrap();
+            let ka = s.set.iter().find(|(k, _)| k == "control.ka").map_or(0.0, |(_, v)| v.parse().unwrap());
+            if ka == 0.0 {
+                assert_eq!(r.status, FlutterStatus::Flutter, "{}: {}", p.name, s.label);
+                let e = conv.extrapolation.unwrap();
+                assert!(e.error <= AUTO_TARGET * e.limit, "{}: {}: {} +- {}", p.name, s.label, e.limit, e.error);
+            } else {
+                let sp = r.spillover.expect("a spillover check with gains");
+                assert!(!sp.stable, "{}: {}: {sp:?}", p.name, s.label);
+            }
+        }
+    }
+    assert_eq!(seen.len(), 6, "{seen:?}");
 }

@@ -59,7 +59,8 @@ fn a_target_grows_the_basis_until_met() {
 fn the_built_in_case_runs_converged_on_phase_aligned_levels() {
     // 48 x 16 -> 40 is four units of the patch edges' periods (6, 4): the
     // levels 12x4, 24x8, 36x12, 48x16 keep the edges' sine phase.
-    let c = aeroplate::Config::default();
+    let mut c = aeroplate::Config::default();
+    c.discretization.kind = aeroplate::input::discretization::Kind::Sine;
     let (r, conv) = critical_mach_converged(&c.validate().unwrap()).unwrap();
     assert!(conv.aligned, "{conv:?}");
     assert_eq!(conv.periods, Some((6, 4)));

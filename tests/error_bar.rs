@@ -24,8 +24,8 @@ fn aluminium(length: f64, width: f64) -> Config {
 /// Ma_c on a full (unreduced) sine basis of mx x my modes.
 fn full_basis(c: &Config, mx: usize, my: usize) -> f64 {
     let mut c = c.clone();
-    c.modes.x = mx;
-    c.modes.y = my;
+    c.modes.x = Some(mx);
+    c.modes.y = Some(my);
     c.modes.retained = None;
     c.validate().unwrap().system().unwrap().critical_mach().unwrap().critical_mach.unwrap()
 }
@@ -67,6 +67,7 @@ fn spline_report_covers_the_converged_value() {
     // the whole space, so the bar is the levels' (no retained-mode check).
     let mut c = aluminium(0.3, 0.3);
     c.discretization.kind = aeroplate::input::discretization::Kind::Spline;
+    (c.modes.x, c.modes.y) = (None, None);
     c.discretization.spans = Some(8);
     c.modes.retained = Some(12);
     let truth = full_basis(&aluminium(0.3, 0.3), 40, 4);

@@ -105,7 +105,7 @@ const VALUES: &[&str] = &[
 /// The small base every case starts from: a quick basis, patch and control.
 fn base() -> Config {
     let mut c = Config::default();
-    (c.modes.x, c.modes.y, c.modes.retained) = (3, 2, Some(6));
+    (c.modes.x, c.modes.y, c.modes.retained) = (Some(3), Some(2), Some(6));
     c
 }
 
@@ -135,7 +135,7 @@ fn check(cfg: &Config) -> Result<(), String> {
     };
     // Keep each case cheap: a larger basis is only validated.
     let m = &cfg.modes;
-    if m.x * m.y > 12 || cfg.modes.target.is_some() {
+    if m.mx() * m.my() > 12 || cfg.modes.target.is_some() {
         return Ok(());
     }
     match model.buckling() {

@@ -152,8 +152,8 @@ fn fsdt_mass_and_stiffness_against_quadrature() {
 /// A plate with the section-4.3 patch and control, by theory, small basis.
 fn patched(theory: Theory) -> Config {
     let mut c = Config::default();
-    c.modes.x = 6;
-    c.modes.y = 3;
+    c.modes.x = Some(6);
+    c.modes.y = Some(3);
     c.modes.retained = None;
     c.control = Some(aeroplate::input::config::ControlConfig { kd: 1.5e5, ka: 0.3, ..Default::default() });
     c.analysis.theory = theory;
@@ -167,10 +167,10 @@ fn kirchhoff_constraint_recovers_the_kirchhoff_matrices() {
     // coupling and the w-only terms are exactly Kirchhoff's: R^T K R = K_K
     // (plate and patch), K2^T R = K2_K, R^T Ax R = Ax_K, w0 R = w0_K.
     let mut cm = patched(Theory::Mindlin);
-    cm.modes.retained = Some(cm.modes.x * cm.modes.y);
+    cm.modes.retained = Some(cm.modes.mx() * cm.modes.my());
     let (mm, kk, b) = {
         let (m, k) = (cm.validate().unwrap(), patched(Theory::Kirchhoff).validate().unwrap());
-        let b = SineBasis { a: m.length(), b: m.width(), mx: cm.modes.x, my: cm.modes.y };
+        let b = SineBasis { a: m.length(), b: m.width(), mx: cm.modes.mx(), my: cm.modes.my() };
         (m.discretization().assemble(m.structure()), k.discretization().assemble(k.structure()), b)
     };
     let n = b.len();
@@ -229,8 +229,8 @@ fn fundamental_of_a_large_mindlin_basis_against_inverse_iteration() {
     // solver: inverse iteration x <- K^-1 M x converges to the lowest mode.
     // (faer's divide-and-conquer solver gave 578.7 rad/s here, 6 % low.)
     let mut c = Config::default();
-    c.modes.x = 30;
-    c.modes.y = 12;
+    c.modes.x = Some(30);
+    c.modes.y = Some(12);
     c.modes.retained = Some(4);
     c.control = None;
     c.analysis.theory = Theory::Mindlin;
@@ -272,7 +272,7 @@ fn flutter_search_runs_with_mindlin_and_matches_kirchhoff_on_a_thin_plate() {
             let mut c = patched(theory);
             c.control = gains.map(|(kd, ka)| aeroplate::input::config::ControlConfig { kd, ka, ..Default::default() });
             if theory == Theory::Mindlin {
-                c.modes.retained = Some(c.modes.x * c.modes.y);
+                c.modes.retained = Some(c.modes.mx() * c.modes.my());
             }
             c.validate().unwrap().system().unwrap()
         };
@@ -305,7 +305,7 @@ fn acceleration_feedback_spills_over_into_thickness_shear_modes() {
     let mut c = patched(Theory::Mindlin);
     c.control = Some(aeroplate::input::config::ControlConfig { kd: 0.0, ka: 0.3, ..Default::default() });
     assert_eq!(c.validate().err().and_then(|e| e.key().map(str::to_string)).as_deref(), Some("modes.retained"));
-    c.modes.retained = Some(c.modes.x * c.modes.y);
+    c.modes.retained = Some(c.modes.mx() * c.modes.my());
     let m = c.validate().unwrap();
     assert_eq!(m.system().unwrap().critical_mach().unwrap().status, FlutterStatus::Flutter);
     let sys = m.with_discretization(m.discretization_arc(), None).system().unwrap();
@@ -335,8 +335,8 @@ fn static_deflection_of_a_thick_plate_matches_navier() {
     let s = 5.0 / 6.0 * e / (2.0 * (1.0 + nu)) * h;
     let centre = |theory: Theory| {
         let mut c = isotropic(theory, 10.0);
-        c.modes.x = 7;
-        c.modes.y = 7;
+        c.modes.x = Some(7);
+        c.modes.y = Some(7);
         let sys = c.validate().unwrap().system().unwrap();
         let mut spec = aeroplate::ResponseSpec::new(2.0, 1e-6, 2);
         spec.aerodynamics = false;

@@ -13,7 +13,9 @@ use aeroplate::{Config, Error, ResponseSpec};
 /// The built-in plate (X-GPL, 0.6 x 0.4 x 0.006 m) on a small sine basis with
 /// the patch section of the built-in case at each rectangle.
 fn case(patches: &str, extra: &str) -> Config {
-    let text = format!("[modes]\nx = 8\ny = 4\n{extra}\n{patches}");
+    // The sine basis' size, unless the case is on the spline basis (which refuses it).
+    let size = if extra.contains("kind = \"spline\"") { "" } else { "x = 8\ny = 4\n" };
+    let text = format!("[modes]\n{size}{extra}\n{patches}");
     Config::from_toml_str(&text).unwrap()
 }
 
@@ -340,6 +342,7 @@ fn mindlin_two_patches_that_tile_a_rectangle_are_one_patch_of_the_union() {
     let spline = |c: Config| {
         let mut c = c;
         c.discretization.kind = aeroplate::input::discretization::Kind::Spline;
+        (c.modes.x, c.modes.y) = (None, None);
         c.modes.retained = Some(12);
         c
     };

@@ -48,6 +48,7 @@ fn loaded(c: &Config, nx: f64, ny: f64, nxy: f64) -> Config {
 fn spline(c: &Config, spans: usize) -> Config {
     let mut c = c.clone();
     c.discretization.kind = Kind::Spline;
+    (c.modes.x, c.modes.y) = (None, None);
     c.discretization.spans = Some(spans);
     c.modes.retained = Some(12);
     c

@@ -15,8 +15,8 @@ use std::f64::consts::PI;
 /// coordinates: small enough for a fine-step RK4 in well under a second).
 fn plate(kd: f64, ka: f64) -> AeroelasticSystem {
     let mut cfg = Config::default();
-    cfg.modes.x = 4;
-    cfg.modes.y = 2;
+    cfg.modes.x = Some(4);
+    cfg.modes.y = Some(2);
     cfg.modes.retained = None;
     let c = cfg.control.as_mut().expect("the built-in case has a [control] table");
     c.kd = kd;
@@ -159,7 +159,7 @@ fn agrees_with_rk4_to_1e6() {
 #[test]
 fn reduced_model_agrees_with_rk4_of_the_galerkin_equations() {
     let mut cfg = Config::default();
-    (cfg.modes.x, cfg.modes.y, cfg.modes.retained) = (6, 3, Some(8));
+    (cfg.modes.x, cfg.modes.y, cfg.modes.retained) = (Some(6), Some(3), Some(8));
     let c = cfg.control.as_mut().expect("control table");
     (c.kd, c.ka) = (5.0e4, 0.1);
     let sys = cfg.validate().expect("valid").system().expect("assembled");

@@ -9,7 +9,7 @@ use aeroplate::Config;
 fn both_slope_sources_give_the_same_critical_mach() {
     for (pattern, mach) in [("X", 8.5568763), ("O", 4.2596998)] {
         let mut c = Config::default();
-        (c.modes.x, c.modes.y, c.modes.retained) = (8, 4, None);
+        (c.modes.x, c.modes.y, c.modes.retained) = (Some(8), Some(4), None);
         let c = c.with_value("gpl.pattern", pattern).unwrap().with_value("analysis.tolerance", "1e-6").unwrap();
         let sys = c.validate().unwrap().system().unwrap();
         let p = sys.critical_mach_using(Sensitivities::Perturbation).unwrap();

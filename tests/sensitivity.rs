@@ -14,7 +14,7 @@ fn nearest(z: c64, set: &[(c64, Option<c64>)]) -> c64 {
 fn slopes_match_central_differences_of_the_eigenvalues() {
     for pattern in ["X", "O"] {
         let mut c = Config::default();
-        (c.modes.x, c.modes.y, c.modes.retained) = (8, 4, None);
+        (c.modes.x, c.modes.y, c.modes.retained) = (Some(8), Some(4), None);
         let c = c.with_value("gpl.pattern", pattern).unwrap();
         let sys = c.validate().unwrap().system().unwrap();
         let blocks = Blocks::find(&sys);

@@ -257,8 +257,8 @@ fn patch_case_converges_below_the_sine_basis() {
     let mut es = Vec::new();
     for (mx, my) in [(24, 8), (48, 16)] {
         let mut c = Config::default();
-        c.modes.x = mx;
-        c.modes.y = my;
+        c.modes.x = Some(mx);
+        c.modes.y = Some(my);
         c.modes.retained = None;
         let modes = c.validate().unwrap().system().unwrap().natural_modes();
         for (i, n) in modes.iter().take(6).enumerate() {
@@ -402,8 +402,8 @@ fn spline_and_sine_bases_share_the_physics() {
             sensor: Some(aeroplate::input::config::SensorConfig::Point([0.17, 0.11])),
             ..Default::default()
         });
-        c.modes.x = 3;
-        c.modes.y = 3;
+        c.modes.x = Some(3);
+        c.modes.y = Some(3);
         c.modes.retained = None;
         let m = c.validate().unwrap();
         let sine = m.discretization().assemble(m.structure());

@@ -11,6 +11,7 @@ use aeroplate_suite::isotropic_plate;
 
 fn spline(mut c: Config, edges: &str, spans: usize, retained: usize) -> Config {
     c.discretization.kind = Kind::Spline;
+    (c.modes.x, c.modes.y) = (None, None);
     c.discretization.spans = Some(spans);
     c.modes.retained = Some(retained);
     c.plate.edges = edges.to_string();
@@ -56,6 +57,7 @@ fn patch_case_mach(pattern: Pattern) -> f64 {
     let mut c = Config::default();
     c.gpl.pattern = pattern;
     c.discretization.kind = Kind::Spline;
+    (c.modes.x, c.modes.y) = (None, None);
     c.validate().unwrap().system().unwrap().critical_mach().unwrap().critical_mach.unwrap()
 }
 

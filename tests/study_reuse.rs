@@ -124,7 +124,10 @@ fn a_mixed_structural_and_gain_study_is_bit_identical_in_either_axis_order() {
 
 #[test]
 fn a_spline_basis_gain_study_is_bit_identical() {
-    let base = case(&[("discretization.kind", "\"spline\""), ("discretization.spans", "4"), ("modes.retained", "12")]);
+    let mut base = Config::default();
+    for (k, v) in [("discretization.kind", "\"spline\""), ("discretization.spans", "4"), ("modes.retained", "12")] {
+        base = base.with_value(k, v).unwrap();
+    }
     same_bits(&base, &["control.kd=0,1.5e5,3e5"], Compute::Both, false);
     same_bits(&base, &["control.kv=0,30"], Compute::CriticalMach, false);
     // With the convergence report: the finer levels continue the coarsest

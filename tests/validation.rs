@@ -71,7 +71,10 @@ fn weight_fraction_in_unit_interval() {
 
 #[test]
 fn asymmetric_pattern_refused_clearly() {
+    // On the sine basis; the default (auto) takes the spline basis for it.
     let c = Config::default().with_value("gpl.pattern", "A").unwrap();
+    assert_eq!(c.validate().unwrap().discretization().name(), "spline");
+    let c = c.with_value("discretization.kind", "\"sine\"").unwrap();
     match c.validate() {
         Err(Error::InvalidParameter { key, reason, .. }) => {
             assert_eq!(key, "gpl.pattern");
@@ -153,10 +156,12 @@ fn bounded_mode_counts() {
     rejects("modes.retained", "1");
     rejects("modes.retained", "0");
     // The basis size: the whole basis; above it, an error (no silent clamp).
-    let m = Config::default().with_value("modes.retained", "768").unwrap().validate().unwrap();
+    let sine = Config::default().with_value("discretization.kind", "\"sine\"").unwrap();
+    let m = sine.with_value("modes.retained", "768").unwrap().validate().unwrap();
     assert_eq!(m.retained(), None);
-    rejects("modes.retained", "769");
-    let e = Config::default().with_value("modes.retained", "100000").unwrap().validate().unwrap_err();
+    let e = sine.with_value("modes.retained", "769").unwrap().validate().unwrap_err();
+    assert!(e.to_string().contains("at most 768"), "{e}");
+    let e = sine.with_value("modes.retained", "100000").unwrap().validate().unwrap_err();
     assert!(e.to_string().contains("at most 768"), "{e}");
     // A huge count is refused by itself, without a saturated product.
     let e = Config::default().with_value("modes.x", "9223372036854775807").unwrap().validate().unwrap_err();
@@ -404,7 +409,9 @@ fn layer_stacks_checked_key_by_key() {
     m.push_str("[analysis]\ntheory = \"mindlin\"\n");
     assert_eq!(layered_key(&m), "materials.cf.g13");
     // Unsymmetric stacks: the sine basis refuses them naming the stack, the spline accepts them.
-    let e = Config::from_toml_str(&layered("", "", &["0", "90"])).unwrap().validate().unwrap_err();
+    let mut sine = layered("", "", &["0", "90"]);
+    sine.push_str("[discretization]\nkind = \"sine\"\n");
+    let e = Config::from_toml_str(&sine).unwrap().validate().unwrap_err();
     assert_eq!(e.key(), Some("layer"));
     assert!(e.to_string().contains("kind = \"spline\""), "{e}");
     let mut sp = layered("", "", &["0", "90"]);

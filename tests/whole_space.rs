@@ -16,6 +16,7 @@ use faer::Mat;
 fn spline(spans: usize, retained: usize) -> Config {
     let mut c = Config::default();
     c.discretization.kind = Kind::Spline;
+    (c.modes.x, c.modes.y) = (None, None);
     c.discretization.spans = Some(spans);
     c.modes.retained = Some(retained);
     c

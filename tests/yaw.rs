@@ -37,6 +37,7 @@ fn flutter(c: &Config) -> FlutterResult {
 fn spline(c: &Config) -> Config {
     let mut c = c.clone();
     c.discretization.kind = Kind::Spline;
+    (c.modes.x, c.modes.y) = (None, None);
     c.discretization.spans = Some(8);
     c.modes.retained = Some(24);
     c

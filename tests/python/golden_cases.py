@@ -62,12 +62,16 @@ def study_data(s: Any) -> Any:
 
 def cases() -> Dict[str, Callable[[], Any]]:
     default = aeroplate.Model()
+    sine = default.with_(**{"discretization.kind": "sine"})
     small = default.with_(**SMALL)
     fig14 = aeroplate.preset("fig14").with_(**{"control.kd": 1.5e5, "control.ka": 0.1})
+    fig14_sine = fig14.with_(**{"discretization.kind": "sine"})
     s42 = aeroplate.preset("section42")
     return {
         "default_frequencies": lambda: default.frequencies().to_list(),
         "default_flutter": lambda: default.critical_mach().to_dict(),
+        "sine_frequencies": lambda: sine.frequencies().to_list(),
+        "sine_flutter": lambda: sine.critical_mach().to_dict(),
         "default_sweep": lambda: sweep_data(small.sweep(np.array([2.0, 2.5, 3.0]))),
         "default_study": lambda: study_data(aeroplate.study(small, {"control.kd": [0.0, 1.5e5, 3e5]}, threads=1)),
         "default_response": lambda: response_data(
@@ -80,6 +84,8 @@ def cases() -> Dict[str, Callable[[], Any]]:
             fig14.with_(**{"modes.x": 24, "modes.y": 8, "modes.retained": 24}).critical_mach().to_dict()
         ),
         "fig14_response": lambda: response_data(fig14.response(mach=3.0, duration=0.002, samples=5)),
+        "fig14_sine_frequencies": lambda: fig14_sine.frequencies().to_list(),
+        "fig14_sine_response": lambda: response_data(fig14_sine.response(mach=3.0, duration=0.002, samples=5)),
         "section42_frequencies": lambda: s42.frequencies().to_list(),
         "section42_flutter": lambda: s42.critical_mach().to_dict(),
         "section42_sweep": lambda: sweep_data(s42.sweep(np.array([2.0, 2.5, 3.0]))),

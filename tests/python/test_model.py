@@ -18,7 +18,13 @@ def test_default_is_the_papers_section_43_case() -> None:
     d = m.to_dict()
     assert d["gpl"]["pattern"] == "X" and d["gpl"]["weight_fraction"] == 0.006
     assert d["plate"] == {"length": 0.6, "width": 0.4, "thickness": 0.006, "layers": 10}
-    assert "patch" in d and m.modes == (48, 16) and m.dof == 40
+    # Under the default kind = "auto" a patch case is on the spline basis
+    # (12 spans, degree 4, graded: 26 x 26 functions) reduced to 40 modes;
+    # the sine basis, one key away, is 48 x 16 reduced to 40.
+    assert "patch" in d and d["discretization"] == {"kind": "auto"}
+    assert m.basis == "spline" and m.modes == (26, 26) and m.dof == 40
+    sine = m.with_(**{"discretization.kind": "sine"})
+    assert sine.basis == "sine" and sine.modes == (48, 16) and sine.dof == 40
 
 
 def test_with_returns_a_changed_copy(small: aeroplate.Model) -> None:

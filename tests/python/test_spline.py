@@ -147,10 +147,12 @@ def test_the_flutter_point_is_refined_in_every_coordinate(case: Path) -> None:
 
 
 def test_auto_runs_a_patch_case_converged_and_a_plain_plate_on_sine() -> None:
-    # kind = "auto": the built-in case (a patch) goes to the spline basis,
-    # grown until its reported relative error in Ma_c is <= 1e-5; its
-    # converged value is 7.907000 +- 1e-6 (docs/spline.md, 12 ... 96 spans).
-    m = aeroplate.Model().with_(**{"discretization.kind": "auto"})
+    # kind = "auto" (the default): the built-in case (a patch) goes to the
+    # spline basis, grown until its reported relative error in Ma_c is
+    # <= 1e-5; its converged value is 7.907000 +- 1e-6 (docs/spline.md, 12
+    # ... 96 spans).
+    m = aeroplate.Model()
+    assert m == aeroplate.Model().with_(**{"discretization.kind": "auto"})
     r = m.critical_mach()
     c = r.convergence
     assert c is not None and c.aligned and c.order is not None

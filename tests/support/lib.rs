@@ -72,8 +72,8 @@ pub fn isotropic_plate(a: f64, h: f64, mx: usize, my: usize, damping: bool) -> C
     c.patch = None;
     c.control = None;
     c.flow.aerodynamic_damping = damping;
-    c.modes.x = mx;
-    c.modes.y = my;
+    c.modes.x = Some(mx);
+    c.modes.y = Some(my);
     c.modes.retained = None;
     c
 }
@@ -82,8 +82,8 @@ pub fn isotropic_plate(a: f64, h: f64, mx: usize, my: usize, damping: bool) -> C
 /// `retained` structural modes when given.
 pub fn paper_plate(mx: usize, my: usize, retained: Option<usize>) -> Config {
     let mut c = Config::default();
-    c.modes.x = mx;
-    c.modes.y = my;
+    c.modes.x = Some(mx);
+    c.modes.y = Some(my);
     c.modes.retained = retained;
     c
 }
@@ -100,8 +100,8 @@ pub fn table1(theory: Theory, pattern: Pattern, g: f64) -> Config {
     c.gpl.pattern = pattern;
     c.patch = None;
     c.control = None;
-    c.modes.x = 4;
-    c.modes.y = 4;
+    c.modes.x = Some(4);
+    c.modes.y = Some(4);
     c.modes.retained = None;
     c.analysis.theory = theory;
     c

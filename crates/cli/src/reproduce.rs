@@ -95,7 +95,7 @@ impl Plan {
 
 fn with_basis(c: &Config, b: Basis) -> Config {
     let mut c = c.clone();
-    (c.modes.x, c.modes.y, c.modes.retained) = b;
+    (c.modes.x, c.modes.y, c.modes.retained) = (Some(b.0), Some(b.1), b.2);
     c
 }
 
@@ -397,6 +397,7 @@ struct GainCase {
 fn on_spline(c: &Config, (spans, levels): (usize, usize)) -> Config {
     let mut c = c.clone();
     c.discretization.kind = Kind::Spline;
+    (c.modes.x, c.modes.y) = (None, None);
     (c.discretization.spans, c.discretization.levels) = (Some(spans), Some(levels));
     c.modes.retained = None;
     c

@@ -35,7 +35,7 @@ fn run_err(a: &[String]) -> (i32, String) {
 
 fn core_case() -> Config {
     let mut c = Config::default();
-    (c.modes.x, c.modes.y, c.modes.retained) = (6, 2, Some(12));
+    (c.modes.x, c.modes.y, c.modes.retained) = (Some(6), Some(2), Some(12));
     c.with_value("load.nx", "-2000").unwrap()
 }
 

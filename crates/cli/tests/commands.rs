@@ -39,7 +39,7 @@ fn with(cmd: &str, extra: &[&str]) -> Vec<String> {
 
 fn small_system() -> aeroplate::AeroelasticSystem {
     let mut c = Config::default();
-    (c.modes.x, c.modes.y, c.modes.retained) = (6, 2, Some(12));
+    (c.modes.x, c.modes.y, c.modes.retained) = (Some(6), Some(2), Some(12));
     c.validate().unwrap().system().unwrap()
 }
 
@@ -174,7 +174,7 @@ fn study_rows_cover_the_product_and_match_the_core() {
     let col = |name: &str| head.iter().position(|h| h == name).unwrap();
     for r in &rows {
         let mut c = Config::default();
-        (c.modes.x, c.modes.y, c.modes.retained) = (6, 2, Some(12));
+        (c.modes.x, c.modes.y, c.modes.retained) = (Some(6), Some(2), Some(12));
         let c = c.with_value("gpl.pattern", &r[1]).unwrap().with_value("gpl.weight_fraction", &r[2]).unwrap();
         let sys = c.validate().unwrap().system().unwrap();
         let ma = sys.critical_mach().unwrap().critical_mach.unwrap();

@@ -38,11 +38,17 @@ fn flutter_json_carries_the_convergence_report() {
 
 #[test]
 fn flutter_json_reports_alignment_and_the_retained_check() {
-    // The built-in case: aligned levels, 40 retained modes checked against 80.
-    let out = Command::cargo_bin("aeroplate").unwrap().args(["flutter", "--format", "json"]).assert().success();
+    // The built-in case on the sine basis: aligned levels, 40 retained modes checked against 80.
+    let out = Command::cargo_bin("aeroplate")
+        .unwrap()
+        .args(["flutter", "--set", "discretization.kind=sine", "--format", "json"])
+        .assert()
+        .success();
     let j: Value = serde_json::from_slice(&out.get_output().stdout).unwrap();
     let c = &j["convergence"];
-    let (_, conv) = critical_mach_converged(&(aeroplate::Config::default()).validate().unwrap()).unwrap();
+    let mut sine = aeroplate::Config::default();
+    sine.discretization.kind = aeroplate::input::discretization::Kind::Sine;
+    let (_, conv) = critical_mach_converged(&sine.validate().unwrap()).unwrap();
     assert_eq!(c["aligned"], Value::Bool(true));
     assert_eq!(c["periods"], serde_json::json!([6, 4]));
     let k = conv.retained_check.unwrap();

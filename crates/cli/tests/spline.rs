@@ -98,7 +98,10 @@ fn sweep_study_and_response_run_on_splines() {
 
 #[test]
 fn the_sine_basis_refuses_other_edges_by_name() {
-    let out = aeroplate().args(["frequencies", "--set", "plate.edges=CCCC"]).output().unwrap();
+    let out = aeroplate()
+        .args(["frequencies", "--set", "plate.edges=CCCC", "--set", "discretization.kind=sine"])
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8(out.stderr).unwrap();
     assert!(err.contains("plate.edges") && err.contains("spline"), "{err}");

@@ -147,8 +147,8 @@ fn measure_mindlin() {
     }
     for (mx, my) in [(24, 8), (48, 16)] {
         let mut c = c.clone();
-        c.modes.x = mx;
-        c.modes.y = my;
+        c.modes.x = Some(mx);
+        c.modes.y = Some(my);
         c.modes.retained = None;
         let w: Vec<f64> =
             c.validate().unwrap().system().unwrap().natural_modes().iter().take(6).map(|n| n.omega).collect();

@@ -18,8 +18,8 @@
 //! // The paper's Section 4.3 plate, built from code, with O-GPL instead of X.
 //! let mut cfg = Config::default();
 //! cfg.gpl.pattern = aeroplate::Pattern::O;
-//! cfg.modes.x = 6;
-//! cfg.modes.y = 2;
+//! cfg.modes.x = Some(6);
+//! cfg.modes.y = Some(2);
 //! cfg.modes.retained = None; // the whole 6 x 2 basis
 //! let system = cfg.validate()?.system()?;
 //! let fundamental = &system.natural_modes()[0];

@@ -19,8 +19,13 @@ use std::sync::Arc;
 /// piezoelectric patch and feedback, first-order piston theory.
 ///
 /// ``Model()`` is the built-in case (the paper's Section 4.3 plate: X-GPL,
-/// g = 0.6 %, centred PZT-4 patch, no gains, sea-level air, 48 x 16 sine
-/// modes reduced to 40 structural modes). Other cases come from
+/// g = 0.6 %, centred PZT-4 patch, no gains, sea-level air) on the basis
+/// ``discretization.kind = "auto"`` chooses: for a case with a patch the
+/// spline basis reduced to 40 structural modes, whose ``critical_mach``
+/// grows it until the reported relative error is <= 1e-5; for a plain
+/// simply supported plate the sine basis (48 x 16 half-waves, 40 modes).
+/// ``with_(**{"discretization.kind": "sine"})`` is the paper's sine
+/// basis. Other cases come from
 /// ``Model.from_toml``, ``Model.from_toml_str``, ``Model.from_dict``,
 /// ``aeroplate.preset`` and ``Model.with_``. Keys are the TOML keys of a
 /// case file and of the CLI's ``--set`` (e.g. ``gpl.weight_fraction``).
@@ -170,7 +175,16 @@ impl PyModel {
         self.system.dof()
     }
 
-    /// Sine modes of the basis, (x, y).
+    /// The basis the model is assembled on, ``"sine"`` or ``"spline"``:
+    /// under ``discretization.kind = "auto"`` (the default) the one it chose,
+    /// the spline basis for a case with a patch.
+    #[getter]
+    fn basis(&self) -> &'static str {
+        self.system.model().discretization().name()
+    }
+
+    /// The basis' size along x and y: the sine basis' half-waves (x, y),
+    /// the spline basis' functions per direction.
     #[getter]
     fn modes(&self) -> (usize, usize) {
         self.system.model().discretization().size()
@@ -357,7 +371,10 @@ impl PyModel {
         let retained = c.modes.retained.map(|r| format!(" -> {r}")).unwrap_or_default();
         format!(
             "Model({:?}-GPL g={}, {patch}{gains}, {}x{}{retained} modes)",
-            c.gpl.pattern, c.gpl.weight_fraction, c.modes.x, c.modes.y
+            c.gpl.pattern,
+            c.gpl.weight_fraction,
+            c.modes.mx(),
+            c.modes.my()
         )
     }
 

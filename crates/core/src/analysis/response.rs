@@ -43,7 +43,7 @@
 //! use aeroplate::{Config, Load, LoadShape, ResponseSpec};
 //!
 //! let mut cfg = Config::default();
-//! (cfg.modes.x, cfg.modes.y, cfg.modes.retained) = (6, 3, None);
+//! (cfg.modes.x, cfg.modes.y, cfg.modes.retained) = (Some(6), Some(3), None);
 //! cfg.control.as_mut().unwrap().kd = 1.5e5;
 //! let sys = cfg.validate()?.system()?;
 //! // 0.1 s at Mach 3.08, sampled every 0.1 ms, from 1 mm of r_(1,1) at rest,

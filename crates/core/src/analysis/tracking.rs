@@ -305,7 +305,7 @@ mod tests {
     #[test]
     fn branches_stay_in_their_family_across_a_frequency_crossing() {
         let mut c = Config { patch: None, control: None, ..Config::default() };
-        (c.modes.x, c.modes.y, c.modes.retained) = (6, 3, None);
+        (c.modes.x, c.modes.y, c.modes.retained) = (Some(6), Some(3), None);
         let sys = c.validate().unwrap().system().unwrap();
         // (1,2) rises and (3,1) falls until they cross near Mach 10.1;
         // (3,2) and (4,1) cross near 9.8; (1,1) and (2,1) flutter at 5.8.
@@ -360,7 +360,7 @@ mod tests {
         );
         let machs: Vec<f64> = (0..=100).map(|i| 1.5 + 0.1 * i as f64).collect();
         let track = |mut c: Config| {
-            (c.modes.x, c.modes.y, c.modes.retained) = (6, 3, None);
+            (c.modes.x, c.modes.y, c.modes.retained) = (Some(6), Some(3), None);
             let sys = c.validate().unwrap().system().unwrap();
             sys.track_branches(&machs).unwrap()
         };
@@ -383,7 +383,7 @@ mod tests {
     #[test]
     fn branches_start_as_structural_modes_and_the_crossing_matches_the_search() {
         let mut c = Config::default();
-        (c.modes.x, c.modes.y, c.modes.retained) = (6, 2, None);
+        (c.modes.x, c.modes.y, c.modes.retained) = (Some(6), Some(2), None);
         let sys = c.validate().unwrap().system().unwrap();
         let machs: Vec<f64> = (0..=90).map(|i| 1.5 + 0.1 * i as f64).collect();
         let sweep = sys.track_branches(&machs).unwrap();

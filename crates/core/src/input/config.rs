@@ -408,14 +408,21 @@ pub struct LoadConfig {
     pub delta_t: f64,
 }
 
-/// `[modes]`: the sine basis.
+/// `[modes]`: the sine basis' size (`x`, `y`), the structural modes the
+/// aeroelastic analyses keep (both bases) and the convergence target (both
+/// bases).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct ModesConfig {
-    /// Half-waves along x.
-    pub x: usize,
-    /// Half-waves along y.
-    pub y: usize,
+    /// Half-waves along x of the sine basis; absent: 48 ([`DEFAULT_MODES`]).
+    /// Giving it (or `y`) asks for the sine basis: under `kind = "auto"` it
+    /// selects it ([`crate::input::discretization::DiscretizationConfig::resolved`]);
+    /// on the spline basis it is an error.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub x: Option<usize>,
+    /// Half-waves along y of the sine basis; absent: 16.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub y: Option<usize>,
     /// Keep only the lowest `retained` structural modes of the x * y sine
     /// basis in the aeroelastic analyses (a modal reduction); absent: all.
     /// At most the basis' structural modes (equal: all; more is an error).
@@ -639,7 +646,22 @@ impl Default for FlowConfig {
 }
 impl Default for ModesConfig {
     fn default() -> Self {
-        ModesConfig { x: DEFAULT_MODES.0, y: DEFAULT_MODES.1, retained: DEFAULT_MODES.2, target: None }
+        ModesConfig { x: None, y: None, retained: DEFAULT_MODES.2, target: None }
+    }
+}
+
+impl ModesConfig {
+    /// Half-waves along x of the sine basis: `x`, or 48 when absent.
+    pub fn mx(&self) -> usize {
+        self.x.unwrap_or(DEFAULT_MODES.0)
+    }
+    /// Half-waves along y of the sine basis: `y`, or 16 when absent.
+    pub fn my(&self) -> usize {
+        self.y.unwrap_or(DEFAULT_MODES.1)
+    }
+    /// Whether the sine basis' size (`x` or `y`) is given.
+    pub fn has_sine_keys(&self) -> bool {
+        self.x.is_some() || self.y.is_some()
     }
 }
 impl Default for AnalysisConfig {

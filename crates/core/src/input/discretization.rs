@@ -10,8 +10,7 @@ use serde::{Deserialize, Serialize};
 #[serde(rename_all = "lowercase")]
 pub enum Kind {
     /// The simply supported sine basis (`[modes] x, y`), SSSS only: the
-    /// paper's method, and the default.
-    #[default]
+    /// paper's method.
     Sine,
     /// Tensor-product B-splines for any S/C/F edges (`plate.edges`).
     Spline,
@@ -21,7 +20,8 @@ pub enum Kind {
     /// with a patch (whose corners limit the sine series to O(1/m),
     /// docs/spline.md), edges other than SSSS, a stack that couples
     /// stretching and bending or a spline key; the sine basis otherwise
-    /// (exact modes and fast convergence without a patch).
+    /// (exact modes and fast convergence without a patch). The default.
+    #[default]
     Auto,
 }
 
@@ -32,7 +32,7 @@ pub enum Kind {
 pub const AUTO_TARGET: f64 = 1e-5;
 
 /// `[discretization]`: `kind = "sine" | "spline" | "auto"` (default
-/// `sine`; `auto`: [`DiscretizationConfig::resolved`]), and for the spline
+/// `auto`: [`DiscretizationConfig::resolved`]), and for the spline
 /// `degree` (>= 3 Kirchhoff, >= 2 Mindlin; default 4), `spans` (base spans
 /// over each side, default 12), `levels` (geometric refinement levels at
 /// each patch edge, default 2) and `grading` (ratio of successive graded
@@ -58,14 +58,18 @@ pub struct DiscretizationConfig {
 
 impl DiscretizationConfig {
     /// The basis `kind` stands for, for a case with or without a patch,
-    /// with SSSS edges or not, and with a stack that couples stretching and
-    /// bending or not: `auto` is the spline basis when any of `patch`,
-    /// `!ssss`, `coupled` holds or a spline key (`degree`, `spans`,
-    /// `levels`, `grading`) is given, else the sine basis; `sine` and
-    /// `spline` stand for themselves.
-    pub fn resolved(&self, patch: bool, ssss: bool, coupled: bool) -> Kind {
+    /// with SSSS edges or not, with a stack that couples stretching and
+    /// bending or not, and with the sine basis' size (`modes.x`, `modes.y`)
+    /// given or not. `auto` is the basis the keys ask for: the spline basis
+    /// when a spline key (`degree`, `spans`, `levels`, `grading`) is given,
+    /// else the sine basis when `sine_keys`; with neither, the spline basis
+    /// when any of `patch`, `!ssss`, `coupled` holds, else the sine basis.
+    /// `sine` and `spline` stand for themselves.
+    pub fn resolved(&self, patch: bool, ssss: bool, coupled: bool, sine_keys: bool) -> Kind {
         match self.kind {
-            Kind::Auto if patch || !ssss || coupled || self.has_spline_keys() => Kind::Spline,
+            Kind::Auto if self.has_spline_keys() => Kind::Spline,
+            Kind::Auto if sine_keys => Kind::Sine,
+            Kind::Auto if patch || !ssss || coupled => Kind::Spline,
             Kind::Auto => Kind::Sine,
             k => k,
         }

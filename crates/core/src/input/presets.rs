@@ -137,7 +137,7 @@ fn table1() -> Config {
         PlateConfig { length: 0.45, width: 0.45, thickness: Some(0.045), layers: Some(10), ..PlateConfig::default() };
     c.gpl.weight_fraction = 0.01;
     // No patch: the sine modes are exact, one per (p, q); 6 x 6 holds the table's modes.
-    c.modes = ModesConfig { x: 6, y: 6, retained: None, target: None };
+    c.modes = ModesConfig { x: Some(6), y: Some(6), retained: None, target: None };
     c
 }
 

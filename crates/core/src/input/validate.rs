@@ -64,7 +64,8 @@ impl Config {
         let patches = crate::input::patches::patches(self, a, b)?;
         let control = crate::input::patches::control(self, &patches, a, b)?;
         let ssss = self.plate.edges.parse::<Edges>().map_or(true, |e| e == Edges([Edge::S; 4]));
-        let kind = self.discretization.resolved(!patches.is_empty(), ssss, laminate.is_coupled());
+        let kind =
+            self.discretization.resolved(!patches.is_empty(), ssss, laminate.is_coupled(), self.modes.has_sine_keys());
         if kind == Kind::Sine && laminate.is_coupled() {
             let (key, value) = if self.layer.is_empty() {
                 ("gpl.pattern", format!("\"{}\"", self.gpl.pattern.as_str()))
@@ -112,13 +113,13 @@ impl Config {
         let prestress = Prestress::total(&[mechanical, thermal]);
 
         let md = &self.modes;
-        if md.x == 0 {
-            return Err(Error::invalid("modes.x", md.x, "at least one mode is needed"));
+        if md.mx() == 0 {
+            return Err(Error::invalid("modes.x", md.mx(), "at least one mode is needed"));
         }
-        if md.y == 0 {
-            return Err(Error::invalid("modes.y", md.y, "at least one mode is needed"));
+        if md.my() == 0 {
+            return Err(Error::invalid("modes.y", md.my(), "at least one mode is needed"));
         }
-        for (key, v) in [("modes.x", md.x), ("modes.y", md.y)] {
+        for (key, v) in [("modes.x", md.mx()), ("modes.y", md.my())] {
             if v > MAX_MODES {
                 return Err(Error::invalid(
                     key,
@@ -127,11 +128,11 @@ impl Config {
                 ));
             }
         }
-        if md.x * md.y > MAX_MODES {
+        if md.mx() * md.my() > MAX_MODES {
             return Err(Error::invalid(
                 "modes.x",
-                md.x,
-                format!("modes.x * modes.y = {} exceeds the limit of {MAX_MODES} modes", md.x * md.y),
+                md.mx(),
+                format!("modes.x * modes.y = {} exceeds the limit of {MAX_MODES} modes", md.mx() * md.my()),
             ));
         }
 
@@ -144,7 +145,7 @@ impl Config {
         // (Mindlin has 3 coordinates per sine mode: w, phi_x, phi_y.) The
         // spline basis checks its own size below.
         let sine = kind == Kind::Sine;
-        let coordinates = md.x * md.y * if self.analysis.theory == Theory::Mindlin { 3 } else { 1 };
+        let coordinates = md.mx() * md.my() * if self.analysis.theory == Theory::Mindlin { 3 } else { 1 };
         // A retained count equal to the basis size keeps the whole basis; a
         // larger one is an error (it was once clamped silently).
         if let Some(k) = md.retained {
@@ -158,7 +159,8 @@ impl Config {
                     format!(
                         "exceeds the {coordinates} structural modes of the {} x {} basis: give at most \
                          {coordinates} (equal: the whole basis)",
-                        md.x, md.y
+                        md.mx(),
+                        md.my()
                     ),
                 ));
             }
@@ -168,12 +170,12 @@ impl Config {
         if sine && bytes > MAX_MEMORY_BYTES as f64 {
             return Err(Error::invalid(
                 "modes.x",
-                md.x,
+                md.mx(),
                 format!(
                     "the dense matrices of a {} x {} basis ({coordinates} coordinates, state {state}) need about \
                      {:.1} GiB, above the limit of {} GiB: use fewer modes (or modes.retained)",
-                    md.x,
-                    md.y,
+                    md.mx(),
+                    md.my(),
                     bytes / (1u64 << 30) as f64,
                     MAX_MEMORY_BYTES >> 30
                 ),
@@ -226,7 +228,7 @@ impl Config {
         // Mindlin with acceleration feedback: the ideal law spills over into
         // the thickness-shear modes (docs/theory-mindlin.md).
         if an.theory == Theory::Mindlin && control.as_ref().is_some_and(|c| c.has_mass()) {
-            let n = md.x * md.y;
+            let n = md.mx() * md.my();
             if md.retained.is_none_or(|k| k > n) {
                 let shown = md.retained.map_or("absent (all 3 * modes.x * modes.y)".to_string(), |k| k.to_string());
                 return Err(Error::invalid(
@@ -254,20 +256,18 @@ impl Config {
             inplane: p.inplane,
         };
         let (basis, retained) = self.basis(&structure, kind)?;
-        // The printed case shows the shorthand's defaults it used, and the
-        // basis `auto` chose (with its convergence target, on a patch).
+        // The convergence target: the case's own, or auto's on a patch case's spline.
+        let auto_target =
+            self.discretization.kind == Kind::Auto && kind == Kind::Spline && !structure.patches.is_empty();
+        let target = md.target.or(auto_target.then_some(ConvergenceTarget { relative_error: AUTO_TARGET }));
+        // The printed case shows the shorthand's defaults it used.
         let mut config = self.clone();
-        if self.discretization.kind == Kind::Auto {
-            config.discretization.kind = kind;
-            if kind == Kind::Spline && !structure.patches.is_empty() && config.modes.target.is_none() {
-                config.modes.target = Some(ConvergenceTarget { relative_error: AUTO_TARGET });
-            }
-        }
         if config.layer.is_empty() {
             config.plate.thickness.get_or_insert(DEFAULT_THICKNESS);
             config.plate.layers.get_or_insert(DEFAULT_LAYERS);
         }
-        Ok(Model::new(config, structure, flow, basis, Search { mach_min, mach_max, mach_step, tolerance }, retained))
+        let search = Search { mach_min, mach_max, mach_step, tolerance };
+        Ok(Model::new(config, structure, flow, basis, search, retained, target))
     }
 
     /// The discretization of `[discretization]` and `plate.edges`, with the
@@ -289,8 +289,15 @@ impl Config {
                     return Err(Error::invalid(
                         "plate.edges",
                         format!("\"{edges_text}\""),
-                        "the sine basis is simply supported on every edge (\"SSSS\"); use [discretization] \
-                         kind = \"spline\" for clamped or free edges",
+                        format!(
+                            "the sine basis{} is simply supported on every edge (\"SSSS\"); {}",
+                            if dc.kind == Kind::Auto { " (asked for by modes.x / modes.y)" } else { "" },
+                            if dc.kind == Kind::Auto {
+                                "drop modes.x and modes.y for the spline basis, which takes clamped and free edges"
+                            } else {
+                                "use [discretization] kind = \"spline\" for clamped or free edges"
+                            }
+                        ),
                     ));
                 }
                 if dc.has_spline_keys() {
@@ -306,11 +313,21 @@ impl Config {
                     return Err(Error::invalid(key, "set", "applies to kind = \"spline\" only (kind is \"sine\")"));
                 }
                 let (a, b) = (structure.length(), structure.width());
-                let basis = SineBasis { a, b, mx: md.x, my: md.y };
+                let basis = SineBasis { a, b, mx: md.mx(), my: md.my() };
                 let dof = basis.dof(structure);
                 Ok((Arc::new(basis), md.retained.filter(|&k| k < dof)))
             }
             Kind::Spline => {
+                if let Some((key, v)) =
+                    [("modes.x", md.x), ("modes.y", md.y)].into_iter().find_map(|(k, v)| v.map(|v| (k, v)))
+                {
+                    return Err(Error::invalid(
+                        key,
+                        v,
+                        "sizes the sine basis only (the case is on the spline basis, which discretization.spans, \
+                         levels and degree size): drop it, or set [discretization] kind = \"sine\"",
+                    ));
+                }
                 // w = c0 + c1 x + c2 y vanishes only where held: without a
                 // clamped edge, two simply supported edges are needed.
                 let held = edges.0.iter().filter(|&&e| e == Edge::S).count();

@@ -13,7 +13,7 @@ pub mod prestress;
 pub mod structure;
 
 use crate::discretization::Discretization;
-use crate::input::config::{Config, Theory};
+use crate::input::config::{Config, ConvergenceTarget, Theory};
 use crate::model::control::Control;
 use crate::model::geometry::Rect;
 use crate::model::laminate::Laminate;
@@ -54,6 +54,7 @@ pub struct Model {
     discretization: Arc<dyn Discretization>,
     search: Search,
     retained: Option<usize>,
+    target: Option<ConvergenceTarget>,
 }
 
 impl PartialEq for Model {
@@ -77,8 +78,9 @@ impl Model {
         discretization: Arc<dyn Discretization>,
         search: Search,
         retained: Option<usize>,
+        target: Option<ConvergenceTarget>,
     ) -> Self {
-        Model { config, structure, flow, discretization, search, retained }
+        Model { config, structure, flow, discretization, search, retained, target }
     }
 
     /// This model on another discretization of the same structure (a
@@ -88,9 +90,20 @@ impl Model {
         Model { discretization, retained, ..self.clone() }
     }
 
-    /// The configuration it was built from (validated).
+    /// The configuration it was built from (validated), as given: a
+    /// `kind = "auto"` stays `auto` (so a changed copy chooses its basis
+    /// again), with the thickness shorthand's defaults filled in. The basis
+    /// chosen is [`Model::discretization`], the convergence target used
+    /// [`Model::target`].
     pub fn config(&self) -> &Config {
         &self.config
+    }
+    /// The convergence target the critical Mach number is grown to: the
+    /// case's `modes.target`, or under `kind = "auto"` on a patch case's
+    /// spline basis [`crate::input::discretization::AUTO_TARGET`]; `None`:
+    /// the basis as given.
+    pub fn target(&self) -> Option<ConvergenceTarget> {
+        self.target
     }
     /// The structure: plate, laminate, patch, control, theory.
     pub fn structure(&self) -> &Structure {

@@ -489,7 +489,7 @@ pub fn critical_mach_to_target(model: &Model) -> Result<(FlutterResult, FlutterC
 
 /// [`critical_mach_to_target`] with each level's system from `build`.
 pub(crate) fn critical_mach_to_target_with(model: &Model, build: Build) -> Result<(FlutterResult, FlutterConvergence)> {
-    let Some(target) = model.config().modes.target else { return critical_mach_converged_with(model, build) };
+    let Some(target) = model.target() else { return critical_mach_converged_with(model, build) };
     let mut m = model.clone();
     loop {
         let (r, conv) = critical_mach_converged_with(&m, build)?;

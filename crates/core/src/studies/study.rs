@@ -369,7 +369,7 @@ impl Study {
                 let frequencies = if self.compute.frequencies() {
                     // On the basis the flutter result used (grown to a target, if any).
                     let mut c = cfg.clone();
-                    (c.modes.x, c.modes.y) = flutter.modes;
+                    (c.modes.x, c.modes.y) = (Some(flutter.modes.0), Some(flutter.modes.1));
                     Some(build.system(&c.validate()?)?.natural_modes())
                 } else {
                     None
@@ -536,8 +536,8 @@ mod tests {
 
     fn small() -> Config {
         let mut c = Config::default();
-        c.modes.x = 4;
-        c.modes.y = 2;
+        c.modes.x = Some(4);
+        c.modes.y = Some(2);
         c.modes.retained = None;
         c
     }
@@ -612,7 +612,7 @@ mod tests {
         )
         .unwrap();
         assert_eq!(s.axes[0].values, vec![toml::Value::Integer(3), toml::Value::Integer(4), toml::Value::Integer(5)]);
-        assert_eq!(s.config_at(2).unwrap().modes.x, 5);
+        assert_eq!(s.config_at(2).unwrap().modes.x, Some(5));
         // A float key keeps its floats.
         let s = Study::new(
             &small().validate().unwrap(),
@@ -665,7 +665,7 @@ mod tests {
         // 12 x 4 with the patch: one aligned unit of the periods (6, 4), so
         // the plain levels 3x1 ... 12x4.
         let mut base = small();
-        (base.modes.x, base.modes.y) = (12, 4);
+        (base.modes.x, base.modes.y) = (Some(12), Some(4));
         let axes = vec![Axis::parse("gpl.pattern=X,O").unwrap()];
         let s = Study::new(&base.validate().unwrap(), axes, Compute::Both, Some(2)).unwrap().with_convergence(true);
         let seen = Mutex::new(Vec::new());
