@@ -12,6 +12,13 @@ use aeroplate::Config;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion};
 use std::hint::black_box;
 
+/// The built-in case on the sine basis (48 x 16 -> 40), the paper's method.
+fn sine() -> Config {
+    let mut c = Config::default();
+    c.discretization.kind = aeroplate::input::discretization::Kind::Sine;
+    c
+}
+
 fn paper(mx: usize, my: usize) -> Config {
     let mut c = Config::default();
     c.modes.x = Some(mx);
@@ -88,7 +95,7 @@ fn sweep(c: &mut Criterion) {
     // `aeroplate sweep --mach 1.5:6:0.01` on the built-in case (48 x 16 sine
     // modes, 40 retained): the tracked sweep against the 451 eigen-solves
     // with eigenvectors it needs, on an assembled system.
-    let sys = Config::default().validate().unwrap().system().unwrap();
+    let sys = sine().validate().unwrap().system().unwrap();
     let machs: Vec<f64> = (0..=450).map(|i| 1.5 + 0.01 * i as f64).collect();
     let mut g = c.benchmark_group("sweep/built-in case, 451 Mach numbers 1.5:6:0.01");
     g.sample_size(10);
@@ -137,7 +144,7 @@ fn spline(c: &mut Criterion) {
     });
     let sys = model.system().unwrap();
     g.bench_function("critical Mach search", |b| b.iter(|| black_box(sys.critical_mach().unwrap())));
-    let sine = Config::default().validate().unwrap();
+    let sine = sine().validate().unwrap();
     g.bench_function("sine 48x16 -> 40 system (dense eigen-solve of 768 x 768)", |b| {
         b.iter(|| black_box(sine.system().unwrap()))
     });
@@ -147,7 +154,7 @@ fn spline(c: &mut Criterion) {
 /// The built-in case's converged Ma_c with its report: the spline basis at
 /// 48 base spans (levels 12, 24, 36, 48 on scaled meshes, each refined in
 /// the whole space; reported relative error 6.2e-6), the same reached by
-/// `kind = "auto"` (a 12-span report first, 1.1e-4, then grown to 48),
+/// the default `kind = "auto"` (a 12-span report first, 1.1e-4, then grown to 48),
 /// beside the sine basis' default report (48 x 16 -> 40, extrapolated to
 /// 0.19 %).
 fn converged(c: &mut Criterion) {
@@ -161,13 +168,11 @@ fn converged(c: &mut Criterion) {
     g.bench_function("spline 48 spans (report 6.2e-6)", |b| {
         b.iter(|| black_box(critical_mach_converged(&spline).unwrap()))
     });
-    let mut cfg = Config::default();
-    cfg.discretization.kind = aeroplate::input::discretization::Kind::Auto;
-    let auto = cfg.validate().unwrap();
+    let auto = Config::default().validate().unwrap();
     g.bench_function("auto: spline 12 -> 48 spans (report 6.2e-6)", |b| {
         b.iter(|| black_box(critical_mach_to_target(&auto).unwrap()))
     });
-    let sine = Config::default().validate().unwrap();
+    let sine = sine().validate().unwrap();
     g.bench_function("sine 48x16 -> 40 (report 0.19 %)", |b| {
         b.iter(|| black_box(critical_mach_converged(&sine).unwrap()))
     });

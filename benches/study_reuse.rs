@@ -11,7 +11,9 @@ use std::hint::black_box;
 
 fn kd_study(reuse: bool) -> Study {
     let axes = vec![Axis::parse("control.kd=0:3e5:15000").unwrap()];
-    Study::new(&Config::default().validate().unwrap(), axes, Compute::CriticalMach, Some(1))
+    let mut sine = Config::default();
+    sine.discretization.kind = aeroplate::input::discretization::Kind::Sine;
+    Study::new(&sine.validate().unwrap(), axes, Compute::CriticalMach, Some(1))
         .unwrap()
         .with_convergence(true)
         .with_reuse(reuse)
