@@ -154,7 +154,7 @@ fn spline(c: &mut Criterion) {
 /// The built-in case's converged Ma_c with its report: the spline basis at
 /// 48 base spans (levels 12, 24, 36, 48 on scaled meshes, each refined in
 /// the whole space; reported relative error 6.2e-6), the same reached by
-/// the default `kind = "auto"` (a 12-span report first, 1.1e-4, then grown to 48),
+/// the default `kind = "auto"` (grown to 48 spans without the 12-span report),
 /// beside the sine basis' default report (48 x 16 -> 40, extrapolated to
 /// 0.19 %).
 fn converged(c: &mut Criterion) {
@@ -169,7 +169,7 @@ fn converged(c: &mut Criterion) {
         b.iter(|| black_box(critical_mach_converged(&spline).unwrap()))
     });
     let auto = Config::default().validate().unwrap();
-    g.bench_function("auto: spline 12 -> 48 spans (report 6.2e-6)", |b| {
+    g.bench_function("auto: spline grown to 48 spans (report 6.2e-6)", |b| {
         b.iter(|| black_box(critical_mach_to_target(&auto).unwrap()))
     });
     let sine = sine().validate().unwrap();

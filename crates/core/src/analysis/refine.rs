@@ -24,8 +24,16 @@
 //! bordered-Newton form of Ruhe 1973, "Algorithms for the nonlinear
 //! algebraic eigenvalue problem", SIAM J. Numer. Anal. 10).
 //!
-//! It converges quadratically from the reduced point (2-4 steps), and what
-//! it converges to does not depend on k: the retained-mode truncation is
+//! The first step factors T at the start; the steps after it are chord
+//! steps on that same factorization, with the residual T(i omega, Ma) r at
+//! the current point on the right-hand side (r - T0^-1 (T r + i T_s r
+//! d_omega + T_Ma r d_Ma), the same 2 x 2 system for the steps): they
+//! converge linearly, at a rate of 4e-4 per step on the built-in case from
+//! a start 1e-4 off, so one LU and 2-3 chord steps replace 2-4 LUs. A chord
+//! step that contracts less than `CHORD_CONTRACTION` (0.1) factors T anew.
+//! Without damping the solution set is not isolated (below), and every step
+//! is a full Newton step, quadratic from the reduced point (2-4 steps).
+//! What it converges to does not depend on k: the retained-mode truncation is
 //! gone from the result (tests/whole_space.rs: against the search on every
 //! structural mode, an exact change of basis, and the smallest singular
 //! value of the dense T).
@@ -46,14 +54,18 @@ use std::sync::Arc;
 const MAX_STEPS: usize = 25;
 
 /// Relative size of the last Newton step in omega and Ma at which the
-/// refinement stops, and the bound it claims on the refined point's error:
-/// the step after it is smaller still (the built-in case's default grading,
-/// 48 spans: relative steps 7e-5, 2.7e-8, 4.2e-9, 1.9e-11, so the point
-/// taken after the second is 4e-9 from the converged one). Deeper grading
-/// makes T ill-conditioned and the iterates then wander at the rounding of
-/// its solves (3 grading levels at 36 spans: relative steps of 1e-9 to
-/// 4e-8 after the third, up to 1.1e-7 without the solves' iterative
-/// refinement): this bound holds there too. A convergence report adds it (times Ma_c) to its bar.
+/// refinement may stop, and the bound it claims on the refined point's
+/// error. Full Newton steps stop at it; chord steps go on while they
+/// contract by `CHORD_CONTRACTION` (0.1) and stop at it once they no longer do
+/// (the rounding of the residual) or fall below `CHORD_FLOOR` (1e-13). The
+/// built-in case's default grading, 48 spans: relative steps 7e-5 (the
+/// LU), then chord steps 3e-8, 2.6e-9, 2.2e-9 (stalled), the points
+/// spread over 2e-9. Deeper grading makes T ill-conditioned and the
+/// iterates then wander at the rounding of its residual: 3 grading levels
+/// at 36 spans, chord steps stall at 1e-8 to 4e-8, full Newton steps
+/// wander over 2.5e-7 (its 48 x 49-function level); the chord's
+/// point there is 1.1e-7 from the first full-Newton iterate. A convergence
+/// report adds this bound (times Ma_c) to its bar.
 pub const STEP_TOLERANCE: f64 = 1e-7;
 
 /// A critical point of the whole discretization.
@@ -200,8 +212,9 @@ impl Pencil {
     /// from: inverse iteration with T(i omega0, Ma0) from a generic vector
     /// finds the mode (three iterations), and Newton
     /// ([`refine_critical_point`]) starts from it, reusing that
-    /// factorization for its first step. No structural modes are needed: a
-    /// level costs one symbolic analysis and 2-4 numeric LUs. `None` as
+    /// factorization for its first step and its chord steps. No structural
+    /// modes are needed: a level costs one symbolic analysis and usually one
+    /// numeric LU. `None` as
     /// for [`refine_critical_point`].
     pub fn continue_from(&mut self, mach0: f64, omega0: f64) -> Option<CriticalPoint> {
         if !(mach0 > 1.0 && omega0.is_finite() && omega0 > 0.0) {
@@ -292,38 +305,78 @@ fn newton(
     let dot = |u: &[c64]| -> c64 { c.iter().zip(u).map(|(a, b)| a.conj() * b).sum() };
     let (mut r, mut omega, mut mach) = (r0, omega0, mach0);
     let zero = c64::new(0.0, 0.0);
+    // The factorization in use, and whether it is T at the current point.
+    let mut lu = first.take();
+    let mut current = lu.is_some();
+    // Without damping (no aerodynamic damping, no velocity feedback) every
+    // Mach number below the coalescence has neutral modes, so T(i omega,
+    // Ma) r = 0 holds along curves and its solution is not isolated: chord
+    // steps, which converge only linearly, drift along them (measured: 4e-4
+    // in Ma_c on an undamped aluminium plate); full Newton steps are kept there.
+    let damped = pencil.flow.aerodynamic_damping || s.cp.is_some();
+    let mut last = f64::INFINITY;
     for step in 1..=MAX_STEPS {
         let p = Piston::new(&pencil.flow, mach);
         let (dzeta, dmu) = piston_rates(&pencil.flow, mach);
         let sv = c64::new(0.0, omega);
-        let lu = match first.take() {
-            Some(lu) => lu,
-            None => pencil.factor(omega, mach)?,
-        };
+        if lu.is_none() {
+            lu = Some(pencil.factor(omega, mach)?);
+            current = true;
+        }
+        let f = lu.as_ref()?;
         // i T_s r = i (2 s (M + Mp) + mu Ad + Cp) r and T_Ma r = (s dmu Ad + dzeta Ax) r.
         let (mr, mpr, adr, axr) = (apply(&s.m, &r), apply(&s.mp, &r), apply(&s.ad, &r), apply(&s.ax, &r));
         let cpr = s.cp.as_ref().map(|cp| apply(cp, &r));
         let i = c64::new(0.0, 1.0);
-        let rhs = Mat::from_fn(n, 2, |row, col| {
-            if col == 0 {
+        // On a factorization of another point (a chord step), the residual
+        // T(i omega, Ma) r too.
+        let residual = (!current).then(|| {
+            let (kr, kpr) = (apply(&s.k, &r), apply(&s.kp, &r));
+            (0..n)
+                .map(|row| {
+                    let cv = cpr.as_ref().map_or(zero, |v| v[row]);
+                    sv * sv * (mr[row] + mpr[row])
+                        + sv * (p.mu * adr[row] + cv)
+                        + kr[row]
+                        + kpr[row]
+                        + p.zeta * axr[row]
+                })
+                .collect::<Vec<c64>>()
+        });
+        let columns = if residual.is_some() { 3 } else { 2 };
+        let rhs = Mat::from_fn(n, columns, |row, col| match col {
+            0 => {
                 let cv = cpr.as_ref().map_or(zero, |v| v[row]);
                 i * ((2.0 * sv) * (mr[row] + mpr[row]) + p.mu * adr[row] + cv)
-            } else {
-                sv * dmu * adr[row] + dzeta * axr[row]
             }
+            1 => sv * dmu * adr[row] + dzeta * axr[row],
+            _ => residual.as_ref().map_or(zero, |v| v[row]),
         });
-        let z = lu.solve(&rhs);
+        // A chord step carries its own residual, so its solves need no
+        // iterative refinement: their error only slows the contraction.
+        let z = if current { f.solve(&rhs) } else { f.lu.solve(&rhs) };
         let z1: Vec<c64> = (0..n).map(|k| z[(k, 0)]).collect();
         let z2: Vec<c64> = (0..n).map(|k| z[(k, 1)]).collect();
         let (alpha, beta) = (dot(&z1), dot(&z2));
-        // [Re a, Re b; Im a, Im b] [d_omega; d_Ma] = [-1; 0].
         let det = alpha.re * beta.im - beta.re * alpha.im;
         if !(det.is_finite() && det != 0.0) {
             return None;
         }
-        let d_omega = -beta.im / det;
-        let d_mach = alpha.im / det;
-        r = (0..n).map(|k| -(z1[k] * d_omega + z2[k] * d_mach)).collect();
+        let (d_omega, d_mach);
+        if columns == 3 {
+            // z0 = T0^-1 T r; the new mode r - z0 - z1 d_omega - z2 d_Ma
+            // keeps c^H r = 1: alpha d_omega + beta d_Ma = g.
+            let z0: Vec<c64> = (0..n).map(|k| z[(k, 2)]).collect();
+            let g = dot(&r) - 1.0 - dot(&z0);
+            d_omega = (g.re * beta.im - beta.re * g.im) / det;
+            d_mach = (alpha.re * g.im - g.re * alpha.im) / det;
+            r = (0..n).map(|k| r[k] - z0[k] - (z1[k] * d_omega + z2[k] * d_mach)).collect();
+        } else {
+            // On T here z0 = r, g = -1: [Re a, Re b; Im a, Im b] [d_omega; d_Ma] = [-1; 0].
+            d_omega = -beta.im / det;
+            d_mach = alpha.im / det;
+            r = (0..n).map(|k| -(z1[k] * d_omega + z2[k] * d_mach)).collect();
+        }
         omega += d_omega;
         mach += d_mach;
         if !(mach.is_finite() && omega.is_finite() && mach > 1.0) {
@@ -331,9 +384,33 @@ fn newton(
         }
         // The relative step.
         let size = (d_mach.abs() / mach).max(d_omega.abs() / omega.abs().max(1.0));
-        if size <= STEP_TOLERANCE {
+        // A chord step contracts when it is at most CHORD_CONTRACTION times the last.
+        let contracted = current || size <= CHORD_CONTRACTION * last;
+        if !damped {
+            if size <= STEP_TOLERANCE {
+                return Some(CriticalPoint { mach, omega, steps: step });
+            }
+            lu = None;
+        } else if size <= STEP_TOLERANCE && (size <= CHORD_FLOOR || !contracted) {
+            // Within the tolerance, and at the floor or no longer
+            // contracting (the solves' rounding): done. Chord steps are
+            // cheap, so they run on past the tolerance while they contract.
             return Some(CriticalPoint { mach, omega, steps: step });
+        } else if !contracted {
+            // Factor T at the new point.
+            lu = None;
         }
+        current = false;
+        last = size;
     }
     None
 }
+
+/// The contraction a chord step (Newton on a factorization of an earlier
+/// point) must reach against the step before it to keep that
+/// factorization; a slower one factors T at the new point.
+const CHORD_CONTRACTION: f64 = 0.1;
+
+/// The relative step below which chord steps stop even while they
+/// contract: the point is then at the rounding of its equations.
+const CHORD_FLOOR: f64 = 1e-13;

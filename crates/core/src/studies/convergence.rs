@@ -487,10 +487,31 @@ pub fn critical_mach_to_target(model: &Model) -> Result<(FlutterResult, FlutterC
     critical_mach_to_target_with(model, &Fresh)
 }
 
+/// Whether the growth to `AUTO_TARGET` skips the report on the default
+/// spline space: under `kind = "auto"`, with no spline key and no
+/// `modes.target` of the case's own, the default space's report cannot
+/// meet 1e-5 on a patch case (the patch corners limit its levels to an
+/// order near 1.4: the built-in case and every patch preset report 1.1e-4
+/// there), so the first growth is taken unmeasured (0.17 s of 0.9 s on the
+/// built-in case; the final report is the same).
+fn starts_grown(model: &Model) -> bool {
+    let c = model.config();
+    c.discretization.kind == crate::input::discretization::Kind::Auto
+        && !c.discretization.has_spline_keys()
+        && c.modes.target.is_none()
+        && model.discretization().refines_in_whole_space()
+}
+
 /// [`critical_mach_to_target`] with each level's system from `build`.
 pub(crate) fn critical_mach_to_target_with(model: &Model, build: Build) -> Result<(FlutterResult, FlutterConvergence)> {
     let Some(target) = model.target() else { return critical_mach_converged_with(model, build) };
     let mut m = model.clone();
+    if starts_grown(model) {
+        if let Some(d) = m.discretization().grown(m.structure()) {
+            let retained = m.retained();
+            m = m.with_discretization(d, retained);
+        }
+    }
     loop {
         let (r, conv) = critical_mach_converged_with(&m, build)?;
         let met = conv.extrapolation.is_some_and(|e| e.error <= target.relative_error * e.limit.abs());
