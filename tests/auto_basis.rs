@@ -128,3 +128,29 @@ fn every_patch_preset_reports_a_relative_error_of_1e5_by_default_or_its_spillove
     }
     assert_eq!(seen.len(), 6, "{seen:?}");
 }
+
+#[test]
+fn a_study_of_the_default_case_gives_its_frequencies_on_the_grown_spline() {
+    // `--compute both` with convergence: the frequencies come from the
+    // discretization the flutter result was grown to (48 spans here), the
+    // same as that space's own natural modes.
+    use aeroplate::studies::study::{Axis, Compute, Study, StudyPoint};
+    let axes = vec![Axis::parse("control.kd=0").unwrap()];
+    let study = Study::new(&Config::default().validate().unwrap(), axes, Compute::Both, Some(1))
+        .unwrap()
+        .with_convergence(true);
+    let seen = std::sync::Mutex::new(Vec::<StudyPoint>::new());
+    study.run(|p| seen.lock().unwrap().push(p)).unwrap();
+    let point = seen.into_inner().unwrap().pop().unwrap();
+    let result = point.outcome.as_ref().expect("the point runs");
+    assert_eq!(result.flutter.as_ref().unwrap().modes, (62, 62));
+    let mut grown = Config::default();
+    grown.discretization.kind = Kind::Spline;
+    grown.discretization.spans = Some(48);
+    let expected = grown.validate().unwrap().system().unwrap().natural_modes();
+    let got = result.frequencies.as_ref().unwrap();
+    assert_eq!(got.len(), expected.len());
+    for (g, e) in got.iter().zip(&expected) {
+        assert_eq!(g.omega, e.omega);
+    }
+}

@@ -25,6 +25,7 @@ def test_default_is_the_papers_section_43_case() -> None:
     assert m.basis == "spline" and m.modes == (26, 26) and m.dof == 40
     sine = m.with_(**{"discretization.kind": "sine"})
     assert sine.basis == "sine" and sine.modes == (48, 16) and sine.dof == 40
+    assert "spline 26x26 -> 40 modes" in repr(m) and "sine 48x16 -> 40 modes" in repr(sine)
 
 
 def test_with_returns_a_changed_copy(small: aeroplate.Model) -> None:

@@ -368,13 +368,15 @@ impl PyModel {
         let c = self.config();
         let patch = if c.patch.is_some() { "patch" } else { "no patch" };
         let gains = c.control.as_ref().map(|k| format!(", kd={}, ka={}", k.kd, k.ka)).unwrap_or_default();
-        let retained = c.modes.retained.map(|r| format!(" -> {r}")).unwrap_or_default();
+        let model = self.system.model();
+        let retained = model.retained().map(|r| format!(" -> {r}")).unwrap_or_default();
+        let d = model.discretization();
+        let (x, y) = d.size();
         format!(
-            "Model({:?}-GPL g={}, {patch}{gains}, {}x{}{retained} modes)",
+            "Model({:?}-GPL g={}, {patch}{gains}, {} {x}x{y}{retained} modes)",
             c.gpl.pattern,
             c.gpl.weight_fraction,
-            c.modes.mx(),
-            c.modes.my()
+            d.name()
         )
     }
 

@@ -504,7 +504,15 @@ fn starts_grown(model: &Model) -> bool {
 
 /// [`critical_mach_to_target`] with each level's system from `build`.
 pub(crate) fn critical_mach_to_target_with(model: &Model, build: Build) -> Result<(FlutterResult, FlutterConvergence)> {
-    let Some(target) = model.target() else { return critical_mach_converged_with(model, build) };
+    grown_to_target_with(model, build).map(|(_, r, conv)| (r, conv))
+}
+
+/// [`critical_mach_to_target_with`] with the model of the last attempt
+/// (the discretization its result is on).
+pub(crate) fn grown_to_target_with(model: &Model, build: Build) -> Result<(Model, FlutterResult, FlutterConvergence)> {
+    let Some(target) = model.target() else {
+        return critical_mach_converged_with(model, build).map(|(r, conv)| (model.clone(), r, conv));
+    };
     let mut m = model.clone();
     if starts_grown(model) {
         if let Some(d) = m.discretization().grown(m.structure()) {
@@ -521,7 +529,7 @@ pub(crate) fn critical_mach_to_target_with(model: &Model, build: Build) -> Resul
                 let retained = m.retained();
                 m = m.with_discretization(d, retained);
             }
-            _ => return Ok((r, conv)),
+            _ => return Ok((m, r, conv)),
         }
     }
 }

@@ -43,7 +43,7 @@ use crate::error::{Error, Result};
 use crate::input::config::Config;
 use crate::input::overrides::{apply, parse_value, Override};
 use crate::model::Model;
-use crate::studies::convergence::{critical_mach_to_target_with, Build, FlutterConvergence, Fresh};
+use crate::studies::convergence::{grown_to_target_with, Build, FlutterConvergence, Fresh};
 use crate::studies::reuse::{GroupCaches, Schedule, StructureCache};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
@@ -365,12 +365,10 @@ impl Study {
             let model = cfg.validate()?;
             let mach_min = model.search().mach_min;
             if self.convergence && self.compute.flutter() {
-                let (flutter, conv) = critical_mach_to_target_with(&model, build)?;
+                let (grown, flutter, conv) = grown_to_target_with(&model, build)?;
                 let frequencies = if self.compute.frequencies() {
                     // On the basis the flutter result used (grown to a target, if any).
-                    let mut c = cfg.clone();
-                    (c.modes.x, c.modes.y) = (Some(flutter.modes.0), Some(flutter.modes.1));
-                    Some(build.system(&c.validate()?)?.natural_modes())
+                    Some(build.system(&grown)?.natural_modes())
                 } else {
                     None
                 };
