@@ -292,7 +292,7 @@ fn newton(
     mach0: f64,
     omega0: f64,
     r0: Vec<c64>,
-    mut first: Option<Factored>,
+    first: Option<Factored>,
 ) -> Option<CriticalPoint> {
     let s = pencil.s.clone();
     let n = s.dof();
@@ -306,7 +306,7 @@ fn newton(
     let (mut r, mut omega, mut mach) = (r0, omega0, mach0);
     let zero = c64::new(0.0, 0.0);
     // The factorization in use, and whether it is T at the current point.
-    let mut lu = first.take();
+    let mut lu = first;
     let mut current = lu.is_some();
     // Without damping (no aerodynamic damping, no velocity feedback) every
     // Mach number below the coalescence has neutral modes, so T(i omega,
@@ -343,8 +343,7 @@ fn newton(
                 })
                 .collect::<Vec<c64>>()
         });
-        let columns = if residual.is_some() { 3 } else { 2 };
-        let rhs = Mat::from_fn(n, columns, |row, col| match col {
+        let rhs = Mat::from_fn(n, if residual.is_some() { 3 } else { 2 }, |row, col| match col {
             0 => {
                 let cv = cpr.as_ref().map_or(zero, |v| v[row]);
                 i * ((2.0 * sv) * (mr[row] + mpr[row]) + p.mu * adr[row] + cv)
@@ -362,21 +361,21 @@ fn newton(
         if !(det.is_finite() && det != 0.0) {
             return None;
         }
-        let (d_omega, d_mach);
-        if columns == 3 {
-            // z0 = T0^-1 T r; the new mode r - z0 - z1 d_omega - z2 d_Ma
-            // keeps c^H r = 1: alpha d_omega + beta d_Ma = g.
-            let z0: Vec<c64> = (0..n).map(|k| z[(k, 2)]).collect();
-            let g = dot(&r) - 1.0 - dot(&z0);
-            d_omega = (g.re * beta.im - beta.re * g.im) / det;
-            d_mach = (alpha.re * g.im - g.re * alpha.im) / det;
-            r = (0..n).map(|k| r[k] - z0[k] - (z1[k] * d_omega + z2[k] * d_mach)).collect();
-        } else {
-            // On T here z0 = r, g = -1: [Re a, Re b; Im a, Im b] [d_omega; d_Ma] = [-1; 0].
-            d_omega = -beta.im / det;
-            d_mach = alpha.im / det;
-            r = (0..n).map(|k| -(z1[k] * d_omega + z2[k] * d_mach)).collect();
-        }
+        // z0 = T0^-1 T r (r itself on T here). The new mode
+        // r - z0 - z1 d_omega - z2 d_Ma keeps c^H r = 1:
+        // [Re a, Re b; Im a, Im b] [d_omega; d_Ma] = [Re g; Im g],
+        // g = c^H r - 1 - c^H z0, which is -1 on T here (set exactly).
+        let (z0, g) = match residual {
+            Some(_) => {
+                let z0: Vec<c64> = (0..n).map(|k| z[(k, 2)]).collect();
+                let g = dot(&r) - 1.0 - dot(&z0);
+                (z0, g)
+            }
+            None => (r.clone(), c64::new(-1.0, 0.0)),
+        };
+        let d_omega = (g.re * beta.im - beta.re * g.im) / det;
+        let d_mach = (alpha.re * g.im - g.re * alpha.im) / det;
+        r = (0..n).map(|k| r[k] - z0[k] - (z1[k] * d_omega + z2[k] * d_mach)).collect();
         omega += d_omega;
         mach += d_mach;
         if !(mach.is_finite() && omega.is_finite() && mach > 1.0) {

@@ -286,18 +286,18 @@ impl Config {
         match kind {
             Kind::Sine | Kind::Auto => {
                 if edges != Edges([Edge::S; 4]) {
+                    let (why, fix) = if dc.kind == Kind::Auto {
+                        (
+                            " (asked for by modes.x / modes.y)",
+                            "drop modes.x and modes.y for the spline basis, which takes clamped and free edges",
+                        )
+                    } else {
+                        ("", "use [discretization] kind = \"spline\" for clamped or free edges")
+                    };
                     return Err(Error::invalid(
                         "plate.edges",
                         format!("\"{edges_text}\""),
-                        format!(
-                            "the sine basis{} is simply supported on every edge (\"SSSS\"); {}",
-                            if dc.kind == Kind::Auto { " (asked for by modes.x / modes.y)" } else { "" },
-                            if dc.kind == Kind::Auto {
-                                "drop modes.x and modes.y for the spline basis, which takes clamped and free edges"
-                            } else {
-                                "use [discretization] kind = \"spline\" for clamped or free edges"
-                            }
-                        ),
+                        format!("the sine basis{why} is simply supported on every edge (\"SSSS\"); {fix}"),
                     ));
                 }
                 if dc.has_spline_keys() {
