@@ -5,6 +5,7 @@
 
 mod convert;
 mod error;
+mod frames;
 mod model;
 mod presets;
 mod response;

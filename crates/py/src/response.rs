@@ -3,6 +3,7 @@
 
 use crate::convert::vec_f64;
 use crate::error::to_py_err;
+use crate::frames::convert;
 use crate::results::reduce;
 use aeroplate::analysis::response::ProbeResponse;
 use aeroplate::{Error, InitialOptions, InitialState, Load, LoadOptions, Response, ResponseSpec};
@@ -215,6 +216,23 @@ impl PyResponse {
     #[getter]
     fn velocities<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray2<f64>>> {
         self.0.velocities.as_ref().map(|c| rows(py, c))
+    }
+
+    /// The response as a pandas DataFrame indexed by ``time`` (s), one row
+    /// per sample (the CLI's ``response --format csv``): ``w_X_Y`` (m) per
+    /// probe, ``pressure`` (Pa), ``voltage`` or ``voltage_1``, ... (V), and
+    /// ``r_P_Q``, ``r_t_P_Q`` when the coordinates were asked for. Needs
+    /// pandas (``pip install 'aeroplate[pandas]'``).
+    fn to_pandas<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        convert(slf.as_any(), "response_to_pandas")
+    }
+    /// The response as an xarray Dataset on dimensions ``(time, probe)``:
+    /// ``w`` (m) on both, ``pressure`` and ``voltage`` on ``time``
+    /// (``voltages`` on ``(time, patch)`` with several patches), the probes'
+    /// ``x`` and ``y`` (m) as coordinates, units in attrs; it writes to
+    /// netCDF. Needs xarray (``pip install 'aeroplate[xarray]'``).
+    fn to_xarray<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        convert(slf.as_any(), "response_to_xarray")
     }
 
     fn __len__(&self) -> usize {

@@ -3,6 +3,7 @@
 //! (the CLI's JSON), and they pickle through it too.
 
 use crate::convert::vec_f64;
+use crate::frames::convert;
 use aeroplate::analysis::tracking::{Branch, BranchSweep};
 use aeroplate::studies::convergence::{Extrapolation, FlutterConvergence};
 use aeroplate::{c64, FlutterResult, FlutterStatus, NaturalMode};
@@ -315,6 +316,22 @@ impl PySweep {
     /// gives the crossing to tolerance.)
     fn first_crossing(&self) -> Option<(f64, usize)> {
         self.crossing
+    }
+
+    /// The sweep as a pandas DataFrame in long form, one row per Mach
+    /// number and branch (the CLI's ``sweep --format csv``): ``mach``,
+    /// ``branch``, ``p``, ``q``, ``start_mode``, ``real``, ``imag`` (1/s),
+    /// ``frequency_hz``. Needs pandas (``pip install 'aeroplate[pandas]'``).
+    fn to_pandas<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        convert(slf.as_any(), "sweep_to_pandas")
+    }
+    /// The sweep as an xarray Dataset on dimensions ``(mach, branch)``:
+    /// variables ``real``, ``imag`` (1/s) and ``frequency_hz`` (Hz), the
+    /// branches' ``p``, ``q``, ``label`` and ``start_mode`` as coordinates,
+    /// units in each variable's attrs; it writes to netCDF (``to_netcdf``).
+    /// Needs xarray (``pip install 'aeroplate[xarray]'``).
+    fn to_xarray<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        convert(slf.as_any(), "sweep_to_xarray")
     }
 
     /// Number of branches.

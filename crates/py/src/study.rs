@@ -4,6 +4,7 @@
 
 use crate::convert::{from_toml, to_toml, vec_f64};
 use crate::error::{to_py_err, IntoPyResult};
+use crate::frames::convert;
 use crate::model::{read_overrides, PyModel};
 use crate::results::{PyFlutterResult, PyNaturalModes};
 use aeroplate::studies::study::{Axis, Compute, PointResult, Study, StudyPoint};
@@ -122,6 +123,8 @@ pub fn study(
     convergence: bool,
 ) -> PyResult<PyStudyResult> {
     let base = model.get().system().model().clone();
+    let case = Some(model.get().config().to_toml_string().py_err(py)?);
+    let grid_given = grid.cast::<PyDict>().is_ok();
     let what = compute_of(compute).py_err(py)?;
     let (studies, shape, points): (Vec<Study>, Vec<usize>, Vec<Point>) = if let Ok(d) = grid.cast::<PyDict>() {
         let axes = axes_of(d)?;
@@ -149,11 +152,11 @@ pub fn study(
         ));
     };
     if studies.is_empty() {
-        return Ok(PyStudyResult { points, shape, results: Vec::new() });
+        return Ok(PyStudyResult { points, shape, results: Vec::new(), case, grid: grid_given });
     }
     let outcomes = py.detach(move || run_all(&studies, threads)).py_err(py)?;
     let results = outcomes.into_iter().map(|p| p.outcome.map(Entry::from_core).map_err(|e| e.to_string())).collect();
-    Ok(PyStudyResult { points, shape, results })
+    Ok(PyStudyResult { points, shape, results, case, grid: grid_given })
 }
 
 /// One solved point.
@@ -181,12 +184,18 @@ impl Entry {
 /// ``FlutterResult`` objects and ``frequencies`` the ``NaturalModes``
 /// (``None`` where not computed or failed); ``errors`` the message of each
 /// failed point; ``points`` the overrides of each point as dicts; ``shape``
-/// the grid's dimensions (``critical_mach.reshape(shape)``).
+/// the grid's dimensions (``critical_mach.reshape(shape)``); ``case`` the
+/// base model's TOML. ``to_pandas()`` and ``to_xarray()`` give it as a table
+/// or a Dataset on the study's axes.
 #[pyclass(frozen, module = "aeroplate", name = "StudyResult")]
 pub struct PyStudyResult {
     points: Vec<Point>,
     shape: Vec<usize>,
     results: Vec<Result<Entry, String>>,
+    /// The base model's TOML text (None when rebuilt without it).
+    case: Option<String>,
+    /// Whether the points are the product grid of a dict (else a list of points).
+    grid: bool,
 }
 
 impl PyStudyResult {
@@ -200,9 +209,12 @@ impl PyStudyResult {
 
 #[pymethods]
 impl PyStudyResult {
-    /// Rebuild from (points, shape, results, frequencies, errors) (what
-    /// unpickling calls).
+    /// Rebuild from (points, shape, results, frequencies, errors, case,
+    /// grid) (what unpickling calls); ``case`` is the base model's TOML,
+    /// ``grid`` whether the points are the product grid of ``shape``.
     #[new]
+    #[pyo3(signature = (points, shape, results, frequencies, errors, case=None, grid=false))]
+    #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
         points: &Bound<'_, PyList>,
@@ -210,6 +222,8 @@ impl PyStudyResult {
         results: Vec<Option<Py<PyFlutterResult>>>,
         frequencies: Vec<Option<Py<PyNaturalModes>>>,
         errors: Vec<Option<String>>,
+        case: Option<String>,
+        grid: bool,
     ) -> PyResult<Self> {
         let mut pts = Vec::with_capacity(points.len());
         for p in points.iter() {
@@ -218,6 +232,9 @@ impl PyStudyResult {
         let n = pts.len();
         if results.len() != n || frequencies.len() != n || errors.len() != n {
             return Err(pyo3::exceptions::PyValueError::new_err("StudyResult: the columns differ in length"));
+        }
+        if grid && shape.iter().product::<usize>() != n {
+            return Err(pyo3::exceptions::PyValueError::new_err("StudyResult: a grid's shape does not match its points"));
         }
         let results = results
             .into_iter()
@@ -231,7 +248,7 @@ impl PyStudyResult {
                 }),
             })
             .collect();
-        Ok(PyStudyResult { points: pts, shape, results })
+        Ok(PyStudyResult { points: pts, shape, results, case, grid })
     }
 
     /// The overrides of each point, as dicts ``{key: value}``.
@@ -307,6 +324,44 @@ impl PyStudyResult {
         self.results.iter().map(|r| r.as_ref().err().cloned()).collect()
     }
 
+    /// The base model's TOML text (what ``Model.from_toml_str`` reads), or
+    /// None for a result rebuilt without it.
+    #[getter]
+    fn case(&self) -> Option<&str> {
+        self.case.as_deref()
+    }
+
+    /// True when the points are the product grid of a dict ``{key: values}``
+    /// (first key slowest, dimensions ``shape``); False for a list of points.
+    #[getter]
+    fn is_grid(&self) -> bool {
+        self.grid
+    }
+
+    /// The study as a pandas DataFrame, one row per point (index ``point``,
+    /// in order): a column per varied key, then ``status``,
+    /// ``critical_mach``, ``flutter_frequency_hz``, ``critical_lambda``,
+    /// ``extrapolated_mach``, ``estimated_error`` (the convergence error
+    /// bar), ``previous_mach``, ``order``, ``modes_x``, ``modes_y`` (when the
+    /// flutter search ran), ``f1_hz``, ``omega_bar1``, ``p1``, ``q1``, ...
+    /// per natural mode (when computed), and ``error``. NaN, 0 or ``""``
+    /// where a point has no value. Needs pandas (``pip install
+    /// 'aeroplate[pandas]'``).
+    fn to_pandas<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        convert(slf.as_any(), "study_to_pandas")
+    }
+
+    /// The study as an xarray Dataset: a grid's keys are its dimensions and
+    /// coordinates (a list's points lie on a ``point`` dimension, each key a
+    /// coordinate of it), the outputs of ``to_pandas`` are its variables
+    /// (the natural modes on an extra ``mode`` dimension), with units in
+    /// their attrs and the base case's TOML in the Dataset's ``case`` attr;
+    /// it writes to netCDF (``to_netcdf``). Needs xarray (``pip install
+    /// 'aeroplate[xarray]'``).
+    fn to_xarray<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
+        convert(slf.as_any(), "study_to_xarray")
+    }
+
     /// Number of points.
     fn __len__(&self) -> usize {
         self.results.len()
@@ -320,7 +375,7 @@ impl PyStudyResult {
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
         let py = slf.py();
         let s = slf.get();
-        let args = (s.points(py)?, s.shape.clone(), s.results(), s.frequencies(), s.errors());
+        let args = (s.points(py)?, s.shape.clone(), s.results(), s.frequencies(), s.errors(), s.case.clone(), s.grid);
         Ok((py.get_type::<PyStudyResult>().into_any(), args.into_pyobject(py)?))
     }
 }
