@@ -61,7 +61,6 @@ def _text(values: Sequence[Optional[str]]) -> Any:
     return np.array(["" if v is None else v for v in values], dtype=str)
 
 
-
 # --- StudyResult ----------------------------------------------------------------------------------------------------
 
 

@@ -82,7 +82,10 @@ def test_study_frame_columns_are_the_raw_arrays(grid: aeroplate.StudyResult, sma
     results = grid.results
     assert all(r is not None and r.convergence is not None for r in results)
     same(df["critical_lambda"], [r.critical_lambda for r in results if r])
-    same(df["previous_mach"], [r.convergence.previous[1] for r in results if r and r.convergence and r.convergence.previous])
+    same(
+        df["previous_mach"],
+        [r.convergence.previous[1] for r in results if r and r.convergence and r.convergence.previous],
+    )
     same(df["order"], [r.convergence.order for r in results if r and r.convergence])
     same(df["modes_x"], [r.modes[0] for r in results if r])
     same(df["modes_y"], [r.modes[1] for r in results if r])
