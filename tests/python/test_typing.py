@@ -42,6 +42,8 @@ r: aeroplate.FlutterResult = m.critical_mach()
 mc: float | None = r.critical_mach
 s: aeroplate.StudyResult = aeroplate.study(m, {"control.kd": [0.0, 1e5]}, threads=2)
 sw: aeroplate.Sweep = m.sweep(np.linspace(2, 3, 3))
+case: str | None = s.case
+grid: bool = s.is_grid
 try:
     aeroplate.preset("fig8")
 except aeroplate.ConfigError as e:

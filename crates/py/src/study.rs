@@ -234,7 +234,9 @@ impl PyStudyResult {
             return Err(pyo3::exceptions::PyValueError::new_err("StudyResult: the columns differ in length"));
         }
         if grid && shape.iter().product::<usize>() != n {
-            return Err(pyo3::exceptions::PyValueError::new_err("StudyResult: a grid's shape does not match its points"));
+            return Err(pyo3::exceptions::PyValueError::new_err(
+                "StudyResult: a grid's shape does not match its points",
+            ));
         }
         let results = results
             .into_iter()
