@@ -5,9 +5,12 @@
 //! Exit status: 0 success (also when stdout's reader closes the pipe), 2
 //! bad input (arguments, config, values, an output path that is not a
 //! regular file), 1 a failed analysis or a failed read or write; each
-//! failure prints one message on stderr.
+//! failure prints one message on stderr. Everything else on stderr
+//! (progress bars, `--verbose` lines) goes through [`ui`]; results go to
+//! stdout or `--output` only.
 
 mod load;
+mod manual;
 mod output;
 mod plot;
 mod report;
@@ -15,11 +18,13 @@ mod reproduce;
 mod response;
 mod study;
 mod sweep;
+mod ui;
 
 use aeroplate::studies::study::{Axis, Compute, Study};
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::Instant;
 
 /// Supersonic panel flutter of FG-GPL plates with a piezoelectric patch.
 #[derive(Parser, Debug)]
@@ -27,6 +32,36 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Only results and errors: no progress bar, no other line on stderr.
+    ///
+    /// Results (stdout, --output) are the same as without it.
+    #[arg(short, long, global = true, conflicts_with = "verbose")]
+    quiet: bool,
+    /// Also say on stderr what was computed and how long it took.
+    ///
+    /// The case, the basis, the convergence levels, a study's points and
+    /// threads, each part of reproduce, and the time taken. Results (stdout,
+    /// --output) are the same as without it.
+    #[arg(short, long, global = true)]
+    verbose: bool,
+    /// When to color the help and argument errors (auto: on a terminal, unless NO_COLOR is set).
+    ///
+    /// auto colors a terminal unless NO_COLOR is set to a non-empty value;
+    /// always and never override NO_COLOR. Results are never colored.
+    #[arg(long, global = true, value_name = "WHEN", value_enum, default_value_t = clap::ColorChoice::Auto)]
+    color: clap::ColorChoice,
+}
+
+/// `--threads` as given, or the value of `RAYON_NUM_THREADS` read in its
+/// place (checked by [`threads_of`], which knows which of the two it is).
+#[derive(Clone, Debug)]
+struct Threads {
+    text: String,
+    from_env: bool,
+}
+
+fn threads_text(s: &str) -> Result<Threads, std::convert::Infallible> {
+    Ok(Threads { text: s.to_string(), from_env: false })
 }
 
 /// Options every analysis takes.
@@ -98,9 +133,10 @@ enum Command {
         /// What each point computes [default: critical-mach, or what a study preset computes].
         #[arg(long, value_enum)]
         compute: Option<ComputeArg>,
-        /// Worker threads [default: one per core].
-        #[arg(long)]
-        threads: Option<usize>,
+        /// Worker threads, 1 to 1024 [default: one per core; without --threads,
+        /// RAYON_NUM_THREADS when set, where 0 means one per core].
+        #[arg(long, env = "RAYON_NUM_THREADS", hide_env_values = true, value_parser = threads_text)]
+        threads: Option<Threads>,
         /// Plot the first varied key against Ma_c (or f1) into FILE.svg or FILE.png.
         #[arg(long, value_name = "FILE")]
         plot: Option<PathBuf>,
@@ -108,6 +144,11 @@ enum Command {
         /// basis as given, about 3 times faster).
         #[arg(long)]
         no_convergence: bool,
+        /// 0 builds every point from scratch instead of reusing one assembly
+        /// across the points: for timing what reuse saves, the rows are the
+        /// same to the bit. Any other value reuses [default: reuse].
+        #[arg(long, value_name = "0|1", env = "AEROPLATE_STUDY_REUSE", hide_env_values = true)]
+        reuse: Option<String>,
     },
     /// Aeroelastic time response at a fixed Mach number (exact propagator):
     /// w at probe points and the control voltage.
@@ -123,15 +164,31 @@ enum Command {
         /// Folder for the files (created if absent).
         #[arg(long, value_name = "DIR")]
         output_dir: PathBuf,
-        /// Worker threads for the studies [default: one per core].
-        #[arg(long)]
-        threads: Option<usize>,
+        /// Worker threads for the studies, 1 to 1024 [default: one per core;
+        /// without --threads, RAYON_NUM_THREADS when set, where 0 means one per core].
+        #[arg(long, env = "RAYON_NUM_THREADS", hide_env_values = true, value_parser = threads_text)]
+        threads: Option<Threads>,
         /// Small bases and a coarse Mach step (a smoke test; not converged).
         #[arg(long)]
         quick: bool,
         /// Override one key in every case, e.g. --set flow.air_density=0.4 (repeatable).
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
+    },
+    /// A shell completion script on stdout, e.g.
+    /// `aeroplate completions bash > ~/.local/share/bash-completion/completions/aeroplate`.
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
+    /// The manual page aeroplate(1) as roff on stdout (`aeroplate man | man -l -`),
+    /// or one page per command written into a folder.
+    Man {
+        /// Write aeroplate.1, aeroplate-flutter.1, ... (every command, nested
+        /// ones as aeroplate-preset-list.1) into DIR (created if absent) instead.
+        #[arg(long, value_name = "DIR")]
+        output_dir: Option<PathBuf>,
     },
 }
 
@@ -173,12 +230,25 @@ enum ComputeArg {
 
 /// Exit status 2: bad input; 1: a failed analysis.
 fn fail(e: &load::CliError) -> ExitCode {
-    eprintln!("aeroplate: {e}");
+    ui::error(e);
     ExitCode::from(if e.is_input() { 2 } else { 1 })
 }
 
 fn case_system(c: &CaseArgs) -> Result<aeroplate::AeroelasticSystem, load::CliError> {
     load::system(c.config.as_deref(), c.preset.as_deref(), &c.set)
+}
+
+impl CaseArgs {
+    /// The case and basis in words, for `--verbose`.
+    fn describe(&self, model: &aeroplate::Model) -> String {
+        let case = match (&self.config, &self.preset) {
+            (Some(p), _) => p.display().to_string(),
+            (None, Some(name)) => format!("preset {name}"),
+            (None, None) => "the built-in case".into(),
+        };
+        let sets = if self.set.is_empty() { String::new() } else { format!(" with --set {}", self.set.join(" --set ")) };
+        format!("case: {case}{sets}; basis: {}", report::basis(model))
+    }
 }
 
 fn mach_list(spec: Option<&str>, model: &aeroplate::Model) -> Result<Vec<f64>, load::CliError> {
@@ -198,7 +268,9 @@ fn check_outputs(command: &Command) -> Result<(), load::CliError> {
             (case.output.as_deref(), plot.as_deref())
         }
         Command::Response(args) => args.outputs(),
-        Command::Preset { .. } | Command::Reproduce { .. } => (None, None),
+        Command::Preset { .. } | Command::Reproduce { .. } | Command::Completions { .. } | Command::Man { .. } => {
+            (None, None)
+        }
     };
     if let Some(p) = output {
         output::check_target(p, "--output")?;
@@ -210,13 +282,21 @@ fn check_outputs(command: &Command) -> Result<(), load::CliError> {
 }
 
 /// The worker threads of a study: `--threads`, else `RAYON_NUM_THREADS`
-/// when set, either one refused above [`aeroplate::studies::study::MAX_THREADS`].
-fn threads_of(threads: Option<usize>) -> Result<Option<usize>, load::CliError> {
-    if threads.is_some() {
-        return Ok(threads);
-    }
-    let Ok(text) = std::env::var("RAYON_NUM_THREADS") else { return Ok(None) };
+/// when set, either one refused above [`aeroplate::studies::study::MAX_THREADS`]
+/// (`--threads 0` by the core, `RAYON_NUM_THREADS=0` meaning one per core).
+fn threads_of(threads: Option<&Threads>) -> Result<Option<usize>, load::CliError> {
+    let Some(Threads { text, from_env }) = threads else { return Ok(None) };
     let max = aeroplate::studies::study::MAX_THREADS;
+    if !from_env {
+        return match text.trim().parse::<usize>() {
+            Ok(n) => Ok(Some(n)),
+            Err(_) => Err(load::CliError::from(aeroplate::Error::invalid(
+                "--threads",
+                text,
+                format!("must be a whole number from 1 to {max}"),
+            ))),
+        };
+    }
     match text.trim().parse::<usize>() {
         Ok(0) => Ok(None),
         Ok(n) if n <= max => Ok(Some(n)),
@@ -233,20 +313,28 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
     match &cli.command {
         Command::Frequencies(c) => {
             let sys = case_system(c)?;
+            ui::verbose(|| c.describe(sys.model()));
             output::write_all(c.output.as_deref(), &report::frequencies(&sys, c.format))
         }
         Command::Flutter { case: c, no_convergence } => {
             let model = load::model(c.config.as_deref(), c.preset.as_deref(), &c.set)?;
+            ui::verbose(|| c.describe(&model));
             if *no_convergence {
                 let r = model.system()?.critical_mach()?;
                 return output::write_all(c.output.as_deref(), &report::flutter(&model, &r, None, c.format));
             }
             // The report's levels include the requested basis: no separate assembly of it.
             let (r, conv) = aeroplate::studies::convergence::critical_mach_to_target(&model)?;
+            ui::verbose(|| {
+                let levels: Vec<String> = conv.sequence.iter().map(|((x, y), _)| format!("{x} x {y}")).collect();
+                let (x, y) = r.modes;
+                format!("convergence report over the bases {}; the result's: {x} x {y}, {} eigen-solves", levels.join(", "), r.eigen_solves)
+            });
             output::write_all(c.output.as_deref(), &report::flutter(&model, &r, Some(&conv), c.format))
         }
         Command::Buckling { case: c, json } => {
             let model = load::model(c.config.as_deref(), c.preset.as_deref(), &c.set)?;
+            ui::verbose(|| c.describe(&model));
             let b = model.buckling()?;
             let format = if *json { Format::Json } else { c.format };
             output::write_all(c.output.as_deref(), &report::buckling(&model, &b, format))
@@ -270,6 +358,7 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
                 aeroplate::model::piston::check_mach("--mach", m)?;
             }
             // The Mach list is checked before the structural solve.
+            ui::verbose(|| format!("{}; {} Mach numbers", case.describe(&model), machs.len()));
             let sys = model.system()?;
             let d = sweep::compute(&sys, &machs)?;
             if let Some(p) = plot {
@@ -278,7 +367,7 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
             }
             output::write_all(case.output.as_deref(), &sweep::render(&d, case.format, *branches))
         }
-        Command::Study { case, vary, compute, threads, plot, no_convergence } => {
+        Command::Study { case, vary, compute, threads, plot, no_convergence, reuse } => {
             if let Some(p) = plot {
                 plot::check_path(p)?;
             }
@@ -306,12 +395,31 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
                 Some(ComputeArg::Both) => Compute::Both,
                 None => preset_compute,
             };
-            // AEROPLATE_STUDY_REUSE=0 (undocumented, for measurements) builds
+            // --reuse 0 (AEROPLATE_STUDY_REUSE=0, for measurements) builds
             // every point from scratch; the rows are the same to the bit.
-            let reuse = std::env::var("AEROPLATE_STUDY_REUSE").map_or(true, |v| v != "0");
-            let study = Study::new(&base.validate()?, axes, compute, threads_of(*threads)?)?
+            let reuse = reuse.as_deref() != Some("0");
+            let model = base.validate()?;
+            ui::verbose(|| case.describe(&model));
+            let study = Study::new(&model, axes, compute, threads_of(threads.as_ref())?)?
                 .with_convergence(!no_convergence)
                 .with_reuse(reuse);
+            ui::verbose(|| {
+                let axes: Vec<String> = study.axes.iter().map(|a| format!("{} ({})", a.key, a.values.len())).collect();
+                let threads = study.threads.map_or("one per core".to_string(), |n| n.to_string());
+                let what = match (study.compute.flutter(), study.compute.frequencies(), study.convergence) {
+                    (true, false, true) => "Ma_c with a convergence report",
+                    (true, false, false) => "Ma_c",
+                    (true, true, true) => "Ma_c with a convergence report, and the natural frequencies",
+                    (true, true, false) => "Ma_c and the natural frequencies",
+                    _ => "the natural frequencies",
+                };
+                format!(
+                    "study: {} points over {}; each computes {what}; assembly reuse {}; threads: {threads}",
+                    study.len(),
+                    axes.join(" x "),
+                    if reuse { "on" } else { "off" },
+                )
+            });
             let out = output::Stream::open(case.output.as_deref())?;
             let points = study::run(&study, case.format, out)?;
             if let Some(p) = plot {
@@ -338,16 +446,44 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
         Command::Reproduce { output_dir, threads, quick, set } => {
             let mut plan = if *quick { reproduce::Plan::quick() } else { reproduce::Plan::full() };
             plan.sets = set.clone();
-            reproduce::run(Path::new(output_dir), threads_of(*threads)?, &plan)
+            reproduce::run(Path::new(output_dir), threads_of(threads.as_ref())?, &plan)
         }
+        Command::Completions { shell } => output::write_all(None, &manual::completions(command(), *shell)),
+        Command::Man { output_dir } => manual::run(command(), output_dir.as_deref()),
     }
+}
+
+/// The argument parser: the derived one, with the exit statuses after
+/// every command's help and the environment after the top level's.
+fn command() -> clap::Command {
+    manual::with_after_help(Cli::command())
+}
+
+/// Parse the arguments as clap would (help, version and usage errors exit
+/// here, status 0 or 2), in the color `--color` asks for, and mark a
+/// `--threads` that clap took from `RAYON_NUM_THREADS`.
+fn parse() -> Cli {
+    let args: Vec<std::ffi::OsString> = std::env::args_os().collect();
+    let matches = command().color(ui::color_choice(&args)).get_matches_from(&args);
+    let mut cli = Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit());
+    let from_env = matches!(matches.subcommand(), Some(("study" | "reproduce", m))
+        if m.value_source("threads") == Some(clap::parser::ValueSource::EnvVariable));
+    if let Command::Study { threads: Some(t), .. } | Command::Reproduce { threads: Some(t), .. } = &mut cli.command {
+        t.from_env = from_env;
+    }
+    cli
 }
 
 fn main() -> ExitCode {
     faer::set_global_parallelism(faer::Par::Seq);
-    let cli = Cli::parse();
+    let cli = parse();
+    ui::init(cli.quiet, cli.verbose);
+    let start = Instant::now();
     match run(&cli) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(()) => {
+            ui::verbose(|| format!("done in {}", ui::seconds(start)));
+            ExitCode::SUCCESS
+        }
         // The reader closed the pipe (`aeroplate study ... | head`): what it
         // wanted has been written; stop quietly, as Unix tools do.
         Err(e) if e.is_closed_stdout() => ExitCode::SUCCESS,

@@ -251,3 +251,14 @@ pub fn basis_words(name: &str) -> &'static str {
         _ => "basis functions",
     }
 }
+
+/// The basis of `model` in words, e.g. `24 x 8 sine modes, reduced to the
+/// lowest 24 structural modes`.
+pub fn basis(model: &Model) -> String {
+    let (x, y) = model.discretization().size();
+    let words = basis_words(model.discretization().name());
+    match model.retained() {
+        Some(n) => format!("{x} x {y} {words}, reduced to the lowest {n} structural modes"),
+        None => format!("{x} x {y} {words}"),
+    }
+}

@@ -164,9 +164,15 @@ pub fn run(dir: &Path, threads: Option<usize>, plan: &Plan) -> Result<(), CliErr
             "**Quick run (`--quick`): small bases and a coarse Mach step; the numbers are not converged.**\n\n",
         );
     }
+    let start = std::time::Instant::now();
     table1(&mut w, &mut md, plan)?;
+    crate::ui::verbose(|| format!("reproduce: Table 1 done ({})", crate::ui::seconds(start)));
+    let start = std::time::Instant::now();
     fig3_fig4(&mut w, &mut md, threads, plan)?;
+    crate::ui::verbose(|| format!("reproduce: Figs. 3 and 4 done ({})", crate::ui::seconds(start)));
+    let start = std::time::Instant::now();
     eigen_figures(&mut w, &mut md, threads, plan)?;
+    crate::ui::verbose(|| format!("reproduce: Figs. 5 to 15 done ({})", crate::ui::seconds(start)));
     w.put("report.md", &md)?;
     let mut out = String::new();
     for f in &w.files {

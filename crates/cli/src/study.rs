@@ -1,6 +1,7 @@
 //! `aeroplate study`: a parameter study over config keys, rows written as
 //! the points finish (CSV, JSON Lines, or an aligned table), a progress bar
-//! on stderr when it is a terminal, and a plot of the first axis.
+//! on stderr when it is a terminal (not under `--quiet`: see [`crate::ui`]),
+//! and a plot of the first axis.
 //!
 //! Rows come in completion order; `index` is the point's place in the
 //! product (first `--vary` slowest). JSON output is one object per line
@@ -12,8 +13,6 @@ use crate::plot::{Curve, Panel};
 use crate::Format;
 use aeroplate::studies::study::{Study, StudyPoint, StudyRow, ROW_FREQUENCIES};
 use aeroplate::FlutterStatus;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use std::io::IsTerminal;
 use std::sync::Mutex;
 
 /// Natural frequencies a study row reports.
@@ -108,15 +107,7 @@ pub fn row(study: &Study, p: &StudyPoint, format: Format) -> String {
 /// closed pipe) stops the study: no point starts after it, and the error
 /// is returned.
 pub fn run(study: &Study, format: Format, out: Stream) -> Result<Vec<StudyPoint>, CliError> {
-    let bar = if std::io::stderr().is_terminal() {
-        let b = ProgressBar::with_draw_target(Some(study.len() as u64), ProgressDrawTarget::stderr());
-        if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} points, {elapsed} elapsed, ETA {eta}") {
-            b.set_style(style);
-        }
-        b
-    } else {
-        ProgressBar::hidden()
-    };
+    let bar = crate::ui::progress(study.len() as u64, "{bar:40} {pos}/{len} points, {elapsed} elapsed, ETA {eta}");
     let mut out = out;
     out.write(&header(study, format))?;
     let state = Mutex::new((out, Vec::new(), None::<CliError>));
