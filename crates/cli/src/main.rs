@@ -246,7 +246,8 @@ impl CaseArgs {
             (None, Some(name)) => format!("preset {name}"),
             (None, None) => "the built-in case".into(),
         };
-        let sets = if self.set.is_empty() { String::new() } else { format!(" with --set {}", self.set.join(" --set ")) };
+        let sets =
+            if self.set.is_empty() { String::new() } else { format!(" with --set {}", self.set.join(" --set ")) };
         format!("case: {case}{sets}; basis: {}", report::basis(model))
     }
 }
@@ -328,7 +329,11 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
             ui::verbose(|| {
                 let levels: Vec<String> = conv.sequence.iter().map(|((x, y), _)| format!("{x} x {y}")).collect();
                 let (x, y) = r.modes;
-                format!("convergence report over the bases {}; the result's: {x} x {y}, {} eigen-solves", levels.join(", "), r.eigen_solves)
+                format!(
+                    "convergence report over the bases {}; the result's: {x} x {y}, {} eigen-solves",
+                    levels.join(", "),
+                    r.eigen_solves
+                )
             });
             output::write_all(c.output.as_deref(), &report::flutter(&model, &r, Some(&conv), c.format))
         }

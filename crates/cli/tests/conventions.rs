@@ -146,10 +146,8 @@ fn man_output_dir_writes_one_page_per_command() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("man1");
     let (said, _) = ok(&["man", "--output-dir", out.to_str().unwrap()]);
-    let names: BTreeSet<String> = std::fs::read_dir(&out)
-        .unwrap()
-        .map(|e| e.unwrap().file_name().into_string().unwrap())
-        .collect();
+    let names: BTreeSet<String> =
+        std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name().into_string().unwrap()).collect();
     let pages: Vec<String> = std::iter::once("aeroplate".to_string())
         .chain(COMMANDS.iter().map(|c| format!("aeroplate-{}", c.replace(' ', "-"))))
         .collect();
@@ -389,8 +387,7 @@ fn no_color_and_color_choose_the_help_colors() {
     assert!(has_escapes(&help(&[], &["--color=always"])));
     assert!(!has_escapes(&help(&[("CLICOLOR_FORCE", "1")], &["--color", "never"])));
     // The same for an argument error on stderr.
-    let (code, _, err) =
-        run(aeroplate().args(["study", "--bogus"]).env("NO_COLOR", "1").env("CLICOLOR_FORCE", "1"));
+    let (code, _, err) = run(aeroplate().args(["study", "--bogus"]).env("NO_COLOR", "1").env("CLICOLOR_FORCE", "1"));
     assert_eq!(code, 2);
     assert!(err.contains("--bogus") && !has_escapes(&err), "{err:?}");
     let (_, _, err) = run(aeroplate().args(["study", "--bogus", "--color", "always"]));
