@@ -257,8 +257,8 @@ fn a_progress_bar_on_a_terminal_unless_quiet() {
     let (piped, _) = ok(&strs(&args));
     let (out, screen) = on_a_terminal(&strs(&args));
     assert_eq!(out, piped, "the bar changed the rows");
-    assert!(screen.contains("/33 points"), "no bar on the terminal: {screen:?}");
-    assert!(screen.contains(" 1/33 points"), "the bar did not count: {screen:?}");
+    // indicatif limits its redraws: at least one, with the count of all points.
+    assert!(screen.contains("/33 points, "), "no bar on the terminal: {screen:?}");
     assert!(screen.ends_with("\r\x1b[2K"), "the bar was not cleared at the end: {screen:?}");
     let (out, screen) = on_a_terminal(&[&["--quiet"][..], &strs(&args)].concat());
     assert_eq!(out, piped);
