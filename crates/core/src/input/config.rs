@@ -10,11 +10,12 @@ use crate::error::{Error, Result};
 use crate::input::discretization::{default_edges, DiscretizationConfig};
 use crate::model::material::Pattern;
 use crate::model::patch::Face;
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
 /// `[plate]`: geometry and layering of the base plate.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct PlateConfig {
     /// a (m), along the flow (x).
@@ -43,7 +44,7 @@ pub struct PlateConfig {
 }
 
 /// The in-plane condition of held (S, C) edges (docs/laminates.md).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum InPlane {
     /// u = v = 0 on every S or C edge.
@@ -66,7 +67,7 @@ fn is_ssss(e: &String) -> bool {
 }
 
 /// `[matrix]`: the polymer.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct MatrixConfig {
     /// E_M (Pa).
@@ -82,7 +83,7 @@ pub struct MatrixConfig {
 }
 
 /// `[gpl]`: the nanofiller and its distribution.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct GplConfig {
     /// E_GPL (Pa).
@@ -109,7 +110,7 @@ pub struct GplConfig {
 }
 
 /// The kind of a `[materials.NAME]` table.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum MaterialKind {
     /// `youngs_modulus`, `poisson_ratio`, `density`, `thermal_expansion`.
@@ -123,7 +124,7 @@ pub enum MaterialKind {
 
 /// `[materials.NAME]`: a ply material (MODEL.md section 10). Which keys a
 /// kind takes is in [`MaterialKind`]; a key of another kind is an error.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct MaterialConfig {
     /// `"isotropic"`, `"orthotropic"` or `"gpl"`.
@@ -170,7 +171,7 @@ pub struct MaterialConfig {
 }
 
 /// `[[layer]]`: one ply of an explicit stack, bottom to top.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct LayerConfig {
     /// Thickness t_k (m).
@@ -185,7 +186,7 @@ pub struct LayerConfig {
 /// `[patch]` (the one patch) or a `[[patch]]` entry (one of several): a
 /// piezoelectric patch, its face, and in an entry its own sensor and gains
 /// (MODEL.md sections 3 and 13).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct PatchConfig {
     /// [x1, x2] (m).
@@ -271,7 +272,7 @@ impl<'de> Deserialize<'de> for SensorConfig {
 }
 
 /// The patches of a case: one `[patch]` table, or `[[patch]]` entries.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, JsonSchema)]
 #[serde(untagged)]
 pub enum Patches {
     /// One `[patch]` table (its control in `[control]`, as in the paper).
@@ -341,7 +342,7 @@ impl<'de> Deserialize<'de> for Patches {
 /// `[control]`: the one patch's feedback gains, V0 = kd w(x0,y0) +
 /// kv w_t(x0,y0) - ka w_tt(x0,y0) (MODEL.md sections 5 and 13), and
 /// cross-feedback between `[[patch]]` entries.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ControlConfig {
     /// Displacement gain Kd (V/m).
@@ -373,7 +374,7 @@ fn is_zero(v: &f64) -> bool {
 }
 
 /// `[flow]`: the air and the piston-theory options.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct FlowConfig {
     /// rho_air (kg/m^3).
@@ -392,7 +393,7 @@ pub struct FlowConfig {
 /// `[load]`: uniform in-plane resultants (N/m, tension positive; MODEL.md
 /// section 11), each default 0. Compression (negative) softens the plate;
 /// its linear buckling is `aeroplate buckling`.
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct LoadConfig {
     /// Nx (N/m), normal resultant along x.
@@ -411,7 +412,7 @@ pub struct LoadConfig {
 /// `[modes]`: the sine basis' size (`x`, `y`), the structural modes the
 /// aeroelastic analyses keep (both bases) and the convergence target (both
 /// bases).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct ModesConfig {
     /// Half-waves along x of the sine basis; absent: 48 ([`DEFAULT_MODES`]).
@@ -437,7 +438,7 @@ pub struct ModesConfig {
 }
 
 /// `[modes] target`: the convergence a result must reach.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct ConvergenceTarget {
     /// Largest accepted estimated relative error of the extrapolated value.
@@ -445,7 +446,7 @@ pub struct ConvergenceTarget {
 }
 
 /// `[analysis]`: the Mach range of the flutter search.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct AnalysisConfig {
     /// Lowest Mach number searched (> 1, piston theory).
@@ -465,7 +466,7 @@ pub struct AnalysisConfig {
 }
 
 /// The plate theory of the structural model.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum Theory {
     /// Classical (Kirchhoff) plate, w only, no rotary inertia (MODEL.md section 2).
@@ -478,7 +479,7 @@ pub enum Theory {
 
 /// A whole case. Field names are the TOML keys, the `--set` keys of the CLI
 /// and the keys of the Python package.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields)]
 pub struct Config {
     /// `[plate]`.

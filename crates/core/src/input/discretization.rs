@@ -3,10 +3,11 @@
 //! is optional; absent ones take [`crate::discretization::spline::SplineSpec::default`].
 
 use crate::discretization::spline::SplineSpec;
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// The basis family.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum Kind {
     /// The simply supported sine basis (`[modes] x, y`), SSSS only: the
@@ -37,7 +38,7 @@ pub const AUTO_TARGET: f64 = 1e-5;
 /// over each side, default 12), `levels` (geometric refinement levels at
 /// each patch edge, default 2) and `grading` (ratio of successive graded
 /// spans, in (0, 1), default 0.25).
-#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
 pub struct DiscretizationConfig {
     /// The basis family.

@@ -7,5 +7,6 @@ pub mod discretization;
 pub mod overrides;
 pub(crate) mod patches;
 pub mod presets;
+pub mod schema;
 pub(crate) mod stack;
 pub(crate) mod validate;

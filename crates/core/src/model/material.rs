@@ -1,10 +1,11 @@
 //! GPL-reinforced polymer: the modified Halpin-Tsai law and the rule of
 //! mixtures, layer by layer (MODEL.md section 1).
 
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// Distribution of the GPL volume fraction through the thickness.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, JsonSchema)]
 pub enum Pattern {
     /// U-GPL: the same fraction V* in every layer.
     U,

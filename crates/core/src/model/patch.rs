@@ -3,10 +3,11 @@
 //! discretization's.
 
 use crate::model::geometry::Rect;
+use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 
 /// The face of the plate a patch is bonded to.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
 #[serde(rename_all = "lowercase")]
 pub enum Face {
     /// The top face, h/2 <= z <= h/2 + h_p (the paper's).
