@@ -33,8 +33,11 @@ class ConfigError(ValueError):
     """The input was refused: a key, value, type or file the model cannot accept."""
 
     key: Optional[str]
+    """The dotted configuration key refused (``"patch.x"``), or ``None`` when the error is not about one key."""
     value: Optional[str]
+    """The refused value as written, or ``None``."""
     reason: Optional[str]
+    """Why the value is refused, or ``None``."""
 
 class SolverError(RuntimeError):
     """A numerical step of an analysis failed."""
