@@ -39,7 +39,8 @@ plugins:
             show_source: false
             show_signature_annotations: true
             separate_signature: true
-            filters: ["!^_"]
+            # Private names and dunders hidden; __version__ shown.
+            filters: ["!^_(?!_version__$)"]
             heading_level: 2
             extensions:
               - scripts/docs_site/runtime_docstrings.py:RuntimeDocstrings

@@ -8,6 +8,7 @@ import numpy as np
 import numpy.typing as npt
 
 __version__: str
+"""The package's version, that of the Rust workspace it was built from."""
 
 __all__ = [
     "ConfigError",

@@ -60,7 +60,7 @@ class RuntimeDocstrings(griffe.Extension):
 
     def _visit(self, obj: griffe.Object) -> None:
         for member in list(obj.members.values()):
-            if member.is_alias or member.name.startswith("_"):
+            if member.is_alias or (member.name.startswith("_") and member.name != "__version__"):
                 continue
             self._fill(member)
             if member.is_class:

@@ -32,7 +32,7 @@ pub struct PlateConfig {
     pub layers: Option<usize>,
     /// Edge conditions, four letters S (simply supported), C (clamped) or F
     /// (free) for the edges x = 0, y = 0, x = a, y = b; the sine basis takes
-    /// only "SSSS".
+    /// only "SSSS". Default "SSSS" (not printed).
     #[serde(default = "crate::input::discretization::default_edges", skip_serializing_if = "is_ssss")]
     pub edges: String,
     /// In-plane edge condition of the in-plane displacements u, v on S and
@@ -349,7 +349,8 @@ pub struct ControlConfig {
     pub kd: f64,
     /// Acceleration gain Ka (V s^2/m).
     pub ka: f64,
-    /// Velocity gain Kv (V s/m): direct velocity feedback.
+    /// Velocity gain Kv (V s/m): direct velocity feedback. Default 0 (not
+    /// printed when 0).
     #[serde(skip_serializing_if = "is_zero")]
     pub kv: f64,
     /// The one patch's sensor: a point [x0, y0] (m), default the patch
@@ -404,7 +405,8 @@ pub struct LoadConfig {
     pub nxy: f64,
     /// Uniform temperature rise dT (K) of a plate whose edges are held:
     /// the plies' thermal expansion gives N = -N_T = -sum_k Qbar_k alpha_k
-    /// dT t_k (MODEL.md section 11), added to nx, ny, nxy.
+    /// dT t_k (MODEL.md section 11), added to nx, ny, nxy. Default 0 (not
+    /// printed when 0).
     #[serde(skip_serializing_if = "is_zero")]
     pub delta_t: f64,
 }
