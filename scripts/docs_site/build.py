@@ -301,7 +301,14 @@ def render_table(s: Schema, path: str, node: dict[str, Any], out: list[str]) -> 
         prop = table["properties"][key]
         if s.is_table(prop):
             nested.append((f"{path}.{key}", prop))
-            rows.append((key, "table", "", prose(prop.get("description")) + f" See [`{path}.{key}`](#{path.replace('.', '-')}-{key})."))
+            rows.append(
+                (
+                    key,
+                    "table",
+                    "",
+                    prose(prop.get("description")) + f" See [`{path}.{key}`](#{path.replace('.', '-')}-{key}).",
+                )
+            )
             count += 1
             continue
         count += 1
