@@ -265,7 +265,9 @@ def render_table(s: Schema, path: str, node: dict[str, Any], out: list[str]) -> 
     entry_of_map = None
     for b in branches:
         if "properties" in b:
-            heading_forms.append(f"[{path}]" if "." not in path else f"{path} = {{ ... }}")
+            # A nested key's table (modes.target) is written inline.
+            inline = "." in path and not path.endswith(".NAME")
+            heading_forms.append(f"{path} = {{ ... }}" if inline else f"[{path}]")
             tables.append(b)
         elif s.is_table_array(b):
             heading_forms.append(f"[[{path}]]")
