@@ -232,11 +232,4 @@ impl Drop for Stream {
     }
 }
 
-/// Quote a CSV field when it needs it (comma, quote, newline).
-pub fn csv_field(s: &str) -> String {
-    if s.contains([',', '"', '\n', '\r']) {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}
+pub use aeroplate::studies::tables::csv_field;

@@ -1,6 +1,6 @@
-//! Figures with plotters: one or more panels stacked vertically, each with
-//! labelled axes (quantity and unit), a legend per series and marked
-//! points (the flutter point). `.svg` and `.png` by the file's extension.
+//! Figures with plotters: the core's panels ([`aeroplate::studies::chart`])
+//! stacked vertically, each with labelled axes (quantity and unit), a
+//! legend per series and marked points (the flutter point). `.svg` and `.png` by the file's extension.
 //!
 //! Text is drawn with DejaVu Sans compiled into the binary (plotters'
 //! `ab_glyph` feature), so PNG output needs no system fonts.
@@ -12,41 +12,7 @@ use plotters::prelude::*;
 use std::path::Path;
 use std::sync::Once;
 
-/// One curve.
-pub struct Curve {
-    /// Legend text.
-    pub label: String,
-    /// (x, y) points, in order; non-finite points are skipped.
-    pub points: Vec<(f64, f64)>,
-    /// Index into the palette.
-    pub color: usize,
-    /// Draw a dot on every point as well as the line.
-    pub dots: bool,
-}
-
-/// A marked point, e.g. the flutter point.
-pub struct Mark {
-    /// Legend text.
-    pub label: String,
-    /// Position.
-    pub at: (f64, f64),
-}
-
-/// One panel: axes, curves and marks.
-pub struct Panel {
-    /// Caption above the panel.
-    pub title: String,
-    /// Abscissa: quantity [unit].
-    pub x_label: String,
-    /// Ordinate: quantity [unit].
-    pub y_label: String,
-    /// The curves.
-    pub curves: Vec<Curve>,
-    /// Marked points.
-    pub marks: Vec<Mark>,
-    /// Draw the line y = 0 (stability boundary of Re(lambda)).
-    pub zero_line: bool,
-}
+pub use aeroplate::studies::chart::{Curve, Panel};
 
 /// Pixel size of a figure of `panels` panels.
 pub fn size(panels: usize) -> (u32, u32) {

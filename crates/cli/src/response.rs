@@ -1,6 +1,7 @@
 //! `aeroplate response`: the aeroelastic time response at a fixed Mach
 //! number (the paper's Figs. 6, 7, 9, 10, 12, 13, 15), computed by the
-//! core's exact propagator ([`aeroplate::analysis::response`]), written as CSV (one
+//! core's exact propagator ([`aeroplate::analysis::response`]; the runs of a
+//! series, the Mach choice, the CSV text and the plot from the core), written as CSV (one
 //! row per sample: time, a column per probe, the pressure, the voltage),
 //! JSON (`{"time": [...], "probes": [{"x", "y", "w"}], "voltage": [...],
 //! "peak_voltage": ...}`), a summary table, and a plot.
@@ -12,14 +13,15 @@
 //! `{"series": [{"label", "mach", "time", "probes", "voltage", "peak_voltage"}, ...]}`.
 
 use crate::load::{self, CliError};
-use crate::output::{self, csv_field};
-use crate::plot::{self, Curve, Panel};
+use crate::output;
+use crate::plot;
 use crate::{CaseArgs, Format};
 use aeroplate::analysis::excitation::ShapeName;
 use aeroplate::input::presets::{self, Figure};
-use aeroplate::{
-    AeroelasticSystem, Config, Error, InitialOptions, InitialState, Load, LoadOptions, Response, ResponseSpec,
-};
+use aeroplate::analysis::series::{response_series, MachChoice, ResponseRun};
+use aeroplate::studies::chart::response_panels;
+use aeroplate::studies::tables::response_csv;
+use aeroplate::{Config, Error, InitialOptions, InitialState, Load, LoadOptions, Response, ResponseSpec};
 use clap::ValueEnum;
 use serde_json::{json, Value};
 use std::fmt::Write;
@@ -114,27 +116,6 @@ pub enum LoadArg {
     Pulse,
     /// q = P sin(2 pi f (t - start) + phase) from --load-start on.
     Harmonic,
-}
-
-/// How the Mach number of a run is given.
-#[derive(Clone, Copy, Debug)]
-pub(crate) enum MachChoice {
-    /// This Mach number.
-    Absolute(f64),
-    /// This fraction of the computed Ma_c.
-    Ratio(f64),
-    /// No flow.
-    InVacuo,
-}
-
-/// One computed curve.
-pub(crate) struct Run {
-    /// The series (gain set) label, empty for a single case.
-    pub label: String,
-    /// How the Mach number was chosen, e.g. `Ma = 0.99 x Ma_c = 7.93`.
-    pub mach_label: String,
-    /// The core's result.
-    pub response: Response,
 }
 
 fn pair(key: &str, s: &str, what: &str) -> Result<(String, String), CliError> {
@@ -272,18 +253,12 @@ pub fn run(args: &ResponseArgs) -> Result<(), CliError> {
     spec.coordinates = args.coordinates;
     // The sampling and each given Mach number are checked before any structural solve.
     for choice in &machs {
-        let mut s = spec.clone();
-        match *choice {
-            MachChoice::Absolute(m) => s.mach = m,
-            MachChoice::InVacuo => s.aerodynamics = false,
-            MachChoice::Ratio(r) => {
-                if !(r.is_finite() && r > 0.0) {
-                    return Err(CliError::from(Error::invalid("--mach-ratio", r, "must be a positive finite number")));
-                }
-                s.aerodynamics = false;
+        choice.check(&spec).map_err(|e| match e {
+            Error::InvalidParameter { key, value, reason } if key == "mach_ratio" => {
+                CliError::from(Error::InvalidParameter { key: "--mach-ratio".into(), value, reason })
             }
-        }
-        s.check()?;
+            e => CliError::from(e),
+        })?;
     }
     let file = case.config.as_ref().map(|p| p.display().to_string());
     let systems = cases
@@ -293,58 +268,17 @@ pub fn run(args: &ResponseArgs) -> Result<(), CliError> {
             Ok((l.clone(), model.system()?))
         })
         .collect::<Result<Vec<_>, CliError>>()?;
-    let runs = execute(&systems, &machs, &spec)?;
+    let runs = response_series(&systems, &machs, &spec)?;
     if let Some(p) = &args.plot {
         let title = case.preset.as_deref().map(|n| format!("{n}: time response")).unwrap_or("time response".into());
-        plot::render(p, &panels(&title, &runs))?;
+        plot::render(p, &response_panels(&title, &runs))?;
     }
     let text = match case.format {
         Format::Json => json_text(&runs),
-        Format::Csv => csv_text(&runs),
+        Format::Csv => response_csv(&runs),
         Format::Table => table_text(&runs),
     };
     output::write_all(case.output.as_deref(), &text)
-}
-
-/// Every case at every Mach number, `spec` giving the rest (its `mach` and
-/// `aerodynamics` are set per run). Ratios are taken of the first case's
-/// computed Ma_c (for a response preset, its uncontrolled series). Usable by
-/// any command that draws the response figures (e.g. `reproduce`).
-pub(crate) fn execute(
-    systems: &[(String, AeroelasticSystem)],
-    machs: &[MachChoice],
-    spec: &ResponseSpec,
-) -> Result<Vec<Run>, CliError> {
-    let mut runs = Vec::new();
-    for choice in machs {
-        let (mach, mach_label) = match *choice {
-            MachChoice::Absolute(m) => (m, format!("Ma = {m}")),
-            MachChoice::Ratio(r) => {
-                let sys = &systems
-                    .first()
-                    .ok_or_else(|| CliError::from(Error::invalid("--mach-ratio", r, "no case to run")))?
-                    .1;
-                let m = sys.mach_at_ratio(r)?;
-                (m, format!("Ma = {r} x Ma_c = {m:.4}"))
-            }
-            MachChoice::InVacuo => (0.0, "in vacuo".to_string()),
-        };
-        for (label, sys) in systems {
-            let mut s = spec.clone();
-            s.mach = mach;
-            s.aerodynamics = !matches!(choice, MachChoice::InVacuo);
-            runs.push(Run { label: label.clone(), mach_label: mach_label.clone(), response: sys.response(&s)? });
-        }
-    }
-    Ok(runs)
-}
-
-fn curve_name(r: &Run, multi: bool) -> String {
-    match (r.label.is_empty(), multi) {
-        (_, false) => String::new(),
-        (true, true) => r.mach_label.clone(),
-        (false, true) => format!("{}, {}", r.label, r.mach_label),
-    }
 }
 
 fn response_json(r: &Response) -> Value {
@@ -352,7 +286,7 @@ fn response_json(r: &Response) -> Value {
 }
 
 /// JSON of one run (the single-object shape) or several (`{"series": [...]}`).
-pub(crate) fn json_text(runs: &[Run]) -> String {
+pub(crate) fn json_text(runs: &[ResponseRun]) -> String {
     if let [one] = runs {
         return format!("{}\n", response_json(&one.response));
     }
@@ -360,60 +294,14 @@ pub(crate) fn json_text(runs: &[Run]) -> String {
         .iter()
         .map(|r| {
             let mut v = response_json(&r.response);
-            v["label"] = json!(curve_name(r, true));
+            v["label"] = json!(r.name());
             v
         })
         .collect();
     format!("{}\n", json!({ "series": series }))
 }
 
-/// CSV: one row per sample; time, then per run a column per probe, the
-/// pressure (with a load) and the voltage (with one patch; `voltage_1`,
-/// `voltage_2`, ... with several).
-pub(crate) fn csv_text(runs: &[Run]) -> String {
-    let multi = runs.len() > 1;
-    let mut head = vec!["time".to_string()];
-    for r in runs {
-        let prefix = if multi { format!("{}: ", curve_name(r, true)) } else { String::new() };
-        for p in &r.response.probes {
-            head.push(csv_field(&format!("{prefix}w_{}_{}", p.x, p.y)));
-        }
-        if r.response.pressure.iter().any(|&q| q != 0.0) {
-            head.push(csv_field(&format!("{prefix}pressure")));
-        }
-        if r.response.voltage.is_some() {
-            head.push(csv_field(&format!("{prefix}voltage")));
-        }
-        for k in 0..r.response.voltages.as_ref().map_or(0, Vec::len) {
-            head.push(csv_field(&format!("{prefix}voltage_{}", k + 1)));
-        }
-    }
-    let mut s = head.join(",");
-    s.push('\n');
-    let n = runs.first().map_or(0, |r| r.response.time.len());
-    for k in 0..n {
-        let _ = write!(s, "{}", runs[0].response.time[k]);
-        for r in runs {
-            let resp = &r.response;
-            for p in &resp.probes {
-                let _ = write!(s, ",{}", p.w[k]);
-            }
-            if resp.pressure.iter().any(|&q| q != 0.0) {
-                let _ = write!(s, ",{}", resp.pressure[k]);
-            }
-            if let Some(v) = &resp.voltage {
-                let _ = write!(s, ",{}", v[k]);
-            }
-            for v in resp.voltages.iter().flatten() {
-                let _ = write!(s, ",{}", v[k]);
-            }
-        }
-        s.push('\n');
-    }
-    s
-}
-
-fn table_text(runs: &[Run]) -> String {
+fn table_text(runs: &[ResponseRun]) -> String {
     let mut s = String::new();
     if let Some(r) = runs.first() {
         let t = &r.response.time;
@@ -426,7 +314,7 @@ fn table_text(runs: &[Run]) -> String {
     }
     for r in runs {
         let resp = &r.response;
-        let name = if r.label.is_empty() { r.mach_label.clone() } else { format!("{}, {}", r.label, r.mach_label) };
+        let name = r.name();
         let _ = writeln!(s, "{name}");
         for p in &resp.probes {
             let peak = p.w.iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -451,52 +339,4 @@ fn table_text(runs: &[Run]) -> String {
         }
     }
     s
-}
-
-/// The figure: w(t) at the first probe, and V0(t) when there is a patch.
-pub(crate) fn panels(title: &str, runs: &[Run]) -> Vec<Panel> {
-    let multi = runs.len() > 1;
-    let name = |r: &Run| if multi { curve_name(r, true) } else { r.mach_label.clone() };
-    let mut out = Vec::new();
-    let first = runs.first().and_then(|r| r.response.probes.first());
-    let probe = first.map(|p| format!("w({}, {})", p.x, p.y)).unwrap_or_default();
-    out.push(Panel {
-        title: format!("{title}: {probe}"),
-        x_label: "time t [s]".into(),
-        y_label: format!("{probe} [mm]"),
-        curves: runs
-            .iter()
-            .enumerate()
-            .map(|(i, r)| Curve {
-                label: name(r),
-                points: r.response.time.iter().zip(&r.response.probes[0].w).map(|(&t, &w)| (t, 1e3 * w)).collect(),
-                color: i,
-                dots: false,
-            })
-            .collect(),
-        marks: Vec::new(),
-        zero_line: true,
-    });
-    if runs.iter().any(|r| r.response.voltage.is_some()) {
-        out.push(Panel {
-            title: format!("{title}: control voltage"),
-            x_label: "time t [s]".into(),
-            y_label: "V0 = Kd w - Ka w_tt [V]".into(),
-            curves: runs
-                .iter()
-                .enumerate()
-                .filter_map(|(i, r)| {
-                    r.response.voltage.as_ref().map(|v| Curve {
-                        label: name(r),
-                        points: r.response.time.iter().copied().zip(v.iter().copied()).collect(),
-                        color: i,
-                        dots: false,
-                    })
-                })
-                .collect(),
-            marks: Vec::new(),
-            zero_line: true,
-        });
-    }
-    out
 }

@@ -11,7 +11,6 @@ use crate::output::{csv_field, Stream};
 use crate::plot::{Curve, Panel};
 use crate::Format;
 use aeroplate::studies::study::{Study, StudyPoint, StudyRow, ROW_FREQUENCIES};
-use aeroplate::FlutterStatus;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use std::io::IsTerminal;
 use std::sync::Mutex;
@@ -150,17 +149,7 @@ pub fn run(study: &Study, format: Format, out: Stream) -> Result<Vec<StudyPoint>
 /// The y value a study plots for a point: Ma_c (Ma_c <= mach_min shown as
 /// mach_min, as the paper's Fig. 4) or the fundamental frequency.
 pub fn plotted(p: &StudyPoint, critical_mach: bool) -> Option<f64> {
-    let r = p.outcome.as_ref().ok()?;
-    if critical_mach {
-        let f = r.flutter.as_ref()?;
-        match f.status {
-            FlutterStatus::Flutter => f.critical_mach,
-            FlutterStatus::BelowRange => Some(r.mach_min),
-            FlutterStatus::NoneInRange => None,
-        }
-    } else {
-        r.frequencies.as_ref()?.first().map(|m| m.frequency_hz)
-    }
+    aeroplate::studies::chart::plotted(p, critical_mach)
 }
 
 /// A one-panel plot: the first axis on the abscissa, one curve per

@@ -1,5 +1,6 @@
 //! The analyses of an assembled system: spectra, the critical-Mach search,
-//! branch tracking over Mach and the time response; and linear buckling
+//! branch tracking over Mach (with the sweep's flutter marker), the time
+//! response and response series over several cases and Mach numbers; and linear buckling
 //! under the in-plane prestress.
 
 pub mod buckling;
@@ -8,6 +9,8 @@ pub mod flutter;
 pub mod refine;
 pub mod response;
 pub mod search;
+pub mod series;
 pub mod spectrum;
 pub mod spillover;
+pub mod sweep;
 pub mod tracking;

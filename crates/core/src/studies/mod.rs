@@ -1,7 +1,11 @@
 //! Many analyses of related models: the convergence report over a
 //! discretization's refinement sequence, parameter studies, and what the
-//! points of a study share.
+//! points of a study share; the paper's tables and figures reproduced, with
+//! the data of their plots and the text of their tables.
 
+pub mod chart;
 pub mod convergence;
+pub mod reproduce;
 pub mod reuse;
 pub mod study;
+pub mod tables;
