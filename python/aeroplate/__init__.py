@@ -18,6 +18,8 @@ Quick start::
     s = aeroplate.study(m, {"gpl.weight_fraction": np.linspace(0, 0.01, 11)})
     sw = m.sweep(np.linspace(1.5, 6, 451))         # tracked branches
     fig8 = aeroplate.preset("fig8")                # the paper's cases by name
+    fig4 = aeroplate.study_preset("fig4")          # a study preset on its own axes
+    aeroplate.reproduce("out", quick=True)         # every table and figure, as the CLI
 
 Keys (``"table.field"``) are those of a TOML case file and of the CLI's
 ``--set``. Input errors raise :class:`ConfigError` (a ``ValueError``),
@@ -25,6 +27,7 @@ numerical failures :class:`SolverError` (a ``RuntimeError``).
 """
 
 from ._aeroplate import (
+    Buckling,
     ConfigError,
     Convergence,
     FlutterResult,
@@ -39,9 +42,12 @@ from ._aeroplate import (
     preset_info,
     preset_names,
     study,
+    study_preset,
 )
+from ._reproduce import Reproduction, reproduce
 
 __all__ = [
+    "Buckling",
     "ConfigError",
     "Convergence",
     "FlutterResult",
@@ -55,5 +61,8 @@ __all__ = [
     "preset",
     "preset_info",
     "preset_names",
+    "reproduce",
+    "Reproduction",
     "study",
+    "study_preset",
 ]

@@ -31,12 +31,15 @@ def test_uniaxial_buckling_matches_the_closed_form(ratio: float) -> None:
     k, m = min(((mm / ratio + ratio / mm) ** 2, mm) for mm in range(1, 10))
     n_cr = k * math.pi**2 * D / b**2
     r = plate(ratio * b, b, **{"load.nx": -1000.0}).buckling()
-    assert set(r) == {"load_factor", "mode", "critical", "modes", "residual"}
-    assert r["critical"]["nx"] == pytest.approx(-n_cr, rel=1e-10)
-    assert r["load_factor"] == pytest.approx(n_cr / 1000.0, rel=1e-10)
-    assert r["mode"] == [m, 1]
-    assert r["modes"] == [6, 3]
-    assert r["residual"] < 1e-10
+    assert isinstance(r, aeroplate.Buckling)
+    assert r.critical["nx"] == pytest.approx(-n_cr, rel=1e-10)
+    assert r.load_factor == pytest.approx(n_cr / 1000.0, rel=1e-10)
+    assert r.mode == (m, 1)
+    assert r.modes == (6, 3)
+    assert r.residual < 1e-10
+    d = r.to_dict()
+    assert set(d) == {"load_factor", "mode", "critical", "modes", "residual"}
+    assert d["load_factor"] == r.load_factor and d["mode"] == [m, 1] and d["critical"] == r.critical
 
 
 def test_no_load_and_a_buckled_plate_name_load() -> None:

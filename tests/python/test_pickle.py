@@ -36,7 +36,10 @@ def test_results_pickle(small: aeroplate.Model) -> None:
     assert isinstance(fb, aeroplate.NaturalModes)
     np.testing.assert_array_equal(fb.omega_bar, f.omega_bar)
     s = small.sweep(np.linspace(2, 3, 5))
-    assert roundtrip(s) == s
+    assert roundtrip(s) == s and roundtrip(s).flutter == s.flutter
+    b = small.with_(**{"load.nx": -100.0}).buckling()
+    bb = roundtrip(b)
+    assert isinstance(bb, aeroplate.Buckling) and bb == b and bb.to_dict() == b.to_dict()
     c = small.critical_mach_converged()
     assert roundtrip(c) == c
     st = aeroplate.study(small, {"control.kd": [0.0, 3e5]}, compute="both")

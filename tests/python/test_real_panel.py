@@ -32,7 +32,7 @@ def cli_json(cli: Path, *args: str) -> dict:
 
 def test_buckling_and_frequencies_bracket_the_critical_temperature(panel: aeroplate.Model) -> None:
     b = panel.buckling()
-    dt_cr = 20.0 * b["load_factor"]
+    dt_cr = 20.0 * b.load_factor
     w0 = panel.with_(**{"load.delta_t": 0.0}).frequencies().omega[0]
     for t in (0.5, 0.999):
         w = panel.with_(**{"load.delta_t": t * dt_cr}).frequencies().omega[0]
@@ -76,7 +76,7 @@ def test_response_follows_the_least_stable_eigenvalue(panel: aeroplate.Model) ->
 def test_the_real_panel_equals_the_cli(cli: Path, panel: aeroplate.Model) -> None:
     p = str(CASE)
     assert panel.frequencies().to_list() == cli_json(cli, "frequencies", p, "--format", "json")["modes"]
-    assert panel.buckling()["load_factor"] == cli_json(cli, "buckling", p, "--json")["load_factor"]
+    assert panel.buckling().load_factor == cli_json(cli, "buckling", p, "--json")["load_factor"]
     ours = panel.critical_mach().to_dict()
     theirs = cli_json(cli, "flutter", p, "--format", "json")
     for key, value in ours.items():
@@ -98,5 +98,5 @@ def test_the_thermal_preset_is_a_study_of_the_temperature_rise() -> None:
     assert info["kind"] == "study" and info["critical_mach"]
     temps = info["grid"]["load.delta_t"]
     m = aeroplate.preset("thermal")
-    dt_cr = m.to_dict()["load"]["delta_t"] * m.buckling()["load_factor"]
+    dt_cr = m.to_dict()["load"]["delta_t"] * m.buckling().load_factor
     assert temps[0] == 0.0 and max(temps) < dt_cr

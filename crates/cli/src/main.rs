@@ -284,12 +284,11 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
             }
             let base = load::config(case.config.as_deref(), case.preset.as_deref(), &case.set)?;
             // Without --vary, a study preset's own axes (and what it computes).
-            let figure = case.preset.as_deref().map(aeroplate::input::presets::preset).transpose()?.map(|p| p.figure);
-            let (vary, preset_compute) = match (vary.is_empty(), figure) {
-                (true, Some(aeroplate::input::presets::Figure::Study { vary, critical_mach })) => {
-                    (vary, if critical_mach { Compute::CriticalMach } else { Compute::Frequencies })
-                }
-                (true, _) => {
+            let preset = case.preset.as_deref().map(aeroplate::input::presets::preset).transpose()?;
+            let own = preset.as_ref().map(aeroplate::studies::preset_study::preset_axes).transpose()?.flatten();
+            let (axes, preset_compute) = match (vary.is_empty(), own) {
+                (true, Some(own)) => own,
+                (true, None) => {
                     return Err(load::CliError::from(aeroplate::Error::invalid(
                         "--vary",
                         "(none)",
@@ -297,9 +296,11 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
                          thermal: see `aeroplate preset list`)",
                     )))
                 }
-                (false, _) => (vary.clone(), Compute::CriticalMach),
+                (false, _) => (
+                    vary.iter().map(|v| Axis::parse(v)).collect::<aeroplate::Result<Vec<_>>>()?,
+                    Compute::CriticalMach,
+                ),
             };
-            let axes = vary.iter().map(|v| Axis::parse(v)).collect::<aeroplate::Result<Vec<_>>>()?;
             let compute = match compute {
                 Some(ComputeArg::CriticalMach) => Compute::CriticalMach,
                 Some(ComputeArg::Frequencies) => Compute::Frequencies,

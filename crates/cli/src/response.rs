@@ -268,7 +268,8 @@ pub fn run(args: &ResponseArgs) -> Result<(), CliError> {
             Ok((l.clone(), model.system()?))
         })
         .collect::<Result<Vec<_>, CliError>>()?;
-    let runs = response_series(&systems, &machs, &spec)?;
+    let refs: Vec<(String, &aeroplate::AeroelasticSystem)> = systems.iter().map(|(l, s)| (l.clone(), s)).collect();
+    let runs = response_series(&refs, &machs, &spec)?;
     if let Some(p) = &args.plot {
         let title = case.preset.as_deref().map(|n| format!("{n}: time response")).unwrap_or("time response".into());
         plot::render(p, &response_panels(&title, &runs))?;

@@ -7,6 +7,7 @@ mod convert;
 mod error;
 mod model;
 mod presets;
+mod reproduce;
 mod response;
 mod results;
 mod study;
@@ -26,7 +27,11 @@ mod _aeroplate {
     #[pymodule_export]
     use super::presets::{preset, preset_info, preset_names};
     #[pymodule_export]
+    use super::reproduce::_reproduce;
+    #[pymodule_export]
     use super::response::PyResponse;
+    #[pymodule_export]
+    use super::results::PyBuckling;
     #[pymodule_export]
     use super::results::PyConvergence;
     #[pymodule_export]
@@ -37,6 +42,8 @@ mod _aeroplate {
     use super::results::PySweep;
     #[pymodule_export]
     use super::study::study;
+    #[pymodule_export]
+    use super::study::study_preset;
     #[pymodule_export]
     use super::study::PyStudyResult;
 

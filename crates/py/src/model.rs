@@ -5,7 +5,8 @@
 use crate::convert::{from_toml, mat, to_toml, vec_c64, vec_f64};
 use crate::error::{to_py_err, IntoPyResult};
 use crate::response::{rows, spec_of, PyResponse};
-use crate::results::{json_form, PyConvergence, PyFlutterResult, PyNaturalModes, PySweep};
+use crate::results::{PyBuckling, PyConvergence, PyFlutterResult, PyNaturalModes, PySweep};
+use aeroplate::analysis::series::MachChoice;
 use aeroplate::input::overrides::Override;
 use aeroplate::{AeroelasticSystem, Config, Error};
 use numpy::{Complex64, PyArray1};
@@ -205,17 +206,16 @@ impl PyModel {
 
     /// Linear buckling under the case's ``[load]`` (MODEL.md section 11):
     /// the smallest load factor s > 0 at which K_elastic + s Kg is singular,
-    /// as a dict with the keys of ``aeroplate buckling --json``:
-    /// ``load_factor``, ``mode`` ([p, q] half-waves), ``critical``
-    /// ({``nx``, ``ny``, ``nxy``} = s times the load, N/m), ``modes`` (the
-    /// basis size) and ``residual``. No compressive load: ``ConfigError``
-    /// naming ``load``. (A case past buckling, s < 1, cannot be built into a
-    /// Model: its construction raises ``ConfigError`` naming ``load`` with s
-    /// and the mode.)
-    fn buckling<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+    /// as a ``Buckling`` (``load_factor``, ``mode``, ``critical``, ``modes``,
+    /// ``residual``; ``to_dict()`` has the keys of ``aeroplate buckling
+    /// --json``). No compressive load: ``ConfigError`` naming ``load``. (A
+    /// case past buckling, s < 1, cannot be built into a Model: its
+    /// construction raises ``ConfigError`` naming ``load`` with s and the
+    /// mode.)
+    fn buckling(&self, py: Python<'_>) -> PyResult<PyBuckling> {
         let sys = Arc::clone(&self.system);
         let b = py.detach(move || sys.model().buckling()).py_err(py)?;
-        json_form(py, &b)
+        Ok(PyBuckling(b))
     }
 
     /// The 2N complex eigenvalues lambda = eta + i omega (1/s) of the
@@ -229,11 +229,13 @@ impl PyModel {
 
     /// Track the eigenvalue branches over the Mach numbers ``machs`` (a
     /// sequence or 1-D array, normally ascending with a small step), with
-    /// one eigen-solve per Mach number. Every Mach number must be finite
-    /// and > 1 (piston theory), else ``ConfigError``.
+    /// one eigen-solve per Mach number, and search the same range for the
+    /// flutter point (``Sweep.flutter``, the marker of ``aeroplate sweep``).
+    /// Every Mach number must be finite and > 1 (piston theory), else
+    /// ``ConfigError``.
     fn sweep(&self, py: Python<'_>, machs: Vec<f64>) -> PyResult<PySweep> {
         let sys = Arc::clone(&self.system);
-        let s = py.detach(move || sys.track_branches(&machs)).py_err(py)?;
+        let s = py.detach(move || sys.sweep(&machs)).py_err(py)?;
         Ok(PySweep::from_core(s))
     }
 
@@ -281,14 +283,17 @@ impl PyModel {
     ///   "harmonic", "pressure": P, "start": t0, "duration": d,
     ///   "frequency_hz": f, "phase": phi}``;
     /// - ``aerodynamics=False`` solves in vacuo; ``coordinates=True`` keeps
-    ///   r(t) and r_t(t).
+    ///   r(t) and r_t(t);
+    /// - ``mach_ratio``: instead of ``mach`` (give ``None``), the Mach number
+    ///   as this fraction of the computed Ma_c (``mach_at_ratio``), as the
+    ///   CLI's ``response --mach-ratio`` (the same core function builds both runs).
     #[pyo3(signature = (mach, duration, samples=2001, *, probes=None, initial=None, load=None,
-                        aerodynamics=true, coordinates=false))]
+                        aerodynamics=true, coordinates=false, mach_ratio=None))]
     #[allow(clippy::too_many_arguments)]
     fn response(
         &self,
         py: Python<'_>,
-        mach: f64,
+        mach: Option<f64>,
         duration: f64,
         samples: usize,
         probes: Option<Vec<(f64, f64)>>,
@@ -296,11 +301,26 @@ impl PyModel {
         load: Option<&Bound<'_, PyDict>>,
         aerodynamics: bool,
         coordinates: bool,
+        mach_ratio: Option<f64>,
     ) -> PyResult<PyResponse> {
-        let spec = spec_of(py, mach, duration, samples, probes, initial, load, aerodynamics, coordinates)?;
+        let choice = match (mach, mach_ratio) {
+            (Some(m), None) => MachChoice::Absolute(m),
+            (None, Some(r)) => MachChoice::Ratio(r),
+            (Some(m), Some(_)) => {
+                return Err(to_py_err(py, Error::invalid("mach", m, "give mach or mach_ratio, not both"), None))
+            }
+            (None, None) => {
+                return Err(to_py_err(py, Error::invalid("mach", "None", "give mach, or mach=None and mach_ratio"), None))
+            }
+        };
+        let spec = spec_of(py, mach.unwrap_or(0.0), duration, samples, probes, initial, load, aerodynamics, coordinates)?;
+        choice.check(&spec).py_err(py)?;
         let sys = Arc::clone(&self.system);
-        let r = py.detach(move || sys.response(&spec)).py_err(py)?;
-        Ok(PyResponse(r))
+        let mut runs = py
+            .detach(move || aeroplate::analysis::series::response_series(&[(String::new(), &*sys)], &[choice], &spec))
+            .py_err(py)?;
+        let run = runs.pop().ok_or_else(|| pyo3::exceptions::PyRuntimeError::new_err("response: no run"))?;
+        Ok(PyResponse(run.response))
     }
 
     /// The Mach number ``ratio`` x Ma_c, with Ma_c from ``critical_mach()``

@@ -3,6 +3,8 @@
 //! (the CLI's JSON), and they pickle through it too.
 
 use crate::convert::vec_f64;
+use aeroplate::analysis::buckling::Buckling;
+use aeroplate::analysis::sweep::TrackedSweep;
 use aeroplate::analysis::tracking::{Branch, BranchSweep};
 use aeroplate::studies::convergence::{Extrapolation, FlutterConvergence};
 use aeroplate::{c64, FlutterResult, FlutterStatus, NaturalMode};
@@ -254,16 +256,17 @@ impl PyFlutterResult {
 pub struct PySweep {
     s: BranchSweep,
     crossing: Option<(f64, usize)>,
+    flutter: PyFlutterResult,
 }
 
 // The branches' serde form is the CLI's (real, imag, frequency_hz): the
 // state keeps the complex values instead.
-type SweepState = (Vec<f64>, Vec<(usize, (usize, usize), Vec<c64>)>, Option<(f64, usize)>);
+type SweepState = (Vec<f64>, Vec<(usize, (usize, usize), Vec<c64>)>, Option<(f64, usize)>, FlutterState);
 
 impl PySweep {
-    /// From the core's tracked sweep.
-    pub fn from_core(s: BranchSweep) -> Self {
-        PySweep { crossing: s.first_crossing(), s }
+    /// From the core's tracked sweep and its flutter marker.
+    pub fn from_core(t: TrackedSweep) -> Self {
+        PySweep { crossing: t.sweep.first_crossing(), flutter: PyFlutterResult { r: t.flutter, conv: None }, s: t.sweep }
     }
     fn grid<'py, T: numpy::Element>(&self, py: Python<'py>, f: fn(&c64) -> T) -> Bound<'py, PyArray2<T>> {
         let b = &self.s.branches;
@@ -280,7 +283,7 @@ impl PySweep {
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyAny>,))> {
         let s = slf.get();
         let b: Vec<_> = s.s.branches.iter().map(|b| (b.start_mode, b.label, &b.values)).collect();
-        reduce(slf, &(&s.s.mach, b, s.crossing))
+        reduce(slf, &(&s.s.mach, b, s.crossing, s.flutter.state()))
     }
 
     /// The Mach numbers, in the order given.
@@ -312,9 +315,19 @@ impl PySweep {
     /// The first sampled Mach number at which a branch turns unstable,
     /// linearly interpolated between samples, with that branch's index;
     /// None if no branch crosses within the sweep. (``Model.critical_mach``
-    /// gives the crossing to tolerance.)
+    /// gives the crossing to tolerance; ``flutter`` is the sweep's marker.)
     fn first_crossing(&self) -> Option<(f64, usize)> {
         self.crossing
+    }
+
+    /// The sweep's flutter marker: the critical-Mach search over the
+    /// sweep's range (lowest to highest Mach number given), to the search's
+    /// tolerance, on the same matrices. It is what ``aeroplate sweep``
+    /// marks on its plot and reports as ``critical_mach``, from the same
+    /// core function.
+    #[getter]
+    fn flutter(&self) -> PyFlutterResult {
+        self.flutter.clone()
     }
 
     /// Number of branches.
@@ -330,12 +343,13 @@ impl PySweep {
 }
 
 impl PySweep {
-    fn from_state((mach, b, crossing): SweepState) -> PyResult<Self> {
+    fn from_state((mach, b, crossing, flutter): SweepState) -> PyResult<Self> {
         if b.iter().any(|(_, _, v)| v.len() != mach.len()) {
             return Err(PyValueError::new_err("Sweep: the fields differ in length"));
         }
         let branches = b.into_iter().map(|(start_mode, label, values)| Branch { start_mode, label, values }).collect();
-        Ok(PySweep { s: BranchSweep { mach, branches }, crossing })
+        let flutter = PyFlutterResult::from_state(flutter);
+        Ok(PySweep { s: BranchSweep { mach, branches }, crossing, flutter })
     }
 }
 
@@ -440,5 +454,69 @@ impl PyConvergence {
             None => String::new(),
         };
         format!("Convergence({} levels{e}; {})", self.conv.sequence.len(), self.result.__repr__())
+    }
+}
+
+/// Linear buckling under the case's ``[load]`` (MODEL.md section 11): the
+/// smallest load factor s > 0 at which K_elastic + s Kg is singular.
+///
+/// ``load_factor`` is s (s < 1: the given load is already past buckling),
+/// ``mode`` the dominant (p, q) half-waves of the buckling mode,
+/// ``critical`` the critical resultants s (Nx, Ny, Nxy) as a dict
+/// ``{"nx", "ny", "nxy"}`` (N/m, tension positive), ``modes`` the basis
+/// size (x, y) and ``residual`` the eigen-solver's relative residual.
+/// ``to_dict()`` gives the keys of ``aeroplate buckling --json``.
+#[pyclass(frozen, eq, module = "aeroplate", name = "Buckling")]
+#[derive(Debug, Clone, PartialEq)]
+pub struct PyBuckling(pub Buckling);
+
+#[pymethods]
+impl PyBuckling {
+    #[staticmethod]
+    fn _from_state(state: &Bound<'_, PyAny>) -> PyResult<Self> {
+        Ok(PyBuckling(depythonize(state)?))
+    }
+    fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, (Bound<'py, PyAny>,))> {
+        reduce(slf, &slf.get().0)
+    }
+
+    /// Load factor s: the plate buckles under s times the whole ``[load]``.
+    #[getter]
+    fn load_factor(&self) -> f64 {
+        self.0.load_factor
+    }
+    /// Dominant sine half-wave numbers (p along x, q along y) of the buckling mode.
+    #[getter]
+    fn mode(&self) -> (usize, usize) {
+        self.0.mode
+    }
+    /// The critical resultants s (Nx, Ny, Nxy) (N/m, tension positive), as
+    /// ``{"nx": ..., "ny": ..., "nxy": ...}``.
+    #[getter]
+    fn critical<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        json_form(py, &self.0.critical)
+    }
+    /// Size of the discretization used, (x, y) (the sine basis: half-waves).
+    #[getter]
+    fn modes(&self) -> (usize, usize) {
+        self.0.modes
+    }
+    /// The eigen-solver's relative residual ||K_e v + s Kg v|| / ||K_e v||.
+    #[getter]
+    fn residual(&self) -> f64 {
+        self.0.residual
+    }
+
+    /// The result as a dict with the keys of ``aeroplate buckling --json``.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        json_form(py, &self.0)
+    }
+
+    fn __repr__(&self) -> String {
+        let c = &self.0.critical;
+        format!(
+            "Buckling(load_factor={:.6}, mode=({}, {}), critical=(nx={:.6e}, ny={:.6e}, nxy={:.6e}))",
+            self.0.load_factor, self.0.mode.0, self.0.mode.1, c.nx, c.ny, c.nxy
+        )
     }
 }

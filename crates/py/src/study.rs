@@ -156,6 +156,37 @@ pub fn study(
     Ok(PyStudyResult { points, shape, results })
 }
 
+/// A study preset's own study (``aeroplate study --preset NAME`` without
+/// ``--vary``): the preset's case with ``set`` applied (a dict of dotted
+/// keys, as ``Model.with_``), over the preset's axes, computing what the
+/// preset computes (``compute`` overrides it: ``"critical_mach"``,
+/// ``"frequencies"`` or ``"both"``). ``aeroplate.preset_info(name)["grid"]``
+/// lists the axes. A preset that is not a study raises ``ConfigError``
+/// naming ``preset`` and listing the study presets.
+#[pyfunction]
+#[pyo3(signature = (name, *, set=None, compute=None, threads=None, convergence=true))]
+pub fn study_preset(
+    py: Python<'_>,
+    name: &str,
+    set: Option<&Bound<'_, PyDict>>,
+    compute: Option<&str>,
+    threads: Option<usize>,
+    convergence: bool,
+) -> PyResult<PyStudyResult> {
+    let (preset, axes, own) = aeroplate::studies::preset_study::study_preset(name).py_err(py)?;
+    let overrides = set.map(read_overrides).transpose()?.unwrap_or_default();
+    let cfg = crate::model::apply_overrides(&preset.config, &overrides).py_err(py)?;
+    let base = py.detach(move || cfg.validate()).py_err(py)?;
+    let what = compute.map(compute_of).transpose().py_err(py)?.unwrap_or(own);
+    let s = Study::new(&base, axes, what, threads).py_err(py)?.with_convergence(convergence);
+    let shape = s.axes.iter().map(|a| a.values.len()).collect();
+    let points = (0..s.len()).map(|i| s.axes.iter().map(|a| a.key.clone()).zip(s.values_at(i)).collect()).collect();
+    let studies = vec![s];
+    let outcomes = py.detach(move || run_all(&studies, threads)).py_err(py)?;
+    let results = outcomes.into_iter().map(|p| p.outcome.map(Entry::from_core).map_err(|e| e.to_string())).collect();
+    Ok(PyStudyResult { points, shape, results })
+}
+
 /// One solved point.
 #[derive(Clone)]
 struct Entry {

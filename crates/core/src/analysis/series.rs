@@ -72,7 +72,7 @@ impl ResponseRun {
 /// Ma_c (for a response figure, its uncontrolled series), found once per
 /// ratio.
 pub fn response_series(
-    systems: &[(String, AeroelasticSystem)],
+    systems: &[(String, &AeroelasticSystem)],
     machs: &[MachChoice],
     spec: &ResponseSpec,
 ) -> Result<Vec<ResponseRun>> {

@@ -109,7 +109,8 @@ pub(super) fn run(
         let machs: Vec<MachChoice> =
             relative_to_critical.iter().map(|r| MachChoice::Absolute((r * uncontrolled * 1e4).round() / 1e4)).collect();
         let spec = ResponseSpec::new(0.0, RECORD.0, RECORD.1);
-        let runs = response_series(&chosen, &machs, &spec)?;
+        let refs: Vec<(String, &AeroelasticSystem)> = chosen.iter().map(|(l, s)| (l.clone(), s)).collect();
+        let runs = response_series(&refs, &machs, &spec)?;
         let n = RECORD.1;
         let mut rows = Vec::new();
         for r in &runs {
