@@ -26,6 +26,7 @@ __all__ = [
     "study_preset",
     "StudyResult",
     "__version__",
+    "_reproduce",
 ]
 
 _Value = Union[bool, int, float, str, Sequence[Any], Mapping[str, Any], np.generic, npt.NDArray[Any]]

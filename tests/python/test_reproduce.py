@@ -56,9 +56,7 @@ def test_report_numbers_are_the_files_numbers(tmp_path: Path) -> None:
     first = rep["table1"][0]
     info = aeroplate.preset_info("table1")
     series = next(s for s in info["series"] if s["label"] == first["pattern"])
-    m = aeroplate.preset("table1").with_(
-        **{"discretization.kind": "sine", "modes.x": 6, "modes.y": 6, **series["set"]}
-    )
+    m = aeroplate.preset("table1").with_(**{"discretization.kind": "sine", "modes.x": 6, "modes.y": 6, **series["set"]})
     modes = m.frequencies()
     k = [(int(p), int(q)) for p, q in zip(modes.p, modes.q)].index(tuple(first["mode"]))
     assert modes.omega_bar[k] == pytest.approx(first["kirchhoff"], rel=1e-12)

@@ -42,6 +42,13 @@ r: aeroplate.FlutterResult = m.critical_mach()
 mc: float | None = r.critical_mach
 s: aeroplate.StudyResult = aeroplate.study(m, {"control.kd": [0.0, 1e5]}, threads=2)
 sw: aeroplate.Sweep = m.sweep(np.linspace(2, 3, 3))
+marker: float | None = sw.flutter.critical_mach
+b: aeroplate.Buckling = m.with_(**{"load.nx": -100.0}).buckling()
+s_cr: float = b.load_factor
+fig4: aeroplate.StudyResult = aeroplate.study_preset("fig4", set={"modes.x": 4}, threads=1)
+rep: aeroplate.Reproduction = aeroplate.reproduce("out", quick=True)
+md: str | None = rep.text("report.md")
+t: aeroplate.Response = m.response(None, 0.01, 11, mach_ratio=0.9)
 try:
     aeroplate.preset("fig8")
 except aeroplate.ConfigError as e:

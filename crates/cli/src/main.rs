@@ -296,10 +296,9 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
                          thermal: see `aeroplate preset list`)",
                     )))
                 }
-                (false, _) => (
-                    vary.iter().map(|v| Axis::parse(v)).collect::<aeroplate::Result<Vec<_>>>()?,
-                    Compute::CriticalMach,
-                ),
+                (false, _) => {
+                    (vary.iter().map(|v| Axis::parse(v)).collect::<aeroplate::Result<Vec<_>>>()?, Compute::CriticalMach)
+                }
             };
             let compute = match compute {
                 Some(ComputeArg::CriticalMach) => Compute::CriticalMach,

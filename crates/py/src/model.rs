@@ -310,10 +310,15 @@ impl PyModel {
                 return Err(to_py_err(py, Error::invalid("mach", m, "give mach or mach_ratio, not both"), None))
             }
             (None, None) => {
-                return Err(to_py_err(py, Error::invalid("mach", "None", "give mach, or mach=None and mach_ratio"), None))
+                return Err(to_py_err(
+                    py,
+                    Error::invalid("mach", "None", "give mach, or mach=None and mach_ratio"),
+                    None,
+                ))
             }
         };
-        let spec = spec_of(py, mach.unwrap_or(0.0), duration, samples, probes, initial, load, aerodynamics, coordinates)?;
+        let spec =
+            spec_of(py, mach.unwrap_or(0.0), duration, samples, probes, initial, load, aerodynamics, coordinates)?;
         choice.check(&spec).py_err(py)?;
         let sys = Arc::clone(&self.system);
         let mut runs = py

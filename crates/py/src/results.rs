@@ -266,7 +266,11 @@ type SweepState = (Vec<f64>, Vec<(usize, (usize, usize), Vec<c64>)>, Option<(f64
 impl PySweep {
     /// From the core's tracked sweep and its flutter marker.
     pub fn from_core(t: TrackedSweep) -> Self {
-        PySweep { crossing: t.sweep.first_crossing(), flutter: PyFlutterResult { r: t.flutter, conv: None }, s: t.sweep }
+        PySweep {
+            crossing: t.sweep.first_crossing(),
+            flutter: PyFlutterResult { r: t.flutter, conv: None },
+            s: t.sweep,
+        }
     }
     fn grid<'py, T: numpy::Element>(&self, py: Python<'py>, f: fn(&c64) -> T) -> Bound<'py, PyArray2<T>> {
         let b = &self.s.branches;

@@ -91,7 +91,11 @@ pub fn response_series(
             let mut s = spec.clone();
             s.mach = mach;
             s.aerodynamics = spec.aerodynamics && !matches!(choice, MachChoice::InVacuo);
-            runs.push(ResponseRun { label: label.clone(), mach_label: mach_label.clone(), response: sys.response(&s)? });
+            runs.push(ResponseRun {
+                label: label.clone(),
+                mach_label: mach_label.clone(),
+                response: sys.response(&s)?,
+            });
         }
     }
     Ok(runs)

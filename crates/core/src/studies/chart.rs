@@ -4,8 +4,8 @@
 //! is plotted. The builders here give the paper's eigenvalue figures (from
 //! a [`TrackedSweep`]) and its response figures (from [`ResponseRun`]s).
 
-use crate::analysis::series::ResponseRun;
 use crate::analysis::flutter::FlutterStatus;
+use crate::analysis::series::ResponseRun;
 use crate::analysis::sweep::TrackedSweep;
 use crate::studies::study::StudyPoint;
 use std::f64::consts::PI;

@@ -75,7 +75,7 @@ fn on_spline(c: &Config, (spans, levels): (usize, usize)) -> Config {
 }
 
 /// (Kd, Ka) a series sets (0 for a gain it leaves alone).
-pub(super) fn gains_of(s: &Series) -> (f64, f64) {
+fn gains_of(s: &Series) -> (f64, f64) {
     let get = |k: &str| s.set.iter().find(|(key, _)| key == k).and_then(|(_, v)| v.parse().ok()).unwrap_or(0.0);
     (get("control.kd"), get("control.ka"))
 }
@@ -135,9 +135,8 @@ pub(super) fn run(out: &mut Outputs, md: &mut String, threads: Option<usize>, pl
     // The plan's step (coarser than the presets' 0.01, to keep the run short).
     let step = range.2.max(plan.step);
     let machs = parse_range("--mach", &format!("{}:{}:{}", range.0, (top * 10.0).ceil() / 10.0, step))?;
-    let sweeps = pool.install(|| {
-        systems.par_iter().map(|(_, sys, _)| sys.track_branches(&machs)).collect::<Result<Vec<_>>>()
-    })?;
+    let sweeps =
+        pool.install(|| systems.par_iter().map(|(_, sys, _)| sys.track_branches(&machs)).collect::<Result<Vec<_>>>())?;
     let cases: Vec<EigenCase> = found
         .into_iter()
         .zip(sweeps)
@@ -162,7 +161,13 @@ pub(super) fn run(out: &mut Outputs, md: &mut String, threads: Option<usize>, pl
         let Figure::Sweep { series, .. } = &p.figure else { continue };
         shown.push(figure(out, md, p.name, p.title, series, &cases, plan));
     }
-    let responses = responses::run(out, md, &systems, &cases, plan)?;
+    // The response figures are fractions of the uncontrolled gain set's Ma_c.
+    let uncontrolled = cases
+        .iter()
+        .find(|c| c.gains == (0.0, 0.0))
+        .and_then(|c| c.flutter.critical_mach)
+        .ok_or_else(|| Error::Solver("no uncontrolled flutter point for the response figures".into()))?;
+    let responses = responses::run(out, md, &systems, uncontrolled, plan)?;
     Ok((cases, shown, responses))
 }
 

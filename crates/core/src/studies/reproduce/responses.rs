@@ -4,11 +4,10 @@
 //! the amplitude ratio of the record and, as an independent check, the
 //! leading eigenvalue's real part at the same Mach number.
 
-use super::eigen::EigenCase;
 use super::{basis_text, opt, with_basis, Outputs, Plan};
 use crate::analysis::response::ResponseSpec;
 use crate::analysis::series::{response_series, MachChoice, ResponseRun};
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::input::config::Config;
 use crate::input::presets::{self, Figure, Series};
 use crate::studies::chart::response_panels;
@@ -73,14 +72,9 @@ pub(super) fn run(
     out: &mut Outputs,
     md: &mut String,
     systems: &[(Series, AeroelasticSystem, Config)],
-    cases: &[EigenCase],
+    uncontrolled: f64,
     plan: &Plan,
 ) -> Result<ResponseFigures> {
-    let uncontrolled = cases
-        .iter()
-        .find(|c| c.gains == (0.0, 0.0))
-        .and_then(|c| c.flutter.critical_mach)
-        .ok_or_else(|| Error::Solver("no uncontrolled flutter point for the response figures".into()))?;
     let _ = write!(
         md,
         "## Time responses (Figs. 6, 7, 9, 10, 12, 13, 15)\n\nCentre deflection w(a/2, b/2, t) from rest with \
@@ -102,7 +96,10 @@ pub(super) fn run(
             .iter()
             .map(|s| match systems.iter().find(|(u, _, _)| u.label == s.label) {
                 Some((_, sys, _)) => Ok((s.label.clone(), sys.clone())),
-                None => Ok((s.label.clone(), with_basis(&s.apply(&plan.base(&p.config)?)?, plan.patch.0).validate()?.system()?)),
+                None => Ok((
+                    s.label.clone(),
+                    with_basis(&s.apply(&plan.base(&p.config)?)?, plan.patch.0).validate()?.system()?,
+                )),
             })
             .collect::<Result<_>>()?;
         // The fractions of the uncontrolled Ma_c, rounded to 4 decimals.

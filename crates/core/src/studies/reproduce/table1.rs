@@ -63,8 +63,11 @@ pub(super) fn run(out: &mut Outputs, md: &mut String, plan: &Plan) -> Result<Vec
         let mut pts = Vec::new();
         for (k, &m) in modes.iter().enumerate() {
             let (a, b, fsdt) = (find(&small, m), find(&large, m), find(&mindlin, m));
-            let cells =
-                [paper.cell(&s.label, "paper", m), paper.cell(&s.label, "Song et al. (FSDT)", m), paper.cell(&s.label, "ANSYS", m)];
+            let cells = [
+                paper.cell(&s.label, "paper", m),
+                paper.cell(&s.label, "Song et al. (FSDT)", m),
+                paper.cell(&s.label, "ANSYS", m),
+            ];
             let _ = writeln!(
                 csv,
                 "{},{},{},{},{},{},{}",
