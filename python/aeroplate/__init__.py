@@ -41,6 +41,7 @@ from ._aeroplate import (
     preset,
     preset_info,
     preset_names,
+    response_preset,
     study,
     study_preset,
 )
@@ -63,6 +64,7 @@ __all__ = [
     "preset_names",
     "reproduce",
     "Reproduction",
+    "response_preset",
     "study",
     "study_preset",
 ]

@@ -24,6 +24,7 @@ __all__ = [
     "preset_names",
     "study",
     "study_preset",
+    "response_preset",
     "StudyResult",
     "__version__",
     "_reproduce",
@@ -296,6 +297,18 @@ def study_preset(
     threads: Optional[int] = None,
     convergence: bool = True,
 ) -> StudyResult: ...
+def response_preset(
+    name: str,
+    duration: float = 0.2,
+    samples: int = 2001,
+    *,
+    relative: bool = False,
+    set: Optional[Mapping[str, _Value]] = None,
+    probes: Optional[Sequence[tuple[float, float]]] = None,
+    initial: Optional[Mapping[str, Any]] = None,
+    load: Optional[Mapping[str, Any]] = None,
+    coordinates: bool = False,
+) -> list[tuple[str, str, Response]]: ...
 def _reproduce(
     quick: bool = False, threads: Optional[int] = None, set: Optional[Sequence[str]] = None
 ) -> dict[str, Any]: ...

@@ -70,3 +70,25 @@ def test_study_preset_runs_the_cli_axes(cli: Path) -> None:
     with pytest.raises(aeroplate.ConfigError, match="study preset") as e:
         aeroplate.study_preset("fig5")
     assert e.value.key == "preset"
+
+
+def test_response_preset_is_the_cli_series(cli: Path) -> None:
+    sets = {"discretization.kind": "sine", **SMALL}
+    runs = aeroplate.response_preset("fig9", 0.002, 5, relative=True, set=sets)
+    args = [x for k, v in sets.items() for x in ("--set", f"{k}={v}")]
+    cmd = ["response", "--preset", "fig9", "--relative", "--duration", "0.002", "--samples", "5"]
+    doc = json.loads(run(cli, *cmd, *args, "--format", "json"))
+    series = doc["series"]
+    assert len(runs) == len(series) >= 2
+    for (label, mach_label, r), s in zip(runs, series):
+        assert s["label"] == f"{label}, {mach_label}"
+        assert r.mach == s["mach"]
+        np.testing.assert_array_equal(r.w[0], s["probes"][0]["w"])
+    # The ratios are of the first (uncontrolled) series' Ma_c: an independent figure.
+    info = aeroplate.preset_info("fig9")
+    first = aeroplate.preset("fig9").with_(sets).with_(info["series"][0]["set"]).with_(sets)
+    mc = first.mach_at_ratio(1.0)
+    assert {round(r.mach / mc, 12) for _, _, r in runs} == {round(x, 12) for x in info["relative_to_critical"]}
+    with pytest.raises(aeroplate.ConfigError, match="response preset") as e:
+        aeroplate.response_preset("fig4")
+    assert e.value.key == "preset"

@@ -18,7 +18,9 @@ use crate::plot;
 use crate::{CaseArgs, Format};
 use aeroplate::analysis::excitation::ShapeName;
 use aeroplate::analysis::series::{response_series, MachChoice, ResponseRun};
-use aeroplate::input::presets::{self, Figure};
+use aeroplate::input::overrides::Override;
+use aeroplate::input::presets;
+use aeroplate::studies::preset_response::preset_runs;
 use aeroplate::studies::chart::response_panels;
 use aeroplate::studies::tables::response_csv;
 use aeroplate::{Config, Error, InitialOptions, InitialState, Load, LoadOptions, Response, ResponseSpec};
@@ -205,30 +207,23 @@ pub fn run(args: &ResponseArgs) -> Result<(), CliError> {
     }
     let case = &args.case;
     let base = load::config(case.config.as_deref(), case.preset.as_deref(), &case.set)?;
-    let figure = match case.preset.as_deref() {
-        Some(name) => match presets::preset(name)?.figure {
-            Figure::Response { mach, relative_to_critical, series } => Some((mach, relative_to_critical, series)),
-            _ => None,
-        },
-        None => None,
-    };
+    let overrides = case.set.iter().map(|s| Override::parse(s)).collect::<aeroplate::Result<Vec<_>>>()?;
+    let preset = case.preset.as_deref().map(presets::preset).transpose()?;
+    let figure = preset.as_ref().map(|p| preset_runs(p, &base, &overrides)).transpose()?.flatten();
     // The cases (one per series) and the Mach numbers.
     let cases: Vec<(String, Config)> = match &figure {
-        Some((_, _, series)) => series
-            .iter()
-            .map(|s| Ok((s.label.clone(), crate::load::apply(s.apply(&base)?, &case.set)?)))
-            .collect::<Result<_, CliError>>()?,
+        Some(f) => f.cases.clone(),
         None => vec![(String::new(), base)],
     };
     let machs: Vec<MachChoice> = match (args.mach, args.mach_ratio, args.in_vacuo, &figure) {
         (_, _, true, _) => vec![MachChoice::InVacuo],
         (Some(m), _, _, _) => vec![MachChoice::Absolute(m)],
         (_, Some(r), _, _) => vec![MachChoice::Ratio(r)],
-        (None, None, false, Some((paper, rel, _))) => {
+        (None, None, false, Some(f)) => {
             if args.relative {
-                rel.iter().map(|&r| MachChoice::Ratio(r)).collect()
+                f.relative.clone()
             } else {
-                paper.iter().map(|&m| MachChoice::Absolute(m)).collect()
+                f.paper.clone()
             }
         }
         (None, None, false, None) => {

@@ -29,6 +29,8 @@ mod _aeroplate {
     #[pymodule_export]
     use super::reproduce::_reproduce;
     #[pymodule_export]
+    use super::response::response_preset;
+    #[pymodule_export]
     use super::response::PyResponse;
     #[pymodule_export]
     use super::results::PyBuckling;

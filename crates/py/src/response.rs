@@ -227,3 +227,72 @@ impl PyResponse {
         format!("Response({at}, {} samples over {t} s, {} probes)", self.0.time.len(), self.0.probes.len())
     }
 }
+
+/// A response preset's curves (``aeroplate response --preset NAME``): every
+/// series (gain set) of the paper's figure ``name`` (``"fig6"``, ``"fig7"``,
+/// ``"fig9"``, ...) at each of its Mach numbers, the paper's or, with
+/// ``relative=True``, the same fractions of the computed Ma_c of its first
+/// (uncontrolled) series. ``set`` (a dict of dotted keys, as
+/// ``Model.with_``) applies to every series after its own keys; ``probes``,
+/// ``initial``, ``load`` and ``coordinates`` as ``Model.response``. Returns
+/// ``[(series label, Mach choice, Response), ...]``, Mach numbers in the
+/// outer loop, as the CLI's JSON ``series``. A preset that is not a
+/// response figure raises ``ConfigError`` naming ``preset``.
+#[pyfunction]
+#[pyo3(signature = (name, duration=0.2, samples=2001, *, relative=false, set=None, probes=None,
+                    initial=None, load=None, coordinates=false))]
+#[allow(clippy::too_many_arguments)]
+pub fn response_preset(
+    py: Python<'_>,
+    name: &str,
+    duration: f64,
+    samples: usize,
+    relative: bool,
+    set: Option<&Bound<'_, PyDict>>,
+    probes: Option<Vec<(f64, f64)>>,
+    initial: Option<&Bound<'_, PyDict>>,
+    load: Option<&Bound<'_, PyDict>>,
+    coordinates: bool,
+) -> PyResult<Vec<(String, String, PyResponse)>> {
+    use aeroplate::analysis::series::{response_series, ResponseRun};
+    use aeroplate::input::overrides::{apply, Override};
+    use aeroplate::input::presets::{self, Figure};
+    use aeroplate::AeroelasticSystem;
+    let p = presets::preset(name).map_err(|e| to_py_err(py, e, None))?;
+    let overrides: Vec<Override> = set
+        .map(crate::model::read_overrides)
+        .transpose()?
+        .unwrap_or_default()
+        .into_iter()
+        .map(|(k, v)| Override::new(&k, v))
+        .collect();
+    let base = apply(&p.config, &overrides).map_err(|e| to_py_err(py, e, None))?;
+    let runs = aeroplate::studies::preset_response::preset_runs(&p, &base, &overrides)
+        .map_err(|e| to_py_err(py, e, None))?
+        .ok_or_else(|| {
+            let names: Vec<&str> = presets::all()
+                .into_iter()
+                .filter(|p| matches!(p.figure, Figure::Response { .. }))
+                .map(|p| p.name)
+                .collect();
+            let reason = format!("is not a response preset; the response presets are {}", names.join(", "));
+            to_py_err(py, Error::invalid("preset", name, reason), None)
+        })?;
+    let machs = if relative { runs.relative } else { runs.paper };
+    let spec = spec_of(py, 0.0, duration, samples, probes, initial, load, true, coordinates)?;
+    for choice in &machs {
+        choice.check(&spec).map_err(|e| to_py_err(py, e, None))?;
+    }
+    let cases = runs.cases;
+    let out: Vec<ResponseRun> = py
+        .detach(move || {
+            let systems = cases
+                .into_iter()
+                .map(|(l, c)| Ok((l, c.validate()?.system()?)))
+                .collect::<aeroplate::Result<Vec<(String, AeroelasticSystem)>>>()?;
+            let refs: Vec<(String, &AeroelasticSystem)> = systems.iter().map(|(l, s)| (l.clone(), s)).collect();
+            response_series(&refs, &machs, &spec)
+        })
+        .map_err(|e| to_py_err(py, e, None))?;
+    Ok(out.into_iter().map(|r| (r.label, r.mach_label, PyResponse(r.response))).collect())
+}

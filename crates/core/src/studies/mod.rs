@@ -5,6 +5,7 @@
 
 pub mod chart;
 pub mod convergence;
+pub mod preset_response;
 pub mod preset_study;
 pub mod reproduce;
 pub mod reuse;
