@@ -134,7 +134,7 @@ pub(super) fn run(out: &mut Outputs, md: &mut String, threads: Option<usize>, pl
     let top = found.iter().filter_map(|c| c.0.critical_mach).fold(range.1, |a, m| a.max(1.15 * m));
     // The plan's step (coarser than the presets' 0.01, to keep the run short).
     let step = range.2.max(plan.step);
-    let machs = parse_range("--mach", &format!("{}:{}:{}", range.0, (top * 10.0).ceil() / 10.0, step))?;
+    let machs = parse_range("mach", &format!("{}:{}:{}", range.0, (top * 10.0).ceil() / 10.0, step))?;
     let sweeps =
         pool.install(|| systems.par_iter().map(|(_, sys, _)| sys.track_branches(&machs)).collect::<Result<Vec<_>>>())?;
     let cases: Vec<EigenCase> = found
