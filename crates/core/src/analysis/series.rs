@@ -100,3 +100,48 @@ pub fn response_series(
     }
     Ok(runs)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::input::config::Config;
+
+    fn small() -> AeroelasticSystem {
+        let c = Config::default()
+            .with_value("discretization.kind", "sine")
+            .and_then(|c| c.with_value("modes.x", "8"))
+            .and_then(|c| c.with_value("modes.y", "4"))
+            .and_then(|c| c.with_value("modes.retained", "16"))
+            .unwrap();
+        c.validate().unwrap().system().unwrap()
+    }
+
+    #[test]
+    fn a_ratio_runs_at_that_fraction_of_the_computed_critical_mach() {
+        let sys = small();
+        let spec = ResponseSpec::new(0.0, 0.002, 5);
+        let systems = [("a".to_string(), &sys), ("b".to_string(), &sys)];
+        let runs = response_series(&systems, &[MachChoice::Ratio(0.9), MachChoice::InVacuo], &spec).unwrap();
+        assert_eq!(runs.len(), 4);
+        // Independent figure: the search's own Ma_c, and the same run given absolutely.
+        let mc = sys.critical_mach().unwrap().critical_mach.unwrap();
+        let mach = runs[0].response.mach.unwrap();
+        assert_eq!(mach, 0.9 * mc);
+        assert_eq!(runs[0].mach_label, format!("Ma = 0.9 x Ma_c = {mach:.4}"));
+        let absolute = response_series(&systems[..1], &[MachChoice::Absolute(mach)], &spec).unwrap();
+        assert_eq!(absolute[0].response, runs[0].response);
+        assert_eq!((runs[1].name(), runs[2].name()), (format!("b, {}", runs[0].mach_label), "a, in vacuo".into()));
+        assert_eq!(runs[2].response.mach, None);
+    }
+
+    #[test]
+    fn a_bad_ratio_is_refused_before_any_solve() {
+        let spec = ResponseSpec::new(0.0, 0.002, 5);
+        for r in [-1.0, 0.0, f64::NAN, f64::INFINITY] {
+            assert_eq!(MachChoice::Ratio(r).check(&spec).unwrap_err().key(), Some("mach_ratio"), "{r}");
+        }
+        assert!(MachChoice::Ratio(0.9).check(&spec).is_ok());
+        assert!(MachChoice::Absolute(0.5).check(&spec).is_err());
+        assert!(MachChoice::InVacuo.check(&spec).is_ok());
+    }
+}

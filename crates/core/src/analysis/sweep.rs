@@ -78,3 +78,31 @@ impl AeroelasticSystem {
         Ok(TrackedSweep { sweep, flutter, modes: self.model().discretization().size(), retained: self.dof() })
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::input::config::Config;
+
+    #[test]
+    fn the_marker_is_the_search_over_the_sweeps_range_inside_the_sampled_bracket() {
+        let c = Config::default()
+            .with_value("discretization.kind", "sine")
+            .and_then(|c| c.with_value("modes.x", "8"))
+            .and_then(|c| c.with_value("modes.y", "4"))
+            .and_then(|c| c.with_value("modes.retained", "16"))
+            .unwrap();
+        let sys = c.validate().unwrap().system().unwrap();
+        let machs: Vec<f64> = (0..41).map(|k| 2.0 + 0.25 * k as f64).collect();
+        let t = sys.sweep(&machs).unwrap();
+        let (mc, f) = t.marker().unwrap();
+        // The sampled sweep: the bracket where a branch turns unstable holds the marker.
+        let (guess, _) = t.sweep.first_crossing().unwrap();
+        let k = machs.iter().position(|&m| m >= guess).unwrap();
+        assert!(machs[k - 1] <= mc && mc <= machs[k], "{mc} outside [{}, {}]", machs[k - 1], machs[k]);
+        // The whole-range search finds the same crossing, to its tolerance.
+        let whole = sys.critical_mach().unwrap();
+        assert!((whole.critical_mach.unwrap() - mc).abs() < 2e-6);
+        assert!((whole.flutter_frequency_hz.unwrap() - f).abs() < 1e-3 * f);
+        assert_eq!((t.modes, t.retained), ((8, 4), 16));
+    }
+}

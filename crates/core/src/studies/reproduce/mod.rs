@@ -230,3 +230,56 @@ pub fn reproduce(plan: &Plan, threads: Option<usize>) -> Result<Report> {
     out.text("report.md", md);
     Ok(Report { plan: plan.clone(), table1, fig3_fig4, eigen_cases, eigen_figures, responses, outputs: out.0 })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_quick_report_holds_its_files_and_their_numbers() {
+        let r = reproduce(&Plan::quick(), Some(1)).unwrap();
+        let names: Vec<&str> = r.outputs.iter().map(Output::name).collect();
+        assert_eq!(names.len(), 29);
+        assert_eq!(names.last(), Some(&"report.md"));
+        for fig in ["table1", "fig3", "fig4", "fig5", "fig6", "fig7", "fig8", "fig9", "fig10", "fig11", "fig12"] {
+            assert!(r.text(&format!("{fig}.csv")).is_some(), "{fig}");
+            assert!(names.contains(&format!("{fig}.svg").as_str()), "{fig}");
+        }
+        // Table 1: the CSV's numbers are the rows' (6 decimals), the paper's beside them.
+        let csv = r.text("table1.csv").unwrap();
+        let lines: Vec<&str> = csv.lines().skip(1).collect();
+        assert_eq!(lines.len(), r.table1.len());
+        for (line, row) in lines.iter().zip(&r.table1) {
+            let cells: Vec<&str> = line.split(',').collect();
+            assert_eq!(cells[0], row.pattern);
+            assert_eq!(cells[3], format!("{:.6}", row.kirchhoff.unwrap()));
+            assert_eq!(cells[6].parse::<f64>().ok(), row.paper);
+        }
+        // Each gain set's sweep is marked at its own flutter point.
+        for c in &r.eigen_cases {
+            assert_eq!(c.sweep.flutter, c.flutter);
+            assert!(c.sweep.sweep.mach.last().unwrap() >= &c.flutter.critical_mach.unwrap());
+        }
+        // The response figures run at their fractions of the uncontrolled Ma_c.
+        let uc = r.responses.uncontrolled_mach;
+        let unc = r.eigen_cases.iter().find(|c| c.gains == (0.0, 0.0)).unwrap();
+        assert_eq!(unc.flutter.critical_mach, Some(uc));
+        for f in &r.responses.figures {
+            for row in &f.rows {
+                assert!((row.mach - row.fraction_of_critical * uc).abs() < 1e-12 * uc);
+                assert!(row.amplitude_ratio.is_finite() && row.max_real_part.is_finite());
+            }
+        }
+        let md = r.text("report.md").unwrap();
+        assert!(md.contains("**Quick run (`--quick`)"));
+        assert!(md.contains(&format!("Ma_c = {uc:.4}")));
+    }
+
+    #[test]
+    fn a_bad_override_is_refused_naming_its_key() {
+        let mut plan = Plan::quick();
+        plan.sets = vec!["plate.thicknes=0.01".into()];
+        let e = reproduce(&plan, Some(1)).unwrap_err();
+        assert!(e.key().is_some_and(|k| k.contains("thicknes")), "{e}");
+    }
+}
