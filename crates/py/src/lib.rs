@@ -8,6 +8,7 @@ mod error;
 mod frames;
 mod model;
 mod presets;
+mod reproduce;
 mod response;
 mod results;
 mod study;
@@ -27,7 +28,13 @@ mod _aeroplate {
     #[pymodule_export]
     use super::presets::{preset, preset_info, preset_names};
     #[pymodule_export]
+    use super::reproduce::_reproduce;
+    #[pymodule_export]
+    use super::response::response_preset;
+    #[pymodule_export]
     use super::response::PyResponse;
+    #[pymodule_export]
+    use super::results::PyBuckling;
     #[pymodule_export]
     use super::results::PyConvergence;
     #[pymodule_export]
@@ -38,6 +45,8 @@ mod _aeroplate {
     use super::results::PySweep;
     #[pymodule_export]
     use super::study::study;
+    #[pymodule_export]
+    use super::study::study_preset;
     #[pymodule_export]
     use super::study::PyStudyResult;
 
