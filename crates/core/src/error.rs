@@ -8,7 +8,7 @@ use thiserror::Error;
 #[non_exhaustive]
 pub enum Error {
     /// A configuration key holds a value the model cannot accept.
-    #[error("invalid `{}` = {}: {}", capped(key, MAX_SHOWN), capped(value, MAX_SHOWN), capped(reason, MAX_MESSAGE))]
+    #[error("invalid `{}` = {}: {}", capped(key, MAX_SHOWN), capped(value, MAX_SHOWN), text(reason, MAX_MESSAGE))]
     InvalidParameter {
         /// The dotted configuration key, e.g. `gpl.weight_fraction`.
         key: String,
@@ -19,7 +19,7 @@ pub enum Error {
     },
     /// A configuration key that no table of the case has (an override or a
     /// study axis naming `table.field` that does not exist).
-    #[error("invalid `{key}` = {value}: {reason}")]
+    #[error("invalid `{}` = {}: {}", capped(key, MAX_SHOWN), capped(value, MAX_SHOWN), text(reason, MAX_MESSAGE))]
     UnknownKey {
         /// The dotted key as given.
         key: String,
@@ -29,11 +29,11 @@ pub enum Error {
         reason: String,
     },
     /// The configuration text could not be parsed (syntax, unknown key, wrong type).
-    #[error("{}", capped(.0, MAX_MESSAGE))]
+    #[error("{}", text(.0, MAX_MESSAGE))]
     Parse(String),
     /// A numerical step failed (an eigen-decomposition did not converge, a
     /// matrix that must be invertible is singular).
-    #[error("solver failure: {}", capped(.0, MAX_MESSAGE))]
+    #[error("solver failure: {}", text(.0, MAX_MESSAGE))]
     Solver(String),
 }
 
@@ -43,12 +43,39 @@ pub const MAX_SHOWN: usize = 200;
 /// Most characters of a reason or a whole parse message shown (then an ellipsis).
 pub const MAX_MESSAGE: usize = 2000;
 
-/// `s` cut to `max` characters, with an ellipsis when cut.
+/// `s` cut to `max` characters, with an ellipsis when cut, its control
+/// characters escaped ([`escaped`]).
 fn capped(s: &str, max: usize) -> String {
     match s.char_indices().nth(max) {
-        None => s.to_string(),
-        Some((i, _)) => format!("{}…", &s[..i]),
+        None => escaped(s),
+        Some((i, _)) => format!("{}…", escaped(&s[..i])),
     }
+}
+
+/// A reason or a whole message: as [`capped`], but its line breaks and tabs
+/// kept (a TOML syntax error shows the line and a caret below it).
+fn text(s: &str, max: usize) -> String {
+    let (cut, more) = match s.char_indices().nth(max) {
+        None => (s, false),
+        Some((i, _)) => (&s[..i], true),
+    };
+    let kept = |c: char| !c.is_control() || c == '\n' || c == '\t';
+    let body: String = cut.chars().map(|c| if kept(c) { c.to_string() } else { c.escape_debug().to_string() }).collect();
+    if more {
+        body + "…"
+    } else {
+        body
+    }
+}
+
+/// `s` with every control character (NUL, ESC, a line break, ...) written
+/// as its Rust escape (`\0`, `\u{1b}`, `\n`): an echoed value can neither
+/// move a terminal's cursor nor split a message. Other characters are kept.
+pub fn escaped(s: &str) -> String {
+    if !s.chars().any(char::is_control) {
+        return s.to_string();
+    }
+    s.chars().map(|c| if c.is_control() { c.escape_debug().to_string() } else { c.to_string() }).collect()
 }
 
 /// A number in its shortest round-trip form, with an exponent when very

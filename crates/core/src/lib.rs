@@ -63,13 +63,11 @@ pub use system::aeroelastic::AeroelasticSystem;
 
 impl Model {
     /// Assemble this model's aeroelastic system (once; any Mach number after).
-    /// A numerical failure of the assembly of a validated model means the
-    /// inputs together are out of the physical range: it is reported as an
-    /// input error naming a key ([`Config::out_of_range`]).
+    /// A numerical failure of the assembly is an [`Error::Solver`] saying
+    /// what failed; the inputs known to cause one (a sliver patch, a graded
+    /// mesh finer than rounding allows) are refused by [`Config::validate`]
+    /// first, naming their key.
     pub fn system(&self) -> Result<AeroelasticSystem> {
-        AeroelasticSystem::new(self).map_err(|e| match e {
-            Error::Solver(what) => self.config().out_of_range(&what),
-            other => other,
-        })
+        AeroelasticSystem::new(self)
     }
 }

@@ -2,6 +2,7 @@
 //! into a [`crate::Model`], and the paper's cases built in.
 
 pub(crate) mod checks;
+pub mod mesh;
 pub mod config;
 pub mod discretization;
 pub mod overrides;

@@ -68,45 +68,89 @@ pub fn parse_value(value: &str) -> toml::Value {
 /// table is refused (one field must not bring in a whole default patch:
 /// the table is given in the case itself); a key of an absent `[control]`
 /// table creates it with zero gains first, and one of an absent `[load]`
-/// table creates it with zero resultants. A key that is not `table.field` of the case is
+/// table creates it with zero resultants. Three-part keys set a field of
+/// an entry or a named table: `patch.N.field` and `layer.N.field` (the
+/// N-th `[[patch]]` entry or `[[layer]]` ply, from 1) and
+/// `materials.NAME.field`. A key that is not `table.field` of the case (or
+/// names a ply or material the case does not have) is
 /// [`Error::UnknownKey`]; a value of the wrong type or out of the key's
 /// domain is [`Error::InvalidParameter`] naming the key.
 pub fn apply(cfg: &Config, overrides: &[Override]) -> Result<Config> {
     overrides.iter().try_fold(cfg.clone(), |c, o| set(c, &o.key, &o.value))
 }
 
+/// Where a three-part key points: the N-th (from 1) entry of an array of
+/// tables (`patch.N.field`, `layer.N.field`) or a named table
+/// (`materials.NAME.field`).
+enum Inner {
+    Entry(usize),
+    Named(String),
+}
+
 fn set(mut cfg: Config, key: &str, value: &toml::Value) -> Result<Config> {
     let path: Vec<&str> = key.split('.').collect();
-    // `patch.N.field`: the field of the N-th [[patch]] entry (from 1).
-    let entry = match path.as_slice() {
-        ["patch", n, f] if !f.is_empty() => match n.parse::<usize>() {
-            Ok(n) => Some(n),
+    let unknown = |reason: String| Error::UnknownKey { key: key.to_string(), value: value.to_string(), reason };
+    let inner = match path.as_slice() {
+        _ if path.iter().any(|s| s.is_empty()) => None,
+        ["patch", n, _] => match n.parse::<usize>() {
+            Ok(n) => Some(Inner::Entry(n)),
             Err(_) => return Err(Error::invalid(key, value, "an entry's key is patch.N.field, N = 1, 2, ...")),
         },
+        ["layer", n, _] => match n.parse::<usize>() {
+            Ok(n) => Some(Inner::Entry(n)),
+            Err(_) => return Err(Error::invalid(key, value, "a ply's key is layer.N.field, N = 1, 2, ... from the bottom")),
+        },
+        ["materials", name, _] => Some(Inner::Named(name.to_string())),
         _ => None,
     };
-    if (path.len() != 2 && entry.is_none()) || path.iter().any(|s| s.is_empty()) {
+    if path.iter().any(|s| s.is_empty()) || (path.len() != 2 && inner.is_none()) {
         return Err(Error::invalid(key, value, "keys are written table.field, e.g. gpl.weight_fraction"));
     }
-    if let Some(n) = entry {
-        let count = match &cfg.patch {
-            Some(Patches::Many(v)) => v.len(),
-            _ => {
+    match (path[0], &inner) {
+        ("layer", None) => {
+            return Err(Error::invalid(key, value, "a ply's key is layer.N.field, N = 1, 2, ... from the bottom"))
+        }
+        ("materials", None) => {
+            return Err(Error::invalid(key, value, "a material's key is materials.NAME.field, e.g. materials.cfrp.e1"))
+        }
+        ("patch", Some(Inner::Entry(n))) => {
+            let count = match &cfg.patch {
+                Some(Patches::Many(v)) => v.len(),
+                _ => {
+                    return Err(Error::invalid(
+                        key,
+                        value,
+                        "this case has no [[patch]] entries (patch.N.field sets a field of entry N; the one [patch] \
+                         table is patch.field)",
+                    ))
+                }
+            };
+            if *n == 0 || *n > count {
                 return Err(Error::invalid(
                     key,
                     value,
-                    "this case has no [[patch]] entries (patch.N.field sets a field of entry N; the one [patch] \
-                     table is patch.field)",
-                ))
+                    format!("there is no patch entry {n}: the case has {count} (1..={count})"),
+                ));
             }
-        };
-        if n == 0 || n > count {
-            return Err(Error::invalid(
-                key,
-                value,
-                format!("there is no patch entry {n}: the case has {count} (1..={count})"),
-            ));
         }
+        ("layer", Some(Inner::Entry(n))) => {
+            let count = cfg.layer.len();
+            if *n == 0 || *n > count {
+                let has = if count == 0 { "no [[layer]] plies".to_string() } else { format!("{count} (1..={count})") };
+                return Err(unknown(format!("there is no ply {n}: the case has {has}")));
+            }
+        }
+        ("materials", Some(Inner::Named(name))) => {
+            if !cfg.materials.contains_key(name) {
+                let known: Vec<&str> = cfg.materials.keys().map(String::as_str).collect();
+                let has = if known.is_empty() { "none".to_string() } else { known.join(", ") };
+                return Err(unknown(format!(
+                    "there is no [materials.{name}] table (the case has {has}); write a new material's table, with \
+                     its kind, into the case file"
+                )));
+            }
+        }
+        _ => {}
     }
     match path[0] {
         "patch" if cfg.patch.is_none() => {
@@ -123,10 +167,10 @@ fn set(mut cfg: Config, key: &str, value: &toml::Value) -> Result<Config> {
         _ => {}
     }
     let mut tree = toml::Value::try_from(&cfg).map_err(|e| Error::Parse(e.to_string()))?;
-    let unknown = |reason: String| Error::UnknownKey { key: key.to_string(), value: value.to_string(), reason };
     let top = tree.get_mut(path[0]);
-    let table = match entry {
-        Some(n) => top.and_then(|t| t.as_array_mut()).and_then(|a| a.get_mut(n - 1)),
+    let table = match &inner {
+        Some(Inner::Entry(n)) => top.and_then(|t| t.as_array_mut()).and_then(|a| a.get_mut(n - 1)),
+        Some(Inner::Named(name)) => top.and_then(|t| t.get_mut(name.as_str())),
         None => top,
     }
     .and_then(|t| t.as_table_mut())

@@ -11,8 +11,8 @@ use crate::model::control::{Control, Sensor};
 use crate::model::geometry::Rect;
 use crate::model::patch::Patch;
 
-/// The validated patches of `cfg` on an a x b plate.
-pub(crate) fn patches(cfg: &Config, a: f64, b: f64) -> Result<Vec<Patch>> {
+/// The validated patches of `cfg` on an a x b plate of thickness `h`.
+pub(crate) fn patches(cfg: &Config, a: f64, b: f64, h: f64) -> Result<Vec<Patch>> {
     let Some(ps) = &cfg.patch else { return Ok(Vec::new()) };
     let mut out: Vec<Patch> = Vec::new();
     for (i, pc) in ps.list().iter().enumerate() {
@@ -25,9 +25,25 @@ pub(crate) fn patches(cfg: &Config, a: f64, b: f64) -> Result<Vec<Patch>> {
         if c12.abs() >= c11 {
             return Err(Error::invalid(&k("c12"), c12, "|c12| must be below c11 for a positive-definite patch"));
         }
+        let thickness = positive(&k("thickness"), pc.thickness)?;
+        // The plate theories are thin-section theories: plate and patch
+        // together are thinner than the plate is long or wide (as the plate alone).
+        if h + thickness >= a.min(b) {
+            return Err(Error::invalid(
+                &k("thickness"),
+                thickness,
+                format!(
+                    "the section of plate and patch ({} m + {} m) must be thinner than the plate's length and                      width ({} m x {} m)",
+                    num(h),
+                    num(thickness),
+                    num(a),
+                    num(b)
+                ),
+            ));
+        }
         let p = Patch {
             rect: Rect { x, y },
-            thickness: positive(&k("thickness"), pc.thickness)?,
+            thickness,
             c11,
             c12,
             c66: positive(&k("c66"), pc.c66)?,

@@ -73,7 +73,22 @@ impl Config {
     /// The checked laminate of an a x b plate (module docs).
     pub(crate) fn laminate(&self, a: f64, b: f64) -> Result<Laminate> {
         if self.layer.is_empty() {
+            if !self.materials.is_empty() {
+                let names: Vec<&str> = self.materials.keys().map(String::as_str).collect();
+                return Err(Error::invalid(
+                    "materials",
+                    names.join(", "),
+                    "[materials.NAME] tables are the ply materials of a [[layer]] stack, and the case has no \
+                     [[layer]] (it would run the [gpl] shorthand plate instead): add the [[layer]] plies, or remove \
+                     [materials]",
+                ));
+            }
             return self.shorthand(a, b);
+        }
+        // Every material is checked, whether a ply uses it or not.
+        let mut checked = std::collections::BTreeMap::new();
+        for (name, mc) in &self.materials {
+            checked.insert(name.as_str(), self.material(name, mc)?);
         }
         let p = &self.plate;
         if let Some(h) = p.thickness {
@@ -95,13 +110,14 @@ impl Config {
         }
         let mut plies = Vec::with_capacity(self.layer.len());
         for (k, l) in self.layer.iter().enumerate() {
-            let at = |field: &str| format!("layer[{k}].{field}");
+            // Plies are numbered from 1, bottom to top, as in `layer.N.field` overrides.
+            let at = |field: &str| format!("layer.{}.{field}", k + 1);
             let t = within(&at("thickness"), l.thickness, 1e-9, 1e2)?;
             let angle = finite(&at("angle"), l.angle)?;
             if angle.abs() > 360.0 {
                 return Err(Error::invalid(&at("angle"), angle, "an angle in degrees lies in [-360, 360]"));
             }
-            let Some(mc) = self.materials.get(&l.material) else {
+            let Some(material) = checked.get(l.material.as_str()) else {
                 let known: Vec<&str> = self.materials.keys().map(String::as_str).collect();
                 return Err(Error::invalid(
                     &at("material"),
@@ -113,8 +129,7 @@ impl Config {
                     },
                 ));
             };
-            let material = self.material(&l.material, mc)?;
-            plies.push((material, t, angle.to_radians()));
+            plies.push((material.clone(), t, angle.to_radians()));
         }
         let lam = Laminate::stack(&plies);
         let h = lam.thickness();

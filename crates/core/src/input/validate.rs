@@ -18,42 +18,9 @@ use crate::model::structure::Structure;
 use crate::model::{Flow, Model, Search};
 use std::sync::Arc;
 
-pub use crate::input::checks::PHYSICAL_RANGE;
 pub(crate) use crate::input::checks::{finite, poisson, positive};
 
 impl Config {
-    /// A numerical failure while assembling a validated model (a
-    /// non-finite or indefinite matrix) as an input error: the inputs
-    /// together are out of the physical range. It names the key of
-    /// `PHYSICAL_RANGE` whose value is farthest (by orders of magnitude)
-    /// from the built-in case's.
-    pub fn out_of_range(&self, what: &str) -> Error {
-        let here = toml::Value::try_from(self).ok();
-        let base = toml::Value::try_from(Config::default()).ok();
-        let get = |t: &Option<toml::Value>, key: &str| {
-            let (table, field) = key.split_once('.')?;
-            t.as_ref()?.get(table)?.get(field)?.as_float()
-        };
-        let mut worst: Option<(&str, f64, f64)> = None;
-        for &(key, ..) in PHYSICAL_RANGE {
-            let (Some(v), Some(d)) = (get(&here, key), get(&base, key)) else { continue };
-            if v == 0.0 || d == 0.0 {
-                continue;
-            }
-            let distance = (v.abs() / d.abs()).log10().abs();
-            if worst.is_none_or(|w| distance > w.2) {
-                worst = Some((key, v, distance));
-            }
-        }
-        let reason = format!("the inputs are out of the physical range: {what}");
-        match worst {
-            Some((key, v, _)) => {
-                Error::invalid(key, v, format!("{reason} (this value is the farthest from the built-in case's)"))
-            }
-            None => Error::invalid("plate.length", self.plate.length, reason),
-        }
-    }
-
     /// Check every input and build the [`Model`] the analyses take.
     pub fn validate(&self) -> Result<Model> {
         let p = &self.plate;
@@ -61,7 +28,7 @@ impl Config {
         let b = positive("plate.width", p.width)?;
         let laminate = self.laminate(a, b)?;
         let h = laminate.thickness();
-        let patches = crate::input::patches::patches(self, a, b)?;
+        let patches = crate::input::patches::patches(self, a, b, h)?;
         let control = crate::input::patches::control(self, &patches, a, b)?;
         let ssss = self.plate.edges.parse::<Edges>().map_or(true, |e| e == Edges([Edge::S; 4]));
         let kind =
@@ -374,6 +341,7 @@ impl Config {
                 if !(g > 0.0 && g < 1.0) {
                     return Err(Error::invalid("discretization.grading", g, "must lie in (0, 1)"));
                 }
+                crate::input::mesh::check(self, structure, &spec)?;
                 let basis = SplineBasis::new(structure, edges, spec).map_err(|e| match e {
                     Error::InvalidParameter { value, reason, .. } => {
                         Error::invalid("discretization.spans", value, reason)

@@ -16,7 +16,7 @@
 //! thousands).
 
 use crate::discretization::Matrices;
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::model::Model;
 use crate::studies::convergence::Parts;
 use crate::system::aeroelastic::AeroelasticSystem;
@@ -58,10 +58,7 @@ impl StructureCache {
     /// included), from the shared structure of its key, built on first use
     /// (a second thread needing it meanwhile waits for it).
     pub fn system(&self, model: &Model) -> Result<AeroelasticSystem> {
-        self.shared(model).and_then(|s| AeroelasticSystem::with_structure(model, &s)).map_err(|e| match e {
-            Error::Solver(what) => model.config().out_of_range(&what),
-            other => other,
-        })
+        self.shared(model).and_then(|s| AeroelasticSystem::with_structure(model, &s))
     }
 
     /// The shared structure of `model`'s key, built on first use.

@@ -129,11 +129,7 @@ impl AeroelasticSystem {
                 return Err(Error::Solver("the closed-loop mass matrix holds a non-finite entry".into()));
             }
             if det <= 1e-8 {
-                let (key, value) = if c.patches() == 1 {
-                    ("control.ka".to_string(), crate::error::num(c.ka[0][0]))
-                } else {
-                    ("patch.ka".to_string(), format!("{:?}", c.ka))
-                };
+                let (key, value) = acceleration_key(&model, c);
                 return Err(Error::invalid(
                     &key,
                     value,
@@ -293,6 +289,28 @@ impl AeroelasticSystem {
             c += cp;
         }
         Ok((&s.m + &s.mp, c, &s.k + &s.kp + &s.ax * p.zeta))
+    }
+}
+
+/// The key (and its value) that holds the acceleration gains of `c`, as
+/// the case gives them: `control.ka` (or `patch.ka`) of the one patch,
+/// `control.ka_matrix` when given, else `patch.N.ka` of the entry with the
+/// largest |Ka|.
+fn acceleration_key(model: &Model, c: &crate::model::control::Control) -> (String, String) {
+    use crate::input::config::Patches;
+    let num = crate::error::num;
+    let cfg = model.config();
+    let matrix = cfg.control.as_ref().and_then(|cc| cc.ka_matrix.as_ref());
+    match (&cfg.patch, matrix) {
+        (_, Some(m)) => ("control.ka_matrix".to_string(), format!("{m:?}")),
+        (Some(Patches::One(p)), None) => {
+            (if p.ka.is_some() { "patch.ka" } else { "control.ka" }.to_string(), num(c.ka[0][0]))
+        }
+        (Some(ps @ Patches::Many(_)), None) => {
+            let i = (0..c.patches()).max_by(|&i, &j| c.ka[i][i].abs().total_cmp(&c.ka[j][j].abs())).unwrap_or(0);
+            (format!("{}.ka", ps.key(i)), num(c.ka[i][i]))
+        }
+        (None, None) => ("control.ka".to_string(), num(c.ka[0][0])),
     }
 }
 
