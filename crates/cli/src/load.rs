@@ -42,6 +42,15 @@ impl CliError {
         CliError::Io { path: path.to_path_buf(), source }
     }
 
+    /// This error with `origin` ([`origin`]: the file and the `--set` /
+    /// `--vary` that made the case) as its context, when there is one.
+    pub fn from_case(self, origin: Option<String>) -> Self {
+        match self {
+            CliError::Core { file, error } => CliError::Core { file: origin.or(file), error },
+            other => other,
+        }
+    }
+
     /// Whether the user's input is at fault (exit status 2).
     pub fn is_input(&self) -> bool {
         match self {
@@ -66,11 +75,33 @@ impl From<Error> for CliError {
 impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            CliError::Core { file: Some(file), error } => write!(f, "{file}: {error}"),
+            CliError::Core { file: Some(file), error } => {
+                write!(f, "{}: {error}", aeroplate::error::escaped(file))
+            }
             CliError::Core { file: None, error } => write!(f, "{error}"),
             CliError::Io { path, source } if path.as_os_str() == "-" => write!(f, "cannot write to stdout: {source}"),
             CliError::Io { path, source } => write!(f, "cannot write {}: {source}", path.display()),
         }
+    }
+}
+
+/// Where a case came from, for the context of its errors: the file (or
+/// `--preset NAME`, or the built-in case) and the `--set` and `--vary`
+/// options that changed it, e.g. `case.toml (--set control.kd=1e5, --vary
+/// gpl.pattern=X,O)`; `None` for the built-in case as it is.
+pub fn origin(file: Option<&Path>, preset: Option<&str>, sets: &[String], vary: &[String]) -> Option<String> {
+    let changes: Vec<String> =
+        sets.iter().map(|s| format!("--set {s}")).chain(vary.iter().map(|v| format!("--vary {v}"))).collect();
+    let source = match (file, preset) {
+        (Some(p), _) => Some(p.display().to_string()),
+        (None, Some(name)) => Some(format!("--preset {name}")),
+        (None, None) => None,
+    };
+    match (source, changes.is_empty()) {
+        (Some(s), true) => Some(s),
+        (Some(s), false) => Some(format!("{s} ({})", changes.join(", "))),
+        (None, false) => Some(format!("the built-in case ({})", changes.join(", "))),
+        (None, true) => None,
     }
 }
 

@@ -351,6 +351,22 @@ fn main() -> ExitCode {
         // The reader closed the pipe (`aeroplate study ... | head`): what it
         // wanted has been written; stop quietly, as Unix tools do.
         Err(e) if e.is_closed_stdout() => ExitCode::SUCCESS,
-        Err(e) => fail(&e),
+        Err(e) => fail(&e.from_case(origin_of(&cli.command))),
     }
+}
+
+/// Where the case of `command` came from ([`load::origin`]), the context
+/// every error of its run carries.
+fn origin_of(command: &Command) -> Option<String> {
+    let (case, vary): (&CaseArgs, &[String]) = match command {
+        Command::Frequencies(c) | Command::Flutter { case: c, .. } | Command::Buckling { case: c, .. } => (c, &[]),
+        Command::Sweep { case, .. } => (case, &[]),
+        Command::Study { case, vary, .. } => (case, vary),
+        Command::Response(args) => (&args.case, &[]),
+        Command::Reproduce { set, .. } if !set.is_empty() => {
+            return Some(format!("reproduce ({})", set.iter().map(|s| format!("--set {s}")).collect::<Vec<_>>().join(", ")))
+        }
+        Command::Reproduce { .. } | Command::Preset { .. } => return None,
+    };
+    load::origin(case.config.as_deref(), case.preset.as_deref(), &case.set, vary)
 }

@@ -59,6 +59,20 @@ fn unregister(path: &Path) {
     }
 }
 
+/// Every file `aeroplate reproduce` writes into its `--output-dir`.
+pub const REPRODUCE_FILES: &[&str] = &[
+    "table1.csv", "table1.svg", "fig3.csv", "fig3.svg", "fig4.csv", "fig4.svg", "fig5.csv", "fig5.svg", "fig6.csv",
+    "fig6.svg", "fig7.csv", "fig7.svg", "fig8.csv", "fig8.svg", "fig9.csv", "fig9.svg", "fig10.csv", "fig10.svg",
+    "fig11.csv", "fig11.svg", "fig12.csv", "fig12.svg", "fig13.csv", "fig13.svg", "fig14.csv", "fig14.svg",
+    "fig15.csv", "fig15.svg", "report.md",
+];
+
+/// [`check_target`] on every file `names` in `dir`, before any is written:
+/// one that is not a regular file or absent refuses the whole run.
+pub fn check_targets(dir: &Path, names: &[&str], key: &str) -> Result<(), CliError> {
+    names.iter().try_for_each(|name| check_target(&dir.join(name), key))
+}
+
 /// Refuse (exit status 2, naming `key` and the path) a target that is not
 /// a regular file or absent: a symbolic link, a directory, a FIFO, a
 /// device or a socket. Called before any work and again before writing.

@@ -101,6 +101,12 @@ pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergenc
                 r.eigen_solves
             );
             match r.critical_mach {
+                Some(m) if r.status == aeroplate::FlutterStatus::Divergence => {
+                    let _ = writeln!(out, "static divergence at Mach {m:.6} (status divergence): a real eigenvalue passes through zero, no flutter frequency and no coalescing pair");
+                    if let Some(l) = r.critical_lambda {
+                        let _ = writeln!(out, "lambda_cr = zeta a^3/D11  {l:.3}");
+                    }
+                }
                 Some(m) => {
                     let _ = writeln!(out, "critical Mach number   {m:.6}");
                     if let Some(f) = r.flutter_frequency_hz {
@@ -110,8 +116,14 @@ pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergenc
                         let _ = writeln!(out, "lambda_cr = zeta a^3/D11  {l:.3}");
                     }
                     if let Some(p) = r.coalescing_modes {
-                        let _ =
-                            writeln!(out, "coalescing modes       ({},{}) and ({},{})", p[0].0, p[0].1, p[1].0, p[1].1);
+                        let numbers = r.coalescing_mode_numbers.map_or(String::new(), |n| {
+                            format!(" (structural modes {} and {}: two modes whose half-wave labels coincide)", n[0], n[1])
+                        });
+                        let _ = writeln!(
+                            out,
+                            "coalescing modes       ({},{}) and ({},{}){numbers}",
+                            p[0].0, p[0].1, p[1].0, p[1].1
+                        );
                     }
                     if let Some(l) = r.flow_angle {
                         let _ = writeln!(out, "flow angle             {l} deg from x");
@@ -230,7 +242,10 @@ pub fn buckling(model: &Model, b: &Buckling, format: Format) -> String {
                 b.modes.1,
                 basis_words(model.discretization().name())
             );
-            let _ = writeln!(out, "load factor s          {:.6}", b.load_factor);
+            // Six decimals, or six significant digits below 1e-3 (never 0.000000).
+            let s = b.load_factor;
+            let shown = if s.abs() >= 1e-3 || s == 0.0 { format!("{s:.6}") } else { format!("{s:.6e}") };
+            let _ = writeln!(out, "load factor s          {shown}");
             let _ = writeln!(out, "critical resultants    nx = {:.6e}, ny = {:.6e}, nxy = {:.6e} N/m", n.nx, n.ny, n.nxy);
             let _ = writeln!(out, "buckling mode          ({},{})", b.mode.0, b.mode.1);
             let _ = writeln!(out, "eigen-solver residual  {:.2e}", b.residual);

@@ -126,11 +126,13 @@ struct Written {
 
 impl Written {
     fn put(&mut self, name: &str, text: &str) -> Result<(), CliError> {
+        debug_assert!(crate::output::REPRODUCE_FILES.contains(&name), "{name} is not in REPRODUCE_FILES");
         write_file(&self.dir.join(name), text.as_bytes(), "--output-dir")?;
         self.files.push(name.into());
         Ok(())
     }
     fn plot(&mut self, name: &str, panels: &[Panel]) -> Result<(), CliError> {
+        debug_assert!(crate::output::REPRODUCE_FILES.contains(&name), "{name} is not in REPRODUCE_FILES");
         plot::render(&self.dir.join(name), panels)?;
         self.files.push(name.into());
         Ok(())
@@ -139,6 +141,8 @@ impl Written {
 
 /// Run every case into `dir`.
 pub fn run(dir: &Path, threads: Option<usize>, plan: &Plan) -> Result<(), CliError> {
+    // Every target is checked before anything is computed or written.
+    crate::output::check_targets(dir, crate::output::REPRODUCE_FILES, "--output-dir")?;
     // The overrides are checked on every preset before the folder is created.
     for p in presets::all() {
         plan.base(&p.config)?.validate()?;

@@ -29,7 +29,7 @@ use std::path::PathBuf;
 #[derive(clap::Args, Debug)]
 pub struct ResponseArgs {
     #[command(flatten)]
-    case: CaseArgs,
+    pub(crate) case: CaseArgs,
     /// Mach number of the flow.
     #[arg(allow_negative_numbers = true, long, conflicts_with = "mach_ratio", help_heading = "Flow")]
     mach: Option<f64>,

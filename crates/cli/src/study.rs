@@ -154,7 +154,7 @@ pub fn plotted(p: &StudyPoint, critical_mach: bool) -> Option<f64> {
     if critical_mach {
         let f = r.flutter.as_ref()?;
         match f.status {
-            FlutterStatus::Flutter => f.critical_mach,
+            FlutterStatus::Flutter | FlutterStatus::Divergence => f.critical_mach,
             FlutterStatus::BelowRange => Some(r.mach_min),
             FlutterStatus::NoneInRange => None,
         }

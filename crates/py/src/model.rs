@@ -35,13 +35,23 @@ use std::sync::Arc;
 #[pyclass(frozen, module = "aeroplate", name = "Model")]
 pub struct PyModel {
     system: Arc<AeroelasticSystem>,
+    /// Where the case came from (the file, then the `with_` overrides), the
+    /// context of every error of its analyses; `None` for a case built
+    /// from text, a dict or the defaults as they are.
+    origin: Option<Arc<str>>,
 }
 
 impl PyModel {
     /// Validate and assemble `cfg` with the GIL released.
     pub fn build(py: Python<'_>, cfg: Config) -> PyResult<Self> {
         let sys = py.detach(move || assemble(cfg)).py_err(py)?;
-        Ok(PyModel { system: Arc::new(sys) })
+        Ok(PyModel { system: Arc::new(sys), origin: None })
+    }
+
+    /// A core error of this model's analyses as a Python exception, with
+    /// the model's origin (file, overrides) in front of the message.
+    fn error(&self, py: Python<'_>, e: Error) -> PyErr {
+        to_py_err(py, e, self.origin.as_deref())
     }
 
     /// The configuration this model was built from.
@@ -111,7 +121,7 @@ impl PyModel {
             .map_err(|e| to_py_err(py, Error::Parse(format!("the file is not UTF-8 text: {e}")), Some(&shown)))?;
         let cfg = Config::from_toml_str(&text).map_err(|e| to_py_err(py, e, Some(&shown)))?;
         let sys = py.detach(move || assemble(cfg)).map_err(|e| to_py_err(py, e, Some(&shown)))?;
-        Ok(PyModel { system: Arc::new(sys) })
+        Ok(PyModel { system: Arc::new(sys), origin: Some(shown.into()) })
     }
 
     /// Parse a case from TOML text (the contents of a case file).
@@ -153,8 +163,16 @@ impl PyModel {
         if let Some(d) = kwargs {
             all.extend(read_overrides(d)?);
         }
-        let cfg = apply_overrides(self.config(), &all).py_err(py)?;
-        PyModel::build(py, cfg)
+        // The context of this model's errors: its origin and these overrides.
+        let changes: Vec<String> = all.iter().map(|(k, v)| format!("{k}={v}")).collect();
+        let origin = match (&self.origin, changes.is_empty()) {
+            (_, true) => self.origin.as_deref().map(str::to_string),
+            (Some(o), false) => Some(format!("{o}, with_({})", changes.join(", "))),
+            (None, false) => Some(format!("with_({})", changes.join(", "))),
+        };
+        let cfg = apply_overrides(self.config(), &all).map_err(|e| to_py_err(py, e, origin.as_deref()))?;
+        let sys = py.detach(move || assemble(cfg)).map_err(|e| to_py_err(py, e, origin.as_deref()))?;
+        Ok(PyModel { system: Arc::new(sys), origin: origin.map(Into::into) })
     }
 
     /// The case as TOML text (``Model.from_toml_str`` reads it back).
@@ -214,7 +232,7 @@ impl PyModel {
     /// and the mode.)
     fn buckling<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let sys = Arc::clone(&self.system);
-        let b = py.detach(move || sys.model().buckling()).py_err(py)?;
+        let b = py.detach(move || sys.model().buckling()).map_err(|e| self.error(py, e))?;
         json_form(py, &b)
     }
 
@@ -223,7 +241,7 @@ impl PyModel {
     /// part. Re(lambda) > 0 is flutter.
     fn eigenvalues<'py>(&self, py: Python<'py>, mach: f64) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
         let sys = Arc::clone(&self.system);
-        let v = py.detach(move || sys.eigenvalues(mach)).py_err(py)?;
+        let v = py.detach(move || sys.eigenvalues(mach)).map_err(|e| self.error(py, e))?;
         Ok(vec_c64(py, &v))
     }
 
@@ -233,7 +251,7 @@ impl PyModel {
     /// and > 1 (piston theory), else ``ConfigError``.
     fn sweep(&self, py: Python<'_>, machs: Vec<f64>) -> PyResult<PySweep> {
         let sys = Arc::clone(&self.system);
-        let s = py.detach(move || sys.track_branches(&machs)).py_err(py)?;
+        let s = py.detach(move || sys.track_branches(&machs)).map_err(|e| self.error(py, e))?;
         Ok(PySweep::from_core(s))
     }
 
@@ -250,11 +268,11 @@ impl PyModel {
         if convergence {
             let sys = Arc::clone(&self.system);
             let (r, c) =
-                py.detach(move || aeroplate::studies::convergence::critical_mach_to_target(sys.model())).py_err(py)?;
+                py.detach(move || aeroplate::studies::convergence::critical_mach_to_target(sys.model())).map_err(|e| self.error(py, e))?;
             return Ok(PyFlutterResult { r, conv: Some(c) });
         }
         let sys = Arc::clone(&self.system);
-        let r = py.detach(move || sys.critical_mach()).py_err(py)?;
+        let r = py.detach(move || sys.critical_mach()).map_err(|e| self.error(py, e))?;
         Ok(PyFlutterResult { r, conv: None })
     }
 
@@ -265,7 +283,7 @@ impl PyModel {
     fn critical_mach_converged(&self, py: Python<'_>) -> PyResult<PyConvergence> {
         let sys = Arc::clone(&self.system);
         let (r, c) =
-            py.detach(move || aeroplate::studies::convergence::critical_mach_to_target(sys.model())).py_err(py)?;
+            py.detach(move || aeroplate::studies::convergence::critical_mach_to_target(sys.model())).map_err(|e| self.error(py, e))?;
         Ok(PyConvergence::from_core(&r, &c))
     }
 
@@ -299,7 +317,7 @@ impl PyModel {
     ) -> PyResult<PyResponse> {
         let spec = spec_of(py, mach, duration, samples, probes, initial, load, aerodynamics, coordinates)?;
         let sys = Arc::clone(&self.system);
-        let r = py.detach(move || sys.response(&spec)).py_err(py)?;
+        let r = py.detach(move || sys.response(&spec)).map_err(|e| self.error(py, e))?;
         Ok(PyResponse(r))
     }
 
@@ -307,7 +325,7 @@ impl PyModel {
     /// (e.g. 0.99 for just below the computed flutter point).
     fn mach_at_ratio(&self, py: Python<'_>, ratio: f64) -> PyResult<f64> {
         let sys = Arc::clone(&self.system);
-        py.detach(move || sys.mach_at_ratio(ratio)).py_err(py)
+        py.detach(move || sys.mach_at_ratio(ratio)).map_err(|e| self.error(py, e))
     }
 
     /// The matrices of (M + Mp) r'' + C r' + K r = F q at ``mach``, in the
@@ -326,7 +344,7 @@ impl PyModel {
     /// - ``zeta``, ``mu``: the piston-theory coefficients (floats).
     fn matrices<'py>(&self, py: Python<'py>, mach: f64) -> PyResult<Bound<'py, PyDict>> {
         let sys = Arc::clone(&self.system);
-        let (m, c, k) = py.detach(move || sys.matrices(mach)).py_err(py)?;
+        let (m, c, k) = py.detach(move || sys.matrices(mach)).map_err(|e| self.error(py, e))?;
         let s = self.system.assembled();
         let p = self.system.piston(mach);
         let d = PyDict::new(py);

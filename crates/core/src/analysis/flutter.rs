@@ -29,6 +29,12 @@ use std::f64::consts::PI;
 
 pub use crate::analysis::search::INSTABILITY_THRESHOLD;
 
+/// |Im(lambda_c)| / omega_1 at or below which the critical eigenvalue is
+/// real and the instability is static divergence: far above the rounding of
+/// a real eigenvalue's imaginary part (0 or about 1e-13 omega_1) and far
+/// below the lowest flutter frequency.
+pub const DIVERGENCE_FREQUENCY: f64 = 1e-6;
+
 /// What the search found (serialized as [`FlutterStatus::as_str`]).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -39,16 +45,28 @@ pub enum FlutterStatus {
     BelowRange,
     /// Stable up to and including mach_max.
     NoneInRange,
+    /// Static divergence inside (mach_min, mach_max]: a real eigenvalue
+    /// passes through zero (no oscillation, no coalescing pair);
+    /// `critical_mach` is the divergence Mach number.
+    Divergence,
 }
 
 impl FlutterStatus {
-    /// The status as written in JSON: `flutter`, `below_range`, `none_in_range`.
+    /// The status as written in JSON: `flutter`, `below_range`,
+    /// `none_in_range`, `divergence`.
     pub fn as_str(self) -> &'static str {
         match self {
             FlutterStatus::Flutter => "flutter",
             FlutterStatus::BelowRange => "below_range",
             FlutterStatus::NoneInRange => "none_in_range",
+            FlutterStatus::Divergence => "divergence",
         }
+    }
+
+    /// Whether the search found a critical Mach number inside the range
+    /// (`Flutter` or `Divergence`).
+    pub fn is_crossing(self) -> bool {
+        matches!(self, FlutterStatus::Flutter | FlutterStatus::Divergence)
     }
 }
 
@@ -71,8 +89,15 @@ pub struct FlutterResult {
     #[serde(skip)]
     pub critical_eigenvalue: Option<c64>,
     /// The two structural modes (dominant (p, q) labels) that carry most of
-    /// the flutter mode's energy: the pair that coalesces.
+    /// the flutter mode's energy: the pair that coalesces (lower frequency
+    /// first). Absent for `Divergence` (one real eigenvalue, no pair).
     pub coalescing_modes: Option<[(usize, usize); 2]>,
+    /// The numbers (from 1, by natural frequency) of the two structural
+    /// modes of `coalescing_modes`, given only when their (p, q) labels
+    /// coincide: the half-wave label (the dominant sine of each direction)
+    /// then does not tell two distinct modes apart, as on free edges.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub coalescing_mode_numbers: Option<[usize; 2]>,
     /// Size of the discretization used, (x, y) (the sine basis: half-waves).
     pub modes: (usize, usize),
     /// Number of spectrum evaluations the search spent (each one dense
@@ -192,6 +217,7 @@ impl AeroelasticSystem {
             critical_lambda: None,
             critical_eigenvalue: None,
             coalescing_modes: None,
+            coalescing_mode_numbers: None,
             modes,
             eigen_solves: solves,
             spillover: None,
@@ -207,10 +233,18 @@ impl AeroelasticSystem {
         if let Ok(Some((lam, q))) = blocks.critical_mode(self, at) {
             r.critical_eigenvalue = Some(lam);
             r.flutter_frequency_hz = Some(lam.im / (2.0 * PI));
+            // A real eigenvalue through zero: static divergence, no coalescence.
+            if status == FlutterStatus::Flutter && lam.im.abs() <= DIVERGENCE_FREQUENCY * self.time_scale() {
+                r.status = FlutterStatus::Divergence;
+                r.flutter_frequency_hz = Some(0.0);
+                return r;
+            }
             if let [i, j, ..] = self.by_energy(&q, lam)[..] {
+                // Lower-frequency mode first (the modes are sorted by frequency).
+                let (i, j) = (i.min(j), i.max(j));
                 let (a, b) = (self.modes().labels[i], self.modes().labels[j]);
-                // Lower-frequency mode first.
-                r.coalescing_modes = Some(if i < j { [a, b] } else { [b, a] });
+                r.coalescing_modes = Some([a, b]);
+                r.coalescing_mode_numbers = (a == b).then_some([i + 1, j + 1]);
             }
             if let (Some(m), FlutterStatus::Flutter) = (mach, status) {
                 self.refine_in_whole_space(&mut r, m, lam, &q, range);

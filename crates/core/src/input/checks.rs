@@ -37,10 +37,10 @@ pub const PHYSICAL_RANGE: &[(&str, f64, f64)] = &[
     ("patch.ka", 0.0, 1e6),
     ("flow.air_density", 1e-9, 1e4),
     ("flow.speed_of_sound", 1e-1, 1e5),
-    ("load.nx", 0.0, 1e12),
-    ("load.ny", 0.0, 1e12),
-    ("load.nxy", 0.0, 1e12),
-    ("load.delta_t", 0.0, 1e4),
+    ("load.nx", 1e-6, 1e12),
+    ("load.ny", 1e-6, 1e12),
+    ("load.nxy", 1e-6, 1e12),
+    ("load.delta_t", 1e-6, 1e4),
 ];
 
 fn physical_range(key: &str, v: f64) -> Result<f64> {
@@ -49,6 +49,8 @@ fn physical_range(key: &str, v: f64) -> Result<f64> {
     let Some(&(_, lo, hi)) = PHYSICAL_RANGE.iter().find(|(k, ..)| *k == table_key) else { return Ok(v) };
     if v != 0.0 && (v.abs() < lo || v.abs() > hi) {
         let range = if lo == 0.0 { format!("|value| <= {hi:e}") } else { format!("|value| in [{lo:e}, {hi:e}]") };
+        // A load below its bound is zero to the model's precision: give 0.
+        let range = if key.starts_with("load.") { format!("{range}, or 0") } else { range };
         return Err(Error::invalid(key, v, format!("is out of the physical range this model accepts: {range}")));
     }
     Ok(v)

@@ -413,13 +413,13 @@ pub(crate) fn critical_mach_converged_with(model: &Model, build: Build) -> Resul
             finest = Some(r.clone());
             doubled_result = r2;
         }
-        if let (FlutterStatus::Flutter, Some(m)) = (r.status, r.critical_mach) {
+        if let (true, Some(m)) = (r.status.is_crossing(), r.critical_mach) {
             sequence.push((level.size, m));
             measures.push(level.measure);
         }
     }
     let result = finest.ok_or_else(|| Error::Solver("the requested basis was not computed".into()))?;
-    if result.status != FlutterStatus::Flutter {
+    if !result.status.is_crossing() {
         sequence.clear();
         measures.clear();
     }
@@ -525,7 +525,7 @@ pub(crate) fn grown_to_target_with(model: &Model, build: Build) -> Result<(Model
         let met = conv.extrapolation.is_some_and(|e| e.error <= target.relative_error * e.limit.abs());
         let next = m.discretization().grown(m.structure());
         match next {
-            Some(d) if !met && r.status == FlutterStatus::Flutter => {
+            Some(d) if !met && r.status.is_crossing() => {
                 let retained = m.retained();
                 m = m.with_discretization(d, retained);
             }
