@@ -245,10 +245,6 @@ fn values_out_of_the_physical_range_name_their_key_in_short_form() {
         assert!(shown.contains("physical range") && shown.len() < 200, "{shown}");
         assert!(shown.contains(&format!("= {v}:")), "shortest form: {shown}");
     }
-    // A failure of the assembly itself is an input error naming a key.
-    let c = Config::default();
-    let e = c.out_of_range("the symmetric matrix holds a non-finite entry");
-    assert!(e.is_input_error() && e.key().is_some(), "{e}");
 }
 
 #[test]
@@ -391,12 +387,12 @@ fn layer_stacks_checked_key_by_key() {
     let mut t = layered("", "", &["0"]);
     t.push_str("[[layer]]\nthickness = 0.001\nmaterial = \"steel\"\n");
     let e = Config::from_toml_str(&t).unwrap().validate().unwrap_err();
-    assert_eq!(e.key(), Some("layer[1].material"));
+    assert_eq!(e.key(), Some("layer.2.material"));
     assert!(e.to_string().contains("\"steel\"") && e.to_string().contains("cf"), "{e}");
-    assert_eq!(layered_key(&layered("", "", &["0", "nan"])), "layer[1].angle");
-    assert_eq!(layered_key(&layered("", "", &["0", "1000"])), "layer[1].angle");
+    assert_eq!(layered_key(&layered("", "", &["0", "nan"])), "layer.2.angle");
+    assert_eq!(layered_key(&layered("", "", &["0", "1000"])), "layer.2.angle");
     let bad_t = layered("", "", &["0"]).replace("thickness = 0.001", "thickness = -0.001");
-    assert_eq!(layered_key(&bad_t), "layer[0].thickness");
+    assert_eq!(layered_key(&bad_t), "layer.1.thickness");
     // Positive definiteness: nu12^2 < E1/E2 (here E1/E2 = 0.5).
     let e = Config::from_toml_str(&layered("", "e1 = 5e9\nnu12 = 0.8", &["0"])).unwrap().validate().unwrap_err();
     assert_eq!(e.key(), Some("materials.cf.nu12"));

@@ -89,6 +89,15 @@ pub fn num(v: f64) -> String {
     }
 }
 
+/// A computed quantity in a message: four significant digits in the form
+/// of [`num`] (`1e-9`, `0.05`, `1.465e-4`), not the 17 of a round trip.
+pub fn approx(v: f64) -> String {
+    match format!("{v:.3e}").parse::<f64>() {
+        Ok(r) if v.is_finite() => num(r),
+        _ => num(v),
+    }
+}
+
 /// The result type of the whole crate.
 pub type Result<T> = std::result::Result<T, Error>;
 

@@ -6,7 +6,7 @@
 //! mesh past what a double resolves.
 
 use crate::discretization::spline::knots::{breakpoints, SplineSpec};
-use crate::error::{num, Error, Result};
+use crate::error::{approx as num, Error, Result};
 use crate::input::config::Config;
 use crate::model::structure::Structure;
 
@@ -51,7 +51,7 @@ pub(crate) fn check(cfg: &Config, structure: &Structure, spec: &SplineSpec) -> R
         let (key, value) = if d.levels.is_some() || (d.grading.is_none() && spec.levels > 0 && regular < bound) {
             ("discretization.levels", spec.levels.to_string())
         } else if d.grading.is_some() && regular < bound {
-            ("discretization.grading", num(spec.grading))
+            ("discretization.grading", crate::error::num(spec.grading))
         } else {
             ("discretization.spans", spec.spans.to_string())
         };
@@ -63,7 +63,7 @@ pub(crate) fn check(cfg: &Config, structure: &Structure, spec: &SplineSpec) -> R
                  discretization.grading or fewer discretization.spans",
                 num(length / spec.spans as f64),
                 spec.levels,
-                num(spec.grading)
+                crate::error::num(spec.grading)
             ),
         ));
     }
@@ -96,7 +96,7 @@ fn sliver(
     }
     let shown = |i: usize| {
         let s = side(&structure.patches[i].rect);
-        (format!("{}.{axis}", ps.key(i)), format!("[{}, {}]", num(s[0]), num(s[1])))
+        (format!("{}.{axis}", ps.key(i)), format!("[{}, {}]", crate::error::num(s[0]), crate::error::num(s[1])))
     };
     // A patch narrower than the narrowest piece allowed (its own width).
     let narrow = structure

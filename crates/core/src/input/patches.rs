@@ -33,8 +33,9 @@ pub(crate) fn patches(cfg: &Config, a: f64, b: f64, h: f64) -> Result<Vec<Patch>
                 &k("thickness"),
                 thickness,
                 format!(
-                    "the section of plate and patch ({} m + {} m) must be thinner than the plate's length and                      width ({} m x {} m)",
-                    num(h),
+                    "the section of plate and patch ({} m + {} m) must be thinner than the plate's length and \
+                     width ({} m x {} m)",
+                    crate::error::approx(h),
                     num(thickness),
                     num(a),
                     num(b)
