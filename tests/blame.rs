@@ -226,3 +226,21 @@ fn coalescing_modes_are_two_distinct_modes() {
     let [a, b] = r.coalescing_modes.unwrap();
     assert!(a != b && r.coalescing_mode_numbers.is_none(), "{r:?}");
 }
+
+#[test]
+fn a_spillover_verdict_near_rounding_is_judged_against_the_eigenvalues_accuracy() {
+    // Velocity feedback of the patch's own strain (collocated, dual): Cp is
+    // symmetric positive semi-definite, so the loop cannot be unstable
+    // (MODEL.md section 13); a huge gain makes the state matrix large and
+    // its computed growth rates rounding of that size.
+    let c = Config::default().with_value("control.sensor", "patch").unwrap();
+    let sys = c.with_value("control.kv", "1e9").unwrap().validate().unwrap().system().unwrap();
+    let sp = sys.spillover().unwrap().unwrap();
+    let acc = sp.within_rounding.expect("a growth rate above the fixed threshold, within rounding");
+    assert!(sp.stable && sp.max_growth_rate > 0.0 && sp.max_growth_rate <= acc, "{sp:?}");
+    // An instability well above rounding stays one: a point sensor's
+    // displacement gain that drives a higher mode unstable (the paper's law).
+    let point = Config::default().with_value("control.kd", "3e6").unwrap().validate().unwrap().system().unwrap();
+    let sp = point.spillover().unwrap().unwrap();
+    assert!(sp.within_rounding.is_none(), "{sp:?}");
+}

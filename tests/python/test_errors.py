@@ -201,3 +201,42 @@ def test_no_panic_from_analysis_arguments(small: aeroplate.Model) -> None:
         "[modes]\nx=100\ny=100\n",
     ]:
         _call(lambda: aeroplate.Model.from_toml_str(text))
+
+
+def test_errors_after_validation_name_the_file_and_the_overrides(tmp_path: Path) -> None:
+    case = tmp_path / "plain.toml"
+    case.write_text("[plate]\nlength = 0.6\nwidth = 0.4\n[modes]\nx = 4\ny = 2\n")
+    m = aeroplate.Model.from_toml(case)
+    with pytest.raises(aeroplate.ConfigError) as e:
+        m.buckling()
+    assert e.value.key == "load"
+    assert str(e.value).startswith(f"{case}: invalid `load`")
+    changed = m.with_(**{"flow.air_density": 0.5})
+    with pytest.raises(aeroplate.ConfigError) as e:
+        changed.buckling()
+    assert str(e.value).startswith(f"{case}, with_(flow.air_density=0.5): invalid `load`")
+    # A refusal of with_ itself names its key after the file.
+    with pytest.raises(aeroplate.ConfigError) as e:
+        m.with_(**{"load.nx": -1e9})
+    assert e.value.key == "load"
+    assert str(e.value).startswith(f"{case}: invalid `load`")
+
+
+def test_ply_and_material_keys_are_set_by_with_() -> None:
+    text = (
+        '[plate]\nlength = 0.6\nwidth = 0.4\n[materials.gr]\nkind = "orthotropic"\ne1 = 207e9\n'
+        "e2 = 5.17e9\ng12 = 2.59e9\nnu12 = 0.25\ndensity = 1600.0\n"
+        '[[layer]]\nthickness = 0.002\nmaterial = "gr"\n'
+        '[[layer]]\nthickness = 0.002\nangle = 90\nmaterial = "gr"\n'
+    )
+    m = aeroplate.Model.from_toml_str(text)
+    turned = m.with_(**{"layer.1.angle": 90, "materials.gr.e1": 300e9})
+    d = turned.to_dict()
+    assert d["layer"][0]["angle"] == 90
+    assert d["materials"]["gr"]["e1"] == 300e9
+    with pytest.raises(aeroplate.ConfigError) as e:
+        m.with_(**{"layer.3.angle": 45})
+    assert e.value.key == "layer.3.angle"
+    with pytest.raises(aeroplate.ConfigError) as e:
+        m.with_(**{"materials.gr.e1": -1.0})
+    assert e.value.key == "materials.gr.e1"

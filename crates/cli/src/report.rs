@@ -196,11 +196,18 @@ pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergenc
             }
             if let Some(sp) = &r.spillover {
                 let _ = match (sp.stable, sp.unstable_mode) {
-                    (true, _) => writeln!(
-                        out,
-                        "closed loop in vacuo   stable (max Re lambda {:.3e} 1/s: no spillover)",
-                        sp.max_growth_rate
-                    ),
+                    (true, _) => match sp.within_rounding {
+                        Some(acc) => writeln!(
+                            out,
+                            "closed loop in vacuo   stable (max Re lambda {:.3e} 1/s, within the eigenvalues' accuracy {acc:.1e} 1/s: no spillover)",
+                            sp.max_growth_rate
+                        ),
+                        None => writeln!(
+                            out,
+                            "closed loop in vacuo   stable (max Re lambda {:.3e} 1/s: no spillover)",
+                            sp.max_growth_rate
+                        ),
+                    },
                     (false, Some((p, q))) => writeln!(
                         out,
                         "closed loop in vacuo   UNSTABLE without flow (spillover): first unstable mode ({p},{q}) at {:.3} Hz, max growth rate {:.4e} 1/s",

@@ -170,8 +170,9 @@ impl PyModel {
             (Some(o), false) => Some(format!("{o}, with_({})", changes.join(", "))),
             (None, false) => Some(format!("with_({})", changes.join(", "))),
         };
-        let cfg = apply_overrides(self.config(), &all).map_err(|e| to_py_err(py, e, origin.as_deref()))?;
-        let sys = py.detach(move || assemble(cfg)).map_err(|e| to_py_err(py, e, origin.as_deref()))?;
+        // Its own refusals name the key given here, after the origin so far.
+        let cfg = apply_overrides(self.config(), &all).map_err(|e| self.error(py, e))?;
+        let sys = py.detach(move || assemble(cfg)).map_err(|e| self.error(py, e))?;
         Ok(PyModel { system: Arc::new(sys), origin: origin.map(Into::into) })
     }
 

@@ -27,7 +27,7 @@ use crate::discretization::spline::labels::half_waves;
 use crate::discretization::spline::lanczos::{lowest_modes, shifted, spmv, LanczosOptions};
 use crate::discretization::spline::SplineMatrices;
 use crate::discretization::Matrices;
-use crate::error::{num, Error, Result};
+use crate::error::{approx, num, Error, Result};
 use crate::model::prestress::Prestress;
 use crate::model::Model;
 use crate::system::structural::MAX_LABEL_WAVES;
@@ -241,12 +241,12 @@ pub fn check_not_buckled(mats: &Matrices, prestress: &Prestress) -> Result<()> {
             "the plate buckles at load factor s = {} (< 1) in mode ({}, {}) (critical nx = {}, ny = {}, nxy = {} \
              N/m): the prestressed stiffness is not positive definite, so there are no vibration modes to analyse \
              (see `aeroplate buckling`)",
-            num(b.load_factor),
+            approx(b.load_factor),
             b.mode.0,
             b.mode.1,
-            num(b.critical.nx),
-            num(b.critical.ny),
-            num(b.critical.nxy)
+            approx(b.critical.nx),
+            approx(b.critical.ny),
+            approx(b.critical.nxy)
         ),
         Err(_) => "the plate has buckled under this load: the prestressed stiffness is not positive definite".into(),
     };

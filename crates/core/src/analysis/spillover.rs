@@ -29,6 +29,21 @@ pub struct Spillover {
     pub unstable_mode: Option<(usize, usize)>,
     /// When unstable: its frequency Im(lambda) / 2 pi (Hz).
     pub unstable_frequency_hz: Option<f64>,
+    /// The accuracy (1/s) of the computed Re(lambda), given when the largest
+    /// growth rate is above the flutter search's threshold but within it:
+    /// the growth rate is then rounding, not an instability, and the loop
+    /// is judged stable ([`eigenvalue_accuracy`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub within_rounding: Option<f64>,
+}
+
+/// The accuracy of the computed eigenvalues of the scaled state matrices
+/// `blocks` (in their scaled units): a backward-stable eigen-solver returns
+/// the exact eigenvalues of A + E with ||E||_F about n eps ||A||_F, n the
+/// order, so a well-conditioned eigenvalue is known to that much; the
+/// largest bound over the blocks.
+pub fn eigenvalue_accuracy(blocks: &[faer::Mat<f64>]) -> f64 {
+    blocks.iter().map(|a| a.nrows() as f64 * f64::EPSILON * a.norm_l2()).fold(0.0, f64::max)
 }
 
 impl AeroelasticSystem {
@@ -41,16 +56,21 @@ impl AeroelasticSystem {
         let blocks = Blocks::find(self);
         let Some((top, _)) = blocks.least_stable_mode(self, 0.0, 0.0)? else { return Ok(None) };
         let threshold = INSTABILITY_THRESHOLD * self.time_scale();
-        let stable = top.re <= threshold;
+        // A growth rate within the eigenvalues' own accuracy is rounding.
+        let states: Vec<_> = blocks.members.iter().map(|idx| self.scaled_state(idx, 0.0, 0.0)).collect();
+        let accuracy = eigenvalue_accuracy(&states) * self.time_scale();
+        let within_rounding = (top.re > threshold && top.re <= accuracy).then_some(accuracy);
+        let stable = top.re <= threshold.max(accuracy);
         let (mut unstable_mode, mut unstable_frequency_hz) = (None, None);
         // The first (lowest-frequency) unstable mode, in the solver's scaled
         // eigenvalues (lambda / omega_1).
         let t = INSTABILITY_THRESHOLD;
+        let t = t.max(accuracy / self.time_scale());
         let first = |z: c64, best: c64| z.re > t && (best.re <= t || z.im < best.im);
         if let (false, Some((lam, q))) = (stable, blocks.select_mode(self, 0.0, 0.0, first)?) {
             unstable_mode = self.by_energy(&q, lam).first().map(|&k| self.modes().labels[k]);
             unstable_frequency_hz = Some(lam.im / (2.0 * PI));
         }
-        Ok(Some(Spillover { stable, max_growth_rate: top.re, unstable_mode, unstable_frequency_hz }))
+        Ok(Some(Spillover { stable, max_growth_rate: top.re, unstable_mode, unstable_frequency_hz, within_rounding }))
     }
 }
