@@ -112,7 +112,8 @@ fn plies_are_named_layer_n_from_one_in_every_error() {
 
 #[test]
 fn every_material_is_checked_and_needs_a_stack() {
-    let unused = "[materials.al]\nkind = \"isotropic\"\nyoungs_modulus = -70e9\npoisson_ratio = 0.3\ndensity = 2700.0\n";
+    let unused =
+        "[materials.al]\nkind = \"isotropic\"\nyoungs_modulus = -70e9\npoisson_ratio = 0.3\ndensity = 2700.0\n";
     let c = Config::from_toml_str(&stack(unused, &[("0", "0.002"), ("90", "0.002")])).unwrap();
     assert_eq!(key(&refused(&c)), "materials.al.youngs_modulus");
     // [materials] without [[layer]] would silently run the [gpl] plate.
@@ -238,9 +239,10 @@ fn a_spillover_verdict_near_rounding_is_judged_against_the_eigenvalues_accuracy(
     let sp = sys.spillover().unwrap().unwrap();
     let acc = sp.within_rounding.expect("a growth rate above the fixed threshold, within rounding");
     assert!(sp.stable && sp.max_growth_rate > 0.0 && sp.max_growth_rate <= acc, "{sp:?}");
-    // An instability well above rounding stays one: a point sensor's
-    // displacement gain that drives a higher mode unstable (the paper's law).
-    let point = Config::default().with_value("control.kd", "3e6").unwrap().validate().unwrap().system().unwrap();
+    // An instability far above rounding stays one: velocity feedback of a
+    // point sensor away from the patch (growth about 14 1/s).
+    let point = Config::default().with_value("control.sensor", "[0.1, 0.1]").unwrap();
+    let point = point.with_value("control.kv", "100").unwrap().validate().unwrap().system().unwrap();
     let sp = point.spillover().unwrap().unwrap();
-    assert!(sp.within_rounding.is_none(), "{sp:?}");
+    assert!(!sp.stable && sp.within_rounding.is_none() && sp.max_growth_rate > 1.0, "{sp:?}");
 }

@@ -203,7 +203,7 @@ def test_no_panic_from_analysis_arguments(small: aeroplate.Model) -> None:
         _call(lambda: aeroplate.Model.from_toml_str(text))
 
 
-def test_errors_after_validation_name_the_file_and_the_overrides(tmp_path: Path) -> None:
+def test_errors_after_validation_name_the_file(tmp_path: Path) -> None:
     case = tmp_path / "plain.toml"
     case.write_text("[plate]\nlength = 0.6\nwidth = 0.4\n[modes]\nx = 4\ny = 2\n")
     m = aeroplate.Model.from_toml(case)
@@ -214,7 +214,7 @@ def test_errors_after_validation_name_the_file_and_the_overrides(tmp_path: Path)
     changed = m.with_(**{"flow.air_density": 0.5})
     with pytest.raises(aeroplate.ConfigError) as e:
         changed.buckling()
-    assert str(e.value).startswith(f"{case}, with_(flow.air_density=0.5): invalid `load`")
+    assert str(e.value).startswith(f"{case}: invalid `load`")
     # A refusal of with_ itself names its key after the file.
     with pytest.raises(aeroplate.ConfigError) as e:
         m.with_(**{"load.nx": -1e9})

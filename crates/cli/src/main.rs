@@ -364,7 +364,10 @@ fn origin_of(command: &Command) -> Option<String> {
         Command::Study { case, vary, .. } => (case, vary),
         Command::Response(args) => (&args.case, &[]),
         Command::Reproduce { set, .. } if !set.is_empty() => {
-            return Some(format!("reproduce ({})", set.iter().map(|s| format!("--set {s}")).collect::<Vec<_>>().join(", ")))
+            return Some(format!(
+                "reproduce ({})",
+                set.iter().map(|s| format!("--set {s}")).collect::<Vec<_>>().join(", ")
+            ))
         }
         Command::Reproduce { .. } | Command::Preset { .. } => return None,
     };

@@ -117,7 +117,10 @@ pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergenc
                     }
                     if let Some(p) = r.coalescing_modes {
                         let numbers = r.coalescing_mode_numbers.map_or(String::new(), |n| {
-                            format!(" (structural modes {} and {}: two modes whose half-wave labels coincide)", n[0], n[1])
+                            format!(
+                                " (structural modes {} and {}: two modes whose half-wave labels coincide)",
+                                n[0], n[1]
+                            )
                         });
                         let _ = writeln!(
                             out,

@@ -60,7 +60,8 @@ fn text(s: &str, max: usize) -> String {
         Some((i, _)) => (&s[..i], true),
     };
     let kept = |c: char| !c.is_control() || c == '\n' || c == '\t';
-    let body: String = cut.chars().map(|c| if kept(c) { c.to_string() } else { c.escape_debug().to_string() }).collect();
+    let body: String =
+        cut.chars().map(|c| if kept(c) { c.to_string() } else { c.escape_debug().to_string() }).collect();
     if more {
         body + "…"
     } else {

@@ -35,9 +35,9 @@ use std::sync::Arc;
 #[pyclass(frozen, module = "aeroplate", name = "Model")]
 pub struct PyModel {
     system: Arc<AeroelasticSystem>,
-    /// Where the case came from (the file, then the `with_` overrides), the
-    /// context of every error of its analyses; `None` for a case built
-    /// from text, a dict or the defaults as they are.
+    /// The file the case was read from (kept by `with_`), the context of
+    /// every error of its analyses; `None` for a case built from text, a
+    /// dict or the defaults.
     origin: Option<Arc<str>>,
 }
 
@@ -49,7 +49,7 @@ impl PyModel {
     }
 
     /// A core error of this model's analyses as a Python exception, with
-    /// the model's origin (file, overrides) in front of the message.
+    /// the model's file in front of the message.
     fn error(&self, py: Python<'_>, e: Error) -> PyErr {
         to_py_err(py, e, self.origin.as_deref())
     }
@@ -163,17 +163,11 @@ impl PyModel {
         if let Some(d) = kwargs {
             all.extend(read_overrides(d)?);
         }
-        // The context of this model's errors: its origin and these overrides.
-        let changes: Vec<String> = all.iter().map(|(k, v)| format!("{k}={v}")).collect();
-        let origin = match (&self.origin, changes.is_empty()) {
-            (_, true) => self.origin.as_deref().map(str::to_string),
-            (Some(o), false) => Some(format!("{o}, with_({})", changes.join(", "))),
-            (None, false) => Some(format!("with_({})", changes.join(", "))),
-        };
-        // Its own refusals name the key given here, after the origin so far.
+        // The context of this model's errors stays its file (the overrides
+        // are the caller's own code, and every refusal names its key).
         let cfg = apply_overrides(self.config(), &all).map_err(|e| self.error(py, e))?;
         let sys = py.detach(move || assemble(cfg)).map_err(|e| self.error(py, e))?;
-        Ok(PyModel { system: Arc::new(sys), origin: origin.map(Into::into) })
+        Ok(PyModel { system: Arc::new(sys), origin: self.origin.clone() })
     }
 
     /// The case as TOML text (``Model.from_toml_str`` reads it back).
@@ -268,8 +262,9 @@ impl PyModel {
     fn critical_mach(&self, py: Python<'_>, convergence: bool) -> PyResult<PyFlutterResult> {
         if convergence {
             let sys = Arc::clone(&self.system);
-            let (r, c) =
-                py.detach(move || aeroplate::studies::convergence::critical_mach_to_target(sys.model())).map_err(|e| self.error(py, e))?;
+            let (r, c) = py
+                .detach(move || aeroplate::studies::convergence::critical_mach_to_target(sys.model()))
+                .map_err(|e| self.error(py, e))?;
             return Ok(PyFlutterResult { r, conv: Some(c) });
         }
         let sys = Arc::clone(&self.system);
@@ -283,8 +278,9 @@ impl PyModel {
     /// ``flutter`` reports.
     fn critical_mach_converged(&self, py: Python<'_>) -> PyResult<PyConvergence> {
         let sys = Arc::clone(&self.system);
-        let (r, c) =
-            py.detach(move || aeroplate::studies::convergence::critical_mach_to_target(sys.model())).map_err(|e| self.error(py, e))?;
+        let (r, c) = py
+            .detach(move || aeroplate::studies::convergence::critical_mach_to_target(sys.model()))
+            .map_err(|e| self.error(py, e))?;
         Ok(PyConvergence::from_core(&r, &c))
     }
 

@@ -102,9 +102,11 @@ type ModePair = ((usize, usize), (usize, usize));
 ///
 /// ``status`` is ``"flutter"`` (a crossing in the range; ``critical_mach``
 /// is set), ``"below_range"`` (already unstable at ``mach_min``; the paper
-/// plots this as Ma_c = mach_min) or ``"none_in_range"`` (stable up to
-/// ``mach_max``). The other fields are ``None`` unless ``status`` is
-/// ``"flutter"``.
+/// plots this as Ma_c = mach_min), ``"none_in_range"`` (stable up to
+/// ``mach_max``) or ``"divergence"`` (static divergence in the range: a
+/// real eigenvalue through zero; ``critical_mach`` is its Mach number, the
+/// frequency 0 and ``coalescing_modes`` ``None``). The other fields are
+/// ``None`` unless ``status`` is ``"flutter"`` or ``"divergence"``.
 #[pyclass(frozen, eq, module = "aeroplate", name = "FlutterResult")]
 #[derive(Debug, Clone, PartialEq)]
 pub struct PyFlutterResult {
@@ -141,7 +143,7 @@ impl PyFlutterResult {
         reduce(slf, &slf.get().state())
     }
 
-    /// ``"flutter"``, ``"below_range"`` or ``"none_in_range"``.
+    /// ``"flutter"``, ``"below_range"``, ``"none_in_range"`` or ``"divergence"``.
     #[getter]
     fn status(&self) -> &'static str {
         self.r.status.as_str()

@@ -276,7 +276,7 @@ impl PyStudyResult {
         vec_f64(py, &self.column(|r| r.extrapolation().map(|e| e.error)))
     }
 
-    /// Status of each point: ``flutter``, ``below_range``, ``none_in_range``,
+    /// Status of each point: ``flutter``, ``below_range``, ``none_in_range``, ``divergence``,
     /// ``error``, or ``None`` where the flutter search was not asked for.
     #[getter]
     fn status(&self) -> Vec<Option<String>> {

@@ -2,9 +2,9 @@
 //! into a [`crate::Model`], and the paper's cases built in.
 
 pub(crate) mod checks;
-pub mod mesh;
 pub mod config;
 pub mod discretization;
+pub mod mesh;
 pub mod overrides;
 pub(crate) mod patches;
 pub mod presets;

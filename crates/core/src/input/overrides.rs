@@ -98,7 +98,9 @@ fn set(mut cfg: Config, key: &str, value: &toml::Value) -> Result<Config> {
         },
         ["layer", n, _] => match n.parse::<usize>() {
             Ok(n) => Some(Inner::Entry(n)),
-            Err(_) => return Err(Error::invalid(key, value, "a ply's key is layer.N.field, N = 1, 2, ... from the bottom")),
+            Err(_) => {
+                return Err(Error::invalid(key, value, "a ply's key is layer.N.field, N = 1, 2, ... from the bottom"))
+            }
         },
         ["materials", name, _] => Some(Inner::Named(name.to_string())),
         _ => None,
@@ -114,17 +116,16 @@ fn set(mut cfg: Config, key: &str, value: &toml::Value) -> Result<Config> {
             return Err(Error::invalid(key, value, "a material's key is materials.NAME.field, e.g. materials.cfrp.e1"))
         }
         ("patch", Some(Inner::Entry(n))) => {
-            let count = match &cfg.patch {
-                Some(Patches::Many(v)) => v.len(),
-                _ => {
-                    return Err(Error::invalid(
+            let count =
+                match &cfg.patch {
+                    Some(Patches::Many(v)) => v.len(),
+                    _ => return Err(Error::invalid(
                         key,
                         value,
                         "this case has no [[patch]] entries (patch.N.field sets a field of entry N; the one [patch] \
                          table is patch.field)",
-                    ))
-                }
-            };
+                    )),
+                };
             if *n == 0 || *n > count {
                 return Err(Error::invalid(
                     key,
