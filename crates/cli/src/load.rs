@@ -44,7 +44,7 @@ impl CliError {
 
     /// This error with `origin` ([`origin`]: the file and the `--set` /
     /// `--vary` that made the case) as its context, when there is one.
-    pub fn from_case(self, origin: Option<String>) -> Self {
+    pub fn with_origin(self, origin: Option<String>) -> Self {
         match self {
             CliError::Core { file, error } => CliError::Core { file: origin.or(file), error },
             other => other,

@@ -351,7 +351,7 @@ fn main() -> ExitCode {
         // The reader closed the pipe (`aeroplate study ... | head`): what it
         // wanted has been written; stop quietly, as Unix tools do.
         Err(e) if e.is_closed_stdout() => ExitCode::SUCCESS,
-        Err(e) => fail(&e.from_case(origin_of(&cli.command))),
+        Err(e) => fail(&e.with_origin(origin_of(&cli.command))),
     }
 }
 

@@ -141,15 +141,13 @@ fn set(mut cfg: Config, key: &str, value: &toml::Value) -> Result<Config> {
                 return Err(unknown(format!("there is no ply {n}: the case has {has}")));
             }
         }
-        ("materials", Some(Inner::Named(name))) => {
-            if !cfg.materials.contains_key(name) {
-                let known: Vec<&str> = cfg.materials.keys().map(String::as_str).collect();
-                let has = if known.is_empty() { "none".to_string() } else { known.join(", ") };
-                return Err(unknown(format!(
-                    "there is no [materials.{name}] table (the case has {has}); write a new material's table, with \
-                     its kind, into the case file"
-                )));
-            }
+        ("materials", Some(Inner::Named(name))) if !cfg.materials.contains_key(name) => {
+            let known: Vec<&str> = cfg.materials.keys().map(String::as_str).collect();
+            let has = if known.is_empty() { "none".to_string() } else { known.join(", ") };
+            return Err(unknown(format!(
+                "there is no [materials.{name}] table (the case has {has}); write a new material's table, with its \
+                 kind, into the case file"
+            )));
         }
         _ => {}
     }

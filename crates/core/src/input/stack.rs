@@ -129,7 +129,7 @@ impl Config {
                     },
                 ));
             };
-            plies.push((material.clone(), t, angle.to_radians()));
+            plies.push((*material, t, angle.to_radians()));
         }
         let lam = Laminate::stack(&plies);
         let h = lam.thickness();
