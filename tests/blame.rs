@@ -65,6 +65,12 @@ fn a_mesh_graded_past_rounding_names_discretization_levels() {
     let f1 = |levels: &str| at(levels).validate().unwrap().system().unwrap().natural_modes()[0].omega;
     let (f3, f4) = (f1("3"), f1("4"));
     assert!((f4 / f3 - 1.0).abs() < 1e-5, "{f3} {f4}");
+    // A basis grows no finer than that: 18 spans at 4 levels would be a/4608.
+    let grown = |levels: &str| {
+        let m = at(levels).validate().unwrap();
+        m.discretization().grown(m.structure()).is_some()
+    };
+    assert!(grown("3") && !grown("4"));
 }
 
 #[test]

@@ -5,17 +5,12 @@
 //! edge), `discretization.levels` (or `.grading`, `.spans`) that grade the
 //! mesh past what a double resolves.
 
-use crate::discretization::spline::knots::{breakpoints, SplineSpec};
+use crate::discretization::spline::knots::{breakpoints, finest_span, SplineSpec};
 use crate::error::{approx as num, Error, Result};
 use crate::input::config::Config;
 use crate::model::structure::Structure;
 
-/// Largest ratio of a plate side to the finest span of the spline mesh
-/// along it. Measured on the built-in case (degree 4; docs/reliability.md):
-/// a finest span of 1/3072 of the side gives the fundamental frequency
-/// within 1e-7 of the converged value, 1/12288 is 7e-5 off, 1/49152 0.3 %
-/// off, and at 1/196608 the stiffness matrix is no longer positive definite.
-pub const MAX_SIDE_TO_SPAN: f64 = 4096.0;
+pub use crate::discretization::spline::knots::MAX_SIDE_TO_SPAN;
 
 /// An error naming the input that makes the spline mesh of `spec` on
 /// `structure` finer than [`MAX_SIDE_TO_SPAN`] allows, along either axis.
@@ -68,11 +63,6 @@ pub(crate) fn check(cfg: &Config, structure: &Structure, spec: &SplineSpec) -> R
         ));
     }
     Ok(())
-}
-
-/// The smallest gap between consecutive `breaks`.
-fn finest_span(breaks: &[f64]) -> f64 {
-    breaks.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min)
 }
 
 /// (key, value, what, fix) naming the patch whose edges along `axis` make

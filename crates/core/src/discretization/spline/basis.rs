@@ -6,7 +6,7 @@
 
 use super::assembly::SplineMatrices;
 use super::edges::Edges;
-use super::knots::{divides_pieces, SplineSpec};
+use super::knots::{divides_pieces, resolves, SplineSpec};
 use super::space::{Field, SplineSpace};
 use crate::discretization::{Discretization, Level, Matrices, Refinement};
 use crate::error::Result;
@@ -179,7 +179,8 @@ impl Discretization for SplineBasis {
         Refinement { levels, periods: None, aligned }
     }
 
-    /// 3/2 the base spans; `None` past [`MAX_SPLINE_DOF`] coordinates.
+    /// 3/2 the base spans; `None` past [`MAX_SPLINE_DOF`] coordinates or past
+    /// the finest span a double resolves ([`super::knots::MAX_SIDE_TO_SPAN`]).
     fn grown(&self, structure: &Structure) -> Option<Arc<dyn Discretization>> {
         let at_least = (self.spec().spans * 3).div_ceil(2);
         // The next multiple of 4 u at or past 3/2 spans, u the smallest
@@ -191,6 +192,12 @@ impl Discretization for SplineBasis {
             None => at_least,
         };
         let next = self.with_spans(structure, spans).ok()?;
-        (next.space.dof() <= MAX_SPLINE_DOF).then(|| Arc::new(next) as Arc<dyn Discretization>)
+        // Not past what a double resolves (the mesh rule of the validation).
+        let spec = next.spec();
+        let rects: Vec<_> = structure.patches.iter().map(|p| p.rect).collect();
+        let x: Vec<f64> = rects.iter().flat_map(|r| r.x).collect();
+        let y: Vec<f64> = rects.iter().flat_map(|r| r.y).collect();
+        let fine = resolves(structure.length(), &x, &spec) && resolves(structure.width(), &y, &spec);
+        (fine && next.space.dof() <= MAX_SPLINE_DOF).then(|| Arc::new(next) as Arc<dyn Discretization>)
     }
 }

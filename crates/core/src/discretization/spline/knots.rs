@@ -29,6 +29,25 @@ impl Default for SplineSpec {
     }
 }
 
+/// Largest ratio of a plate side to the finest span of the spline mesh
+/// along it ([`crate::input::mesh`] refuses a finer mesh, and a basis grows
+/// no finer). Measured on the built-in case (degree 4; docs/reliability.md):
+/// a finest span of 1/3072 of the side gives the fundamental frequency
+/// within 1e-7 of the converged value, 1/12288 is 7e-5 off, 1/49152 0.3 %
+/// off, and at 1/196608 the stiffness matrix is no longer positive definite.
+pub const MAX_SIDE_TO_SPAN: f64 = 4096.0;
+
+/// The smallest gap between consecutive `breaks`.
+pub fn finest_span(breaks: &[f64]) -> f64 {
+    breaks.windows(2).map(|w| w[1] - w[0]).fold(f64::INFINITY, f64::min)
+}
+
+/// Whether the mesh of `spec` on [0, length] with patch edges `edges`
+/// resolves in a double: its finest span is at least length / [`MAX_SIDE_TO_SPAN`].
+pub fn resolves(length: f64, edges: &[f64], spec: &SplineSpec) -> bool {
+    length / finest_span(&breakpoints(length, edges, spec)) <= MAX_SIDE_TO_SPAN
+}
+
 /// The ends of the pieces of [0, length]: 0, the interior `edges` (patch
 /// edges strictly inside, within 1e-12 length), length; sorted, distinct.
 fn piece_ends(length: f64, edges: &[f64]) -> Vec<f64> {
