@@ -202,9 +202,9 @@ impl Config {
                     "modes.retained",
                     shown,
                     format!(
-                        "with theory = \"mindlin\" and control.ka != 0 the acceleration feedback destabilises the \
-                         thickness-shear modes (~1e5 Hz, outside any controller's bandwidth): keep only bending \
-                         modes, modes.retained <= modes.x * modes.y = {n}"
+                        "with theory = \"mindlin\" and an acceleration gain (control.ka, patch.N.ka) the feedback \
+                         destabilises the thickness-shear modes (~1e5 Hz, outside any controller's bandwidth): keep \
+                         only bending modes, modes.retained <= modes.x * modes.y = {n}"
                     ),
                 ));
             }
