@@ -15,6 +15,8 @@ use std::path::Path;
 
 /// Run every case and write its files into `dir`, announcing each on stdout.
 pub fn run(dir: &Path, threads: Option<usize>, plan: &Plan) -> Result<(), CliError> {
+    // Every target is checked before anything is computed or written.
+    crate::output::check_targets(dir, crate::output::REPRODUCE_FILES, "--output-dir")?;
     // The overrides are checked on every preset before the folder is created.
     plan.check()?;
     std::fs::create_dir_all(dir).map_err(|e| {
@@ -23,6 +25,9 @@ pub fn run(dir: &Path, threads: Option<usize>, plan: &Plan) -> Result<(), CliErr
     let start = std::time::Instant::now();
     let report = reproduce(plan, threads)?;
     crate::ui::verbose(|| format!("reproduce: every table and figure computed ({})", crate::ui::seconds(start)));
+    // The report's own file names, checked again before the first write.
+    let names: Vec<&str> = report.outputs.iter().map(|o| o.name()).collect();
+    crate::output::check_targets(dir, &names, "--output-dir")?;
     let mut out = String::new();
     for o in &report.outputs {
         let path = dir.join(o.name());

@@ -4,6 +4,7 @@
 pub(crate) mod checks;
 pub mod config;
 pub mod discretization;
+pub mod mesh;
 pub mod overrides;
 pub(crate) mod patches;
 pub mod presets;
