@@ -89,7 +89,7 @@ def _study_columns(st: StudyResult) -> list[_Column]:
         convs = [None if r is None else r.convergence for r in results]
         modes = [(0, 0) if r is None else r.modes for r in results]
         cols += [
-            _Column("status", _text(status), None, "flutter, below_range, none_in_range or error"),
+            _Column("status", _text(status), None, "flutter, divergence, below_range, none_in_range or error"),
             _Column("critical_mach", st.critical_mach, "1", "critical flutter Mach number Ma_c"),
             _Column("flutter_frequency_hz", st.flutter_frequency_hz, "Hz", "flutter frequency Im(lambda_c)/2 pi"),
             _Column(
