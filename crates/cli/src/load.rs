@@ -3,10 +3,12 @@
 //! key, value and reason.
 
 use aeroplate::input::overrides::Override;
+use aeroplate::model::limits::Limits;
 use aeroplate::{AeroelasticSystem, Config, Error, Model};
 use std::fmt;
 use std::io::Read;
 use std::path::{Path, PathBuf};
+use std::sync::OnceLock;
 
 /// Largest case file read (bytes): a larger one is refused, and at most
 /// one byte more than this is ever read (so `/dev/zero` ends at once).
@@ -118,11 +120,24 @@ pub fn apply(cfg: Config, sets: &[String]) -> Result<Config, CliError> {
     Ok(aeroplate::input::overrides::apply(&cfg, &overrides)?)
 }
 
+/// The limits of this run (`--max-memory`, `--max-work`), set once by `main`.
+static LIMITS: OnceLock<Limits> = OnceLock::new();
+
+/// Set the limits every model of this run gets (the first call wins).
+pub fn set_limits(limits: Limits) {
+    let _ = LIMITS.set(limits);
+}
+
+/// `model` with this run's limits (the core's defaults when none were set).
+pub fn limited(model: Model) -> Model {
+    model.with_limits(LIMITS.get().copied().unwrap_or_default())
+}
+
 /// Read, override and validate (errors keep the file name).
 pub fn model(path: Option<&Path>, preset: Option<&str>, sets: &[String]) -> Result<Model, CliError> {
     let cfg = config(path, preset, sets)?;
     let file = path.map(|p| p.display().to_string());
-    cfg.validate().map_err(|error| CliError::in_file(file, error))
+    cfg.validate().map(limited).map_err(|error| CliError::in_file(file, error))
 }
 
 /// Read, override, validate and assemble.

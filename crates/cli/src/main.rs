@@ -17,6 +17,7 @@ mod study;
 mod sweep;
 
 use aeroplate::studies::study::{Axis, Compute, Study};
+use aeroplate::system::cost::Request;
 use clap::{Parser, Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -27,6 +28,16 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Largest estimated memory of one request, all threads together, e.g.
+    /// 8GiB, 512MiB, 2e9 (suffixes B, KB, MB, GB, TB, KiB, MiB, GiB, TiB)
+    /// [default: 4GiB]. A case estimated above it is refused before any work.
+    #[arg(long, global = true, value_name = "BYTES")]
+    max_memory: Option<String>,
+    /// Largest estimated work of one request (each study point), in
+    /// operations, e.g. 5e12 [default: 1e12, about a minute]. A case
+    /// estimated above it is refused before any work.
+    #[arg(long, global = true, value_name = "OPERATIONS")]
+    max_work: Option<String>,
 }
 
 /// Options every analysis takes.
@@ -228,7 +239,17 @@ fn threads_of(threads: Option<usize>) -> Result<Option<usize>, load::CliError> {
     }
 }
 
+/// The limits of `--max-memory` and `--max-work` (the core's defaults for those not given).
+fn limits_of(cli: &Cli) -> Result<aeroplate::model::limits::Limits, load::CliError> {
+    use aeroplate::model::limits::{parse_bytes, parse_work, Limits};
+    let d = Limits::default();
+    let memory = cli.max_memory.as_deref().map(|t| parse_bytes("--max-memory", t)).transpose()?;
+    let work = cli.max_work.as_deref().map(|t| parse_work("--max-work", t)).transpose()?;
+    Ok(Limits::new(memory.unwrap_or(d.max_memory), work.unwrap_or(d.max_work), ("--max-memory", "--max-work"))?)
+}
+
 fn run(cli: &Cli) -> Result<(), load::CliError> {
+    load::set_limits(limits_of(cli)?);
     check_outputs(&cli.command)?;
     match &cli.command {
         Command::Frequencies(c) => {
@@ -237,6 +258,7 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
         }
         Command::Flutter { case: c, no_convergence } => {
             let model = load::model(c.config.as_deref(), c.preset.as_deref(), &c.set)?;
+            model.check_cost(&Request::Flutter { convergence: !no_convergence })?;
             if *no_convergence {
                 let r = model.system()?.critical_mach()?;
                 return output::write_all(c.output.as_deref(), &report::flutter(&model, &r, None, c.format));
@@ -269,7 +291,8 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
             for &m in &machs {
                 aeroplate::model::piston::check_mach("--mach", m)?;
             }
-            // The Mach list is checked before the structural solve.
+            // The Mach list and the cost are checked before the structural solve.
+            model.check_cost(&Request::Sweep { points: machs.len() })?;
             let sys = model.system()?;
             let d = sweep::compute(&sys, &machs)?;
             if let Some(p) = plot {
@@ -309,9 +332,13 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
             // AEROPLATE_STUDY_REUSE=0 (undocumented, for measurements) builds
             // every point from scratch; the rows are the same to the bit.
             let reuse = std::env::var("AEROPLATE_STUDY_REUSE").map_or(true, |v| v != "0");
-            let study = Study::new(&base.validate()?, axes, compute, threads_of(*threads)?)?
+            let study = Study::new(&load::limited(base.validate()?), axes, compute, threads_of(*threads)?)?
                 .with_convergence(!no_convergence)
                 .with_reuse(reuse);
+            // Each running point holds its own working set: the threads fit the memory limit.
+            if let (_, Some(note)) = study.thread_plan()? {
+                eprintln!("aeroplate: {note}");
+            }
             let out = output::Stream::open(case.output.as_deref())?;
             let points = study::run(&study, case.format, out)?;
             if let Some(p) = plot {

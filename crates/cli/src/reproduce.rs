@@ -141,7 +141,7 @@ impl Written {
 pub fn run(dir: &Path, threads: Option<usize>, plan: &Plan) -> Result<(), CliError> {
     // The overrides are checked on every preset before the folder is created.
     for p in presets::all() {
-        plan.base(&p.config)?.validate()?;
+        plan.base(&p.config)?.validate().map(crate::load::limited)?;
     }
     std::fs::create_dir_all(dir).map_err(|e| {
         CliError::from(aeroplate::Error::invalid("--output-dir", dir.display(), format!("cannot create: {e}")))
@@ -201,11 +201,12 @@ fn table1(w: &mut Written, md: &mut String, plan: &Plan) -> Result<(), CliError>
     let mut curves = Vec::new();
     for (si, s) in series.iter().enumerate() {
         let base = s.apply(&plan.base(&p.config)?)?;
-        let small = with_basis(&base, plan.table1.0).validate()?.system()?.natural_modes();
-        let large = with_basis(&base, plan.table1.1).validate()?.system()?.natural_modes();
+        let small = with_basis(&base, plan.table1.0).validate().map(crate::load::limited)?.system()?.natural_modes();
+        let large = with_basis(&base, plan.table1.1).validate().map(crate::load::limited)?.system()?.natural_modes();
         let mindlin = with_basis(&base, plan.table1.0)
             .with_value("analysis.theory", "mindlin")?
-            .validate()?
+            .validate()
+            .map(crate::load::limited)?
             .system()?
             .natural_modes();
         let find =
@@ -273,7 +274,7 @@ fn table1(w: &mut Written, md: &mut String, plan: &Plan) -> Result<(), CliError>
 
 fn run_study(cfg: &Config, vary: &[String], threads: Option<usize>) -> Result<(Study, Vec<StudyPoint>), CliError> {
     let axes = vary.iter().map(|v| Axis::parse(v)).collect::<aeroplate::Result<Vec<_>>>()?;
-    let study = Study::new(&cfg.validate()?, axes, Compute::Both, threads)?;
+    let study = Study::new(&cfg.validate().map(crate::load::limited)?, axes, Compute::Both, threads)?;
     let points = std::sync::Mutex::new(Vec::new());
     study.run(|p| {
         if let Ok(mut v) = points.lock() {
@@ -430,7 +431,7 @@ fn eigen_figures(w: &mut Written, md: &mut String, threads: Option<usize>, plan:
         .map(|s| {
             let mut c = s.apply(&base)?;
             c.analysis.mach_max = 30.0;
-            let sys = with_basis(&c, plan.patch.0).validate()?.system()?;
+            let sys = with_basis(&c, plan.patch.0).validate().map(crate::load::limited)?.system()?;
             Ok((s.clone(), sys, c))
         })
         .collect::<Result<_, CliError>>()?;
@@ -439,12 +440,14 @@ fn eigen_figures(w: &mut Written, md: &mut String, threads: Option<usize>, plan:
             .par_iter()
             .map(|(s, sys, c)| {
                 let flutter = sys.critical_mach()?;
-                let (larger, conv) =
-                    aeroplate::studies::convergence::critical_mach_converged(&with_basis(c, plan.patch.1).validate()?)?;
+                let (larger, conv) = aeroplate::studies::convergence::critical_mach_converged(
+                    &with_basis(c, plan.patch.1).validate().map(crate::load::limited)?,
+                )?;
                 let spline = match plan.spline {
                     Some(sp) => {
-                        let (r, conv) =
-                            aeroplate::studies::convergence::critical_mach_converged(&on_spline(c, sp).validate()?)?;
+                        let (r, conv) = aeroplate::studies::convergence::critical_mach_converged(
+                            &on_spline(c, sp).validate().map(crate::load::limited)?,
+                        )?;
                         Some((r, conv.extrapolation))
                     }
                     None => None,
@@ -528,7 +531,10 @@ fn response_figures(
                 Some((_, sys, _)) => Ok((s.label.clone(), sys.clone())),
                 None => Ok((
                     s.label.clone(),
-                    with_basis(&s.apply(&plan.base(&p.config)?)?, plan.patch.0).validate()?.system()?,
+                    with_basis(&s.apply(&plan.base(&p.config)?)?, plan.patch.0)
+                        .validate()
+                        .map(crate::load::limited)?
+                        .system()?,
                 )),
             })
             .collect::<Result<_, CliError>>()?;

@@ -289,7 +289,8 @@ pub fn run(args: &ResponseArgs) -> Result<(), CliError> {
     let systems = cases
         .iter()
         .map(|(l, c)| {
-            let model = c.validate().map_err(|error| CliError::in_file(file.clone(), error))?;
+            let model = c.validate().map(load::limited).map_err(|error| CliError::in_file(file.clone(), error))?;
+            model.check_cost(&spec.request(&model))?;
             Ok((l.clone(), model.system()?))
         })
         .collect::<Result<Vec<_>, CliError>>()?;

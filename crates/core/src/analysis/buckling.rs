@@ -30,6 +30,7 @@ use crate::discretization::Matrices;
 use crate::error::{num, Error, Result};
 use crate::model::prestress::Prestress;
 use crate::model::Model;
+use crate::system::cost::Request;
 use crate::system::structural::MAX_LABEL_WAVES;
 use faer::sparse::SparseColMat;
 use faer::{Mat, Side};
@@ -87,6 +88,7 @@ impl Model {
                 "there is no in-plane load to buckle under: give [load] nx, ny or nxy (N/m, tension positive)",
             ));
         }
+        self.check_cost(&Request::Buckling)?;
         let mats = self.discretization().assemble(self.structure());
         let mut b = solve(&mats, &prestress)?;
         b.modes = self.discretization().size();
@@ -255,8 +257,11 @@ pub fn check_not_buckled(mats: &Matrices, prestress: &Prestress) -> Result<()> {
 
 /// The matrices of `model`'s discretization, refused first when the
 /// structure has buckled under its prestress ([`check_not_buckled`]): what
-/// every analysis that needs the structural modes starts from.
+/// every analysis that needs the structural modes starts from. The
+/// system's estimated cost is checked against the model's limits before
+/// anything is assembled ([`Model::check_cost`]).
 pub fn assemble_unbuckled(model: &Model) -> Result<Matrices> {
+    model.check_cost(&Request::System)?;
     let matrices = model.discretization().assemble(model.structure());
     check_not_buckled(&matrices, &model.structure().prestress)?;
     Ok(matrices)

@@ -118,6 +118,7 @@ impl AeroelasticSystem {
     /// evaluation more than [`Sensitivities::Perturbation`] at half the cost
     /// of each; benches/compare/RESULTS.md).
     pub fn critical_mach(&self) -> Result<FlutterResult> {
+        self.model().check_cost(&crate::system::cost::Request::Flutter { convergence: false })?;
         self.critical_mach_with(&self.model().search())
     }
 

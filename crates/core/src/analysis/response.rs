@@ -62,6 +62,7 @@ use crate::analysis::flutter::FlutterStatus;
 use crate::error::{Error, Result};
 use crate::input::validate::{finite, positive};
 use crate::linalg::expm::expm;
+use crate::model::Model;
 use crate::system::aeroelastic::AeroelasticSystem;
 use faer::prelude::*;
 use faer::{Col, Mat};
@@ -199,6 +200,18 @@ impl ResponseSpec {
             l.check()?;
         }
         Ok(())
+    }
+
+    /// What this response asks of `model`, for its cost estimate
+    /// ([`Model::check_cost`]): the samples, the values per sample (time,
+    /// pressure, one voltage per patch, the probes, and 2 N coordinates when
+    /// kept) and the probes (one, the centre, when none are given).
+    pub fn request(&self, model: &Model) -> crate::system::cost::Request {
+        let probes = self.probes.len().max(1);
+        let n = model.discretization().dof(model.structure());
+        let voltages = model.structure().patches.len().max(1);
+        let outputs = 2 + voltages + probes + if self.coordinates { 2 * n } else { 0 };
+        crate::system::cost::Request::Response { samples: self.samples, outputs, probes }
     }
 
     /// The default response at `mach`: 1 mm of r_(1,1) from rest, no load,
@@ -518,6 +531,7 @@ impl AeroelasticSystem {
                 ),
             ));
         }
+        self.model().check_cost(&spec.request(self.model()))?;
 
         // ---- the augmented system z = [y; e]
         let (zeta, mu) = if spec.aerodynamics {

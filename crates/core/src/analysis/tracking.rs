@@ -146,6 +146,7 @@ impl AeroelasticSystem {
         for &m in machs {
             Self::check_mach(m)?;
         }
+        self.model().check_cost(&crate::system::cost::Request::Sweep { points: machs.len() })?;
         let n = self.dof();
         let omega_1 = self.time_scale();
         let mut branches: Vec<Branch> = (0..n)

@@ -6,10 +6,12 @@
 //! (Kirchhoff and Mindlin) is the paper's.
 
 pub mod matrices;
+pub mod shape;
 pub mod sine;
 pub mod spline;
 
 pub use matrices::Matrices;
+pub use shape::Shape;
 
 use crate::model::structure::Structure;
 use std::fmt::Debug;
@@ -44,6 +46,12 @@ pub trait Discretization: Debug + Send + Sync {
     /// check. False unless a discretization says otherwise.
     fn refines_in_whole_space(&self) -> bool {
         false
+    }
+    /// The sizes of its matrices that bound the memory and work of an
+    /// analysis ([`crate::system::cost`]); dense N x N unless a
+    /// discretization says otherwise.
+    fn shape(&self, structure: &Structure) -> Shape {
+        Shape::dense(self.dof(structure))
     }
 }
 

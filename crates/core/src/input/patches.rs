@@ -11,9 +11,26 @@ use crate::model::control::{Control, Sensor};
 use crate::model::geometry::Rect;
 use crate::model::patch::Patch;
 
+/// Most patches a case may have: each brings its own strain and sensor
+/// rows over every coordinate, its feedback couples it with every other
+/// patch (P x P gain matrices, Kp and Cp of rank P) and the checks compare
+/// every pair; 64 covers any array of actuators a panel carries.
+pub const MAX_PATCHES: usize = 64;
+
 /// The validated patches of `cfg` on an a x b plate.
 pub(crate) fn patches(cfg: &Config, a: f64, b: f64) -> Result<Vec<Patch>> {
     let Some(ps) = &cfg.patch else { return Ok(Vec::new()) };
+    let count = ps.list().len();
+    if count > MAX_PATCHES {
+        return Err(Error::invalid(
+            "patch",
+            format!("{count} entries"),
+            format!(
+                "more than {MAX_PATCHES} patches: each adds its own strain and sensor vectors over every \
+                 coordinate and couples with every other patch's feedback; give at most {MAX_PATCHES}"
+            ),
+        ));
+    }
     let mut out: Vec<Patch> = Vec::new();
     for (i, pc) in ps.list().iter().enumerate() {
         let key = ps.key(i);

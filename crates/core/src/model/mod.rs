@@ -5,6 +5,7 @@
 pub mod control;
 pub mod geometry;
 pub mod laminate;
+pub mod limits;
 pub mod material;
 pub mod patch;
 pub mod piston;
@@ -17,6 +18,7 @@ use crate::input::config::{Config, ConvergenceTarget, Theory};
 use crate::model::control::Control;
 use crate::model::geometry::Rect;
 use crate::model::laminate::Laminate;
+use crate::model::limits::Limits;
 use crate::model::patch::Patch;
 use crate::model::structure::Structure;
 use std::sync::Arc;
@@ -55,6 +57,7 @@ pub struct Model {
     search: Search,
     retained: Option<usize>,
     target: Option<ConvergenceTarget>,
+    limits: Limits,
 }
 
 impl PartialEq for Model {
@@ -80,7 +83,19 @@ impl Model {
         retained: Option<usize>,
         target: Option<ConvergenceTarget>,
     ) -> Self {
-        Model { config, structure, flow, discretization, search, retained, target }
+        Model { config, structure, flow, discretization, search, retained, target, limits: Limits::default() }
+    }
+
+    /// This model with the memory and work limits `limits`
+    /// ([`crate::system::cost`] checks every request against them before
+    /// any assembly; [`Limits::default`] when not given).
+    pub fn with_limits(&self, limits: Limits) -> Model {
+        Model { limits, ..self.clone() }
+    }
+
+    /// The memory and work limits of its requests.
+    pub fn limits(&self) -> Limits {
+        self.limits
     }
 
     /// This model on another discretization of the same structure (a

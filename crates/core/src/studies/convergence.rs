@@ -30,6 +30,7 @@ use crate::discretization::{Level, Matrices, Refinement};
 use crate::error::{Error, Result};
 use crate::model::Model;
 use crate::system::aeroelastic::AeroelasticSystem;
+use crate::system::cost::{check_against, flutter_cost, Request};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
@@ -384,6 +385,9 @@ fn continued_levels(model: &Model, refinement: &Refinement, build: Build) -> Opt
 pub(crate) fn critical_mach_converged_with(model: &Model, build: Build) -> Result<(FlutterResult, FlutterConvergence)> {
     let disc = model.discretization();
     let structure = model.structure();
+    // Every level's cost, checked before the first is assembled.
+    let request = Request::Flutter { convergence: true };
+    check_against(model, &request, &flutter_cost(model, disc, true), &model.limits())?;
     let refinement = disc.refinement(structure);
     let size = disc.size();
     let dof = disc.dof(structure);
@@ -520,10 +524,19 @@ pub(crate) fn grown_to_target_with(model: &Model, build: Build) -> Result<(Model
             m = m.with_discretization(d, retained);
         }
     }
+    // The growth stops where the next attempt would take the work done so
+    // far past the work limit, or its memory past the memory limit: the
+    // last attempt's report then says how far from the target it is.
+    let limits = model.limits();
+    let mut spent = 0.0;
     loop {
         let (r, conv) = critical_mach_converged_with(&m, build)?;
+        spent += flutter_cost(&m, m.discretization(), true).work;
         let met = conv.extrapolation.is_some_and(|e| e.error <= target.relative_error * e.limit.abs());
-        let next = m.discretization().grown(m.structure());
+        let next = m.discretization().grown(m.structure()).filter(|d| {
+            let c = flutter_cost(&m, d.as_ref(), true);
+            c.memory <= limits.max_memory as f64 && spent + c.work <= limits.max_work
+        });
         match next {
             Some(d) if !met && r.status == FlutterStatus::Flutter => {
                 let retained = m.retained();

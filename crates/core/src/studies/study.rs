@@ -42,9 +42,11 @@ use crate::analysis::spectrum::NaturalMode;
 use crate::error::{Error, Result};
 use crate::input::config::Config;
 use crate::input::overrides::{apply, parse_value, Override};
+use crate::model::limits::{show_bytes, Limits};
 use crate::model::Model;
 use crate::studies::convergence::{grown_to_target_with, Build, FlutterConvergence, Fresh};
 use crate::studies::reuse::{GroupCaches, Schedule, StructureCache};
+use crate::system::cost::Request;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
 /// Largest worker-thread count a study accepts.
@@ -243,13 +245,21 @@ pub struct Study {
     /// not depend on (see the module docs). On after [`Study::new`]; the
     /// results are the same to the bit either way.
     pub reuse: bool,
+    /// The memory and work limits of the base model: each point is checked
+    /// against them, and the points running at once share the memory limit
+    /// ([`Study::thread_plan`]).
+    pub limits: Limits,
 }
+
+/// Most points a study's memory estimate samples ([`Study::thread_plan`]).
+const COST_SAMPLES: usize = 64;
 
 impl Study {
     /// Build a study, checking that every axis names a key the config has
     /// (by setting its first value on `base`) and that the product is not
     /// larger than [`MAX_POINTS`]. Values a key rejects are reported per point.
     pub fn new(base: &Model, axes: Vec<Axis>, compute: Compute, threads: Option<usize>) -> Result<Study> {
+        let limits = base.limits();
         let base = base.config().clone();
         let mut total: usize = 1;
         let mut axes = axes;
@@ -287,7 +297,60 @@ impl Study {
         if let Some(t) = threads.filter(|&t| t > MAX_THREADS) {
             return Err(Error::invalid("threads", t, format!("must not exceed {MAX_THREADS}")));
         }
-        Ok(Study { base, axes, compute, threads, convergence: false, reuse: true })
+        Ok(Study { base, axes, compute, threads, convergence: false, reuse: true, limits })
+    }
+
+    /// What one point asks of its model.
+    fn request(&self) -> Request {
+        if self.compute.flutter() {
+            Request::Flutter { convergence: self.convergence }
+        } else {
+            Request::System
+        }
+    }
+
+    /// The model of point `index`: its config validated, with the study's limits.
+    fn model_at(&self, index: usize) -> Result<Model> {
+        Ok(self.config_at(index)?.validate()?.with_limits(self.limits))
+    }
+
+    /// The worker threads the study runs on, and why they are fewer than
+    /// asked when they are: each running point holds its own working set,
+    /// so the threads are at most the memory limit over the largest
+    /// estimated memory of a point (sampled at up to 64 points spread over
+    /// the study, first and last included). Asked: `threads`, else rayon's
+    /// default (one per core, or `RAYON_NUM_THREADS`). An error naming `threads` when not even one point fits (the
+    /// sampled point's own refusal, naming the key that drives its cost).
+    pub fn thread_plan(&self) -> Result<(usize, Option<String>)> {
+        let asked = self.threads.unwrap_or_else(|| rayon::current_num_threads());
+        let n = self.len();
+        let samples = n.min(COST_SAMPLES).max(1);
+        let mut largest: Option<(f64, usize)> = None;
+        for s in 0..samples {
+            let index = if samples == 1 { 0 } else { s * (n - 1) / (samples - 1) };
+            let Ok(model) = self.model_at(index) else { continue };
+            let memory = model.cost(&self.request()).memory;
+            if largest.is_none_or(|l| memory > l.0) {
+                largest = Some((memory, index));
+            }
+        }
+        let Some((per_point, index)) = largest else { return Ok((asked, None)) };
+        let fit = (self.limits.max_memory as f64 / per_point.max(1.0)).floor() as usize;
+        if fit == 0 {
+            self.model_at(index)?.check_cost(&self.request())?;
+            return Err(Error::invalid("threads", asked, "not even one point of the study fits the memory limit"));
+        }
+        if fit >= asked {
+            return Ok((asked, None));
+        }
+        let note = format!(
+            "running {fit} thread{} instead of {asked}: each point needs an estimated {} of memory and the limit \
+             is {} (max_memory)",
+            if fit == 1 { "" } else { "s" },
+            show_bytes(per_point),
+            show_bytes(self.limits.max_memory as f64)
+        );
+        Ok((fit, Some(note)))
     }
 
     /// This study with convergence reports on (`true`) or off.
@@ -362,7 +425,7 @@ impl Study {
 
     fn point_with(&self, index: usize, build: Build) -> StudyPoint {
         let outcome = self.config_at(index).and_then(|cfg| {
-            let model = cfg.validate()?;
+            let model = cfg.validate()?.with_limits(self.limits);
             let mach_min = model.search().mach_min;
             if self.convergence && self.compute.flutter() {
                 let (grown, flutter, conv) = grown_to_target_with(&model, build)?;
@@ -409,10 +472,8 @@ impl Study {
                 stop.store(true, Ordering::Relaxed);
             }
         };
-        let mut builder = rayon::ThreadPoolBuilder::new();
-        if let Some(n) = self.threads {
-            builder = builder.num_threads(n);
-        }
+        let (threads, _) = self.thread_plan()?;
+        let builder = rayon::ThreadPoolBuilder::new().num_threads(threads);
         let pool = builder.build().map_err(|e| Error::Solver(format!("cannot start the worker threads: {e}")))?;
         let n = self.len();
         let schedule = self.schedule();

@@ -5,5 +5,6 @@
 
 pub mod aeroelastic;
 pub mod blocks;
+pub mod cost;
 pub mod shared;
 pub mod structural;

@@ -8,7 +8,7 @@ use super::assembly::SplineMatrices;
 use super::edges::Edges;
 use super::knots::{divides_pieces, SplineSpec};
 use super::space::{Field, SplineSpace};
-use crate::discretization::{Discretization, Level, Matrices, Refinement};
+use crate::discretization::{Discretization, Level, Matrices, Refinement, Shape};
 use crate::error::Result;
 use crate::model::structure::Structure;
 use faer::Mat;
@@ -115,6 +115,20 @@ impl Discretization for SplineBasis {
 
     fn dof(&self, _structure: &Structure) -> usize {
         self.space.dof()
+    }
+
+    /// Sparse: a row couples the (2p + 1)^2 functions around its own in
+    /// each of the nf fields, and with the fields interleaved and the
+    /// shorter axis inner, coordinates within nf (p n + p + 1) of each
+    /// other (n the shorter axis' function count) hold every coupling.
+    fn shape(&self, _structure: &Structure) -> Shape {
+        let p = self.spec().degree as f64;
+        let nf = self.space.fields.len() as f64;
+        let inner = self.space.bx.len().min(self.space.by.len()) as f64;
+        let dof = self.space.dof();
+        let n = dof as f64;
+        let row = (nf * (2.0 * p + 1.0).powi(2)).min(n);
+        Shape { dof, nonzeros: n * row, bandwidth: (nf * (p * inner + p + 1.0)).min(n), sparse: true }
     }
 
     fn w_values(&self, x: f64, y: f64) -> Vec<f64> {
