@@ -35,9 +35,11 @@ from ._aeroplate import (
     StudyResult,
     Sweep,
     __version__,
+    limits,
     preset,
     preset_info,
     preset_names,
+    set_limits,
     study,
 )
 
@@ -52,8 +54,10 @@ __all__ = [
     "StudyResult",
     "Sweep",
     "__version__",
+    "limits",
     "preset",
     "preset_info",
     "preset_names",
+    "set_limits",
     "study",
 ]

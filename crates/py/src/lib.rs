@@ -5,6 +5,7 @@
 
 mod convert;
 mod error;
+mod limits;
 mod model;
 mod presets;
 mod response;
@@ -21,6 +22,8 @@ mod _aeroplate {
     use super::error::ConfigError;
     #[pymodule_export]
     use super::error::SolverError;
+    #[pymodule_export]
+    use super::limits::{limits, set_limits};
     #[pymodule_export]
     use super::model::PyModel;
     #[pymodule_export]

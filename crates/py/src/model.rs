@@ -57,7 +57,7 @@ impl PyModel {
 
 /// Validate and assemble a configuration (no Python involved).
 pub fn assemble(cfg: Config) -> aeroplate::Result<AeroelasticSystem> {
-    cfg.validate()?.system()
+    cfg.validate()?.with_limits(crate::limits::current()).system()
 }
 
 /// Apply `overrides` (dotted key -> Python value) to `cfg`, in order.

@@ -37,6 +37,11 @@ const SYMMETRIC_EIGEN: f64 = 15.0;
 /// Operations of a dense nonsymmetric eigen-decomposition (Hessenberg and
 /// QR, with vectors), per n^3 of the state matrix.
 const GENERAL_EIGEN: f64 = 25.0;
+/// Weight of an operation bound by memory traffic (sparse products and
+/// solves, Gram-Schmidt against a tall basis) against one of a dense
+/// factorization: measured, they run about 10 times slower per operation
+/// (docs/reliability.md), so the work counts them 10 times.
+const MEMORY_BOUND: f64 = 10.0;
 /// Largest spline basis whose dense copies are also kept
 /// ([`crate::discretization::spline::basis::DENSE_LIMIT`]).
 const DENSE_COPIES: usize = crate::discretization::spline::basis::DENSE_LIMIT;
@@ -162,7 +167,7 @@ pub fn system_cost(model: &Model, disc: &dyn Discretization, retained: Option<us
         c.add(
             "Lanczos basis",
             F64 * (3.0 * n * cap + cap * cap),
-            4.0 * n * cap * cap + 4.0 * cap * factor + 6.0 * cap * z + 10.0 * cap.powi(3),
+            MEMORY_BOUND * (4.0 * n * cap * cap + 4.0 * cap * factor + 6.0 * cap * z) + 10.0 * cap.powi(3),
         );
     } else {
         c.add("dense matrices", F64 * DENSE_MATRICES * n * n, SYMMETRIC_EIGEN * n.powi(3));
@@ -194,7 +199,7 @@ fn search_cost(model: &Model, shape: &Shape, retained: Option<usize>) -> Cost {
         c.add(
             "complex sparse LU of the refinement",
             2.0 * (C64 + 8.0) * factor + (C64 + 8.0) * shape.nonzeros,
-            3.0 * 8.0 * shape.factor_work() + 20.0 * 8.0 * factor,
+            3.0 * 8.0 * shape.factor_work() + MEMORY_BOUND * 20.0 * 8.0 * factor,
         );
     }
     c
@@ -346,7 +351,7 @@ fn driver(model: &Model, request: &Request, by_memory: bool, cost: &Cost) -> (St
         Some("flutter search") => ("analysis.mach_step".into(), num(cfg.analysis.mach_step)),
         Some("response samples") => ("samples".into(), "(as given)".into()),
         Some("sweep") => ("mach".into(), "(as given)".into()),
-        _ if sparse => ("discretization.spans".into(), show(dc.spans)),
+        _ if sparse => ("discretization.spans".into(), dc.spec().spans.to_string()),
         _ => ("modes.x".into(), model.discretization().size().0.to_string()),
     }
 }
@@ -452,14 +457,21 @@ mod tests {
 
     #[test]
     fn the_refusal_names_the_key_and_the_limit() {
-        let m = sine(40, 40, None).with_limits(Limits { max_memory: 1 << 30, max_work: 1e15 });
-        // N = 1600, all modes kept: 12 N^2 + 6 (2N)^2 doubles = 1.5 GiB.
-        let e = m.check_cost(&Request::System).unwrap_err();
+        let limits = Limits { max_memory: 512 << 20, max_work: 1e15 };
+        // N = 1600, all modes kept: 12 N^2 + 6 (2N)^2 doubles, 0.8 GiB,
+        // most of it the 3200 x 3200 state matrix: the default modes.y (16)
+        // lowers it most (to 640 coordinates), more than the default
+        // modes.retained (40).
+        let e = sine(40, 40, None).with_limits(limits).check_cost(&Request::System).unwrap_err();
         let (key, value, reason) = e.parts().unwrap();
-        assert_eq!(key, "modes.x", "{e}");
-        assert_eq!(value, "40");
-        assert!(reason.contains("1 GiB") && reason.contains("max_memory"), "{reason}");
-        assert!(sine(40, 40, Some(40)).check_cost(&Request::System).is_ok());
+        assert_eq!((key, value), ("modes.y", "40"), "{e}");
+        assert!(reason.contains("512 MiB") && reason.contains("max_memory"), "{reason}");
+        assert!(sine(40, 40, Some(40)).with_limits(limits).check_cost(&Request::System).is_ok());
+        // 50 x 50 modes, 40 retained: 12 N^2 doubles = 572 MiB of dense
+        // matrices, driven by the modes (modes.y's default, 16, lowers it most).
+        let e = sine(50, 50, Some(40)).with_limits(limits).check_cost(&Request::System).unwrap_err();
+        assert_eq!(e.key(), Some("modes.y"), "{e}");
+        assert!(e.to_string().contains("dense matrices (572.2 MiB)"), "{e}");
     }
 
     #[test]
@@ -482,5 +494,31 @@ mod tests {
         // w functions: all but the held edges' ones; the axis bases have
         // 2 more (SS edges drop one function each end).
         assert_eq!(sh.bandwidth, 4.0 * (nx.min(ny) + 2) as f64 + 5.0);
+    }
+
+    #[test]
+    fn every_preset_fits_the_default_limits() {
+        for p in crate::input::presets::all() {
+            let m = p.config.validate().unwrap();
+            for r in [Request::System, Request::Flutter { convergence: true }] {
+                assert!(m.check_cost(&r).is_ok(), "{}: {:?}", p.name, m.check_cost(&r));
+            }
+        }
+    }
+
+    #[test]
+    fn a_study_runs_on_the_threads_its_memory_allows() {
+        use crate::studies::study::{Axis, Compute, Study};
+        let m = sine(10, 10, Some(8));
+        let per_point = m.cost(&Request::Flutter { convergence: false }).memory;
+        let limits = Limits { max_memory: (3.5 * per_point) as u64, max_work: 1e12 };
+        let axes = vec![Axis::parse("control.kd=0:199:1").unwrap()];
+        let study = Study::new(&m.with_limits(limits), axes.clone(), Compute::CriticalMach, Some(200)).unwrap();
+        let (threads, note) = study.thread_plan().unwrap();
+        assert_eq!(threads, 3);
+        assert!(note.unwrap().contains("running 3 threads instead of 200"));
+        let tiny = Limits { max_memory: (0.5 * per_point) as u64, max_work: 1e12 };
+        let study = Study::new(&m.with_limits(tiny), axes, Compute::CriticalMach, Some(2)).unwrap();
+        assert!(study.thread_plan().unwrap_err().key().is_some());
     }
 }
