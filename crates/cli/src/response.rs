@@ -392,14 +392,16 @@ pub(crate) fn csv_text(runs: &[Run]) -> String {
     let mut s = head.join(",");
     s.push('\n');
     let n = runs.first().map_or(0, |r| r.response.time.len());
+    // Whether each run has a pressure column (decided once, not per row).
+    let pressure: Vec<bool> = runs.iter().map(|r| r.response.pressure.iter().any(|&q| q != 0.0)).collect();
     for k in 0..n {
         let _ = write!(s, "{}", runs[0].response.time[k]);
-        for r in runs {
+        for (r, &has_pressure) in runs.iter().zip(&pressure) {
             let resp = &r.response;
             for p in &resp.probes {
                 let _ = write!(s, ",{}", p.w[k]);
             }
-            if resp.pressure.iter().any(|&q| q != 0.0) {
+            if has_pressure {
                 let _ = write!(s, ",{}", resp.pressure[k]);
             }
             if let Some(v) = &resp.voltage {

@@ -211,7 +211,7 @@ impl ResponseSpec {
         let n = model.discretization().dof(model.structure());
         let voltages = model.structure().patches.len().max(1);
         let outputs = 2 + voltages + probes + if self.coordinates { 2 * n } else { 0 };
-        crate::system::cost::Request::Response { samples: self.samples, outputs, probes }
+        crate::system::cost::Request::Response { samples: self.samples, outputs, probes, coordinates: self.coordinates }
     }
 
     /// The default response at `mach`: 1 mm of r_(1,1) from rest, no load,

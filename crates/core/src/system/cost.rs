@@ -73,6 +73,8 @@ pub enum Request {
         outputs: usize,
         /// Probe points.
         probes: usize,
+        /// Whether the coordinates are kept at every sample.
+        coordinates: bool,
     },
 }
 
@@ -263,18 +265,22 @@ pub fn estimate(model: &Model, request: &Request) -> Cost {
             c.add("sweep", C64 * points as f64 * s, points as f64 * GENERAL_EIGEN * s.powi(3));
             c
         }
-        Request::Response { samples, outputs, probes } => {
+        Request::Response { samples, outputs, probes: _, coordinates } => {
             let mut c = system_cost(model, disc, k);
             let n = disc.dof(model.structure()) as f64;
             let s = 2.0 * k.unwrap_or(disc.dof(model.structure())) as f64;
             let ns = samples as f64;
             // The propagator (a matrix exponential of the augmented
-            // system) once, then per sample a state step and the outputs
-            // (the probes' w from the N coordinates).
+            // system) once, then per sample a state step, the probes' and
+            // voltages' rows and, when kept, the N coordinates and their
+            // rates from the k modal ones (memory-bound).
+            let per_sample = 4.0 * (s + 2.0).powi(2)
+                + 2.0 * outputs as f64 * (s + 2.0)
+                + if coordinates { MEMORY_BOUND * 2.0 * n * s } else { 0.0 };
             c.add(
                 "response samples",
                 F64 * (ns * outputs as f64 + 4.0 * (s + 2.0).powi(2)),
-                40.0 * (s + 2.0).powi(3) + ns * (4.0 * (s + 2.0).powi(2) + 2.0 * (probes as f64 + 1.0) * n * 2.0),
+                40.0 * (s + 2.0).powi(3) + ns * per_sample,
             );
             c
         }
@@ -330,8 +336,9 @@ fn driver(model: &Model, request: &Request, by_memory: bool, cost: &Cost) -> (St
         Request::Sweep { points } if points > 1 => {
             Some(("mach", points.to_string(), Request::Sweep { points: 1 }, "Mach numbers"))
         }
-        Request::Response { samples, outputs, probes } if samples > 2 => {
-            Some(("samples", samples.to_string(), Request::Response { samples: 2, outputs, probes }, ""))
+        Request::Response { samples, outputs, probes, coordinates } if samples > 2 => {
+            let smaller = Request::Response { samples: 2, outputs, probes, coordinates };
+            Some(("samples", samples.to_string(), smaller, ""))
         }
         _ => None,
     };
@@ -477,7 +484,7 @@ mod tests {
     #[test]
     fn a_response_is_driven_by_its_samples() {
         let m = sine(10, 10, Some(8)).with_limits(Limits { max_memory: 1 << 40, max_work: 1e9 });
-        let r = Request::Response { samples: 10_000_000, outputs: 4, probes: 1 };
+        let r = Request::Response { samples: 10_000_000, outputs: 4, probes: 1, coordinates: false };
         let e = m.check_cost(&r).unwrap_err();
         assert_eq!(e.key(), Some("samples"), "{e}");
     }
