@@ -266,7 +266,7 @@ impl Genes<'_> {
     }
     /// A number near `typical` (0.25 to 4 times it), or a hostile one.
     fn number(&mut self, typical: f64) -> String {
-        if self.hostile(12) {
+        if self.hostile(60) {
             return self.pick(HOSTILE).to_string();
         }
         let f = 0.25 * 16f64.powf(self.below(1000) as f64 / 999.0);
@@ -286,7 +286,8 @@ fn structural_case(genes: &[u32]) -> String {
     let (a, b) = (0.2 + g.within(0.0, 0.8), 0.2 + g.within(0.0, 0.6));
     let mut t = String::from("[plate]\n");
     t += &format!("length = {}\nwidth = {}\n", if g.hostile(16) { g.number(0.6) } else { a.to_string() }, b);
-    let edges: String = (0..4).map(|_| g.pick(&["S", "S", "C", "F"])).collect();
+    let edges: String =
+        if g.below(2) == 0 { "SSSS".into() } else { (0..4).map(|_| g.pick(&["S", "S", "C", "F"])).collect() };
     let edges = if g.hostile(20) { g.pick(&["SSS", "SSSSS", "XXXX", "ssss", ""]).to_string() } else { edges };
     t += &format!("edges = \"{edges}\"\n");
     let explicit = g.below(2) == 0;
@@ -307,7 +308,7 @@ fn structural_case(genes: &[u32]) -> String {
                     t += &format!(
                         "youngs_modulus = {}\npoisson_ratio = {}\ndensity = {}\n",
                         g.number(70e9),
-                        g.within(-0.2, 0.6),
+                        g.within(-0.1, 0.52),
                         g.number(2700.0)
                     );
                 }
@@ -324,7 +325,7 @@ fn structural_case(genes: &[u32]) -> String {
                         g.number(3e9)
                     );
                 }
-                _ => t += &format!("kind = \"gpl\"\nvolume_fraction = {}\n", g.within(-0.1, 1.1)),
+                _ => t += &format!("kind = \"gpl\"\nvolume_fraction = {}\n", g.within(-0.02, 1.02)),
             }
             if g.hostile(40) {
                 t += &format!("{} = 1.0\n", g.pick(&["e1", "youngs_modulus", "volume_fraction", "colour"]));
@@ -334,23 +335,28 @@ fn structural_case(genes: &[u32]) -> String {
             t += &format!(
                 "[[layer]]\nthickness = {}\nangle = {}\nmaterial = \"m{}\"\n",
                 g.number(0.001),
-                g.pick(&["0", "90", "45", "-45", "30", "1e308", "nan"]),
-                g.below(kinds + 1)
+                if g.hostile(30) { g.pick(&["1e308", "nan", "inf"]) } else { g.pick(&["0", "90", "45", "-45", "30"]) },
+                if g.hostile(30) { kinds } else { g.below(kinds) }
             );
         }
     }
     let patches = g.below(4);
     for _ in 0..patches {
-        let (x0, y0) = (g.within(0.0, a), g.within(0.0, b));
-        let (x1, y1) = (x0 + g.within(-0.05, 0.3), y0 + g.within(-0.05, 0.3));
+        let (x0, y0) = (g.within(0.0, 0.7 * a), g.within(0.0, 0.7 * b));
+        let (x1, y1) = if g.hostile(20) {
+            (x0 + g.within(-0.05, 0.5), y0 + g.within(-0.05, 0.5))
+        } else {
+            (x0 + g.within(0.02, 0.3) * a, y0 + g.within(0.02, 0.3) * b)
+        };
         t += &format!("[[patch]]\nx = [{x0}, {x1}]\ny = [{y0}, {y1}]\n");
+        let c11 = 1.39e11 * g.within(0.7, 1.4);
+        let c12 = if g.hostile(20) { g.number(1.39e11) } else { format!("{:e}", 0.56 * c11) };
         t += &format!(
-            "thickness = {}\nc11 = {}\nc12 = 7.78e10\nc66 = {}\ndensity = {}\ne31 = {}\n",
+            "thickness = {}\nc11 = {c11:e}\nc12 = {c12}\nc66 = {}\ndensity = {}\ne31 = {}\n",
             g.number(0.0005),
-            g.number(1.39e11),
             g.number(3.06e10),
             g.number(7500.0),
-            g.pick(&["-5.2", "5.2", "0", "1e5", "nan"])
+            if g.hostile(20) { g.pick(&["0", "1e5", "nan"]) } else { g.pick(&["-5.2", "5.2"]) }
         );
         if g.below(2) == 0 {
             t += &format!("face = \"{}\"\n", if g.hostile(20) { "side" } else { g.pick(&["top", "bottom"]) });
@@ -508,7 +514,7 @@ fn genes_of(i: u64) -> Vec<u32> {
 
 /// Run case `i` through the CLI under `ulimit -v` and a timeout: its exit
 /// status (`Err` with the case for an abort, a signal or a timeout).
-fn limited_case(bin: &std::path::Path, dir: &std::path::Path, i: u64) -> Result<i32, String> {
+fn limited_case(bin: &std::path::Path, dir: &std::path::Path, i: u64) -> Result<(i32, String), String> {
     let genes = genes_of(i);
     let text = structural_case(&genes);
     let path = dir.join(format!("case{}.toml", i % 64));
@@ -520,21 +526,25 @@ fn limited_case(bin: &std::path::Path, dir: &std::path::Path, i: u64) -> Result<
         4 => &["buckling"],
         _ => &["response", "--mach", "3.0", "--samples", "2001"],
     };
-    // 1 GiB of estimate under a 3 GiB address-space limit; 2e10 operations
-    // (about a second) under a 60 s timeout.
+    // 1 GiB of estimate under a 3 GiB address-space limit; 5e10 operations
+    // (a second or two) under a 60 s timeout.
     let script = "ulimit -v 3145728; exec timeout 60 \"$@\"";
     let out = std::process::Command::new("sh")
         .args(["-c", script, "sh"])
         .arg(bin)
         .args(command)
         .arg(&path)
-        .args(["--max-memory", "1GiB", "--max-work", "2e10"])
+        .args(["--max-memory", "1GiB", "--max-work", "5e10"])
         .stdout(std::process::Stdio::null())
         .output()
         .map_err(|e| e.to_string())?;
     let stderr = String::from_utf8_lossy(&out.stderr);
     match out.status.code() {
-        Some(c @ 0..=2) => Ok(c),
+        Some(c @ 0..=2) => {
+            // The key a refusal names (for the tally of what the run exercised).
+            let key = stderr.split('`').nth(1).filter(|_| c == 2).unwrap_or("").to_string();
+            Ok((c, key))
+        }
         Some(124) => Err(format!("case {i} timed out ({command:?}):\n{text}")),
         c => Err(format!("case {i} ended by {c:?} ({command:?}): {stderr}\n{text}")),
     }
@@ -550,10 +560,11 @@ fn structural_cases_under_resource_limits() {
     let jobs: u64 = std::env::var("AEROPLATE_FUZZ_JOBS").ok().and_then(|v| v.parse().ok()).unwrap_or(2);
     let next = std::sync::atomic::AtomicU64::new(first);
     let counts = std::sync::Mutex::new([0u64; 3]);
+    let keys = std::sync::Mutex::new(std::collections::BTreeMap::<String, u64>::new());
     let failures = std::sync::Mutex::new(Vec::new());
     std::thread::scope(|s| {
         for j in 0..jobs {
-            let (bin, next, counts, failures) = (&bin, &next, &counts, &failures);
+            let (bin, next, counts, failures, keys) = (&bin, &next, &counts, &failures, &keys);
             s.spawn(move || {
                 let dir = std::env::temp_dir().join(format!("aeroplate-fuzz-{}-{j}", std::process::id()));
                 std::fs::create_dir_all(&dir).unwrap();
@@ -563,7 +574,12 @@ fn structural_cases_under_resource_limits() {
                         break;
                     }
                     match limited_case(bin, &dir, i) {
-                        Ok(c) => counts.lock().unwrap()[c as usize] += 1,
+                        Ok((c, key)) => {
+                            counts.lock().unwrap()[c as usize] += 1;
+                            if c == 2 {
+                                *keys.lock().unwrap().entry(key).or_insert(0) += 1;
+                            }
+                        }
                         Err(e) => failures.lock().unwrap().push(e),
                     }
                 }
@@ -581,5 +597,8 @@ fn structural_cases_under_resource_limits() {
         counts[2],
         failures.len()
     );
+    let mut keys: Vec<(String, u64)> = keys.into_inner().unwrap().into_iter().collect();
+    keys.sort_by_key(|k| std::cmp::Reverse(k.1));
+    eprintln!("refusals by key: {:?}", &keys[..keys.len().min(25)]);
     assert!(failures.is_empty(), "{}", failures.join("\n\n"));
 }
