@@ -256,7 +256,7 @@ impl Genes<'_> {
     }
     /// Whether this draw is hostile (one in `one_in`).
     fn hostile(&mut self, one_in: u32) -> bool {
-        self.next() % one_in == 0
+        self.next().is_multiple_of(one_in)
     }
     fn pick<'b>(&mut self, options: &[&'b str]) -> &'b str {
         options[self.next() as usize % options.len()]

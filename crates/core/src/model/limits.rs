@@ -73,7 +73,7 @@ pub fn parse_bytes(key: &str, text: &str) -> Result<u64> {
         Error::invalid(key, text, "a byte count: a number with an optional suffix, e.g. 4GiB, 512MiB, 1e9")
     })?;
     let bytes = v * scale;
-    if !(bytes.is_finite() && bytes >= 1.0 && bytes < 1.8e19) {
+    if !(1.0..1.8e19).contains(&bytes) {
         return Err(Error::invalid(key, text, "a memory limit lies between 1 byte and 2^64 bytes"));
     }
     Ok(bytes as u64)

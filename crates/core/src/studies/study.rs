@@ -322,9 +322,9 @@ impl Study {
     /// default (one per core, or `RAYON_NUM_THREADS`). An error naming `threads` when not even one point fits (the
     /// sampled point's own refusal, naming the key that drives its cost).
     pub fn thread_plan(&self) -> Result<(usize, Option<String>)> {
-        let asked = self.threads.unwrap_or_else(|| rayon::current_num_threads());
+        let asked = self.threads.unwrap_or_else(rayon::current_num_threads);
         let n = self.len();
-        let samples = n.min(COST_SAMPLES).max(1);
+        let samples = n.clamp(1, COST_SAMPLES);
         let mut largest: Option<(f64, usize)> = None;
         for s in 0..samples {
             let index = if samples == 1 { 0 } else { s * (n - 1) / (samples - 1) };

@@ -429,9 +429,7 @@ mod tests {
     use super::*;
 
     fn sine(mx: usize, my: usize, retained: Option<usize>) -> Model {
-        let mut c = Config::default();
-        c.patch = None;
-        c.control = None;
+        let mut c = Config { patch: None, control: None, ..Config::default() };
         c.modes.x = Some(mx);
         c.modes.y = Some(my);
         c.modes.retained = retained;
