@@ -1,8 +1,9 @@
 """Memory and work limits: a request estimated above them is refused
 before any work, naming the key that drives its cost."""
 
-import aeroplate
 import pytest
+
+import aeroplate
 
 
 def test_defaults_and_set_limits():
