@@ -21,6 +21,7 @@ mod sweep;
 mod ui;
 
 use aeroplate::studies::study::{Axis, Compute, Study};
+use aeroplate::system::cost::Request;
 use clap::{CommandFactory, FromArgMatches, Parser, Subcommand, ValueEnum};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -50,6 +51,16 @@ struct Cli {
     /// always and never override NO_COLOR. Results are never colored.
     #[arg(long, global = true, value_name = "WHEN", value_enum, default_value_t = clap::ColorChoice::Auto)]
     color: clap::ColorChoice,
+    /// Largest estimated memory of one request, all threads together, e.g.
+    /// 8GiB, 512MiB, 2e9 (suffixes B, KB, MB, GB, TB, KiB, MiB, GiB, TiB)
+    /// [default: 4GiB]. A case estimated above it is refused before any work.
+    #[arg(long, global = true, value_name = "BYTES")]
+    max_memory: Option<String>,
+    /// Largest estimated work of one request (each study point), in
+    /// operations, e.g. 5e12 [default: 1e12, about a minute]. A case
+    /// estimated above it is refused before any work.
+    #[arg(long, global = true, value_name = "OPERATIONS")]
+    max_work: Option<String>,
 }
 
 /// `--threads` as given, or the value of `RAYON_NUM_THREADS` read in its
@@ -309,7 +320,17 @@ fn threads_of(threads: Option<&Threads>) -> Result<Option<usize>, load::CliError
     }
 }
 
+/// The limits of `--max-memory` and `--max-work` (the core's defaults for those not given).
+fn limits_of(cli: &Cli) -> Result<aeroplate::model::limits::Limits, load::CliError> {
+    use aeroplate::model::limits::{parse_bytes, parse_work, Limits};
+    let d = Limits::default();
+    let memory = cli.max_memory.as_deref().map(|t| parse_bytes("--max-memory", t)).transpose()?;
+    let work = cli.max_work.as_deref().map(|t| parse_work("--max-work", t)).transpose()?;
+    Ok(Limits::new(memory.unwrap_or(d.max_memory), work.unwrap_or(d.max_work), ("--max-memory", "--max-work"))?)
+}
+
 fn run(cli: &Cli) -> Result<(), load::CliError> {
+    load::set_limits(limits_of(cli)?);
     check_outputs(&cli.command)?;
     match &cli.command {
         Command::Frequencies(c) => {
@@ -320,6 +341,7 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
         Command::Flutter { case: c, no_convergence } => {
             let model = load::model(c.config.as_deref(), c.preset.as_deref(), &c.set)?;
             ui::verbose(|| c.describe(&model));
+            model.check_cost(&Request::Flutter { convergence: !no_convergence })?;
             if *no_convergence {
                 let r = model.system()?.critical_mach()?;
                 return output::write_all(c.output.as_deref(), &report::flutter(&model, &r, None, c.format));
@@ -362,8 +384,9 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
             for &m in &machs {
                 aeroplate::model::piston::check_mach("--mach", m)?;
             }
-            // The Mach list is checked before the structural solve.
+            // The Mach list and the cost are checked before the structural solve.
             ui::verbose(|| format!("{}; {} Mach numbers", case.describe(&model), machs.len()));
+            model.check_cost(&Request::Sweep { points: machs.len() })?;
             let sys = model.system()?;
             let d = sweep::compute(&sys, &machs)?;
             if let Some(p) = plot {
@@ -403,11 +426,15 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
             // --reuse 0 (AEROPLATE_STUDY_REUSE=0, for measurements) builds
             // every point from scratch; the rows are the same to the bit.
             let reuse = reuse.as_deref() != Some("0");
-            let model = base.validate()?;
+            let model = load::limited(base.validate()?);
             ui::verbose(|| case.describe(&model));
             let study = Study::new(&model, axes, compute, threads_of(threads.as_ref())?)?
                 .with_convergence(!no_convergence)
                 .with_reuse(reuse);
+            // Each running point holds its own working set: the threads fit the memory limit.
+            if let (_, Some(note)) = study.thread_plan()? {
+                ui::note(&note);
+            }
             ui::verbose(|| {
                 let axes: Vec<String> = study.axes.iter().map(|a| format!("{} ({})", a.key, a.values.len())).collect();
                 let threads = study.threads.map_or("one per core".to_string(), |n| n.to_string());

@@ -61,6 +61,14 @@ pub fn error(message: &dyn std::fmt::Display) {
     line(&message.to_string());
 }
 
+/// An informational line (what the run changed to fit its limits),
+/// shown unless `--quiet`.
+pub fn note(text: &str) {
+    if level() != Level::Quiet {
+        line(text);
+    }
+}
+
 /// A line of `--verbose` (built only when it is shown).
 pub fn verbose(text: impl FnOnce() -> String) {
     if level() == Level::Verbose {

@@ -6,6 +6,7 @@
 mod convert;
 mod error;
 mod frames;
+mod limits;
 mod model;
 mod presets;
 mod reproduce;
@@ -23,6 +24,8 @@ mod _aeroplate {
     use super::error::ConfigError;
     #[pymodule_export]
     use super::error::SolverError;
+    #[pymodule_export]
+    use super::limits::{limits, set_limits};
     #[pymodule_export]
     use super::model::PyModel;
     #[pymodule_export]
