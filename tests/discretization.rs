@@ -8,7 +8,9 @@
 //! coordinates are an exact change of basis, so only quadrature rounding
 //! separates the two.
 
+use aeroplate::discretization::matrices::DominantCoordinate;
 use aeroplate::discretization::{Discretization, Level, Matrices, Refinement};
+use aeroplate::linalg::op::Op;
 use aeroplate::model::structure::Structure;
 use aeroplate::{AeroelasticSystem, InitialState, ResponseSpec};
 use aeroplate_suite::{integrate2, isotropic_plate};
@@ -18,7 +20,7 @@ use std::sync::Arc;
 
 /// Scaled, reversed sine modes W_n = s_n sin(i pi x/a) sin(j pi y/b) of an
 /// unpatched Kirchhoff plate, n running from the last (i, j) to the first.
-#[derive(Debug)]
+#[derive(Debug, PartialEq)]
 struct ScaledSine {
     a: f64,
     b: f64,
@@ -62,7 +64,7 @@ impl Discretization for ScaledSine {
     fn w_values(&self, x: f64, y: f64) -> Vec<f64> {
         (0..self.mx * self.my).map(|n| self.eval(n, x, y)[0]).collect()
     }
-    fn assemble(&self, s: &Structure) -> Matrices {
+    fn assemble(&self, s: &Structure) -> aeroplate::Result<Matrices> {
         assert!(s.patches.is_empty() && s.control.is_none(), "this test basis carries no patch");
         let n = self.mx * self.my;
         let d = &s.laminate.d;
@@ -78,22 +80,22 @@ impl Discretization for ScaledSine {
         });
         let ax = pair(&|p, q| p[0] * q[1]);
         let f = (0..n).map(|p| integrate2(x, y, |u, v| self.eval(p, u, v)[0])).collect();
-        Matrices {
-            m,
-            k,
+        Ok(Matrices {
+            m: Op::Dense(m),
+            k: Op::Dense(k),
             kg: None,
-            mp: Mat::zeros(n, n),
-            kp: Mat::zeros(n, n),
+            mp: Op::Dense(Mat::zeros(n, n)),
+            kp: Op::Dense(Mat::zeros(n, n)),
             cp: None,
-            ax,
-            ad,
+            ax: Op::Dense(ax),
+            ad: Op::Dense(ad),
             k2: Vec::new(),
             sensors: Vec::new(),
             f,
             labels: (0..n).map(|c| (self.mode(c).0, self.mode(c).1)).collect(),
             is_w: vec![true; n],
-            sparse: None,
-        }
+            mode_labels: Arc::new(DominantCoordinate),
+        })
     }
     fn refinement(&self, _: &Structure) -> Refinement {
         let levels = [2, 4, 6, 8]

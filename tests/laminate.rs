@@ -229,7 +229,7 @@ fn bending_twist_sine_converges_to_the_spline() {
 
 /// The spline basis of a model with the laminate's B dropped: a plain
 /// bending plate with the same A and D (no u, v fields).
-#[derive(Debug)]
+#[derive(Debug, PartialEq)]
 struct DropB(SplineBasis, Structure);
 
 impl DropB {
@@ -254,7 +254,7 @@ impl Discretization for DropB {
     fn w_values(&self, x: f64, y: f64) -> Vec<f64> {
         self.0.w_values(x, y)
     }
-    fn assemble(&self, _: &Structure) -> Matrices {
+    fn assemble(&self, _: &Structure) -> aeroplate::Result<Matrices> {
         self.0.assemble(&self.1)
     }
     fn refinement(&self, s: &Structure) -> Refinement {
@@ -328,7 +328,7 @@ fn coupling_sign_by_the_energy_of_stretching_and_bending() {
     // U = a b / 2 (A11 e^2 + 2 B11 e c + D11 c^2) exactly: r^T K r = 2 U.
     // Mindlin, u = u0 + z phi_x, with phi_x = c x (k = c) likewise.
     use aeroplate::discretization::spline::Field;
-    use aeroplate::discretization::spline::{Edges, SplineMatrices, SplineSpec};
+    use aeroplate::discretization::spline::{Edges, SplineSpec};
     for theory in ["kirchhoff", "mindlin"] {
         let text = format!(
             "[plate]\nlength = 0.5\nwidth = 0.4\n[materials.gr]\nkind = \"orthotropic\"\ne1 = 207e9\ne2 = 5.17e9\n\
@@ -340,8 +340,9 @@ fn coupling_sign_by_the_energy_of_stretching_and_bending() {
         let s = model.structure().clone();
         let spec = SplineSpec { degree: 3, spans: 4, levels: 0, grading: 0.5 };
         let free: Edges = "FFFF".parse().unwrap();
-        let mats = SplineMatrices::assemble(&s, free, spec).unwrap();
-        let sp = &mats.space;
+        let basis = SplineBasis::new(&s, free, spec).unwrap();
+        let mats = basis.assemble(&s).unwrap();
+        let sp = &basis.space;
         let (bx, p) = (&sp.bx, spec.degree);
         let (lin, quad) = polynomial_coefficients(&bx.knots, p, bx.len());
         let (e, c) = (1e-4, 0.05);
@@ -359,7 +360,7 @@ fn coupling_sign_by_the_energy_of_stretching_and_bending() {
             }
         }
         let mut kr = vec![0.0; r.len()];
-        aeroplate::discretization::spline::lanczos::spmv(&mats.k, &r, &mut kr);
+        mats.k.apply(&r, &mut kr);
         let two_u: f64 = r.iter().zip(&kr).map(|(a, b)| a * b).sum();
         let lam = &s.laminate;
         let expect = 0.5 * 0.4 * (lam.a[(0, 0)] * e * e + 2.0 * lam.b[(0, 0)] * e * c + lam.d[(0, 0)] * c * c);

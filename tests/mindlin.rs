@@ -171,9 +171,11 @@ fn kirchhoff_constraint_recovers_the_kirchhoff_matrices() {
     let (mm, kk, b) = {
         let (m, k) = (cm.validate().unwrap(), patched(Theory::Kirchhoff).validate().unwrap());
         let b = SineBasis { a: m.length(), b: m.width(), mx: cm.modes.mx(), my: cm.modes.my() };
-        (m.discretization().assemble(m.structure()), k.discretization().assemble(k.structure()), b)
+        (m.discretization().assemble(m.structure()).unwrap(), k.discretization().assemble(k.structure()).unwrap(), b)
     };
     let n = b.len();
+    let (mk, max, mkp) = (mm.k.to_dense(), mm.ax.to_dense(), mm.kp.to_dense());
+    let (kk_k, kk_ax, kk_kp) = (kk.k.to_dense(), kk.ax.to_dense(), kk.kp.to_dense());
     let r = |c: usize, col: usize| -> f64 {
         let (f, m) = coordinate(&b, c);
         if m != col {
@@ -187,17 +189,17 @@ fn kirchhoff_constraint_recovers_the_kirchhoff_matrices() {
         }
     };
     let rmat = faer::Mat::from_fn(3 * n, n, r);
-    let kr = rmat.transpose() * &mm.k * &rmat;
-    let axr = rmat.transpose() * &mm.ax * &rmat;
-    let kpr = rmat.transpose() * &mm.kp * &rmat;
+    let kr = rmat.transpose() * &mk * &rmat;
+    let axr = rmat.transpose() * &max * &rmat;
+    let kpr = rmat.transpose() * &mkp * &rmat;
     // The shear stiffness does not enter (gamma = 0): compare to the scale of K_K.
-    let scale = (0..n).map(|i| kk.k[(i, i)].abs()).fold(0.0, f64::max);
-    let kps = (0..n).map(|i| kk.kp[(i, i)].abs()).fold(0.0, f64::max);
+    let scale = (0..n).map(|i| kk_k[(i, i)].abs()).fold(0.0, f64::max);
+    let kps = (0..n).map(|i| kk_kp[(i, i)].abs()).fold(0.0, f64::max);
     for p in 0..n {
         for q in 0..n {
-            assert!((kr[(p, q)] - kk.k[(p, q)]).abs() < 1e-10 * scale, "K[{p},{q}]");
-            assert!((axr[(p, q)] - kk.ax[(p, q)]).abs() < 1e-12 * A, "Ax[{p},{q}]");
-            assert!((kpr[(p, q)] - kk.kp[(p, q)]).abs() < 1e-10 * kps, "Kp[{p},{q}]");
+            assert!((kr[(p, q)] - kk_k[(p, q)]).abs() < 1e-10 * scale, "K[{p},{q}]");
+            assert!((axr[(p, q)] - kk_ax[(p, q)]).abs() < 1e-12 * A, "Ax[{p},{q}]");
+            assert!((kpr[(p, q)] - kk_kp[(p, q)]).abs() < 1e-10 * kps, "Kp[{p},{q}]");
         }
         let k2r: f64 = (0..3 * n).map(|c| mm.k2[0][c] * rmat[(c, p)]).sum();
         let k2s = kk.k2[0].iter().fold(0.0f64, |m, v| m.max(v.abs()));
@@ -235,7 +237,7 @@ fn fundamental_of_a_large_mindlin_basis_against_inverse_iteration() {
     c.control = None;
     c.analysis.theory = Theory::Mindlin;
     let sys = c.validate().unwrap().system().unwrap();
-    let (k, m) = (&sys.assembled().k, &sys.assembled().m);
+    let (k, m) = (&sys.assembled().k.to_dense(), &sys.assembled().m.to_dense());
     let n = k.nrows();
     let lu = k.partial_piv_lu();
     let mut x = faer::Mat::from_fn(n, 1, |i, _| if sys.assembled().is_w[i] { 1.0 / (1.0 + i as f64) } else { 0.0 });

@@ -77,9 +77,9 @@ fn strain_sensing_gives_symmetric_semidefinite_active_matrices() {
     );
     let sys = c.validate().unwrap().system().unwrap();
     let m = sys.assembled();
-    let cp = m.cp.as_ref().expect("velocity gains give Cp");
+    let cp = m.cp.as_ref().expect("velocity gains give Cp").to_dense();
     let n = cp.nrows();
-    for a in [&m.kp, cp] {
+    for a in [&m.kp.to_dense(), &cp] {
         let scale = (0..n).map(|i| a[(i, i)].abs()).fold(0.0, f64::max);
         assert!(scale > 0.0);
         for i in 0..n {
@@ -147,7 +147,7 @@ fn cross_feedback_reads_another_patchs_sensor() {
         "[control]\nkd_matrix = [[0.0, 1e5], [0.0, 0.0]]\n",
     );
     let (a, b) = (own.validate().unwrap().system().unwrap(), cross.validate().unwrap().system().unwrap());
-    let (ka, kb) = (&a.assembled().kp, &b.assembled().kp);
+    let (ka, kb) = (a.assembled().kp.to_dense(), b.assembled().kp.to_dense());
     let n = ka.nrows();
     for i in 0..n {
         for j in 0..n {
@@ -273,7 +273,8 @@ fn max_abs(a: &faer::Mat<f64>) -> f64 {
     (0..a.nrows()).flat_map(|i| (0..a.ncols()).map(move |j| (i, j))).fold(0.0, |m, (i, j)| m.max(a[(i, j)].abs()))
 }
 
-fn same_matrix(a: &faer::Mat<f64>, b: &faer::Mat<f64>, what: &str) {
+fn same_matrix(a: &aeroplate::linalg::op::Op, b: &aeroplate::linalg::op::Op, what: &str) {
+    let (a, b) = (&a.to_dense(), &b.to_dense());
     let scale = max_abs(a).max(max_abs(b));
     assert!(scale > 0.0, "{what} is zero");
     for i in 0..a.nrows() {

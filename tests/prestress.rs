@@ -14,7 +14,7 @@
 //! - omega_mn^2 = [pi^4 D (m^2/a^2 + n^2/b^2)^2 + pi^2 (Nx m^2/a^2 + Ny n^2/b^2)] / (rho h).
 #![allow(clippy::unwrap_used)]
 
-use aeroplate::analysis::buckling::solve;
+use aeroplate::analysis::buckling::{solve_by, Path};
 use aeroplate::input::discretization::Kind;
 use aeroplate::{Config, Error};
 use aeroplate_suite::isotropic_plate;
@@ -111,7 +111,7 @@ fn the_sparse_path_agrees_with_the_dense_one() {
     let n_cr = 4.0 * PI * PI * d() / (b * b);
     let c = spline(&loaded(&plate(b, b, 1, 1), -1000.0, 0.0, 0.0), 40);
     let model = c.validate().unwrap();
-    let mats = model.discretization().assemble(model.structure());
+    let mats = model.discretization().assemble(model.structure()).unwrap();
     assert!(!mats.has_dense(), "{} coordinates", mats.dof());
     let r = model.buckling().unwrap();
     assert!((r.critical.nx / -n_cr - 1.0).abs() < 1e-8, "{} vs {n_cr}", r.critical.nx);
@@ -119,10 +119,9 @@ fn the_sparse_path_agrees_with_the_dense_one() {
     assert!(r.residual < 1e-8);
     // The same small spline solved both ways.
     let small = spline(&loaded(&plate(1.5 * b, b, 1, 1), -1000.0, -300.0, 200.0), 8).validate().unwrap();
-    let mut mats = small.discretization().assemble(small.structure());
-    let dense = solve(&mats, &small.structure().prestress).unwrap();
-    mats.m = faer::Mat::zeros(0, 0);
-    let sparse = solve(&mats, &small.structure().prestress).unwrap();
+    let mats = small.discretization().assemble(small.structure()).unwrap();
+    let dense = solve_by(&mats, &small.structure().prestress, Path::Dense).unwrap();
+    let sparse = solve_by(&mats, &small.structure().prestress, Path::Sparse).unwrap();
     assert!((dense.load_factor / sparse.load_factor - 1.0).abs() < 1e-10, "{dense:?} vs {sparse:?}");
     assert_eq!(dense.mode, sparse.mode);
 }

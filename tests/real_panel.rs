@@ -66,7 +66,7 @@ fn buckling_and_the_lowest_frequency_bracket_the_critical_temperature() {
     let w0 = cold.natural_modes()[0].omega;
     assert_eq!((cold.natural_modes()[0].p, cold.natural_modes()[0].q), b.mode);
     let hot = system(&c);
-    let kg = hot.assembled().kg.as_ref().expect("a dense Kg at this size");
+    let kg = hot.assembled().kg.as_ref().expect("a Kg with the load").to_dense();
     let phi = &cold.modes().phi;
     assert_eq!(phi.nrows(), kg.nrows());
     let v: Vec<f64> = (0..phi.nrows()).map(|i| phi[(i, 0)]).collect();

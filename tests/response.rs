@@ -173,7 +173,7 @@ fn reduced_model_agrees_with_rk4_of_the_galerkin_equations() {
     let eq = SecondOrder { kt: lu.solve(&kr), ct: lu.solve(&cr), ft: lu.solve(phi.transpose() * &f) };
     let i21 = sys.assembled().w_coordinate(2, 1).unwrap();
     let r0 = Col::from_fn(nb, |i| if i == i21 { 5e-4 } else { 0.0 });
-    let q0 = phi.transpose() * (&sys.assembled().m * &r0);
+    let q0 = phi.transpose() * (sys.assembled().m.to_dense() * &r0);
     let load = Load { shape: LoadShape::Harmonic { frequency_hz: 90.0, phase: 1.0 }, pressure: 150.0, start: 0.004 };
     // The harmonic switches on at 0.004 s, a step boundary of RK4 (h = 2e-6 s).
     let reference =
@@ -271,7 +271,7 @@ fn energy_is_conserved_in_vacuo() {
     let resp = sys.response(&spec).expect("response");
     assert_eq!(resp.mach, None);
     let (r, v) = (resp.coordinates.as_ref().expect("r"), resp.velocities.as_ref().expect("r_t"));
-    let (m, k) = (&sys.assembled().m, &sys.assembled().k);
+    let (m, k) = (&sys.assembled().m.to_dense(), &sys.assembled().k.to_dense());
     let energy = |s: usize| {
         let rc = Col::from_fn(nb, |i| r[i][s]);
         let vc = Col::from_fn(nb, |i| v[i][s]);

@@ -2,12 +2,29 @@
 //! docs/spline.md) against closed forms, the classical tables, the sine
 //! basis and a dense eigen-solve.
 
-use aeroplate::discretization::spline::lanczos::{dense_modes, lowest_modes, LanczosOptions};
-use aeroplate::discretization::spline::{Edges, SplineMatrices, SplineSpec};
-use aeroplate::{Config, Model, Pattern, Theory};
+use aeroplate::discretization::spline::assembly::geometric_stiffness;
+use aeroplate::discretization::spline::labels::modes as spline_modes;
+use aeroplate::discretization::spline::{Edges, SplineBasis, SplineSpace, SplineSpec};
+use aeroplate::linalg::lanczos::{dense_modes, lowest_modes, LanczosOptions};
+use aeroplate::linalg::op::Op;
+use aeroplate::model::structure::Structure;
+use aeroplate::{Config, Discretization, Matrices, Model, Pattern, Theory};
 use aeroplate_suite::{isotropic_plate, table1};
 use std::f64::consts::PI;
 use std::time::Instant;
+
+/// The spline matrices of `s` with edges `edges` on the space of `spec`,
+/// and that space.
+fn spline_mats(s: &Structure, edges: Edges, spec: SplineSpec) -> (SplineSpace, Matrices) {
+    let basis = SplineBasis::new(s, edges, spec).unwrap();
+    let mats = basis.assemble(s).unwrap();
+    (basis.space, mats)
+}
+
+/// The sparse storage of a spline operator.
+fn sparse(a: &Op) -> &faer::sparse::SparseColMat<usize, f64> {
+    a.as_sparse().expect("spline operators are sparse")
+}
 
 /// An isotropic square plate a = 1 m, h = 0.01 m, nu given, no patch.
 fn iso_square(nu: f64) -> Model {
@@ -28,8 +45,8 @@ fn spec(degree: usize, spans: usize) -> SplineSpec {
 /// Omega = omega a^2 sqrt(rho h / D) of the lowest `k` modes.
 fn leissa(edges: &str, k: usize, s: SplineSpec) -> Vec<f64> {
     let m = iso_square(0.3);
-    let mats = SplineMatrices::assemble(m.structure(), edges.parse().unwrap(), s).unwrap();
-    let modes = mats.modes(k, &LanczosOptions::default()).unwrap();
+    let (space, mats) = spline_mats(m.structure(), edges.parse().unwrap(), s);
+    let modes = spline_modes(&space, &mats, k, &LanczosOptions::default()).unwrap();
     modes.omega.iter().map(|w| w / plate_speed(&m)).collect()
 }
 
@@ -51,8 +68,8 @@ fn ssss_isotropic_plate_equals_the_closed_form() {
     let mut c = isotropic_plate(0.6, 0.006, 4, 4, true);
     c.plate.width = 0.4;
     let m = c.validate().unwrap();
-    let mats = SplineMatrices::assemble(m.structure(), Edges::SSSS, spec(5, 40)).unwrap();
-    let modes = mats.modes(8, &LanczosOptions::default()).unwrap();
+    let (space, mats) = spline_mats(m.structure(), Edges::SSSS, spec(5, 40));
+    let modes = spline_modes(&space, &mats, 8, &LanczosOptions::default()).unwrap();
     let exact = navier(0.6, 0.4, 8);
     for (i, (w, (ex, pq))) in modes.omega.iter().zip(&exact).enumerate() {
         let rel = w / (ex * plate_speed(&m)) - 1.0;
@@ -99,8 +116,8 @@ fn mindlin_splines_reproduce_song_and_the_thick_plate() {
     // Song, Kitipornchai, Yang 2017 (Compos. Struct. 159), Table 1 pure epoxy
     // row, FSDT, kappa = 5/6, rotary inertia (tests/mindlin.rs, data/table1.csv).
     let m = table1(Theory::Mindlin, Pattern::X, 0.0).validate().unwrap();
-    let mats = SplineMatrices::assemble(m.structure(), Edges::SSSS, spec(4, 12)).unwrap();
-    let modes = mats.modes(8, &LanczosOptions::default()).unwrap();
+    let (space, mats) = spline_mats(m.structure(), Edges::SSSS, spec(4, 12));
+    let modes = spline_modes(&space, &mats, 8, &LanczosOptions::default()).unwrap();
     let song = [((1, 1), 0.0584), ((2, 1), 0.1391), ((2, 2), 0.2132), ((3, 1), 0.2595), ((3, 2), 0.3251)];
     for (pq, s) in song {
         let i = modes.labels.iter().position(|&l| l == pq).expect("mode present");
@@ -113,8 +130,8 @@ fn mindlin_splines_reproduce_song_and_the_thick_plate() {
     c.matrix.poisson_ratio = 0.3;
     c.analysis.theory = Theory::Mindlin;
     let m = c.validate().unwrap();
-    let mats = SplineMatrices::assemble(m.structure(), Edges::SSSS, spec(4, 12)).unwrap();
-    let modes = mats.modes(1, &LanczosOptions::default()).unwrap();
+    let (space, mats) = spline_mats(m.structure(), Edges::SSSS, spec(4, 12));
+    let modes = spline_modes(&space, &mats, 1, &LanczosOptions::default()).unwrap();
     let lam = modes.omega[0] / plate_speed(&m) / (PI * PI);
     assert!((lam - 1.9317).abs() < 0.5e-4, "frequency parameter {lam:.6} vs 1.9317");
 }
@@ -129,13 +146,13 @@ fn lanczos_equals_the_dense_solve() {
         c.control = None;
         let m = c.validate().unwrap();
         let s = SplineSpec { degree: 4, spans: 6, levels: 1, grading: 0.5 };
-        let mats = SplineMatrices::assemble(m.structure(), "CFSS".parse().unwrap(), s).unwrap();
+        let (_, mats) = spline_mats(m.structure(), "CFSS".parse().unwrap(), s);
         let k = 12;
-        let dense = dense_modes(&mats.k, &mats.m, k).unwrap();
-        let sparse = lowest_modes(&mats.k, &mats.m, k, &LanczosOptions::default()).unwrap();
-        assert!(sparse.dimension < mats.dof(), "{} of {}", sparse.dimension, mats.dof());
+        let dense = dense_modes(sparse(&mats.k), sparse(&mats.m), k).unwrap();
+        let pairs = lowest_modes(sparse(&mats.k), sparse(&mats.m), k, &LanczosOptions::default()).unwrap();
+        assert!(pairs.dimension < mats.dof(), "{} of {}", pairs.dimension, mats.dof());
         // Phi^T M Phi = I.
-        let cols: Vec<Vec<f64>> = (0..k).map(|c| (0..mats.dof()).map(|r| sparse.vectors[(r, c)]).collect()).collect();
+        let cols: Vec<Vec<f64>> = (0..k).map(|c| (0..mats.dof()).map(|r| pairs.vectors[(r, c)]).collect()).collect();
         for a in 0..k {
             for b in 0..k {
                 let g = form(&mats.m, &cols[a], &cols[b]);
@@ -146,14 +163,14 @@ fn lanczos_equals_the_dense_solve() {
             }
         }
         for i in 0..k {
-            let (a, b) = (sparse.values[i], dense.values[i]);
+            let (a, b) = (pairs.values[i], dense.values[i]);
             assert!((a / b - 1.0).abs() < 1e-10, "{theory:?} mode {i}: {a} vs {b}");
-            assert!(sparse.residuals[i] < 1e-8, "{theory:?} mode {i}: residual {:e}", sparse.residuals[i]);
+            assert!(pairs.residuals[i] < 1e-8, "{theory:?} mode {i}: residual {:e}", pairs.residuals[i]);
             // Same shapes up to sign (simple eigenvalues here): |phi_s^T M phi_d| = 1.
             let (x, y): (Vec<f64>, Vec<f64>) =
-                (0..mats.dof()).map(|r| (sparse.vectors[(r, i)], dense.vectors[(r, i)])).unzip();
+                (0..mats.dof()).map(|r| (pairs.vectors[(r, i)], dense.vectors[(r, i)])).unzip();
             let mut my = vec![0.0; y.len()];
-            aeroplate::discretization::spline::lanczos::spmv(&mats.m, &y, &mut my);
+            mats.m.apply(&y, &mut my);
             let c: f64 = x.iter().zip(&my).map(|(a, b)| a * b).sum();
             assert!((c.abs() - 1.0).abs() < 1e-8, "{theory:?} mode {i}: overlap {c}");
         }
@@ -170,9 +187,9 @@ fn lanczos_on_ten_thousand_coordinates() {
     c.plate.width = 0.4;
     let m = c.validate().unwrap();
     let t = Instant::now();
-    let mats = SplineMatrices::assemble(m.structure(), Edges::SSSS, spec(4, 96)).unwrap();
+    let (space, mats) = spline_mats(m.structure(), Edges::SSSS, spec(4, 96));
     assert_eq!(mats.dof(), 98 * 98);
-    let modes = mats.modes(20, &LanczosOptions::default()).unwrap();
+    let modes = spline_modes(&space, &mats, 20, &LanczosOptions::default()).unwrap();
     let exact = navier(0.6, 0.4, 20);
     for (i, (w, (ex, pq))) in modes.omega.iter().zip(&exact).enumerate() {
         let (r, f) = (modes.residuals[i], modes.floors[i]);
@@ -192,9 +209,9 @@ fn lanczos_on_ten_thousand_coordinates() {
     c.analysis.theory = Theory::Mindlin;
     let m = c.validate().unwrap();
     let t = Instant::now();
-    let mats = SplineMatrices::assemble(m.structure(), Edges::SSSS, spec(4, 56)).unwrap();
+    let (space, mats) = spline_mats(m.structure(), Edges::SSSS, spec(4, 56));
     assert_eq!(mats.dof(), 58 * 58 + 2 * 60 * 58);
-    let modes = mats.modes(20, &LanczosOptions::default()).unwrap();
+    let modes = spline_modes(&space, &mats, 20, &LanczosOptions::default()).unwrap();
     for (i, r) in modes.residuals.iter().enumerate() {
         assert!(*r < 1e-8, "Mindlin mode {i}: residual {r:e}");
     }
@@ -216,9 +233,9 @@ fn geometric_stiffness_buckles_at_the_classical_load() {
         let mut c = isotropic_plate(a, 0.006, 4, 4, true);
         c.plate.width = b;
         let m = c.validate().unwrap();
-        let mats = SplineMatrices::assemble(m.structure(), Edges::SSSS, spec(5, 24)).unwrap();
-        let kg = mats.geometric_stiffness(1.0, 0.0, 0.0);
-        let s = lowest_modes(&mats.k, &kg, 1, &LanczosOptions::default()).unwrap().values[0];
+        let (space, mats) = spline_mats(m.structure(), Edges::SSSS, spec(5, 24));
+        let kg = geometric_stiffness(&space, 1.0, 0.0, 0.0);
+        let s = lowest_modes(sparse(&mats.k), &kg, 1, &LanczosOptions::default()).unwrap().values[0];
         let k = (1..6).map(|m| (m as f64 * b / a + a / (m as f64 * b)).powi(2)).fold(f64::INFINITY, f64::min);
         let exact = k * PI * PI * m.laminate().d[(0, 0)] / (b * b);
         assert!((s / exact - 1.0).abs() < 1e-8, "a/b = {}: {s} vs {exact}", a / b);
@@ -233,7 +250,8 @@ fn patch_case_converges_below_the_sine_basis() {
     let limit = 597.5049;
     let m = Config::default().validate().unwrap();
     let solve = |s: SplineSpec| {
-        SplineMatrices::assemble(m.structure(), Edges::SSSS, s).unwrap().modes(6, &LanczosOptions::default()).unwrap()
+        let (space, mats) = spline_mats(m.structure(), Edges::SSSS, s);
+        spline_modes(&space, &mats, 6, &LanczosOptions::default()).unwrap()
     };
     let def = solve(SplineSpec::default());
     assert!((def.omega[0] / limit - 1.0).abs() < 3e-5, "default: {}", def.omega[0]);
@@ -304,13 +322,9 @@ fn stiffness_and_mass_are_the_energies_with_d16_d26() {
     m.laminate.d[(2, 0)] = 0.3 * d[(0, 0)];
     m.laminate.d[(1, 2)] = -0.2 * d[(1, 1)];
     m.laminate.d[(2, 1)] = -0.2 * d[(1, 1)];
-    let mats = SplineMatrices::assemble(
-        &m,
-        "CFSC".parse().unwrap(),
-        SplineSpec { degree: 4, spans: 5, levels: 1, grading: 0.4 },
-    )
-    .unwrap();
-    let sp = &mats.space;
+    let (space, mats) =
+        spline_mats(&m, "CFSC".parse().unwrap(), SplineSpec { degree: 4, spans: 5, levels: 1, grading: 0.4 });
+    let sp = &space;
     let n = mats.dof();
     let mut state = 7u64;
     let c: Vec<f64> = (0..n)
@@ -375,10 +389,10 @@ fn stiffness_and_mass_are_the_energies_with_d16_d26() {
     assert!(asym <= 1e-13 * big);
 }
 
-/// x^T A y for a sparse A.
-fn form(a: &faer::sparse::SparseColMat<usize, f64>, x: &[f64], y: &[f64]) -> f64 {
+/// x^T A y.
+fn form(a: &Op, x: &[f64], y: &[f64]) -> f64 {
     let mut ay = vec![0.0; y.len()];
-    aeroplate::discretization::spline::lanczos::spmv(a, y, &mut ay);
+    a.apply(y, &mut ay);
     x.iter().zip(&ay).map(|(a, b)| a * b).sum()
 }
 
@@ -406,10 +420,16 @@ fn spline_and_sine_bases_share_the_physics() {
         c.modes.y = Some(3);
         c.modes.retained = None;
         let m = c.validate().unwrap();
-        let sine = m.discretization().assemble(m.structure());
+        let sine = m.discretization().assemble(m.structure()).unwrap();
+        let (sine_m, sine_k, sine_ad, sine_ax, sine_kp) =
+            (sine.m.to_dense(), sine.k.to_dense(), sine.ad.to_dense(), sine.ax.to_dense(), sine.kp.to_dense());
         let s = SplineSpec { degree: 5, spans: 24, levels: 1, grading: 0.5 };
-        let sp = SplineMatrices::assemble(m.structure(), Edges::SSSS, s).unwrap();
-        let space = &sp.space;
+        let (space, sp) = spline_mats(m.structure(), Edges::SSSS, s);
+        let space = &space;
+        // Ay is the aerodynamic shape of flow along y (a 90 degree flow angle).
+        let mut along_y = m.structure().clone();
+        along_y.flow_angle = 90.0;
+        let ay_op = spline_mats(&along_y, Edges::SSSS, s).1.ax;
         let (sx, sy) = (sine_moments(&space.bx, 0.6, 3), sine_moments(&space.by, 0.4, 3));
         // Project each field of each sine coordinate: w ~ sin sin, phi_x ~ cos sin,
         // phi_y ~ sin cos (mindlin.rs). The cosines' moments by quadrature here.
@@ -423,7 +443,14 @@ fn spline_and_sine_bases_share_the_physics() {
                 dx: [0, 0],
                 dy: [0, 0],
             };
-            (fs.clone(), aeroplate::discretization::spline::assembly::assemble_terms(space, &sp.tables, &[t]))
+            (
+                fs.clone(),
+                aeroplate::discretization::spline::assembly::assemble_terms(
+                    space,
+                    &aeroplate::discretization::spline::assembly::Tables::new(space, &[]),
+                    &[t],
+                ),
+            )
         };
         let cos_moments = |basis: &aeroplate::discretization::spline::bspline::BSplineBasis, len: f64, k: usize| {
             // Gauss per knot span (the functions are polynomials there).
@@ -482,7 +509,7 @@ fn spline_and_sine_bases_share_the_physics() {
             g.sp_cholesky(faer::Side::Lower).unwrap().solve_in_place(rhs.as_mut());
             *p = (0..sp.dof()).map(|r| rhs[(r, 0)]).collect();
         }
-        let check = |name: &str, a: &faer::sparse::SparseColMat<usize, f64>, b: &faer::Mat<f64>, tol: f64| {
+        let check = |name: &str, a: &Op, b: &faer::Mat<f64>, tol: f64| {
             for r in 0..n {
                 for c in 0..n {
                     let scale = (b[(r, r)].abs() * b[(c, c)].abs()).sqrt().max(1e-300);
@@ -491,15 +518,15 @@ fn spline_and_sine_bases_share_the_physics() {
                 }
             }
         };
-        check("M", &sp.m, &sine.m, 1e-9);
-        check("K", &sp.k, &sine.k, 1e-6);
-        check("Ad", &sp.ad, &sine.ad, 1e-9);
+        check("M", &sp.m, &sine_m, 1e-9);
+        check("K", &sp.k, &sine_k, 1e-6);
+        check("Ad", &sp.ad, &sine_ad, 1e-9);
         // Kp = Kd K2 W0^T is rank one: scale by its largest entry.
         let kpmax =
-            (0..n).flat_map(|r| (0..n).map(move |c| (r, c))).map(|(r, c)| sine.kp[(r, c)].abs()).fold(0.0, f64::max);
+            (0..n).flat_map(|r| (0..n).map(move |c| (r, c))).map(|(r, c)| sine_kp[(r, c)].abs()).fold(0.0, f64::max);
         for r in 0..n {
             for c in 0..n {
-                let (x, y) = (form(&sp.kp, &proj[r], &proj[c]), sine.kp[(r, c)]);
+                let (x, y) = (form(&sp.kp, &proj[r], &proj[c]), sine_kp[(r, c)]);
                 assert!((x - y).abs() <= 1e-6 * kpmax, "{theory:?} Kp[{r},{c}]: {x:e} vs {y:e}");
             }
         }
@@ -507,8 +534,8 @@ fn spline_and_sine_bases_share_the_physics() {
         for r in 0..n {
             for c in 0..n {
                 if sine.is_w[r] && sine.is_w[c] {
-                    let scale = (sine.ad[(r, r)] * sine.ad[(c, c)]).sqrt() * PI / 0.6;
-                    let (x, y) = (form(&sp.ax, &proj[r], &proj[c]), sine.ax[(r, c)]);
+                    let scale = (sine_ad[(r, r)] * sine_ad[(c, c)]).sqrt() * PI / 0.6;
+                    let (x, y) = (form(&sp.ax, &proj[r], &proj[c]), sine_ax[(r, c)]);
                     assert!((x - y).abs() <= 1e-8 * scale, "{theory:?} Ax[{r},{c}]: {x:e} vs {y:e}");
                     // Ay_rc = int W_r dW_c/dy dA (MODEL.md section 12), by quadrature.
                     let ((i, j), (k, l)) = (sine.labels[r], sine.labels[c]);
@@ -517,7 +544,7 @@ fn spline_and_sine_bases_share_the_physics() {
                     let ay = aeroplate_suite::integrate2([0.0, 0.6], [0.0, 0.4], |x, y| {
                         (ai * x).sin() * (bj * y).sin() * (ak * x).sin() * bl * (bl * y).cos()
                     });
-                    let x = form(&sp.ay, &proj[r], &proj[c]);
+                    let x = form(&ay_op, &proj[r], &proj[c]);
                     assert!((x - ay).abs() <= 1e-8 * scale * 1.5, "{theory:?} Ay[{r},{c}]: {x:e} vs {ay:e}");
                 }
             }

@@ -78,11 +78,11 @@ fn dense_matrices_only_below_the_limit() {
     let small = c.validate().unwrap().system().unwrap();
     let (m, _, k) = small.matrices(3.0).unwrap();
     assert_eq!(m.nrows(), small.assembled().dof());
-    assert!(k.nrows() <= aeroplate::discretization::spline::basis::DENSE_LIMIT);
+    assert!(k.nrows() <= aeroplate::discretization::matrices::DENSE_LIMIT);
     c.discretization.spans = Some(40);
     let big = c.validate().unwrap().system().unwrap();
-    assert!(big.assembled().dof() > aeroplate::discretization::spline::basis::DENSE_LIMIT);
-    assert_eq!(big.assembled().m.nrows(), 0, "no dense N x N matrix is kept");
+    assert!(big.assembled().dof() > aeroplate::discretization::matrices::DENSE_LIMIT);
+    assert!(big.assembled().m.is_sparse() && !big.assembled().has_dense(), "no dense N x N matrix is kept");
     let err = big.matrices(3.0).unwrap_err().to_string();
     assert!(err.contains("discretization.spans") && err.contains("1500"), "{err}");
     // The analyses still run on it.

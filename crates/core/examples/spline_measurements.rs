@@ -12,11 +12,20 @@
 //!                    40 modes): Lanczos against the dense solve
 //! ```
 
-use aeroplate::discretization::spline::lanczos::{dense_modes, lowest_modes, LanczosOptions};
-use aeroplate::discretization::spline::{Edges, SplineMatrices, SplineSpec};
-use aeroplate::{Config, Theory};
+use aeroplate::discretization::spline::labels::modes;
+use aeroplate::discretization::spline::{Edges, SplineBasis, SplineSpace, SplineSpec};
+use aeroplate::linalg::lanczos::{dense_modes, lowest_modes, LanczosOptions};
+use aeroplate::model::structure::Structure;
+use aeroplate::{Config, Discretization, Matrices, Theory};
 use std::process::ExitCode;
 use std::time::Instant;
+
+/// The spline matrices of `s` (edges `edges`, space of `spec`) and their space.
+fn spline_mats(s: &Structure, edges: Edges, spec: SplineSpec) -> (SplineSpace, Matrices) {
+    let basis = SplineBasis::new(s, edges, spec).unwrap();
+    let mats = basis.assemble(s).unwrap();
+    (basis.space, mats)
+}
 
 fn main() -> ExitCode {
     let args: Vec<String> = std::env::args().skip(1).collect();
@@ -46,7 +55,7 @@ fn measure_sine(sizes: &[String]) {
         let basis = aeroplate::SineBasis { a: m0.length(), b: m0.width(), mx: v[0], my: v[1] };
         let model = m0.with_discretization(std::sync::Arc::new(basis), m0.retained());
         let t0 = Instant::now();
-        let mats = model.discretization().assemble(model.structure());
+        let mats = model.discretization().assemble(model.structure()).unwrap();
         let w = aeroplate::system::structural::StructuralModes::compute(&mats, Some(6)).unwrap().omega;
         println!("sine {}x{}: {w:.5?} ({:.1}s)", v[0], v[1], t0.elapsed().as_secs_f64());
     }
@@ -58,8 +67,8 @@ fn measure_convergence() {
     let m = Config::default().validate().unwrap();
     let solve = |s: SplineSpec| {
         let t = Instant::now();
-        let mats = SplineMatrices::assemble(m.structure(), Edges::SSSS, s).unwrap();
-        let modes = mats.modes(6, &LanczosOptions::default()).unwrap();
+        let (space, mats) = spline_mats(m.structure(), Edges::SSSS, s);
+        let modes = modes(&space, &mats, 6, &LanczosOptions::default()).unwrap();
         (mats.dof(), modes.omega, t.elapsed().as_secs_f64(), modes.floors[0])
     };
     let reference = solve(SplineSpec { degree: 6, spans: 48, levels: 2, grading: 0.35 });
@@ -96,7 +105,7 @@ fn measure_timings() {
     println!("| dof | Lanczos (s) | dense (s) | ratio | max rel. diff of 6 |");
     for (p, s) in [(4, 8), (4, 16), (4, 24), (4, 36), (4, 48)] {
         let spec = SplineSpec { degree: p, spans: s, levels: 1, grading: 0.5 };
-        lanczos_against_dense(&SplineMatrices::assemble(m.structure(), Edges::SSSS, spec).unwrap(), 6);
+        lanczos_against_dense(&spline_mats(m.structure(), Edges::SSSS, spec).1, 6);
     }
 }
 
@@ -106,17 +115,18 @@ fn measure_timings() {
 fn measure_converged() {
     let m = Config::default().validate().unwrap();
     let spec = SplineSpec { spans: 48, ..SplineSpec::default() };
-    lanczos_against_dense(&SplineMatrices::assemble(m.structure(), Edges::SSSS, spec).unwrap(), 40);
+    lanczos_against_dense(&spline_mats(m.structure(), Edges::SSSS, spec).1, 40);
 }
 
 /// One table row: the lowest `k` modes of `mats` by Lanczos and by the
 /// dense solve, their times, ratio and largest relative difference.
-fn lanczos_against_dense(mats: &SplineMatrices, k: usize) {
+fn lanczos_against_dense(mats: &Matrices, k: usize) {
+    let (k_op, m_op) = (mats.k.as_sparse().unwrap(), mats.m.as_sparse().unwrap());
     let t = Instant::now();
-    let a = lowest_modes(&mats.k, &mats.m, k, &LanczosOptions::default()).unwrap();
+    let a = lowest_modes(k_op, m_op, k, &LanczosOptions::default()).unwrap();
     let tl = t.elapsed().as_secs_f64();
     let t = Instant::now();
-    let b = dense_modes(&mats.k, &mats.m, k).unwrap();
+    let b = dense_modes(k_op, m_op, k).unwrap();
     let td = t.elapsed().as_secs_f64();
     let d = a.values.iter().zip(&b.values).map(|(x, y)| (x / y - 1.0).abs()).fold(0.0, f64::max);
     println!("| {} | {tl:.3} | {td:.2} | {:.0} | {d:.0e} |", mats.dof(), td / tl);
@@ -130,13 +140,9 @@ fn measure_mindlin() {
     let m = c.validate().unwrap();
     for (p, s, l) in [(4, 12, 2), (4, 24, 2), (5, 24, 2), (6, 24, 2), (6, 48, 2)] {
         let t = Instant::now();
-        let mats = SplineMatrices::assemble(
-            m.structure(),
-            Edges::SSSS,
-            SplineSpec { degree: p, spans: s, levels: l, grading: 0.25 },
-        )
-        .unwrap();
-        let modes = mats.modes(6, &LanczosOptions::default()).unwrap();
+        let (space, mats) =
+            spline_mats(m.structure(), Edges::SSSS, SplineSpec { degree: p, spans: s, levels: l, grading: 0.25 });
+        let modes = modes(&space, &mats, 6, &LanczosOptions::default()).unwrap();
         println!(
             "spline p{p} s{s} l{l}: dof {} {:.4?} ({:.2}s) res {:.0e}",
             mats.dof(),

@@ -7,6 +7,7 @@ use crate::error::{to_py_err, IntoPyResult};
 use crate::response::{rows, spec_of, PyResponse};
 use crate::results::{PyBuckling, PyConvergence, PyFlutterResult, PyNaturalModes, PySweep};
 use aeroplate::analysis::series::MachChoice;
+use aeroplate::discretization::Operator;
 use aeroplate::input::overrides::Override;
 use aeroplate::{AeroelasticSystem, Config, Error};
 use numpy::{Complex64, PyArray1};
@@ -373,24 +374,21 @@ impl PyModel {
         d.set_item("M", mat(py, &m))?;
         d.set_item("C", mat(py, &c))?;
         d.set_item("K", mat(py, &k))?;
-        d.set_item("Ms", mat(py, &s.m))?;
-        d.set_item("Ks", mat(py, &s.k))?;
+        d.set_item("Ms", mat(py, &s.dense(Operator::M)))?;
+        d.set_item("Ks", mat(py, &s.dense(Operator::K)))?;
         if let Some(kg) = &s.kg {
-            d.set_item("Kg", mat(py, kg))?;
+            d.set_item("Kg", mat(py, &kg.to_dense()))?;
         }
-        d.set_item("Mp", mat(py, &s.mp))?;
-        d.set_item("Kp", mat(py, &s.kp))?;
-        d.set_item("Ax", mat(py, &s.ax))?;
-        d.set_item("Ad", mat(py, &s.ad))?;
+        d.set_item("Mp", mat(py, &s.dense(Operator::Mp)))?;
+        d.set_item("Kp", mat(py, &s.dense(Operator::Kp)))?;
+        d.set_item("Ax", mat(py, &s.dense(Operator::Ax)))?;
+        d.set_item("Ad", mat(py, &s.dense(Operator::Ad)))?;
         let zeros = vec![0.0; s.dof()];
         d.set_item("K2", vec_f64(py, s.k2.first().unwrap_or(&zeros)))?;
         d.set_item("W0", vec_f64(py, s.sensors.first().unwrap_or(&zeros)))?;
         d.set_item("K2s", rows(py, &s.k2))?;
         d.set_item("sensors", rows(py, &s.sensors))?;
-        match &s.cp {
-            Some(cp) => d.set_item("Cp", mat(py, cp))?,
-            None => d.set_item("Cp", mat(py, &faer::Mat::zeros(s.dof(), s.dof())))?,
-        }
+        d.set_item("Cp", mat(py, &s.dense(Operator::Cp)))?;
         d.set_item("F", vec_f64(py, &s.f))?;
         d.set_item("zeta", p.zeta)?;
         d.set_item("mu", p.mu)?;

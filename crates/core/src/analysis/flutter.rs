@@ -111,7 +111,7 @@ pub struct FlutterResult {
     /// not 0 (absent from the JSON for flow along x).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub flow_angle: Option<f64>,
-    /// On a sparse (spline) discretization: Ma_c of the modal reduction to
+    /// On a discretization refined in the whole space: Ma_c of the modal reduction to
     /// `modes.retained` structural modes, from which `critical_mach` was
     /// refined to the critical point of the whole discretization
     /// ([`crate::analysis::refine`]); in a convergence report, the
@@ -254,20 +254,21 @@ impl AeroelasticSystem {
         r
     }
 
-    /// On a sparse discretization reduced to fewer structural modes than
-    /// it has coordinates: move the critical point (`mach`, `lam`, modal
+    /// On a discretization refined in the whole space
+    /// ([`Matrices::refines_in_whole_space`](crate::discretization::Matrices::refines_in_whole_space))
+    /// reduced to fewer structural modes than it has coordinates: move the critical point (`mach`, `lam`, modal
     /// mode `q`) of the reduction to that of the whole discretization
     /// ([`refine_critical_point`]), keeping the reduced Ma_c in
     /// `modal_mach`, when [`accepts`] takes the refined point; otherwise, or
     /// when Newton fails, the result stays the reduction's.
     fn refine_in_whole_space(&self, r: &mut FlutterResult, mach: f64, lam: c64, q: &[c64], range: &Search) {
-        let Some(s) = &self.assembled().sparse else { return };
-        if self.dof() >= s.dof() || lam.im <= 0.0 {
+        let s = self.assembled_arc();
+        if !s.refines_in_whole_space() || self.dof() >= s.dof() || lam.im <= 0.0 {
             return;
         }
         let phi = &self.modes().phi;
         let r0: Vec<c64> = (0..s.dof()).map(|row| (0..q.len()).map(|k| q[k] * phi[(row, k)]).sum()).collect();
-        let Some(p) = refine_critical_point(s, self.model().flow(), mach, lam.im, &r0) else { return };
+        let Some(p) = refine_critical_point(&s, self.model().flow(), mach, lam.im, &r0) else { return };
         if accepts(&p, mach, lam.im, range) {
             r.modal_mach = Some(mach);
             r.move_to(&p, self.model());

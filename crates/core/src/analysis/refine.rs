@@ -1,5 +1,5 @@
-//! The critical point of a whole sparse discretization, from that of its
-//! modal reduction.
+//! The critical point of a whole discretization (its matrices dense or
+//! sparse, [`crate::linalg::op::Op`]), from that of its modal reduction.
 //!
 //! The flutter search runs on the lowest k structural modes (a 2k-state
 //! system). That reduction truncates, and not monotonically: on the
@@ -17,7 +17,7 @@
 //! with two real unknowns beside the mode r: the flutter frequency omega
 //! and the critical Mach number (Re s = 0 is the stability boundary).
 //! Newton's method on (r, omega, Ma) with the normalisation c^H r = 1
-//! (c the starting mode) needs per step one sparse complex LU of T and two
+//! (c the starting mode) needs per step one complex LU of T and two
 //! solves: with z1 = T^-1 (i T_s r), z2 = T^-1 (T_Ma r), the 2 x 2 real
 //! system (c^H z1) d_omega + (c^H z2) d_Ma = -1 gives the steps and the new
 //! mode r = -(z1 d_omega + z2 d_Ma) (inverse iteration in the
@@ -38,16 +38,12 @@
 //! structural mode, an exact change of basis, and the smallest singular
 //! value of the dense T).
 
-use crate::discretization::spline::lanczos::spmv;
-use crate::discretization::spline::SplineMatrices;
+use crate::discretization::Matrices;
+use crate::linalg::op::{Factored, LinearCombination, Op};
 use crate::model::piston::Piston;
 use crate::model::Flow;
 use crate::system::blocks::piston_rates;
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::matmul::sparse_dense_matmul;
-use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
-use faer::sparse::{SparseColMat, SymbolicSparseColMat};
-use faer::{c64, Accum, Mat, Par};
+use faer::{c64, Mat};
 use std::sync::Arc;
 
 /// Newton steps allowed before the refinement gives up.
@@ -79,73 +75,6 @@ pub struct CriticalPoint {
     pub steps: usize,
 }
 
-/// A complex vector applied to a real sparse matrix: A (x_re + i x_im).
-fn apply(a: &SparseColMat<usize, f64>, x: &[c64]) -> Vec<c64> {
-    let n = x.len();
-    let (re, im): (Vec<f64>, Vec<f64>) = x.iter().map(|z| (z.re, z.im)).unzip();
-    let (mut yr, mut yi) = (vec![0.0; n], vec![0.0; n]);
-    spmv(a, &re, &mut yr);
-    spmv(a, &im, &mut yi);
-    yr.into_iter().zip(yi).map(|(r, i)| c64::new(r, i)).collect()
-}
-
-/// The union of the patterns of some sparse matrices, with where each
-/// matrix's entries sit in it: sum_k w_k A_k is then a sum into one value
-/// array, with no sorting at each Newton step.
-#[derive(Debug)]
-struct Union {
-    symbolic: SymbolicSparseColMat<usize>,
-    /// For each matrix, the union position of each of its entries.
-    positions: Vec<Vec<usize>>,
-}
-
-impl Union {
-    fn of(n: usize, matrices: &[&SparseColMat<usize, f64>]) -> Union {
-        let mut col_ptr = Vec::with_capacity(n + 1);
-        let mut row_idx = Vec::new();
-        col_ptr.push(0);
-        let mut rows = Vec::new();
-        for j in 0..n {
-            rows.clear();
-            for a in matrices {
-                let cp = a.symbolic().col_ptr();
-                rows.extend_from_slice(&a.symbolic().row_idx()[cp[j]..cp[j + 1]]);
-            }
-            rows.sort_unstable();
-            rows.dedup();
-            row_idx.extend_from_slice(&rows);
-            col_ptr.push(row_idx.len());
-        }
-        let positions = matrices
-            .iter()
-            .map(|a| {
-                let (cp, ri) = (a.symbolic().col_ptr(), a.symbolic().row_idx());
-                let mut at = Vec::with_capacity(ri.len());
-                for j in 0..n {
-                    let column = &row_idx[col_ptr[j]..col_ptr[j + 1]];
-                    for &r in &ri[cp[j]..cp[j + 1]] {
-                        // Every row of every matrix is in the union's column.
-                        at.push(col_ptr[j] + column.binary_search(&r).unwrap_or_default());
-                    }
-                }
-                at
-            })
-            .collect();
-        Union { symbolic: SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx), positions }
-    }
-
-    /// sum_k w_k A_k, the matrices in the order given to [`Union::of`].
-    fn combine(&self, terms: &[(&SparseColMat<usize, f64>, c64)]) -> SparseColMat<usize, c64> {
-        let mut val = vec![c64::new(0.0, 0.0); self.symbolic.row_idx().len()];
-        for ((a, w), at) in terms.iter().zip(&self.positions) {
-            for (&p, &v) in at.iter().zip(a.val()) {
-                val[p] += *w * v;
-            }
-        }
-        SparseColMat::new(self.symbolic.clone(), val)
-    }
-}
-
 /// T(i omega, Ma) of one discretization, factored at the points Newton
 /// visits: the pattern of T is the same at every point, so its union
 /// pattern and symbolic analysis (the fill-reducing ordering) are made
@@ -153,20 +82,20 @@ impl Union {
 /// makes it while the coarsest level is searched).
 #[derive(Debug)]
 pub struct Pencil {
-    s: Arc<SplineMatrices>,
+    s: Arc<Matrices>,
     flow: Flow,
-    union: Option<Union>,
-    symbolic: Option<SymbolicLu<usize>>,
+    t: LinearCombination,
 }
 
 impl Pencil {
-    /// The pencil of the sparse matrices `s` in the flow `flow`.
-    pub fn new(s: Arc<SplineMatrices>, flow: Flow) -> Self {
-        Pencil { s, flow, union: None, symbolic: None }
+    /// The pencil of the matrices `s` (dense or sparse) in the flow `flow`.
+    pub fn new(s: Arc<Matrices>, flow: Flow) -> Self {
+        let t = LinearCombination::new(&Self::matrices(&s));
+        Pencil { s, flow, t }
     }
 
     /// The matrices of T in the order of [`Pencil::weights`].
-    fn matrices(s: &SplineMatrices) -> Vec<&SparseColMat<usize, f64>> {
+    fn matrices(s: &Matrices) -> Vec<&Op> {
         let mut a = vec![&s.m, &s.mp, &s.ad, &s.k, &s.kp, &s.ax];
         a.extend(s.cp.as_ref());
         a
@@ -185,25 +114,16 @@ impl Pencil {
         w
     }
 
-    /// The union pattern of T and its symbolic LU analysis; `None` when
-    /// the analysis fails.
+    /// The union pattern of T and its symbolic LU analysis (sparse
+    /// storage; nothing for dense); `None` when the analysis fails.
     pub fn analyse(&mut self) -> Option<()> {
-        if self.symbolic.is_none() {
-            let union = Union::of(self.s.dof(), &Self::matrices(&self.s));
-            self.symbolic = Some(SymbolicLu::try_new(union.symbolic.as_ref()).ok()?);
-            self.union = Some(union);
-        }
-        Some(())
+        self.t.analyse()
     }
 
-    /// The sparse LU of T(i omega, Ma).
+    /// The LU of T(i omega, Ma).
     fn factor(&mut self, omega: f64, mach: f64) -> Option<Factored> {
-        self.analyse()?;
         let w = self.weights(omega, mach);
-        let terms: Vec<(&SparseColMat<usize, f64>, c64)> = Self::matrices(&self.s).into_iter().zip(w).collect();
-        let t = self.union.as_ref()?.combine(&terms);
-        let lu = Lu::try_new_with_symbolic(self.symbolic.clone()?, t.as_ref()).ok()?;
-        Some(Factored { t, lu })
+        self.t.factor(&w)
     }
 
     /// The critical point of this discretization near (`mach0`, `omega0`),
@@ -225,8 +145,8 @@ impl Pencil {
         // A generic start: no symmetry of the plate makes it orthogonal to a mode.
         let mut x: Vec<c64> = (0..n).map(|k| c64::new(1.0 + 0.5 * (1.7 * k as f64).sin(), 0.0)).collect();
         for _ in 0..INVERSE_ITERATIONS {
-            let mx = apply(&self.s.m, &x);
-            let z = lu.lu.solve(&Mat::from_fn(n, 1, |r, _| mx[r]));
+            let mx = self.s.m.apply_complex(&x);
+            let z = lu.solve_once(&Mat::from_fn(n, 1, |r, _| mx[r]));
             let norm = (0..n).map(|k| z[(k, 0)].norm_sqr()).sum::<f64>().sqrt();
             if !(norm > 0.0 && norm.is_finite()) {
                 return None;
@@ -237,28 +157,6 @@ impl Pencil {
     }
 }
 
-/// T at one point with its sparse LU.
-struct Factored {
-    t: SparseColMat<usize, c64>,
-    lu: Lu<usize, c64>,
-}
-
-impl Factored {
-    /// T^-1 b with one step of iterative refinement (the residual
-    /// b - T x in working precision, solved again): the graded spans make
-    /// T ill-conditioned, and without it Newton's iterates wander at the
-    /// solves' error (measured with 3 grading levels at 36 spans: Ma_c over
-    /// 7.9070887-7.9070902 in 25 steps without it, 7.9070893-7.9070896
-    /// after the third step with it).
-    fn solve(&self, b: &Mat<c64>) -> Mat<c64> {
-        let mut x = self.lu.solve(b);
-        let mut residual = b.clone();
-        sparse_dense_matmul(residual.as_mut(), Accum::Add, self.t.as_ref(), x.as_ref(), c64::new(-1.0, 0.0), Par::Seq);
-        x += self.lu.solve(&residual);
-        x
-    }
-}
-
 /// Refine the critical point (`mach0`, `omega0`, mode `r0` in the
 /// discretization's coordinates) of a modal reduction of `s` to the
 /// critical point of the whole discretization, by Newton's method on
@@ -266,7 +164,7 @@ impl Factored {
 /// converge, leaves Ma > 1, or the matrix cannot be factored: the caller
 /// keeps the reduced point.
 pub fn refine_critical_point(
-    s: &Arc<SplineMatrices>,
+    s: &Arc<Matrices>,
     flow: &Flow,
     mach0: f64,
     omega0: f64,
@@ -325,13 +223,14 @@ fn newton(
         }
         let f = lu.as_ref()?;
         // i T_s r = i (2 s (M + Mp) + mu Ad + Cp) r and T_Ma r = (s dmu Ad + dzeta Ax) r.
-        let (mr, mpr, adr, axr) = (apply(&s.m, &r), apply(&s.mp, &r), apply(&s.ad, &r), apply(&s.ax, &r));
-        let cpr = s.cp.as_ref().map(|cp| apply(cp, &r));
+        let (mr, mpr, adr, axr) =
+            (s.m.apply_complex(&r), s.mp.apply_complex(&r), s.ad.apply_complex(&r), s.ax.apply_complex(&r));
+        let cpr = s.cp.as_ref().map(|cp| cp.apply_complex(&r));
         let i = c64::new(0.0, 1.0);
         // On a factorization of another point (a chord step), the residual
         // T(i omega, Ma) r too.
         let residual = (!current).then(|| {
-            let (kr, kpr) = (apply(&s.k, &r), apply(&s.kp, &r));
+            let (kr, kpr) = (s.k.apply_complex(&r), s.kp.apply_complex(&r));
             (0..n)
                 .map(|row| {
                     let cv = cpr.as_ref().map_or(zero, |v| v[row]);
@@ -353,7 +252,7 @@ fn newton(
         });
         // A chord step carries its own residual, so its solves need no
         // iterative refinement: their error only slows the contraction.
-        let z = if current { f.solve(&rhs) } else { f.lu.solve(&rhs) };
+        let z = if current { f.solve(&rhs) } else { f.solve_once(&rhs) };
         let z1: Vec<c64> = (0..n).map(|k| z[(k, 0)]).collect();
         let z2: Vec<c64> = (0..n).map(|k| z[(k, 1)]).collect();
         let (alpha, beta) = (dot(&z1), dot(&z2));

@@ -446,14 +446,14 @@ impl AeroelasticSystem {
             }
             InitialState::Mode { p, q, amplitude } => {
                 finite("initial.amplitude", *amplitude)?;
-                if self.assembled().sparse.is_some() {
-                    // A spline basis has no sine coordinates: the structural
+                if !self.assembled().mode_labels.coordinates_are_modes() {
+                    // A basis whose coordinates are not modes: the structural
                     // mode labelled (p, q), mass-normalised, times the amplitude.
                     let Some(k) = self.modes().labels.iter().position(|&l| l == (*p, *q)) else {
                         return Err(Error::invalid(
                             "initial.mode",
                             format!("({p}, {q})"),
-                            "no retained structural mode of the spline basis has these half-wave counts",
+                            "no retained structural mode has these half-wave counts",
                         ));
                     };
                     let qv = Col::from_fn(n, |i| if i == k { *amplitude } else { 0.0 });

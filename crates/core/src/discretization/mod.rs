@@ -10,16 +10,44 @@ pub mod shape;
 pub mod sine;
 pub mod spline;
 
-pub use matrices::Matrices;
+pub use matrices::{Matrices, Operator};
 pub use shape::Shape;
 
+use crate::error::Result;
 use crate::model::structure::Structure;
+use std::any::Any;
 use std::fmt::Debug;
 use std::sync::Arc;
 
+/// Equality of discretizations seen through `dyn Discretization`: two are
+/// the same when they are of one type and equal as values (so a cache of
+/// assembled matrices can be keyed on them). Implemented for every
+/// `PartialEq` type; a discretization only derives `PartialEq`.
+pub trait SameAs: Any {
+    /// `self` as `Any`, for the comparison.
+    fn as_any(&self) -> &dyn Any;
+    /// Whether `other` is a value of this type equal to `self`.
+    fn same_as(&self, other: &dyn Any) -> bool;
+}
+
+impl<T: PartialEq + Any> SameAs for T {
+    fn as_any(&self) -> &dyn Any {
+        self
+    }
+
+    fn same_as(&self, other: &dyn Any) -> bool {
+        other.downcast_ref::<T>() == Some(self)
+    }
+}
+
+/// Whether `a` and `b` are the same discretization ([`SameAs`]).
+pub fn same(a: &dyn Discretization, b: &dyn Discretization) -> bool {
+    a.same_as(b.as_any())
+}
+
 /// A discretization of the plate (MODEL.md section 6: the matrices of the
 /// semi-discrete equations of motion in its coordinates).
-pub trait Discretization: Debug + Send + Sync {
+pub trait Discretization: Debug + Send + Sync + SameAs {
     /// A short name for reports, e.g. `"sine"`.
     fn name(&self) -> &'static str;
     /// Its size along x and y as reports show it (the sine basis: the
@@ -30,22 +58,20 @@ pub trait Discretization: Debug + Send + Sync {
     /// Values at (x, y) of its w shape functions, in the order of the w
     /// coordinates of [`Matrices`].
     fn w_values(&self, x: f64, y: f64) -> Vec<f64>;
-    /// Assemble every Mach-independent matrix of `structure`.
-    fn assemble(&self, structure: &Structure) -> Matrices;
+    /// Assemble every Mach-independent matrix of `structure`, dense or
+    /// sparse as the discretization stores them ([`crate::linalg::op::Op`]).
+    fn assemble(&self, structure: &Structure) -> Result<Matrices>;
     /// The refinement sequence of a convergence report: coarser
     /// discretizations of `structure` ending with this one.
     fn refinement(&self, structure: &Structure) -> Refinement;
     /// The next larger discretization when a convergence target is not
     /// met; `None` past the discretization's size limit.
     fn grown(&self, structure: &Structure) -> Option<Arc<dyn Discretization>>;
-    /// Whether its matrices are sparse, so that a flutter search on a
-    /// reduction to the lowest structural modes is refined to the critical
-    /// point of the whole discretization
-    /// ([`crate::analysis::refine`]): then the retained modes leave no
-    /// truncation in Ma_c and a convergence report needs no doubled-mode
-    /// check. False unless a discretization says otherwise.
-    fn refines_in_whole_space(&self) -> bool {
-        false
+    /// Remarks on how far it represents `structure`, for the flutter
+    /// report (none unless a discretization says otherwise).
+    fn notes(&self, structure: &Structure) -> Vec<String> {
+        let _ = structure;
+        Vec::new()
     }
     /// The sizes of its matrices that bound the memory and work of an
     /// analysis ([`crate::system::cost`]); dense N x N unless a
@@ -53,6 +79,18 @@ pub trait Discretization: Debug + Send + Sync {
     fn shape(&self, structure: &Structure) -> Shape {
         Shape::dense(self.dof(structure))
     }
+}
+
+/// Whether a flutter search on a reduction of `d`'s discretization of
+/// `structure` to its lowest structural modes is refined to the critical
+/// point of the whole discretization ([`crate::analysis::refine`]): then
+/// the retained modes leave no truncation in Ma_c and a convergence report
+/// needs no doubled-mode check. Derived from the storage and size of its
+/// matrices ([`Shape`], [`matrices::whole_space`]), as
+/// [`Matrices::refines_in_whole_space`] decides it once assembled.
+pub fn refines_in_whole_space(d: &dyn Discretization, structure: &Structure) -> bool {
+    let shape = d.shape(structure);
+    matrices::whole_space(shape.sparse, shape.dof)
 }
 
 /// One level of a refinement sequence.

@@ -20,6 +20,8 @@
 //! symmetric positive semi-definite for positive gains: they only add
 //! stiffness and damping.
 
+use crate::linalg::op::{sparse_from, Op};
+use faer::sparse::{SparseColMat, Triplet};
 use faer::Mat;
 
 /// What patch k's voltage law reads: the row s_k of MODEL.md section 13.
@@ -118,6 +120,41 @@ pub fn active_matrix(sign: f64, gains: &[Vec<f64>], k2: &[Vec<f64>], sensors: &[
         }
     }
     out
+}
+
+/// [`active_matrix`] written sparse: sum_kj sign G_kj K2_k s_j^T with only
+/// the nonzero products stored (n x n).
+pub fn active_sparse(
+    sign: f64,
+    gains: &[Vec<f64>],
+    k2: &[Vec<f64>],
+    sensors: &[Vec<f64>],
+    n: usize,
+) -> SparseColMat<usize, f64> {
+    let mut trip = Vec::new();
+    for (k, row) in gains.iter().enumerate() {
+        for (j, &g) in row.iter().enumerate().filter(|x| *x.1 != 0.0) {
+            for (i, &a) in k2[k].iter().enumerate().filter(|x| *x.1 != 0.0) {
+                for (l, &b) in sensors[j].iter().enumerate().filter(|x| *x.1 != 0.0) {
+                    trip.push(Triplet::new(i, l, sign * g * a * b));
+                }
+            }
+        }
+    }
+    sparse_from(n, &trip)
+}
+
+/// The active matrix of one gain matrix as an [`Op`] of n coordinates,
+/// sparse ([`active_sparse`]) or dense ([`active_matrix`]; zeros when
+/// there are no patches).
+pub fn active_op(sign: f64, gains: &[Vec<f64>], k2: &[Vec<f64>], sensors: &[Vec<f64>], n: usize, sparse: bool) -> Op {
+    if sparse {
+        Op::Sparse(active_sparse(sign, gains, k2, sensors, n))
+    } else if k2.is_empty() {
+        Op::Dense(Mat::zeros(n, n))
+    } else {
+        Op::Dense(active_matrix(sign, gains, k2, sensors))
+    }
 }
 
 /// Active stiffness Kp = sum Kd_kj K2_k s_j^T (MODEL.md section 13).

@@ -62,13 +62,12 @@ pub struct Model {
 
 impl PartialEq for Model {
     /// Two models are equal when they come from equal configurations and
-    /// use discretizations of the same name and size.
+    /// use the same discretization.
     fn eq(&self, other: &Self) -> bool {
         self.config == other.config
             && self.structure == other.structure
             && self.retained == other.retained
-            && self.discretization.name() == other.discretization.name()
-            && self.discretization.size() == other.discretization.size()
+            && crate::discretization::same(self.discretization.as_ref(), other.discretization.as_ref())
     }
 }
 
@@ -186,22 +185,9 @@ impl Model {
         self.structure.laminate.d[(0, 0)]
     }
     /// Remarks on how far the discretization represents the structure,
-    /// for the flutter report: on the sine basis, a laminate with
-    /// bending-twist coupling (|D16| or |D26| > 1e-12 D11, MODEL.md
-    /// section 10) couples the sine modes of unlike parity, so the series
-    /// converges slowly (docs/laminates.md).
+    /// for the flutter report ([`crate::Discretization::notes`]).
     pub fn notes(&self) -> Vec<String> {
-        let mut notes = Vec::new();
-        let lam = &self.structure.laminate;
-        if self.discretization.name() == "sine" && lam.bending_twist_measure() > 1e-12 {
-            notes.push(format!(
-                "the laminate has bending-twist coupling (max(|D16|, |D26|) / D11 = {:.3e}): it couples the sine \
-                 modes, so the sine basis converges slowly; check the convergence report or use [discretization] \
-                 kind = \"spline\"",
-                lam.bending_twist_measure()
-            ));
-        }
-        notes
+        self.discretization.notes(&self.structure)
     }
     /// omega_bar = omega h sqrt(rho_M / E_M), the paper's dimensionless frequency.
     pub fn omega_bar(&self, omega: f64) -> f64 {

@@ -241,7 +241,7 @@ impl FlutterConvergence {
 /// it is smaller than the level's coordinates), with the truncation effect
 /// of `retained` measured by doubling it on the requested discretization.
 /// On a discretization refined in the whole space
-/// ([`crate::Discretization::refines_in_whole_space`]) only the coarsest
+/// ([`crate::discretization::refines_in_whole_space`]) only the coarsest
 /// level is searched; the others continue its critical point
 /// ([`crate::analysis::refine::Pencil::continue_from`]).
 pub fn critical_mach_converged(model: &Model) -> Result<(FlutterResult, FlutterConvergence)> {
@@ -345,7 +345,7 @@ fn continued_levels(model: &Model, refinement: &Refinement, build: Build) -> Opt
                 .map(|level| {
                     let lm = at_level(model, level);
                     let mats = build.matrices(&lm).ok()?;
-                    let mut pencil = Pencil::new(mats.sparse.clone()?, *lm.flow());
+                    let mut pencil = Pencil::new(mats.clone(), *lm.flow());
                     pencil.analyse()?;
                     Some(pencil)
                 })
@@ -398,7 +398,7 @@ pub(crate) fn critical_mach_converged_with(model: &Model, build: Build) -> Resul
     // once, its lowest k modes give the result itself.
     // (None when the search's result is refined in the whole space: the
     // retained modes then leave no truncation to measure.)
-    let refines = disc.refines_in_whole_space();
+    let refines = crate::discretization::refines_in_whole_space(disc, structure);
     let check = model.retained().filter(|&k| k < dof && !refines).map(|k| (k, (2 * k).min(dof)));
     let continued = if refines { continued_levels(model, &refinement, build) } else { None };
     // The levels are independent: they run in parallel (on the caller's
@@ -503,7 +503,7 @@ fn starts_grown(model: &Model) -> bool {
     c.discretization.kind == crate::input::discretization::Kind::Auto
         && !c.discretization.has_spline_keys()
         && c.modes.target.is_none()
-        && model.discretization().refines_in_whole_space()
+        && crate::discretization::refines_in_whole_space(model.discretization(), model.structure())
 }
 
 /// [`critical_mach_to_target`] with each level's system from `build`.

@@ -13,13 +13,12 @@
 //! (a modal reduction of a large sine basis): the analyses then work on a
 //! 2k-state system whatever the basis size.
 
-use crate::analysis::buckling::assemble_unbuckled;
-use crate::discretization::matrices::Operator;
-use crate::discretization::spline::basis::DENSE_LIMIT;
+use crate::discretization::matrices::{Operator, DENSE_LIMIT};
 use crate::discretization::Matrices;
 use crate::error::{Error, Result};
 use crate::model::piston::Piston;
 use crate::model::Model;
+use crate::system::buckling::assemble_unbuckled;
 use crate::system::shared::{SharedModes, SharedStructure};
 use crate::system::structural::StructuralModes;
 use faer::prelude::*;
@@ -85,6 +84,11 @@ impl AeroelasticSystem {
     /// The Mach-independent matrices of the model's discretization.
     pub fn assembled(&self) -> &Matrices {
         &self.matrices
+    }
+
+    /// The Mach-independent matrices, shared.
+    pub fn assembled_arc(&self) -> Arc<Matrices> {
+        self.matrices.clone()
     }
 
     /// The structural modes used as coordinates.
@@ -283,12 +287,9 @@ impl AeroelasticSystem {
             ));
         }
         let p = self.piston(mach);
-        let s = &self.matrices;
-        let mut c = &s.ad * p.mu;
-        if let Some(cp) = &s.cp {
-            c += cp;
-        }
-        Ok((&s.m + &s.mp, c, &s.k + &s.kp + &s.ax * p.zeta))
+        let d = |op| self.matrices.dense(op);
+        let c = d(Operator::Ad) * p.mu + d(Operator::Cp);
+        Ok((d(Operator::M) + d(Operator::Mp), c, d(Operator::K) + d(Operator::Kp) + d(Operator::Ax) * p.zeta))
     }
 }
 

@@ -43,8 +43,8 @@ const GENERAL_EIGEN: f64 = 25.0;
 /// (docs/reliability.md), so the work counts them 10 times.
 const MEMORY_BOUND: f64 = 10.0;
 /// Largest spline basis whose dense copies are also kept
-/// ([`crate::discretization::spline::basis::DENSE_LIMIT`]).
-const DENSE_COPIES: usize = crate::discretization::spline::basis::DENSE_LIMIT;
+/// ([`crate::discretization::matrices::DENSE_LIMIT`]).
+const DENSE_COPIES: usize = crate::discretization::matrices::DENSE_LIMIT;
 
 /// What is asked of a model.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -216,7 +216,7 @@ fn first_attempt(model: &Model) -> std::sync::Arc<dyn Discretization> {
         && c.discretization.kind == crate::input::discretization::Kind::Auto
         && !c.discretization.has_spline_keys()
         && c.modes.target.is_none()
-        && model.discretization().refines_in_whole_space();
+        && crate::discretization::refines_in_whole_space(model.discretization(), model.structure());
     if grown {
         if let Some(d) = model.discretization().grown(model.structure()) {
             return d;
@@ -243,7 +243,7 @@ pub fn flutter_cost(model: &Model, disc: &dyn Discretization, convergence: bool)
         total = total.plus(one(level.discretization.as_ref(), retained_at(level.discretization.as_ref())));
     }
     let dof = disc.dof(structure);
-    if let Some(k) = retained_at(disc).filter(|_| !disc.refines_in_whole_space()) {
+    if let Some(k) = retained_at(disc).filter(|_| !crate::discretization::refines_in_whole_space(disc, structure)) {
         let doubled = Some((2 * k).min(dof));
         total = total.plus(one(disc, doubled));
     }

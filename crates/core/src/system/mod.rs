@@ -5,6 +5,7 @@
 
 pub mod aeroelastic;
 pub mod blocks;
+pub mod buckling;
 pub mod cost;
 pub mod shared;
 pub mod structural;

@@ -14,27 +14,35 @@
 //! [`AeroelasticSystem::new`](crate::AeroelasticSystem::new) computes it,
 //! so a system built from shared parts is the same system to the bit.
 
-use crate::analysis::buckling::assemble_unbuckled;
 use crate::discretization::matrices::Operator;
-use crate::discretization::Matrices;
+use crate::discretization::{same, Discretization, Matrices};
 use crate::error::{Error, Result};
 use crate::model::control::Control;
 use crate::model::structure::Structure;
 use crate::model::Model;
+use crate::system::buckling::assemble_unbuckled;
 use crate::system::structural::StructuralModes;
 use faer::Mat;
 use std::sync::{Arc, Mutex, OnceLock, PoisonError};
 
 /// What the shared parts of a model depend on: its structure with the
-/// feedback gains set to zero (the sensors kept), its discretization (as
-/// its `Debug` form, which shows every parameter of it) and its retained
+/// feedback gains set to zero (the sensors kept), its discretization
+/// (compared as a value, [`crate::discretization::same`]) and its retained
 /// structural-mode count. Models with equal keys have equal M, K, Kg, Ax,
 /// Ad, K2 and sensor rows.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone)]
 pub struct StructureKey {
     structure: Structure,
-    discretization: String,
+    discretization: Arc<dyn Discretization>,
     retained: Option<usize>,
+}
+
+impl PartialEq for StructureKey {
+    fn eq(&self, other: &Self) -> bool {
+        self.structure == other.structure
+            && self.retained == other.retained
+            && same(self.discretization.as_ref(), other.discretization.as_ref())
+    }
 }
 
 impl StructureKey {
@@ -46,7 +54,7 @@ impl StructureKey {
                 g.iter_mut().flatten().for_each(|v| *v = 0.0);
             }
         }
-        StructureKey { structure, discretization: format!("{:?}", model.discretization()), retained: model.retained() }
+        StructureKey { structure, discretization: model.discretization_arc(), retained: model.retained() }
     }
 }
 

@@ -4,15 +4,12 @@
 //! self-adjoint eigen-decomposition), block by block where the model
 //! decouples.
 
-use crate::discretization::spline::labels::labels;
-use crate::discretization::spline::{lowest_modes, LanczosOptions, SplineMatrices};
 use crate::discretization::Matrices;
 use crate::error::{Error, Result};
-use crate::linalg::partition::{max_abs, partition, COUPLING_TOLERANCE};
+use crate::linalg::lanczos::{lowest_modes, LanczosOptions};
+use crate::linalg::op::Op;
+use crate::linalg::partition::{partition, COUPLING_TOLERANCE};
 use faer::{Mat, Side};
-
-/// Largest half-wave count a spline mode's label may show.
-pub const MAX_LABEL_WAVES: usize = 24;
 
 /// The structural modes: frequencies ascending, M-orthonormal shapes.
 #[derive(Debug, Clone)]
@@ -21,8 +18,8 @@ pub struct StructuralModes {
     pub omega: Vec<f64>,
     /// Mode shapes as columns in the sine basis, phi^T M phi = I.
     pub phi: Mat<f64>,
-    /// Dominant sine mode (p, q) of each shape: the largest mass-weighted
-    /// component |phi_n|^2 M_nn among the w coordinates.
+    /// Dominant sine mode (p, q) of each shape, by the discretization's
+    /// rule ([`Matrices::labels_of`]).
     pub labels: Vec<(usize, usize)>,
 }
 
@@ -30,9 +27,6 @@ impl StructuralModes {
     /// Solve the structural eigenproblem of `mats`; keep the lowest
     /// `retained` modes (all when `None`).
     pub fn compute(mats: &Matrices, retained: Option<usize>) -> Result<Self> {
-        if let Some(s) = &mats.sparse {
-            return Self::sparse(s, retained);
-        }
         Self::compute_in_blocks(mats, &Self::blocks(mats), retained)
     }
 
@@ -40,15 +34,14 @@ impl StructuralModes {
     /// discretization (e.g. even and odd j with a patch centred in y), from
     /// the coupling pattern of every matrix, the active ones included: each
     /// block is solved alone, so its modes have exact zeros outside it and
-    /// the aeroelastic blocks stay visible downstream. Empty for a sparse
-    /// discretization (its modes come from Lanczos on the whole space).
+    /// the aeroelastic blocks stay visible downstream. Empty for sparse
+    /// storage (its modes come from Lanczos on the whole space).
     pub(crate) fn blocks(mats: &Matrices) -> Vec<Vec<usize>> {
-        if mats.sparse.is_some() {
-            return Vec::new();
-        }
         let all = [&mats.m, &mats.k, &mats.mp, &mats.kp, &mats.ax, &mats.ad];
-        let tol: Vec<f64> = all.iter().map(|m| max_abs(m) * COUPLING_TOLERANCE).collect();
-        partition(mats.dof(), |i, j| all.iter().zip(&tol).any(|(m, t)| m[(i, j)].abs() > *t))
+        let dense: Option<Vec<&Mat<f64>>> = all.iter().map(|o| o.as_dense()).collect();
+        let Some(dense) = dense else { return Vec::new() };
+        let tol: Vec<f64> = all.iter().map(|m| m.max_abs() * COUPLING_TOLERANCE).collect();
+        partition(mats.dof(), |i, j| dense.iter().zip(&tol).any(|(m, t)| m[(i, j)].abs() > *t))
     }
 
     /// [`StructuralModes::compute`] on the given independent blocks
@@ -56,15 +49,16 @@ impl StructuralModes {
     /// and on these blocks alone, so discretizations that differ only in
     /// their active matrices and share the blocks share the modes.
     pub(crate) fn compute_in_blocks(mats: &Matrices, groups: &[Vec<usize>], retained: Option<usize>) -> Result<Self> {
-        if let Some(s) = &mats.sparse {
-            return Self::sparse(s, retained);
-        }
+        let (m, k) = match (&mats.m, &mats.k) {
+            (Op::Dense(m), Op::Dense(k)) => (m, k),
+            _ => return Self::sparse(mats, retained),
+        };
         let n = mats.dof();
         let mut found: Vec<(f64, usize, Vec<f64>)> = Vec::with_capacity(n);
         for idx in groups {
             let nb = idx.len();
-            let mb = Mat::from_fn(nb, nb, |i, j| mats.m[(idx[i], idx[j])]);
-            let kb = Mat::from_fn(nb, nb, |i, j| mats.k[(idx[i], idx[j])]);
+            let mb = Mat::from_fn(nb, nb, |i, j| m[(idx[i], idx[j])]);
+            let kb = Mat::from_fn(nb, nb, |i, j| k[(idx[i], idx[j])]);
             let llt = mb
                 .llt(Side::Lower)
                 .map_err(|e| Error::Solver(format!("the mass matrix is not positive definite ({e:?})")))?;
@@ -95,30 +89,17 @@ impl StructuralModes {
         found.truncate(keep);
         let omega: Vec<f64> = found.iter().map(|f| f.0).collect();
         let phi = Mat::from_fn(n, keep, |r, c| found[c].2[r]);
-        let labels = (0..keep)
-            .map(|c| {
-                let best = (0..n)
-                    .filter(|&x| mats.is_w[x])
-                    .max_by(|&x, &y| {
-                        let wx = phi[(x, c)].powi(2) * mats.m[(x, x)];
-                        let wy = phi[(y, c)].powi(2) * mats.m[(y, y)];
-                        wx.total_cmp(&wy)
-                    })
-                    .unwrap_or(0);
-                mats.labels[best]
-            })
-            .collect();
+        let labels = mats.labels_of(phi.as_ref());
         Ok(StructuralModes { omega, phi, labels })
     }
 
-    /// The lowest `retained` (all when `None`) modes of a sparse
-    /// discretization by shift-invert block Lanczos
-    /// ([`crate::discretization::spline::lowest_modes`]), labelled by their
-    /// half-wave counts ([`crate::discretization::spline::labels::labels`]).
-    fn sparse(s: &SplineMatrices, retained: Option<usize>) -> Result<Self> {
-        let n = s.dof();
+    /// The lowest `retained` (all when `None`) modes of sparse matrices by
+    /// shift-invert block Lanczos ([`lowest_modes`]), labelled by the
+    /// discretization's rule.
+    fn sparse(mats: &Matrices, retained: Option<usize>) -> Result<Self> {
+        let n = mats.dof();
         let count = retained.unwrap_or(n).min(n);
-        let pairs = lowest_modes(&s.k, &s.m, count, &LanczosOptions::default())?;
+        let pairs = lowest_modes(&mats.k.sparse_view(), &mats.m.sparse_view(), count, &LanczosOptions::default())?;
         let mut omega = Vec::with_capacity(count);
         for &w2 in &pairs.values {
             if w2.is_nan() || w2 <= 0.0 {
@@ -128,7 +109,7 @@ impl StructuralModes {
             }
             omega.push(w2.sqrt());
         }
-        let labels = labels(&s.space, pairs.vectors.as_ref(), MAX_LABEL_WAVES);
+        let labels = mats.labels_of(pairs.vectors.as_ref());
         Ok(StructuralModes { omega, phi: pairs.vectors, labels })
     }
 

@@ -2,15 +2,17 @@
 //! (MODEL.md sections 2-5), the patch's included: done once per model; a
 //! Mach number only scales Ax by zeta and Ad by mu.
 
-use crate::discretization::matrices::Matrices;
+use crate::discretization::matrices::{DominantCoordinate, Matrices};
 use crate::discretization::sine::basis::SineBasis;
 use crate::discretization::sine::integrals::{
     bending, bending_twist, convection_along, curvature_sum, geometric, gram, load,
 };
+use crate::linalg::op::Op;
 use crate::model::control::{active_damping, active_mass, active_stiffness, sensor_rows};
 use crate::model::patch::Patch;
 use crate::model::structure::Structure;
 use faer::Mat;
+use std::sync::Arc;
 
 /// Patch mass matrix rho_p h_p int_patch W W^T dA (MODEL.md section 3).
 pub fn patch_mass(p: &Patch, basis: &SineBasis) -> Mat<f64> {
@@ -70,16 +72,16 @@ pub fn assemble(s: &Structure, basis: &SineBasis) -> Matrices {
     Matrices {
         labels: (0..n).map(|i| basis.label(i)).collect(),
         is_w: vec![true; n],
-        sparse: None,
-        ax: convection_along(&basis, &s.plate, s.flow_direction()),
+        mode_labels: Arc::new(DominantCoordinate),
+        ax: Op::Dense(convection_along(&basis, &s.plate, s.flow_direction())),
         f: load(&basis, &s.plate),
-        m,
-        k,
-        kg,
-        mp,
-        kp,
-        cp,
-        ad,
+        m: Op::Dense(m),
+        k: Op::Dense(k),
+        kg: kg.map(Op::Dense),
+        mp: Op::Dense(mp),
+        kp: Op::Dense(kp),
+        cp: cp.map(Op::Dense),
+        ad: Op::Dense(ad),
         k2,
         sensors,
     }

@@ -41,13 +41,15 @@
 //! on w: with phi = -grad w this is the Kirchhoff K2 of MODEL.md section 3.
 //! Piston-theory loads, the pressure load and the sensor act on w only.
 
-use crate::discretization::matrices::Matrices;
+use crate::discretization::matrices::{DominantCoordinate, Matrices};
 use crate::discretization::sine::basis::SineBasis;
 use crate::discretization::sine::integrals::{convection_along, geometric, gram, load, s1, Part, Tables, Trig};
+use crate::linalg::op::Op;
 use crate::model::control::{active_damping, active_mass, active_stiffness, sensor_rows};
 use crate::model::geometry::Rect;
 use crate::model::structure::Structure;
 use faer::Mat;
+use std::sync::Arc;
 
 /// Which field a generalised coordinate belongs to.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -251,26 +253,26 @@ pub fn assemble(model: &Structure, basis: &SineBasis) -> Matrices {
     let labels: Vec<(usize, usize)> = (0..3 * n).map(|c| basis.label(coordinate(&basis, c).1)).collect();
     let is_w: Vec<bool> = (0..3 * n).map(|c| c < n).collect();
     let mut mats = Matrices {
-        mp: Mat::zeros(3 * n, 3 * n),
-        kp: Mat::zeros(3 * n, 3 * n),
-        m,
-        k,
-        kg,
-        ax,
-        ad,
+        mp: Op::Dense(Mat::zeros(3 * n, 3 * n)),
+        kp: Op::Dense(Mat::zeros(3 * n, 3 * n)),
+        m: Op::Dense(m),
+        k: Op::Dense(k),
+        kg: kg.map(Op::Dense),
+        ax: Op::Dense(ax),
+        ad: Op::Dense(ad),
         cp: None,
         k2,
         sensors: Vec::new(),
         f,
         labels,
         is_w,
-        sparse: None,
+        mode_labels: Arc::new(DominantCoordinate),
     };
     if let Some(c) = &model.control {
         mats.sensors = sensor_rows(c, &mats.k2, |x, y| mats.w_row(&basis.values_at(x, y)));
-        mats.mp = active_mass(c, &mats.k2, &mats.sensors);
-        mats.kp = active_stiffness(c, &mats.k2, &mats.sensors);
-        mats.cp = c.has_damping().then(|| active_damping(c, &mats.k2, &mats.sensors));
+        mats.mp = Op::Dense(active_mass(c, &mats.k2, &mats.sensors));
+        mats.kp = Op::Dense(active_stiffness(c, &mats.k2, &mats.sensors));
+        mats.cp = c.has_damping().then(|| Op::Dense(active_damping(c, &mats.k2, &mats.sensors)));
     }
     mats
 }

@@ -10,6 +10,7 @@ pub mod mindlin;
 pub mod refinement;
 
 use crate::discretization::{Discretization, Level, Matrices, Refinement};
+use crate::error::Result;
 use crate::input::config::{Theory, MAX_MODES};
 use crate::model::structure::Structure;
 use basis::SineBasis;
@@ -33,12 +34,27 @@ impl Discretization for SineBasis {
         self.values_at(x, y)
     }
 
+    /// A laminate with bending-twist coupling (|D16| or |D26| > 1e-12 D11,
+    /// MODEL.md section 10) couples the sine modes of unlike parity, so the
+    /// series converges slowly (docs/laminates.md).
+    fn notes(&self, structure: &Structure) -> Vec<String> {
+        let twist = structure.laminate.bending_twist_measure();
+        if twist <= 1e-12 {
+            return Vec::new();
+        }
+        vec![format!(
+            "the laminate has bending-twist coupling (max(|D16|, |D26|) / D11 = {twist:.3e}): it couples the sine \
+             modes, so the sine basis converges slowly; check the convergence report or use [discretization] \
+             kind = \"spline\""
+        )]
+    }
+
     /// Kirchhoff ([`kirchhoff::assemble`]) or Mindlin ([`mindlin::assemble`]).
-    fn assemble(&self, structure: &Structure) -> Matrices {
-        match structure.theory {
+    fn assemble(&self, structure: &Structure) -> Result<Matrices> {
+        Ok(match structure.theory {
             Theory::Kirchhoff => kirchhoff::assemble(structure, self),
             Theory::Mindlin => mindlin::assemble(structure, self),
-        }
+        })
     }
 
     /// [`refinement::levels`] with the periods of [`alignment::basis_periods`];

@@ -23,12 +23,16 @@
 use super::edges::Edges;
 use super::integrals::Gram;
 use super::knots::SplineSpec;
+use super::labels::HalfWaves;
 use super::space::{Field, SplineSpace};
+use crate::discretization::Matrices;
 use crate::error::{Error, Result};
 use crate::input::config::Theory;
-use crate::model::control::{sensor_rows, Control};
+use crate::linalg::op::Op;
+use crate::model::control::{active_sparse, sensor_rows};
 use crate::model::structure::Structure;
 use faer::sparse::{SparseColMat, Triplet};
+use std::sync::Arc;
 
 /// Where a term's section constant applies.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -151,89 +155,6 @@ pub fn assemble_terms(space: &SplineSpace, tables: &Tables, terms: &[Term]) -> S
     SparseColMat::try_new_from_triplets(n, n, &trip).expect("indices in range")
 }
 
-/// The matrices of (M + Mp) r_tt + (mu Ad + Cp) r_t + (K + Kp + zeta Ax) r = F q
-/// in the spline space (coordinate order: [`super::space`]).
-#[derive(Debug, Clone)]
-pub struct SplineMatrices {
-    /// The space they are written in.
-    pub space: SplineSpace,
-    /// Mass M (I0 on w, I2 on rotations, + the patch's), symmetric.
-    pub m: SparseColMat<usize, f64>,
-    /// Stiffness K (plate bending with D16, D26, + patch bending Z3 c on its
-    /// footprint; Mindlin: + transverse shear; + the geometric stiffness
-    /// [`SplineMatrices::kg`] of the prestress when there is one), symmetric.
-    pub k: SparseColMat<usize, f64>,
-    /// Geometric stiffness of the structure's whole prestress at load factor
-    /// 1 ([`SplineMatrices::geometric_stiffness`], MODEL.md section 11), on
-    /// the w block; `None` without prestress.
-    pub kg: Option<SparseColMat<usize, f64>>,
-    /// Aerodynamic stiffness shape of the flow direction L (MODEL.md
-    /// sections 4 and 12): cos L Ax + sin L Ay, Ax_pq = int_A W_p dW_q/dx dA
-    /// (Ax itself for L = 0; not symmetric).
-    pub ax: SparseColMat<usize, f64>,
-    /// Yawed-flow shape Ay_pq = int_A W_p dW_q/dy dA (MODEL.md section 12).
-    pub ay: SparseColMat<usize, f64>,
-    /// Aerodynamic damping shape Ad_pq = int_A W_p W_q dA.
-    pub ad: SparseColMat<usize, f64>,
-    /// Electromechanical coupling vector K2_k of each patch.
-    pub k2: Vec<Vec<f64>>,
-    /// Uniform-pressure load vector F_p = int_A W_p dA.
-    pub f: Vec<f64>,
-    /// Sensor row s_k of each patch (empty without control).
-    pub sensors: Vec<Vec<f64>>,
-    /// Active stiffness Kp = sum Kd_kj K2_k s_j^T (empty without control;
-    /// not symmetric for a point sensor).
-    pub kp: SparseColMat<usize, f64>,
-    /// Active mass Mp = -sum Ka_kj K2_k s_j^T (empty without control).
-    pub mp: SparseColMat<usize, f64>,
-    /// Active damping Cp = sum Kv_kj K2_k s_j^T, when a velocity gain is nonzero.
-    pub cp: Option<SparseColMat<usize, f64>>,
-    /// Whether each coordinate is a w amplitude.
-    pub is_w: Vec<bool>,
-    /// The 1-D integrals (for [`SplineMatrices::geometric_stiffness`]).
-    pub tables: Tables,
-}
-
-impl SplineMatrices {
-    /// These matrices with the active matrices Kp, Mp, Cp of the feedback
-    /// law `c` (MODEL.md section 13) in place of the assembled ones, formed
-    /// from the gain-free K2 and sensor rows exactly as
-    /// [`SplineMatrices::assemble`] forms them. The sensors must be the
-    /// ones `c` reads (the same sensors as the law assembled with).
-    pub fn with_gains(&self, c: &Control) -> SplineMatrices {
-        let n = self.dof();
-        let (k2, sensors) = (&self.k2, &self.sensors);
-        SplineMatrices {
-            kp: active_sparse(1.0, &c.kd, k2, sensors, n),
-            mp: active_sparse(-1.0, &c.ka, k2, sensors, n),
-            cp: c.has_damping().then(|| active_sparse(1.0, &c.kv, k2, sensors, n)),
-            ..self.clone()
-        }
-    }
-}
-
-/// sum_kj sign G_kj K2_k s_j^T as a sparse matrix (only nonzero products
-/// stored; [`crate::model::control::active_matrix`] written sparse).
-pub fn active_sparse(
-    sign: f64,
-    gains: &[Vec<f64>],
-    k2: &[Vec<f64>],
-    sensors: &[Vec<f64>],
-    n: usize,
-) -> SparseColMat<usize, f64> {
-    let mut trip = Vec::new();
-    for (k, row) in gains.iter().enumerate() {
-        for (j, &g) in row.iter().enumerate().filter(|x| *x.1 != 0.0) {
-            for (i, &a) in k2[k].iter().enumerate().filter(|x| *x.1 != 0.0) {
-                for (l, &b) in sensors[j].iter().enumerate().filter(|x| *x.1 != 0.0) {
-                    trip.push(Triplet::new(i, l, sign * g * a * b));
-                }
-            }
-        }
-    }
-    SparseColMat::try_new_from_triplets(n, n, &trip).expect("indices in range")
-}
-
 /// The terms of the geometric stiffness of uniform (Nx, Ny, Nxy) over the
 /// plate (MODEL.md section 11): grad w^T N grad w.
 fn geometric_terms(nx: f64, ny: f64, nxy: f64) -> Vec<Term> {
@@ -294,165 +215,176 @@ fn membrane_terms(
     (kt, mt)
 }
 
-impl SplineMatrices {
-    /// Number of coordinates.
-    pub fn dof(&self) -> usize {
-        self.space.dof()
+/// Assemble every Mach-independent matrix of `model` (its plate, laminate,
+/// patch, control, theory and shear correction) in the spline space of
+/// `spec` with edge conditions `edges`, sparse (coordinate order:
+/// [`super::space`]): M (I0 on w, I2 on rotations, + the patch's) and K
+/// (plate bending with D16, D26, + patch bending Z3 c on its footprint;
+/// Mindlin: + transverse shear; + the geometric stiffness of the prestress
+/// on the w block) symmetric; Ax, Ad on the w block; Kp, Mp, Cp of the
+/// feedback law (Kp not symmetric for a point sensor). Coordinate labels
+/// are the functions' (i, j) indices (1-based); mode shapes are labelled
+/// by their half-wave counts ([`super::labels::HalfWaves`]).
+pub fn assemble(model: &Structure, edges: Edges, spec: SplineSpec) -> Result<Matrices> {
+    let (a, b) = (model.length(), model.width());
+    let rects: Vec<_> = model.patches.iter().map(|p| p.rect).collect();
+    for r in &rects {
+        if r.x[0] < 0.0 || r.x[1] > a || r.y[0] < 0.0 || r.y[1] > b || r.x[0] >= r.x[1] || r.y[0] >= r.y[1] {
+            return Err(Error::invalid("patch.x", format!("{:?} x {:?}", r.x, r.y), "the patch must lie on the plate"));
+        }
     }
-
-    /// w(x, y) per coordinate (zero on rotation coordinates).
-    pub fn w_row(&self, x: f64, y: f64) -> Vec<f64> {
-        self.space.w_row(x, y)
-    }
-
-    /// Assemble every Mach-independent matrix of `model` (its plate, laminate,
-    /// patch, control, theory and shear correction; not its sine basis) in
-    /// the spline space of `spec` with edge conditions `edges`.
-    pub fn assemble(model: &Structure, edges: Edges, spec: SplineSpec) -> Result<Self> {
-        let (a, b) = (model.length(), model.width());
-        let rects: Vec<_> = model.patches.iter().map(|p| p.rect).collect();
-        for r in &rects {
-            if r.x[0] < 0.0 || r.x[1] > a || r.y[0] < 0.0 || r.y[1] > b || r.x[0] >= r.x[1] || r.y[0] >= r.y[1] {
-                return Err(Error::invalid(
-                    "patch.x",
-                    format!("{:?} x {:?}", r.x, r.y),
-                    "the patch must lie on the plate",
-                ));
+    let space = SplineSpace::new(a, b, &rects, model.theory, edges, spec, model.inplane_fields())?;
+    let membrane = space.inplane.is_some();
+    let tables = Tables::new(&space, &rects);
+    let lam = &model.laminate;
+    let d: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| lam.d[(i, j)]));
+    let (mut kt, mut mt) = (Vec::new(), Vec::new());
+    let h = model.thickness;
+    match model.theory {
+        Theory::Kirchhoff => {
+            let kappa: Vec<Strain> = vec![vec![w(1.0, 2, 0)], vec![w(1.0, 0, 2)], vec![w(2.0, 1, 1)]];
+            kt.extend(quadratic(&kappa, &scaled(&d, 1.0), Region::Plate));
+            mt.extend(quadratic(&[vec![w(1.0, 0, 0)]], &[vec![lam.i0]], Region::Plate));
+            if membrane {
+                // u = u0 - z w_x: eps = eps0 - z kappa, so B couples eps0 with -kappa.
+                let (kt_m, mt_m) = membrane_terms(lam, &kappa, -1.0, None);
+                kt.extend(kt_m);
+                mt.extend(mt_m);
+            }
+            for (i, p) in model.patches.iter().enumerate() {
+                let c = [[p.c11, p.c12, 0.0], [p.c12, p.c11, 0.0], [0.0, 0.0, p.c66]];
+                kt.extend(quadratic(&kappa, &scaled(&c, p.z3(h)), Region::Patch(i)));
+                mt.extend(quadratic(&[vec![w(1.0, 0, 0)]], &[vec![p.density * p.thickness]], Region::Patch(i)));
             }
         }
-        let space = SplineSpace::new(a, b, &rects, model.theory, edges, spec, model.inplane_fields())?;
-        let membrane = space.inplane.is_some();
-        let tables = Tables::new(&space, &rects);
-        let lam = &model.laminate;
-        let d: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| lam.d[(i, j)]));
-        let (mut kt, mut mt) = (Vec::new(), Vec::new());
-        let h = model.thickness;
-        match model.theory {
+        Theory::Mindlin => {
+            let (px, py) = (Field::PhiX, Field::PhiY);
+            let kappa: Vec<Strain> =
+                vec![vec![(1.0, px, 1, 0)], vec![(1.0, py, 0, 1)], vec![(1.0, px, 0, 1), (1.0, py, 1, 0)]];
+            let gamma: Vec<Strain> = vec![vec![w(1.0, 1, 0), (1.0, px, 0, 0)], vec![w(1.0, 0, 1), (1.0, py, 0, 0)]];
+            let fields: Vec<Strain> = vec![vec![w(1.0, 0, 0)], vec![(1.0, px, 0, 0)], vec![(1.0, py, 0, 0)]];
+            let diag3 = |a: f64, b: f64| vec![vec![a, 0.0, 0.0], vec![0.0, b, 0.0], vec![0.0, 0.0, b]];
+            let diag2 = |s: f64| vec![vec![s, 0.0], vec![0.0, s]];
+            let k = model.shear_correction;
+            let s = k * lam.shear[(0, 0)];
+            kt.extend(quadratic(&kappa, &scaled(&d, 1.0), Region::Plate));
+            if lam.shear[(0, 1)] == 0.0 && lam.shear[(1, 1)] == lam.shear[(0, 0)] {
+                kt.extend(quadratic(&gamma, &diag2(s), Region::Plate));
+            } else {
+                let g = &lam.shear;
+                let c = vec![vec![s, k * g[(0, 1)]], vec![k * g[(1, 0)], k * g[(1, 1)]]];
+                kt.extend(quadratic(&gamma, &c, Region::Plate));
+            }
+            mt.extend(quadratic(&fields, &diag3(lam.i0, lam.i2), Region::Plate));
+            if membrane {
+                // u = u0 + z phi_x: eps = eps0 + z kappa, B couples eps0 with +kappa;
+                // kinetic 1/2 int [I0 (u0_t^2 + v0_t^2) + 2 I1 (u0_t phx_t + v0_t phy_t)].
+                let (kt_m, mt_m) = membrane_terms(lam, &kappa, 1.0, Some((px, py)));
+                kt.extend(kt_m);
+                mt.extend(mt_m);
+            }
+            for (i, p) in model.patches.iter().enumerate() {
+                let z3 = p.z3(h);
+                let c = [[p.c11, p.c12, 0.0], [p.c12, p.c11, 0.0], [0.0, 0.0, p.c66]];
+                let r = Region::Patch(i);
+                kt.extend(quadratic(&kappa, &scaled(&c, z3), r));
+                kt.extend(quadratic(&gamma, &diag2(model.shear_correction * p.c66 * p.thickness), r));
+                mt.extend(quadratic(&fields, &diag3(p.density * p.thickness, p.density * z3), r));
+            }
+        }
+    }
+    let ps = &model.prestress;
+    let kg = (!ps.is_zero()).then(|| {
+        let gt = geometric_terms(ps.nx, ps.ny, ps.nxy);
+        kt.extend(gt.iter().copied());
+        assemble_terms(&space, &tables, &gt)
+    });
+    let k = assemble_terms(&space, &tables, &kt);
+    let m = assemble_terms(&space, &tables, &mt);
+    let on_w = |dx: [usize; 2], dy: [usize; 2]| {
+        let t = Term { row: Field::W, col: Field::W, coef: 1.0, region: Region::Plate, dx, dy };
+        assemble_terms(&space, &tables, &[t])
+    };
+    let ax = match model.flow_direction() {
+        (c, s) if c == 1.0 && s == 0.0 => on_w([0, 1], [0, 0]),
+        (c, s) => {
+            let t = |coef, dx, dy| Term { row: Field::W, col: Field::W, coef, region: Region::Plate, dx, dy };
+            assemble_terms(&space, &tables, &[t(c, [0, 1], [0, 0]), t(s, [0, 0], [0, 1])])
+        }
+    };
+    let ad = on_w([0, 0], [0, 0]);
+    let n = space.dof();
+    // Vectors: products of 1-D moments, per coordinate.
+    let moment = |region: usize, field: Field, ax: usize, ay: usize| -> Vec<f64> {
+        let mut v = vec![0.0; n];
+        if let Some(fs) = space.field(field) {
+            let (gx, gy) = (&tables.x[region], &tables.y[region]);
+            for i in fs.x.clone() {
+                for j in fs.y.clone() {
+                    v[fs.index(i, j)] = gx.m[ax][i] * gy.m[ay][j];
+                }
+            }
+        }
+        v
+    };
+    let f = moment(0, Field::W, 0, 0);
+    let mut k2 = Vec::new();
+    for (i, p) in model.patches.iter().enumerate() {
+        let r = 1 + i;
+        k2.push(match model.theory {
+            // K2 = e31 / h_p Z2 int_patch (W_xx + W_yy) dA (MODEL.md section 3).
             Theory::Kirchhoff => {
-                let kappa: Vec<Strain> = vec![vec![w(1.0, 2, 0)], vec![w(1.0, 0, 2)], vec![w(2.0, 1, 1)]];
-                kt.extend(quadratic(&kappa, &scaled(&d, 1.0), Region::Plate));
-                mt.extend(quadratic(&[vec![w(1.0, 0, 0)]], &[vec![lam.i0]], Region::Plate));
-                if membrane {
-                    // u = u0 - z w_x: eps = eps0 - z kappa, so B couples eps0 with -kappa.
-                    let (kt_m, mt_m) = membrane_terms(lam, &kappa, -1.0, None);
-                    kt.extend(kt_m);
-                    mt.extend(mt_m);
-                }
-                for (i, p) in model.patches.iter().enumerate() {
-                    let c = [[p.c11, p.c12, 0.0], [p.c12, p.c11, 0.0], [0.0, 0.0, p.c66]];
-                    kt.extend(quadratic(&kappa, &scaled(&c, p.z3(h)), Region::Patch(i)));
-                    mt.extend(quadratic(&[vec![w(1.0, 0, 0)]], &[vec![p.density * p.thickness]], Region::Patch(i)));
-                }
+                let s = p.e31 / p.thickness * p.z2(h);
+                let (a, b) = (moment(r, Field::W, 2, 0), moment(r, Field::W, 0, 2));
+                a.iter().zip(&b).map(|(a, b)| s * (a + b)).collect()
             }
+            // K2 = -e31 / h_p Z2 int_patch (phx_x + phy_y) dA (mindlin.rs).
             Theory::Mindlin => {
-                let (px, py) = (Field::PhiX, Field::PhiY);
-                let kappa: Vec<Strain> =
-                    vec![vec![(1.0, px, 1, 0)], vec![(1.0, py, 0, 1)], vec![(1.0, px, 0, 1), (1.0, py, 1, 0)]];
-                let gamma: Vec<Strain> = vec![vec![w(1.0, 1, 0), (1.0, px, 0, 0)], vec![w(1.0, 0, 1), (1.0, py, 0, 0)]];
-                let fields: Vec<Strain> = vec![vec![w(1.0, 0, 0)], vec![(1.0, px, 0, 0)], vec![(1.0, py, 0, 0)]];
-                let diag3 = |a: f64, b: f64| vec![vec![a, 0.0, 0.0], vec![0.0, b, 0.0], vec![0.0, 0.0, b]];
-                let diag2 = |s: f64| vec![vec![s, 0.0], vec![0.0, s]];
-                let k = model.shear_correction;
-                let s = k * lam.shear[(0, 0)];
-                kt.extend(quadratic(&kappa, &scaled(&d, 1.0), Region::Plate));
-                if lam.shear[(0, 1)] == 0.0 && lam.shear[(1, 1)] == lam.shear[(0, 0)] {
-                    kt.extend(quadratic(&gamma, &diag2(s), Region::Plate));
-                } else {
-                    let g = &lam.shear;
-                    let c = vec![vec![s, k * g[(0, 1)]], vec![k * g[(1, 0)], k * g[(1, 1)]]];
-                    kt.extend(quadratic(&gamma, &c, Region::Plate));
-                }
-                mt.extend(quadratic(&fields, &diag3(lam.i0, lam.i2), Region::Plate));
-                if membrane {
-                    // u = u0 + z phi_x: eps = eps0 + z kappa, B couples eps0 with +kappa;
-                    // kinetic 1/2 int [I0 (u0_t^2 + v0_t^2) + 2 I1 (u0_t phx_t + v0_t phy_t)].
-                    let (kt_m, mt_m) = membrane_terms(lam, &kappa, 1.0, Some((px, py)));
-                    kt.extend(kt_m);
-                    mt.extend(mt_m);
-                }
-                for (i, p) in model.patches.iter().enumerate() {
-                    let z3 = p.z3(h);
-                    let c = [[p.c11, p.c12, 0.0], [p.c12, p.c11, 0.0], [0.0, 0.0, p.c66]];
-                    let r = Region::Patch(i);
-                    kt.extend(quadratic(&kappa, &scaled(&c, z3), r));
-                    kt.extend(quadratic(&gamma, &diag2(model.shear_correction * p.c66 * p.thickness), r));
-                    mt.extend(quadratic(&fields, &diag3(p.density * p.thickness, p.density * z3), r));
-                }
+                let s = -p.e31 / p.thickness * p.z2(h);
+                let (a, b) = (moment(r, Field::PhiX, 1, 0), moment(r, Field::PhiY, 0, 1));
+                a.iter().zip(&b).map(|(a, b)| s * (a + b)).collect()
             }
-        }
-        let ps = &model.prestress;
-        let kg = (!ps.is_zero()).then(|| {
-            let gt = geometric_terms(ps.nx, ps.ny, ps.nxy);
-            kt.extend(gt.iter().copied());
-            assemble_terms(&space, &tables, &gt)
         });
-        let k = assemble_terms(&space, &tables, &kt);
-        let m = assemble_terms(&space, &tables, &mt);
-        let on_w = |dx: [usize; 2], dy: [usize; 2]| {
-            let t = Term { row: Field::W, col: Field::W, coef: 1.0, region: Region::Plate, dx, dy };
-            assemble_terms(&space, &tables, &[t])
-        };
-        let ay = on_w([0, 0], [0, 1]);
-        let ax = match model.flow_direction() {
-            (c, s) if c == 1.0 && s == 0.0 => on_w([0, 1], [0, 0]),
-            (c, s) => {
-                let t = |coef, dx, dy| Term { row: Field::W, col: Field::W, coef, region: Region::Plate, dx, dy };
-                assemble_terms(&space, &tables, &[t(c, [0, 1], [0, 0]), t(s, [0, 0], [0, 1])])
-            }
-        };
-        let ad = on_w([0, 0], [0, 0]);
-        let n = space.dof();
-        // Vectors: products of 1-D moments, per coordinate.
-        let moment = |region: usize, field: Field, ax: usize, ay: usize| -> Vec<f64> {
-            let mut v = vec![0.0; n];
-            if let Some(fs) = space.field(field) {
-                let (gx, gy) = (&tables.x[region], &tables.y[region]);
-                for i in fs.x.clone() {
-                    for j in fs.y.clone() {
-                        v[fs.index(i, j)] = gx.m[ax][i] * gy.m[ay][j];
-                    }
-                }
-            }
-            v
-        };
-        let f = moment(0, Field::W, 0, 0);
-        let mut k2 = Vec::new();
-        for (i, p) in model.patches.iter().enumerate() {
-            let r = 1 + i;
-            k2.push(match model.theory {
-                // K2 = e31 / h_p Z2 int_patch (W_xx + W_yy) dA (MODEL.md section 3).
-                Theory::Kirchhoff => {
-                    let s = p.e31 / p.thickness * p.z2(h);
-                    let (a, b) = (moment(r, Field::W, 2, 0), moment(r, Field::W, 0, 2));
-                    a.iter().zip(&b).map(|(a, b)| s * (a + b)).collect()
-                }
-                // K2 = -e31 / h_p Z2 int_patch (phx_x + phy_y) dA (mindlin.rs).
-                Theory::Mindlin => {
-                    let s = -p.e31 / p.thickness * p.z2(h);
-                    let (a, b) = (moment(r, Field::PhiX, 1, 0), moment(r, Field::PhiY, 0, 1));
-                    a.iter().zip(&b).map(|(a, b)| s * (a + b)).collect()
-                }
-            });
+    }
+    let none: Vec<Vec<f64>> = Vec::new();
+    let (sensors, kp, mp, cp) = match &model.control {
+        Some(c) => {
+            let sensors = sensor_rows(c, &k2, |x, y| space.w_row(x, y));
+            let kp = active_sparse(1.0, &c.kd, &k2, &sensors, n);
+            let mp = active_sparse(-1.0, &c.ka, &k2, &sensors, n);
+            let cp = c.has_damping().then(|| active_sparse(1.0, &c.kv, &k2, &sensors, n));
+            (sensors, kp, mp, cp)
         }
-        let none: Vec<Vec<f64>> = Vec::new();
-        let (sensors, kp, mp, cp) = match &model.control {
-            Some(c) => {
-                let sensors = sensor_rows(c, &k2, |x, y| space.w_row(x, y));
-                let kp = active_sparse(1.0, &c.kd, &k2, &sensors, n);
-                let mp = active_sparse(-1.0, &c.ka, &k2, &sensors, n);
-                let cp = c.has_damping().then(|| active_sparse(1.0, &c.kv, &k2, &sensors, n));
-                (sensors, kp, mp, cp)
-            }
-            None => (none, active_sparse(0.0, &[], &[], &[], n), active_sparse(0.0, &[], &[], &[], n), None),
-        };
-        let is_w = space.is_w();
-        Ok(SplineMatrices { space, m, k, kg, ax, ay, ad, k2, f, sensors, kp, mp, cp, is_w, tables })
-    }
+        None => (none, active_sparse(0.0, &[], &[], &[], n), active_sparse(0.0, &[], &[], &[], n), None),
+    };
+    let is_w = space.is_w();
+    let labels = (0..n)
+        .map(|c| {
+            let (_, i, j) = space.coordinate(c);
+            (i + 1, j + 1)
+        })
+        .collect();
+    Ok(Matrices {
+        m: Op::Sparse(m),
+        k: Op::Sparse(k),
+        kg: kg.map(Op::Sparse),
+        mp: Op::Sparse(mp),
+        kp: Op::Sparse(kp),
+        cp: cp.map(Op::Sparse),
+        ax: Op::Sparse(ax),
+        ad: Op::Sparse(ad),
+        k2,
+        sensors,
+        f,
+        labels,
+        is_w,
+        mode_labels: Arc::new(HalfWaves { space }),
+    })
+}
 
-    /// Geometric stiffness on the w block (MODEL.md section 11; N tension
-    /// positive, uniform over the plate):
-    /// Kg = int [Nx W_x W_x^T + Ny W_y W_y^T + Nxy (W_x W_y^T + W_y W_x^T)] dA.
-    pub fn geometric_stiffness(&self, nx: f64, ny: f64, nxy: f64) -> SparseColMat<usize, f64> {
-        assemble_terms(&self.space, &self.tables, &geometric_terms(nx, ny, nxy))
-    }
+/// Geometric stiffness on the w block of `space` (MODEL.md section 11; N
+/// tension positive, uniform over the plate):
+/// Kg = int [Nx W_x W_x^T + Ny W_y W_y^T + Nxy (W_x W_y^T + W_y W_x^T)] dA.
+pub fn geometric_stiffness(space: &SplineSpace, nx: f64, ny: f64, nxy: f64) -> SparseColMat<usize, f64> {
+    assemble_terms(space, &Tables::new(space, &[]), &geometric_terms(nx, ny, nxy))
 }

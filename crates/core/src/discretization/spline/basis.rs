@@ -1,23 +1,16 @@
 //! The spline discretization behind [`Discretization`]: [`SplineBasis`]
-//! assembles the sparse [`SplineMatrices`] and hands them to the analyses
-//! inside [`Matrices::sparse`], so the structural modes come from
-//! shift-invert Lanczos and the modal projections from sparse products
-//! (no dense N x N matrix is formed or factored above [`DENSE_LIMIT`]).
+//! assembles sparse [`Matrices`] ([`super::assembly::assemble`]), so the
+//! structural modes come from shift-invert Lanczos and the modal
+//! projections from sparse products (no dense N x N matrix is formed or
+//! factored above [`crate::discretization::matrices::DENSE_LIMIT`]).
 
-use super::assembly::SplineMatrices;
 use super::edges::Edges;
 use super::knots::{divides_pieces, resolves, SplineSpec};
 use super::space::{Field, SplineSpace};
 use crate::discretization::{Discretization, Level, Matrices, Refinement, Shape};
 use crate::error::Result;
 use crate::model::structure::Structure;
-use faer::Mat;
 use std::sync::Arc;
-
-/// Largest number of coordinates for which the spline's dense matrices are
-/// also kept in [`Matrices`] (Python `Model.matrices`, the physical
-/// matrices of [`crate::AeroelasticSystem::matrices`]); larger bases refuse them.
-pub const DENSE_LIMIT: usize = 1500;
 
 /// Largest number of coordinates a spline basis may grow to
 /// ([`Discretization::grown`], and the `[discretization]` check).
@@ -36,6 +29,12 @@ pub struct SplineBasis {
 }
 
 impl SplineBasis {
+    /// Geometric stiffness of uniform (Nx, Ny, Nxy) on the w block of this
+    /// basis' space (MODEL.md section 11; [`super::assembly::geometric_stiffness`]).
+    pub fn geometric_stiffness(&self, nx: f64, ny: f64, nxy: f64) -> faer::sparse::SparseColMat<usize, f64> {
+        super::assembly::geometric_stiffness(&self.space, nx, ny, nxy)
+    }
+
     /// The basis of `structure` for `edges` and `spec` (errors name the
     /// `discretization.*` key at fault).
     pub fn new(structure: &Structure, edges: Edges, spec: SplineSpec) -> Result<Self> {
@@ -93,18 +92,9 @@ impl SplineBasis {
     }
 }
 
-pub(crate) fn dense(a: &faer::sparse::SparseColMat<usize, f64>) -> Mat<f64> {
-    a.to_dense()
-}
-
 impl Discretization for SplineBasis {
     fn name(&self) -> &'static str {
         "spline"
-    }
-
-    /// Sparse matrices: flutter is refined in all coordinates.
-    fn refines_in_whole_space(&self) -> bool {
-        true
     }
 
     /// The numbers of w functions along x and y.
@@ -138,38 +128,11 @@ impl Discretization for SplineBasis {
         r
     }
 
-    /// [`SplineMatrices::assemble`], carried sparse in [`Matrices::sparse`];
-    /// the dense fields are filled only up to [`DENSE_LIMIT`] coordinates
-    /// (empty 0 x 0 above). Coordinate labels are the functions' (i, j)
-    /// indices (1-based); mode labels come from half-wave counts.
-    fn assemble(&self, structure: &Structure) -> Matrices {
-        let s = SplineMatrices::assemble(structure, self.edges(), self.spec())
-            .expect("the spline space was checked when the basis was built");
-        let n = s.dof();
-        let labels = (0..n)
-            .map(|c| {
-                let (_, i, j) = s.space.coordinate(c);
-                (i + 1, j + 1)
-            })
-            .collect();
-        let small = n <= DENSE_LIMIT;
-        let d = |a: &faer::sparse::SparseColMat<usize, f64>| if small { dense(a) } else { Mat::zeros(0, 0) };
-        Matrices {
-            m: d(&s.m),
-            k: d(&s.k),
-            kg: s.kg.as_ref().filter(|_| small).map(dense),
-            mp: d(&s.mp),
-            kp: d(&s.kp),
-            cp: s.cp.as_ref().map(&d),
-            ax: d(&s.ax),
-            ad: d(&s.ad),
-            k2: s.k2.clone(),
-            sensors: s.sensors.clone(),
-            f: s.f.clone(),
-            labels,
-            is_w: s.is_w.clone(),
-            sparse: Some(Arc::new(s)),
-        }
+    /// [`super::assembly::assemble`]: sparse matrices, coordinate labels the
+    /// functions' (i, j) indices (1-based), mode labels from half-wave
+    /// counts.
+    fn assemble(&self, structure: &Structure) -> Result<Matrices> {
+        super::assembly::assemble(structure, self.edges(), self.spec())
     }
 
     /// The same basis at [`SplineBasis::refinement_spans`] base spans; the

@@ -3,12 +3,32 @@
 //! c_pq = 4 / (a b) int_A w sin sin dA (by Gauss quadrature per knot span),
 //! so an SSSS plate gets the labels of the sine basis.
 
-use super::assembly::SplineMatrices;
 use super::integrals::sine_moments;
-use super::lanczos::{lowest_modes, Eigenpairs, LanczosOptions};
 use super::space::SplineSpace;
+use crate::discretization::matrices::{Matrices, ModeLabels};
 use crate::error::Result;
+use crate::linalg::lanczos::{lowest_modes, Eigenpairs, LanczosOptions};
+use crate::linalg::op::Op;
 use faer::{Mat, MatRef};
+
+/// Largest half-wave count a spline mode's label may show.
+pub const MAX_LABEL_WAVES: usize = 24;
+
+/// The spline basis' rule for labelling mode shapes: the (p, q) of the
+/// dominant sine coefficient of the shape's w field ([`half_waves`], p, q
+/// up to [`MAX_LABEL_WAVES`]), so an SSSS plate's modes get the labels of
+/// the sine basis.
+#[derive(Debug, Clone)]
+pub struct HalfWaves {
+    /// The space the shapes are written in.
+    pub space: SplineSpace,
+}
+
+impl ModeLabels for HalfWaves {
+    fn labels(&self, _mats: &Matrices, shapes: MatRef<'_, f64>) -> Vec<(usize, usize)> {
+        labels(&self.space, shapes, MAX_LABEL_WAVES)
+    }
+}
 
 /// Sine coefficients c_pq (p = 1..=pmax rows, q = 1..=qmax columns) of the
 /// w field of coordinate vector `r`.
@@ -89,11 +109,17 @@ impl SplineModes {
     }
 }
 
-impl SplineMatrices {
-    /// The lowest `count` structural modes (plate + patch; no flow, no
-    /// control) by [`lowest_modes`], labelled by [`half_waves`].
-    pub fn modes(&self, count: usize, opts: &LanczosOptions) -> Result<SplineModes> {
-        let pairs = lowest_modes(&self.k, &self.m, count, opts)?;
-        Ok(SplineModes::from_pairs(&self.space, pairs))
-    }
+/// The lowest `count` structural modes (plate + patch; no flow, no
+/// control) of spline matrices `mats` in `space` by [`lowest_modes`],
+/// labelled by [`half_waves`]. Errors when the matrices are not sparse.
+pub fn modes(space: &SplineSpace, mats: &Matrices, count: usize, opts: &LanczosOptions) -> Result<SplineModes> {
+    let (Op::Sparse(k), Op::Sparse(m)) = (&mats.k, &mats.m) else {
+        return Err(crate::error::Error::invalid(
+            "discretization.kind",
+            "sine",
+            "spline modes need the spline basis' sparse matrices",
+        ));
+    };
+    let pairs = lowest_modes(k, m, count, opts)?;
+    Ok(SplineModes::from_pairs(space, pairs))
 }

@@ -2,13 +2,14 @@
 //! Mindlin), for any S/C/F edge conditions and with the patch edges as
 //! breakpoints (docs/spline.md).
 //!
-//! Self-contained beside the sine basis: [`SplineMatrices::assemble`]
-//! builds sparse M, K, Ax, Ay, Ad, K2, F (and Kp, Mp with control) from a
-//! [`crate::Model`] with the same energies, patch model (top face, Z2, Z3,
-//! neutral plane not shifted) and Mindlin kinematics as
-//! crates/core/src/assembly.rs, patch.rs and mindlin.rs, so an SSSS plate
-//! has the sine basis' physics; [`SplineMatrices::modes`] finds the lowest
-//! modes by shift-invert block Lanczos on a sparse Cholesky factorisation.
+//! Self-contained beside the sine basis: [`assembly::assemble`] builds
+//! sparse M, K, Ax, Ad, K2, F (and Kp, Mp, Cp with control) of a
+//! [`crate::model::structure::Structure`] with the same energies, patch
+//! model (top face, Z2, Z3, neutral plane not shifted) and Mindlin
+//! kinematics as the sine basis (crates/core/src/discretization/sine/), so
+//! an SSSS plate has the sine basis' physics; the analyses find the lowest
+//! modes by shift-invert block Lanczos on a sparse Cholesky factorisation
+//! ([`crate::linalg::lanczos`]).
 //!
 //! - [`knots`]: breakpoints graded toward patch edges, open knot vectors.
 //! - [`bspline`]: Cox-de Boor values and derivatives.
@@ -17,8 +18,7 @@
 //! - [`space`]: the tensor-product space and the coordinate ordering.
 //! - [`integrals`]: 1-D integrals whose products are all plate integrals.
 //! - [`assembly`]: the sparse matrices.
-//! - [`lanczos`]: the sparse eigen-solver (and a dense reference).
-//! - [`labels`]: (p, q) labels by sine projection, [`SplineModes`].
+//! - [`labels`]: (p, q) labels by sine projection ([`labels::HalfWaves`]), [`SplineModes`].
 //! - [`basis`]: [`SplineBasis`], the spline behind [`crate::Discretization`].
 
 pub mod assembly;
@@ -28,14 +28,11 @@ pub mod edges;
 pub mod integrals;
 pub mod knots;
 pub mod labels;
-pub mod lanczos;
 pub mod quadrature;
 pub mod space;
 
-pub use assembly::SplineMatrices;
 pub use basis::SplineBasis;
 pub use edges::{Edge, Edges};
 pub use knots::SplineSpec;
 pub use labels::SplineModes;
-pub use lanczos::{dense_modes, lowest_modes, Eigenpairs, LanczosOptions};
 pub use space::{Field, SplineSpace};

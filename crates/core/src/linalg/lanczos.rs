@@ -16,8 +16,11 @@
 use crate::error::{Error, Result};
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::solvers::Llt;
-use faer::sparse::{SparseColMat, Triplet};
+use faer::sparse::SparseColMat;
 use faer::{Mat, MatRef, Side};
+
+use super::op::shifted_sum;
+pub use super::op::spmv;
 
 /// Settings of [`lowest_modes`].
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -60,20 +63,6 @@ pub struct Eigenpairs {
     pub floors: Vec<f64>,
     /// Dimension of the Krylov space used (N for the dense solve).
     pub dimension: usize,
-}
-
-/// y = A x for a sparse column-major A.
-pub fn spmv(a: &SparseColMat<usize, f64>, x: &[f64], y: &mut [f64]) {
-    y.iter_mut().for_each(|v| *v = 0.0);
-    let (cp, ri, val) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
-    for (j, &xj) in x.iter().enumerate() {
-        if xj == 0.0 {
-            continue;
-        }
-        for t in cp[j]..cp[j + 1] {
-            y[ri[t]] += val[t] * xj;
-        }
-    }
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -124,17 +113,7 @@ fn random(n: usize, state: &mut u64) -> Vec<f64> {
 
 /// K - sigma M, as one sparse matrix (any two sparse matrices of one size).
 pub fn shifted(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>, sigma: f64) -> SparseColMat<usize, f64> {
-    let n = k.nrows();
-    let mut trip: Vec<Triplet<usize, usize, f64>> = Vec::with_capacity(k.val().len() + m.val().len());
-    for (a, s) in [(k, 1.0), (m, -sigma)] {
-        let (cp, ri, val) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
-        for j in 0..n {
-            for t in cp[j]..cp[j + 1] {
-                trip.push(Triplet::new(ri[t], j, s * val[t]));
-            }
-        }
-    }
-    SparseColMat::try_new_from_triplets(n, n, &trip).expect("indices in range")
+    shifted_sum(k, m, -sigma)
 }
 
 fn diagonal(a: &SparseColMat<usize, f64>) -> Vec<f64> {
@@ -389,6 +368,7 @@ pub fn dense_modes(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>, c
 #[cfg(test)]
 mod tests {
     use super::*;
+    use faer::sparse::Triplet;
 
     fn diagonal_pencil(k: &[f64]) -> (SparseColMat<usize, f64>, SparseColMat<usize, f64>) {
         let n = k.len();
