@@ -19,13 +19,15 @@ use std::f64::consts::PI;
 use std::sync::Arc;
 
 /// Scaled, reversed sine modes W_n = s_n sin(i pi x/a) sin(j pi y/b) of an
-/// unpatched Kirchhoff plate, n running from the last (i, j) to the first.
+/// unpatched Kirchhoff plate, n running from the last (i, j) to the first;
+/// its operators stored sparse when `sparse`.
 #[derive(Debug, PartialEq)]
 struct ScaledSine {
     a: f64,
     b: f64,
     mx: usize,
     my: usize,
+    sparse: bool,
 }
 
 impl ScaledSine {
@@ -80,15 +82,16 @@ impl Discretization for ScaledSine {
         });
         let ax = pair(&|p, q| p[0] * q[1]);
         let f = (0..n).map(|p| integrate2(x, y, |u, v| self.eval(p, u, v)[0])).collect();
+        let op = |a: Mat<f64>| if self.sparse { Op::Sparse(Op::Dense(a).to_sparse()) } else { Op::Dense(a) };
         Ok(Matrices {
-            m: Op::Dense(m),
-            k: Op::Dense(k),
+            m: op(m),
+            k: op(k),
             kg: None,
-            mp: Op::Dense(Mat::zeros(n, n)),
-            kp: Op::Dense(Mat::zeros(n, n)),
+            mp: op(Mat::zeros(n, n)),
+            kp: op(Mat::zeros(n, n)),
             cp: None,
-            ax: Op::Dense(ax),
-            ad: Op::Dense(ad),
+            ax: op(ax),
+            ad: op(ad),
             k2: Vec::new(),
             sensors: Vec::new(),
             f,
@@ -119,7 +122,7 @@ fn twins() -> (AeroelasticSystem, AeroelasticSystem) {
     let mut c = isotropic_plate(0.3, 0.006, 8, 2, true);
     c.analysis.mach_max = 40.0;
     let model = c.validate().unwrap();
-    let other = Arc::new(ScaledSine { a: 0.3, b: 0.3, mx: 8, my: 2 });
+    let other = Arc::new(ScaledSine { a: 0.3, b: 0.3, mx: 8, my: 2, sparse: false });
     let theirs = model.with_discretization(other, None).system().unwrap();
     (model.system().unwrap(), theirs)
 }
@@ -177,5 +180,39 @@ fn the_convergence_report_runs_on_the_discretizations_own_sequence() {
         let m = ours.model().with_discretization(Arc::new(aeroplate::SineBasis { a: 0.3, b: 0.3, mx, my }), None);
         let direct = m.system().unwrap().critical_mach().unwrap().critical_mach.unwrap();
         assert!(close(v, direct, 1e-6), "{mx}x{my}: {v} vs {direct}");
+    }
+}
+
+#[test]
+fn a_sparse_basis_runs_every_analysis_and_refines_in_the_whole_space() {
+    // The same basis stored sparse: the structural modes come from
+    // shift-invert Lanczos, and the flutter point found on 8 of the 16
+    // modes is refined by Newton in the whole 16-coordinate space, so it
+    // must equal the dense system that keeps all 16 (the whole space) and
+    // not the dense system truncated to 8.
+    let (ours, _) = twins();
+    let basis = Arc::new(ScaledSine { a: 0.3, b: 0.3, mx: 8, my: 2, sparse: true });
+    let sparse = ours.model().with_discretization(basis, Some(8)).system().unwrap();
+    assert!(sparse.assembled().is_sparse() && sparse.assembled().refines_in_whole_space());
+    let (f1, f2) = (ours.natural_modes(), sparse.natural_modes());
+    assert_eq!(f2.len(), 8);
+    for (a, b) in f1.iter().zip(&f2) {
+        assert!(close(a.omega, b.omega, 1e-10), "{a:?} vs {b:?}");
+        assert_eq!((a.p, a.q), (b.p, b.q));
+    }
+    let whole = ours.critical_mach().unwrap().critical_mach.unwrap();
+    let truncated = ours.truncated(8).unwrap().critical_mach().unwrap().critical_mach.unwrap();
+    let refined = sparse.critical_mach().unwrap().critical_mach.unwrap();
+    println!("Ma_c whole {whole}, truncated to 8 {truncated}, sparse refined {refined}");
+    assert!(close(refined, whole, 1e-8), "refined {refined} vs whole {whole}");
+    assert!(!close(truncated, whole, 1e-6), "the truncation must matter for this test to see the refinement");
+    // The response on the 8 retained modes equals the dense truncation's.
+    let mut spec = ResponseSpec::new(3.0, 0.01, 11);
+    spec.initial = InitialState::StaticPressure { pressure: 1e3 };
+    let (w1, w2) = (ours.truncated(8).unwrap().response(&spec).unwrap(), sparse.response(&spec).unwrap());
+    let scale = w1.probes[0].w[0].abs();
+    assert!(scale > 1e-6);
+    for (a, b) in w1.probes[0].w.iter().zip(&w2.probes[0].w) {
+        assert!((a - b).abs() <= 1e-9 * scale, "{a} vs {b}");
     }
 }

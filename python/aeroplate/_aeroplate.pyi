@@ -26,6 +26,8 @@ __all__ = [
     "study",
     "study_preset",
     "response_preset",
+    "set_limits",
+    "limits",
     "StudyResult",
     "__version__",
     "_reproduce",
