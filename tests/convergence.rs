@@ -85,17 +85,31 @@ fn the_built_in_case_runs_converged_on_phase_aligned_levels() {
     );
     // ... and 84 x 28 lies between the limit (minus its error) and 48 x 16.
     assert!(v84 < v48 && v84 > e.limit - e.error, "{v84} {e:?}");
-    // Doubling the retained modes moves the result by under 0.01 %.
-    let k = conv.retained_check.unwrap();
-    assert_eq!((k.retained, k.doubled), (40, 80));
-    assert!(conv.retained_effect().unwrap() < 1e-4, "{k:?}");
+    // The 40 retained modes' reduction is refined in all 768 coordinates,
+    // so no retained-mode check is made. The refined point is the limit of
+    // growing reductions (measured: 40 modes 8.006609, 80 8.006706, 160
+    // 8.0071068, 320 8.0070974; refined 8.0071085 from each): 160 modes'
+    // reduction lies within 1 % of 40 modes' distance from it, and refining
+    // either gives the same point.
+    assert_eq!(conv.retained_check, None);
+    // (The report's own modal_mach is its coarsest level's reduction.)
+    let r40 = c.validate().unwrap().system().unwrap().critical_mach().unwrap();
+    let (m40, refined) = (r40.modal_mach.unwrap(), r.critical_mach.unwrap());
+    assert!((r40.critical_mach.unwrap() / refined - 1.0).abs() < 1e-9, "{r40:?} vs {refined}");
+    let r160 = c.with_value("modes.retained", "160").unwrap().validate().unwrap().system().unwrap();
+    let r160 = r160.critical_mach().unwrap();
+    let m160 = r160.modal_mach.unwrap();
+    println!("reductions: 40 modes {m40}, 160 modes {m160}; refined {refined}");
+    assert!((m160 - refined).abs() <= 0.01 * (m40 - refined).abs(), "40: {m40}, 160: {m160}, refined {refined}");
+    assert!((r160.critical_mach.unwrap() / refined - 1.0).abs() < 1e-9, "{r160:?} vs {refined}");
 }
 
 #[test]
 fn unaligned_levels_are_flagged_and_a_full_basis_has_no_retained_check() {
-    let (_, conv) = critical_mach_converged(&(paper_plate(40, 16, Some(40))).validate().unwrap()).unwrap();
+    let (r, conv) = critical_mach_converged(&(paper_plate(40, 16, Some(40))).validate().unwrap()).unwrap();
     assert!(!conv.aligned);
-    assert!(conv.retained_check.is_some());
+    // The reduction to 40 modes is refined in the whole basis: no truncation to check.
+    assert!(r.modal_mach.is_some() && conv.retained_check.is_none());
     let (_, conv) = critical_mach_converged(&(paper_plate(12, 4, None)).validate().unwrap()).unwrap();
     assert_eq!(conv.retained_check, None);
     assert_eq!(conv.retained_effect(), None);

@@ -110,7 +110,7 @@ impl Discretization for ScaledSine {
                 discretization: Arc::new(ScaledSine { mx, ..*self }) as Arc<dyn Discretization>,
             })
             .collect();
-        Refinement { levels, periods: None, aligned: false }
+        Refinement { levels, periods: None, aligned: false, meshes: false }
     }
     fn grown(&self, _: &Structure) -> Option<Arc<dyn Discretization>> {
         None
@@ -201,11 +201,14 @@ fn a_sparse_basis_runs_every_analysis_and_refines_in_the_whole_space() {
         assert_eq!((a.p, a.q), (b.p, b.q));
     }
     let whole = ours.critical_mach().unwrap().critical_mach.unwrap();
-    let truncated = ours.truncated(8).unwrap().critical_mach().unwrap().critical_mach.unwrap();
-    let refined = sparse.critical_mach().unwrap().critical_mach.unwrap();
-    println!("Ma_c whole {whole}, truncated to 8 {truncated}, sparse refined {refined}");
+    let (dense8, sparse8) = (ours.truncated(8).unwrap().critical_mach().unwrap(), sparse.critical_mach().unwrap());
+    let (truncated, refined) = (sparse8.modal_mach.unwrap(), sparse8.critical_mach.unwrap());
+    println!("Ma_c whole {whole}, on 8 modes {truncated}, sparse refined {refined}, dense refined {dense8:?}");
     assert!(close(refined, whole, 1e-8), "refined {refined} vs whole {whole}");
     assert!(!close(truncated, whole, 1e-6), "the truncation must matter for this test to see the refinement");
+    // The dense storage refines the same reduction to the same point.
+    assert!(close(dense8.modal_mach.unwrap(), truncated, 1e-10));
+    assert!(close(dense8.critical_mach.unwrap(), refined, 1e-9), "dense {dense8:?} vs sparse {refined}");
     // The response on the 8 retained modes equals the dense truncation's.
     let mut spec = ResponseSpec::new(3.0, 0.01, 11);
     spec.initial = InitialState::StaticPressure { pressure: 1e3 };

@@ -155,7 +155,7 @@ pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergenc
                         }
                         if !c.aligned {
                             let why = match c.periods {
-                                None if aeroplate::discretization::refines_in_whole_space(model.discretization(), model.structure()) => "the levels' base spans do not divide the pieces between the patch edges into equal spans, so their meshes are not scaled copies of one another and the sequence can scatter about its trend; spans a multiple of 4 times the smallest count that divides them give a smooth sequence".into(),
+                                None if model.discretization().refinement(model.structure()).meshes => "the levels' base spans do not divide the pieces between the patch edges into equal spans, so their meshes are not scaled copies of one another and the sequence can scatter about its trend; spans a multiple of 4 times the smallest count that divides them give a smooth sequence".into(),
                                 Some((px, py)) => format!(
                                     "the levels are not multiples of the patch edges' periods ({px} x {py} modes), so the sequence can oscillate about its trend; a basis of whole multiples of them is smoother"
                                 ),

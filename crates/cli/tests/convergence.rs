@@ -37,8 +37,8 @@ fn flutter_json_carries_the_convergence_report() {
 }
 
 #[test]
-fn flutter_json_reports_alignment_and_the_retained_check() {
-    // The built-in case on the sine basis: aligned levels, 40 retained modes checked against 80.
+fn flutter_json_reports_alignment_and_the_whole_space_refinement() {
+    // The built-in case on the sine basis: aligned levels, 40 retained modes refined in all 768.
     let out = Command::cargo_bin("aeroplate")
         .unwrap()
         .args(["flutter", "--set", "discretization.kind=sine", "--format", "json"])
@@ -51,10 +51,13 @@ fn flutter_json_reports_alignment_and_the_retained_check() {
     let (_, conv) = critical_mach_converged(&sine.validate().unwrap()).unwrap();
     assert_eq!(c["aligned"], Value::Bool(true));
     assert_eq!(c["periods"], serde_json::json!([6, 4]));
-    let k = conv.retained_check.unwrap();
-    assert_eq!(c["retained_check"]["doubled"].as_u64(), Some(k.doubled as u64));
-    assert_eq!(c["retained_check"]["critical_mach"].as_f64(), Some(k.critical_mach));
-    assert_eq!(c["retained_effect"].as_f64(), conv.retained_effect());
+    // The 40 modes' reduction is refined in the whole basis: no retained
+    // check, and the reduction's own value is reported beside the result.
+    assert_eq!(conv.retained_check, None);
+    assert_eq!(c["retained_check"], Value::Null);
+    assert_eq!(c["retained_effect"], Value::Null);
+    assert!(j["modal_mach"].as_f64().is_some());
+    assert_eq!(c["extrapolated"].as_f64(), conv.extrapolation.map(|e| e.limit));
     // The extrapolated value's estimated error meets the 0.5 % convergence target.
     assert!(c["estimated_error"].as_f64().unwrap() < 0.005 * c["extrapolated"].as_f64().unwrap());
 }

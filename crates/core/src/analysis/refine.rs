@@ -64,6 +64,24 @@ const MAX_STEPS: usize = 25;
 /// report adds this bound (times Ma_c) to its bar.
 pub const STEP_TOLERANCE: f64 = 1e-7;
 
+/// The relative bound on a refined critical point of an undamped system
+/// (no aerodynamic damping, no velocity feedback). There T(i omega, Ma) r
+/// = 0 holds along the neutral curves below the coalescence, so Newton
+/// lands on such a curve near, not exactly at, the coalescence, by more
+/// than its step tolerance (measured on the sine basis' default 48 x 16,
+/// levels continued from 12 x 4: 4e-8 to 4e-7 against a converged
+/// Bardell-function code on five plain plates, docs/convergence.md). A
+/// convergence report adds this bound (times Ma_c) to its bar in place of
+/// [`STEP_TOLERANCE`].
+pub const NEUTRAL_TOLERANCE: f64 = 1e-6;
+
+/// Whether the aeroelastic operator of `flow` and `mats` has damping
+/// (aerodynamic damping, or the velocity feedback's Cp): then its critical
+/// point is an isolated solution of T(i omega, Ma) r = 0.
+pub fn is_damped(flow: &Flow, mats: &Matrices) -> bool {
+    flow.aerodynamic_damping || mats.cp.is_some()
+}
+
 /// A critical point of the whole discretization.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CriticalPoint {
@@ -211,7 +229,7 @@ fn newton(
     // Ma) r = 0 holds along curves and its solution is not isolated: chord
     // steps, which converge only linearly, drift along them (measured: 4e-4
     // in Ma_c on an undamped aluminium plate); full Newton steps are kept there.
-    let damped = pencil.flow.aerodynamic_damping || s.cp.is_some();
+    let damped = is_damped(&pencil.flow, &s);
     let mut last = f64::INFINITY;
     for step in 1..=MAX_STEPS {
         let p = Piston::new(&pencil.flow, mach);

@@ -133,11 +133,14 @@ pub enum Operator {
 pub const DENSE_LIMIT: usize = 1500;
 
 /// Whether the flutter point of a reduction of matrices with `dof`
-/// coordinates, sparse or dense, is refined in the whole space
-/// ([`crate::analysis::refine`]): on sparse storage.
+/// coordinates is refined to the critical point of the whole matrices
+/// ([`crate::analysis::refine`], which factors T(s, Ma) in their own
+/// storage): always on sparse storage, and on dense storage up to
+/// [`DENSE_LIMIT`] coordinates (a dense complex LU per Newton step; the
+/// sine basis' default 48 x 16 has 768). Past it a dense reduction keeps
+/// its retained-mode truncation, and the report says so.
 pub fn whole_space(sparse: bool, dof: usize) -> bool {
-    let _ = dof;
-    sparse
+    sparse || dof <= DENSE_LIMIT
 }
 
 impl Matrices {

@@ -112,6 +112,12 @@ pub struct Refinement {
     /// The (x, y) periods of the levels in the sine phase of the patch
     /// edges, where the discretization has them.
     pub periods: Option<(usize, usize)>,
-    /// Whether every level keeps that phase (a smooth sequence).
+    /// Whether every level keeps that phase, or for meshes whether every
+    /// level is a scaled copy of the others (a smooth sequence).
     pub aligned: bool,
+    /// Whether the levels are meshes (the spline basis' spans) rather than
+    /// nested sets of global functions: unaligned meshes round differently
+    /// in each piece, so their sequence scatters about its trend and no
+    /// order is fitted to it ([`crate::studies::convergence`]).
+    pub meshes: bool,
 }

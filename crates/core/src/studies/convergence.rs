@@ -25,7 +25,7 @@
 
 use crate::analysis::buckling::assemble_unbuckled;
 use crate::analysis::flutter::{accepts, FlutterResult, FlutterStatus};
-use crate::analysis::refine::{Pencil, STEP_TOLERANCE};
+use crate::analysis::refine::{Pencil, NEUTRAL_TOLERANCE, STEP_TOLERANCE};
 use crate::discretization::{Level, Matrices, Refinement};
 use crate::error::{Error, Result};
 use crate::model::Model;
@@ -468,15 +468,19 @@ pub(crate) fn critical_mach_converged_with(model: &Model, build: Build) -> Resul
     // spread of the last three levels (the scatter). (The sine basis'
     // unaligned levels keep their fit: its oscillation is measured in its
     // own tests.)
-    if let (true, false, Some(e), [first, .., last]) = (refines, refinement.aligned, extrapolation.as_mut(), &vs[..]) {
+    if let (true, false, Some(e), [first, .., last]) =
+        (refinement.meshes, refinement.aligned, extrapolation.as_mut(), &vs[..])
+    {
         let (m0, m1) = (measures[0], measures[measures.len() - 1]);
         let tail = (first - last).abs() * m0 / (m1 - m0);
         *e = Extrapolation { limit: *last, order: None, error: tail + spread_of_last_three(&vs) };
     }
     // A refined value is the whole space's critical point to the Newton
-    // step tolerance, not to the search's.
+    // step tolerance, not to the search's; undamped, to the neutral
+    // curves' bound.
     if let (Some(e), Some(&v), Some(_)) = (extrapolation.as_mut(), vs.last(), result.modal_mach) {
-        e.error = e.error.max(STEP_TOLERANCE * v.abs());
+        let damped = model.flow().aerodynamic_damping || model.control().is_some_and(|c| c.has_damping());
+        e.error = e.error.max(if damped { STEP_TOLERANCE } else { NEUTRAL_TOLERANCE } * v.abs());
     }
     let (periods, aligned) = (refinement.periods, refinement.aligned);
     Ok((result, FlutterConvergence { sequence, extrapolation, periods, aligned, retained_check }))
@@ -503,7 +507,7 @@ fn starts_grown(model: &Model) -> bool {
     c.discretization.kind == crate::input::discretization::Kind::Auto
         && !c.discretization.has_spline_keys()
         && c.modes.target.is_none()
-        && crate::discretization::refines_in_whole_space(model.discretization(), model.structure())
+        && model.discretization().shape(model.structure()).sparse
 }
 
 /// [`critical_mach_to_target`] with each level's system from `build`.

@@ -187,8 +187,8 @@ pub fn system_cost(model: &Model, disc: &dyn Discretization, retained: Option<us
 }
 
 /// The cost of a flutter search on `disc` with k retained modes: the
-/// eigen-solves of the search and, on a sparse discretization, the
-/// complex LU factors of T(i omega, Ma) of the whole-space refinement.
+/// eigen-solves of the search and the complex LU factors of T(i omega, Ma)
+/// of the whole-space refinement (sparse, or dense up to its limit).
 fn search_cost(model: &Model, shape: &Shape, retained: Option<usize>) -> Cost {
     let k = retained.unwrap_or(shape.dof).min(shape.dof) as f64;
     let s = 2.0 * k;
@@ -203,6 +203,11 @@ fn search_cost(model: &Model, shape: &Shape, retained: Option<usize>) -> Cost {
             2.0 * (C64 + 8.0) * factor + (C64 + 8.0) * shape.nonzeros,
             3.0 * 8.0 * shape.factor_work() + MEMORY_BOUND * 20.0 * 8.0 * factor,
         );
+    } else if crate::discretization::matrices::whole_space(false, shape.dof) {
+        // Dense: T(s, Ma) and its LU (complex), a few factorizations of
+        // (8/3) n^3 real operations each, four per complex one.
+        let n = shape.dof as f64;
+        c.add("complex dense LU of the refinement", 3.0 * C64 * n * n, 8.0 * 4.0 * (8.0 / 3.0) * n.powi(3));
     }
     c
 }
@@ -216,7 +221,7 @@ fn first_attempt(model: &Model) -> std::sync::Arc<dyn Discretization> {
         && c.discretization.kind == crate::input::discretization::Kind::Auto
         && !c.discretization.has_spline_keys()
         && c.modes.target.is_none()
-        && crate::discretization::refines_in_whole_space(model.discretization(), model.structure());
+        && model.discretization().shape(model.structure()).sparse;
     if grown {
         if let Some(d) = model.discretization().grown(model.structure()) {
             return d;
@@ -456,8 +461,11 @@ mod tests {
         assert_eq!(search_solves(&s), ((s.mach_max - s.mach_min) / s.mach_step).ceil() + 1.0 + 18.0);
         let plain = m.cost(&Request::System);
         let search = m.cost(&Request::Flutter { convergence: false });
-        assert_eq!(search.work - plain.work, search_solves(&s) * 25.0 * 16f64.powi(3));
-        assert_eq!(search.memory - plain.memory, 8.0 * 4.0 * 16.0 * 16.0);
+        // The 100 dense coordinates are then refined in the whole space:
+        // T and its complex LU, 8 factorizations of 4 (8/3) n^3.
+        let refine = (3.0 * C64 * 100.0 * 100.0, 8.0 * 4.0 * (8.0 / 3.0) * 100f64.powi(3));
+        assert_eq!(search.work - plain.work, search_solves(&s) * 25.0 * 16f64.powi(3) + refine.1);
+        assert_eq!(search.memory - plain.memory, 8.0 * 4.0 * 16.0 * 16.0 + refine.0);
     }
 
     #[test]

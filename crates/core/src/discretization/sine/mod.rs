@@ -71,7 +71,7 @@ impl Discretization for SineBasis {
                 discretization: Arc::new(SineBasis { mx, my, ..*self }) as Arc<dyn Discretization>,
             })
             .collect();
-        Refinement { levels, periods, aligned: lv.aligned }
+        Refinement { levels, periods, aligned: lv.aligned, meshes: false }
     }
 
     /// [`refinement::grown`]; `None` past [`MAX_MODES`] modes.

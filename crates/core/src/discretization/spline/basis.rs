@@ -153,7 +153,7 @@ impl Discretization for SplineBasis {
                 })
             })
             .collect();
-        Refinement { levels, periods: None, aligned }
+        Refinement { levels, periods: None, aligned, meshes: true }
     }
 
     /// 3/2 the base spans; `None` past [`MAX_SPLINE_DOF`] coordinates or past
