@@ -1,7 +1,8 @@
 //! The layout rules of ARCHITECTURE.md, checked on the source: no file of
 //! crates/core/src imports (through `crate::` paths) a file that imports it
 //! back, directly or through others, and `linalg/` depends on nothing in
-//! the crate but `error`. And every tests/*.rs file is listed as a
+//! the crate but `error`; no stage past `discretization/` names a basis.
+//! And every tests/*.rs file is listed as a
 //! `[[test]]` of tests/Cargo.toml (autotests is off there, so an unlisted
 //! file would silently never run).
 
@@ -133,6 +134,34 @@ fn linalg_depends_on_nothing_but_error() {
         let outside: Vec<_> = deps.iter().filter(|d| !d.starts_with("linalg") && *d != "error").collect();
         assert!(outside.is_empty(), "{m} depends on {outside:?}");
     }
+}
+
+/// The files of `stage` (a folder of crates/core/src) that name a basis:
+/// `spline::`, `sine::` or `SplineMatrices`.
+fn naming_a_basis(stage: &str) -> Vec<String> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../crates/core/src");
+    let mut files = Vec::new();
+    rust_files(&root.join(stage), &mut files);
+    files
+        .iter()
+        .filter(|p| {
+            let code = std::fs::read_to_string(p).unwrap();
+            ["spline::", "sine::", "SplineMatrices"].iter().any(|w| code.contains(w))
+        })
+        .map(|p| p.strip_prefix(&root).unwrap().display().to_string())
+        .collect()
+}
+
+#[test]
+fn no_stage_past_the_discretization_names_a_basis() {
+    // The system, the analyses and the studies see a discretization only
+    // through `Discretization` and the `Op`s of `Matrices`.
+    for stage in ["system", "analysis", "studies"] {
+        let named = naming_a_basis(stage);
+        assert!(named.is_empty(), "{stage}/ names a basis in {named:?}");
+    }
+    // The check sees one: the discretization stage itself names its bases.
+    assert!(!naming_a_basis("discretization").is_empty());
 }
 
 #[test]

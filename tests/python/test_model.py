@@ -170,12 +170,13 @@ def test_convergence_report(small: aeroplate.Model) -> None:
     assert small.critical_mach(convergence=False).convergence is None
     # 8 x 4 is no multiple of the patch edges' periods (6, 4): plain levels, flagged.
     assert c.periods == (6, 4) and not c.aligned
-    # 16 retained modes, checked against 32 (the full 8 x 4 basis).
-    assert c.retained_check is not None and c.retained_check[:2] == (16, 32)
-    assert c.retained_effect == pytest.approx(
-        abs(c.retained_check[2] - c.result.critical_mach) / c.result.critical_mach
-    )
-    assert small.with_(**{"modes.retained": 32}).critical_mach().convergence.retained_check is None  # type: ignore[union-attr]
+    # The 16 retained modes' reduction is refined in all 32 coordinates of
+    # the 8 x 4 basis: no retained-mode check, and the full basis gives the
+    # same critical point.
+    assert c.retained_check is None and c.retained_effect is None
+    assert c.result.modal_mach is not None and c.result.modal_mach != c.result.critical_mach
+    full = small.with_(**{"modes.retained": 32}).critical_mach(convergence=False)
+    assert c.result.critical_mach == pytest.approx(full.critical_mach, abs=2e-6)  # the search tolerance
     assert c.sequence[-1] == ((8, 4), c.result.critical_mach)
     assert [lv[0] for lv in c.sequence] == sorted(lv[0] for lv in c.sequence) and len(c.sequence) >= 3
     if c.extrapolated is not None:

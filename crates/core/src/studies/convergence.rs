@@ -122,7 +122,7 @@ pub struct FlutterConvergence {
     /// The extrapolation, when the sequence allows one.
     pub extrapolation: Option<Extrapolation>,
     /// The (x, y) periods of the basis in the patch edges' sine phase
-    /// ([`crate::discretization::sine::alignment`]), when the edges have them.
+    /// (the sine basis' patch-phase alignment), when the edges have them.
     pub periods: Option<(usize, usize)>,
     /// Whether every level is a multiple of those periods (a smooth
     /// sequence); when not, the levels can oscillate about their trend.
