@@ -145,9 +145,15 @@ def test_critical_mach_result(small: aeroplate.Model) -> None:
     assert r.flutter_frequency_hz == pytest.approx(r.critical_eigenvalue.imag / (2 * math.pi))
     assert r.coalescing_modes == ((1, 1), (2, 1))
     assert r.modes == (8, 4) and r.eigen_solves > 0
-    # Just below the flutter point every eigenvalue is stable; just above, one is not.
-    assert small.eigenvalues(r.critical_mach - 1e-3).real.max() < 0
-    assert small.eigenvalues(r.critical_mach + 1e-3).real.max() > 0
+    # eigenvalues() are those of the 16 retained modes, whose own flutter
+    # point the search found (modal_mach); critical_mach is that point
+    # refined in all 32 coordinates, where the unreduced basis goes unstable.
+    assert r.modal_mach is not None and r.modal_mach != r.critical_mach
+    assert small.eigenvalues(r.modal_mach - 1e-3).real.max() < 0
+    assert small.eigenvalues(r.modal_mach + 1e-3).real.max() > 0
+    full = small.with_(**{"modes.retained": 32})
+    assert full.eigenvalues(r.critical_mach - 1e-3).real.max() < 0
+    assert full.eigenvalues(r.critical_mach + 1e-3).real.max() > 0
     assert "critical_mach" in repr(r)
 
 
@@ -204,8 +210,10 @@ def test_sweep_tracks_branches(small: aeroplate.Model) -> None:
     assert s.values[0, 0].imag == pytest.approx(small.frequencies().omega[0], rel=0.05)
     crossing = s.first_crossing()
     r = small.critical_mach()
-    assert crossing is not None and r.critical_mach is not None
-    assert crossing[0] == pytest.approx(r.critical_mach, abs=0.05)
+    # The branches are the retained modes': they cross at the reduction's
+    # flutter point (modal_mach), from which critical_mach was refined.
+    assert crossing is not None and r.modal_mach is not None
+    assert crossing[0] == pytest.approx(r.modal_mach, abs=0.05)
     # Each sample's eigenvalues are those of eigenvalues(mach) (upper half).
     k = 40
     upper = np.sort_complex(small.eigenvalues(machs[k])[-16:])
