@@ -6,7 +6,7 @@
 //! the sharing must actually happen (fewer structures than points x levels).
 
 use aeroplate::studies::reuse::StructureCache;
-use aeroplate::studies::study::{Axis, Compute, Study, StudyPoint, StudyRow};
+use aeroplate::studies::study::{Axis, Compute, PointOverrides, Study, StudyPoint, StudyRow};
 use aeroplate::Config;
 use std::sync::Mutex;
 
@@ -133,4 +133,43 @@ fn a_spline_basis_gain_study_is_bit_identical() {
     // With the convergence report: the finer levels continue the coarsest
     // level's critical point on the shared structures' matrices.
     same_bits(&base, &["control.kd=0,1.5e5"], Compute::CriticalMach, true);
+}
+
+/// The points of `grid` as a list of overrides.
+fn points_of(grid: &Study) -> Vec<PointOverrides> {
+    (0..grid.len()).map(|i| grid.keys_at(i).into_iter().map(String::from).zip(grid.values_at(i)).collect()).collect()
+}
+
+/// A row without its `index`.
+fn unindexed(row: &str) -> serde_json::Value {
+    let mut v: serde_json::Value = serde_json::from_str(row).unwrap();
+    v.as_object_mut().unwrap().remove("index");
+    v
+}
+
+#[test]
+fn a_list_of_points_gives_the_grid_s_rows_and_shares_its_structures() {
+    let base = case(&[]);
+    let model = base.validate().unwrap();
+    let axes = ["gpl.weight_fraction=0,0.005", "control.kd=0,1.5e5"];
+    let grid = study(&base, &axes, Compute::Both, true, 2);
+    let grid_rows = rows(&grid);
+    assert!(grid_rows.iter().all(|r| !r.contains("\"status\":\"error\"")), "{grid_rows:?}");
+    // The same points as a list: the same rows, every digit.
+    let list = Study::from_points(&model, points_of(&grid), Compute::Both, Some(2)).unwrap().with_convergence(true);
+    assert_eq!(rows(&list), grid_rows);
+    // In another order, gains first, each point's row is its grid row; the
+    // schedule runs the points of one weight fraction together.
+    let order = [3, 0, 2, 1];
+    let shuffled: Vec<PointOverrides> = order.iter().map(|&i| points_of(&grid)[i].clone()).collect();
+    let list = Study::from_points(&model, shuffled, Compute::Both, Some(2)).unwrap().with_convergence(true);
+    for (row, &i) in rows(&list).iter().zip(&order) {
+        assert_eq!(unindexed(row), unindexed(&grid_rows[i]));
+    }
+    let sched = list.schedule();
+    assert_eq!((0..4).map(|p| sched.index_at(p)).collect::<Vec<_>>(), vec![0, 2, 1, 3]);
+    assert_eq!((sched.size_of(0), sched.size_of(1)), (2, 2));
+    // And the list builds no more structures than the grid does.
+    assert_eq!(structures(&list), structures(&grid));
+    assert_eq!(rows(&list.clone().with_reuse(false)), rows(&list));
 }

@@ -12,7 +12,6 @@ use aeroplate::Error;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
-use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 
 type Point = Vec<(String, toml::Value)>;
@@ -27,41 +26,17 @@ fn compute_of(name: &str) -> Result<Compute, Error> {
     }
 }
 
-/// Run `studies` (each a grid, or one point) on `threads` workers; the
+/// Run `study` (a grid, or a list of points) on its worker threads; the
 /// outcome of every point in order.
-fn run_all(studies: &[Study], threads: Option<usize>) -> aeroplate::Result<Vec<StudyPoint>> {
-    if let [one] = studies {
-        let n = one.len();
-        let out: Mutex<Vec<Option<StudyPoint>>> = Mutex::new(vec![None; n]);
-        one.run(|p| {
-            if let Ok(mut o) = out.lock() {
-                let i = p.index;
-                o[i] = Some(p);
-            }
-        })?;
-        let out = out.into_inner().map_err(|_| Error::Solver("a study worker failed".into()))?;
-        return Ok(out.into_iter().enumerate().map(|(i, p)| p.unwrap_or_else(|| lost(i))).collect());
-    }
-    // One single-point study per entry of a list (each is Study::point(0)).
-    let n = studies.len();
-    let workers = threads.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
-    let next = AtomicUsize::new(0);
+fn run_all(study: &Study) -> aeroplate::Result<Vec<StudyPoint>> {
+    let n = study.len();
     let out: Mutex<Vec<Option<StudyPoint>>> = Mutex::new(vec![None; n]);
-    std::thread::scope(|s| {
-        for _ in 0..workers.clamp(1, n.max(1)) {
-            s.spawn(|| loop {
-                let i = next.fetch_add(1, Ordering::Relaxed);
-                if i >= n {
-                    break;
-                }
-                let mut p = studies[i].point(0);
-                p.index = i;
-                if let Ok(mut o) = out.lock() {
-                    o[i] = Some(p);
-                }
-            });
+    study.run(|p| {
+        if let Ok(mut o) = out.lock() {
+            let i = p.index;
+            o[i] = Some(p);
         }
-    });
+    })?;
     let out = out.into_inner().map_err(|_| Error::Solver("a study worker failed".into()))?;
     Ok(out.into_iter().enumerate().map(|(i, p)| p.unwrap_or_else(|| lost(i))).collect())
 }
@@ -126,35 +101,32 @@ pub fn study(
     let case = Some(model.get().config().to_toml_string().py_err(py)?);
     let grid_given = grid.cast::<PyDict>().is_ok();
     let what = compute_of(compute).py_err(py)?;
-    let (studies, shape, points): (Vec<Study>, Vec<usize>, Vec<Point>) = if let Ok(d) = grid.cast::<PyDict>() {
+    let (study, shape, points): (Study, Vec<usize>, Vec<Point>) = if let Ok(d) = grid.cast::<PyDict>() {
         let axes = axes_of(d)?;
         let s = Study::new(&base, axes, what, threads).py_err(py)?.with_convergence(convergence);
         let shape = s.axes.iter().map(|a| a.values.len()).collect();
         let points = (0..s.len()).map(|i| s.axes.iter().map(|a| a.key.clone()).zip(s.values_at(i)).collect()).collect();
-        (vec![s], shape, points)
+        (s, shape, points)
     } else if let Ok(list) = grid.cast::<PyList>() {
-        let mut studies = Vec::with_capacity(list.len());
         let mut points = Vec::with_capacity(list.len());
         for item in list.iter() {
             let d = item.cast::<PyDict>().map_err(|_| {
                 pyo3::exceptions::PyTypeError::new_err("study: each point of a list is a dict {key: value}")
             })?;
-            let p = read_overrides(d)?;
-            let axes = p.iter().map(|(k, v)| Axis { key: k.clone(), values: vec![v.clone()] }).collect();
-            studies.push(Study::new(&base, axes, what, threads).py_err(py)?.with_convergence(convergence));
-            points.push(p);
+            points.push(read_overrides(d)?);
         }
+        let s = Study::from_points(&base, points.clone(), what, threads).py_err(py)?.with_convergence(convergence);
         let n = points.len();
-        (studies, vec![n], points)
+        (s, vec![n], points)
     } else {
         return Err(pyo3::exceptions::PyTypeError::new_err(
             "study: the grid is a dict {key: values} or a list of dicts {key: value}",
         ));
     };
-    if studies.is_empty() {
+    if study.is_empty() {
         return Ok(PyStudyResult { points, shape, results: Vec::new(), case, grid: grid_given });
     }
-    let outcomes = py.detach(move || run_all(&studies, threads)).py_err(py)?;
+    let outcomes = py.detach(move || run_all(&study)).py_err(py)?;
     let results = outcomes.into_iter().map(|p| p.outcome.map(Entry::from_core).map_err(|e| e.to_string())).collect();
     Ok(PyStudyResult { points, shape, results, case, grid: grid_given })
 }
@@ -185,8 +157,7 @@ pub fn study_preset(
     let shape = s.axes.iter().map(|a| a.values.len()).collect();
     let points = (0..s.len()).map(|i| s.axes.iter().map(|a| a.key.clone()).zip(s.values_at(i)).collect()).collect();
     let case = Some(base.config().to_toml_string().py_err(py)?);
-    let studies = vec![s];
-    let outcomes = py.detach(move || run_all(&studies, threads)).py_err(py)?;
+    let outcomes = py.detach(move || run_all(&s)).py_err(py)?;
     let results = outcomes.into_iter().map(|p| p.outcome.map(Entry::from_core).map_err(|e| e.to_string())).collect();
     Ok(PyStudyResult { points, shape, results, case, grid: true })
 }

@@ -7,12 +7,19 @@
 //! the paper's Section 4.3 plate (MODEL.md section 8) with its patch.
 
 use crate::error::{Error, Result};
+use crate::input::config_error::typed_error;
 use crate::input::discretization::{default_edges, DiscretizationConfig};
 use crate::model::material::Pattern;
 use crate::model::patch::Face;
 use schemars::JsonSchema;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+
+// The domain enums and the sine-mode limit live in `model/` (the structure
+// and discretization use them); the schema names them here as before.
+pub use crate::model::limits::MAX_MODES;
+pub use crate::model::search::ConvergenceTarget;
+pub use crate::model::theory::{InPlane, Theory};
 
 /// `[plate]`: geometry and layering of the base plate.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -41,25 +48,6 @@ pub struct PlateConfig {
     /// `"movable"` (the normal displacement free, the tangential one held).
     #[serde(default, skip_serializing_if = "InPlane::is_default")]
     pub inplane: InPlane,
-}
-
-/// The in-plane condition of held (S, C) edges (docs/laminates.md).
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
-#[serde(rename_all = "lowercase")]
-pub enum InPlane {
-    /// u = v = 0 on every S or C edge.
-    #[default]
-    Immovable,
-    /// The normal displacement is free, the tangential one held (u free and
-    /// v = 0 on x = const; v free and u = 0 on y = const).
-    Movable,
-}
-
-impl InPlane {
-    /// True for the default, [`InPlane::Immovable`] (not printed).
-    pub fn is_default(&self) -> bool {
-        *self == InPlane::Immovable
-    }
 }
 
 fn is_ssss(e: &String) -> bool {
@@ -439,14 +427,6 @@ pub struct ModesConfig {
     pub target: Option<ConvergenceTarget>,
 }
 
-/// `[modes] target`: the convergence a result must reach.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
-#[serde(deny_unknown_fields)]
-pub struct ConvergenceTarget {
-    /// Largest accepted estimated relative error of the extrapolated value.
-    pub relative_error: f64,
-}
-
 /// `[analysis]`: the Mach range of the flutter search.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
 #[serde(deny_unknown_fields, default)]
@@ -465,18 +445,6 @@ pub struct AnalysisConfig {
     /// Shear correction factor kappa of the Mindlin theory (default 5/6;
     /// unused by Kirchhoff).
     pub shear_correction: f64,
-}
-
-/// The plate theory of the structural model.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
-#[serde(rename_all = "lowercase")]
-pub enum Theory {
-    /// Classical (Kirchhoff) plate, w only, no rotary inertia (MODEL.md section 2).
-    #[default]
-    Kirchhoff,
-    /// First-order shear deformation (Mindlin) plate: w, phi_x, phi_y, shear
-    /// correction factor and rotary inertia I2 (docs/theory-mindlin.md).
-    Mindlin,
 }
 
 /// A whole case. Field names are the TOML keys, the `--set` keys of the CLI
@@ -521,61 +489,6 @@ pub struct Config {
     /// shorthand of `plate.layers` equal layers over `plate.thickness`).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub layer: Vec<LayerConfig>,
-}
-
-/// A deserialisation error as an [`Error::InvalidParameter`] naming the
-/// dotted key where it arose (array indices dropped), or [`Error::Parse`]
-/// at the top level. `set`: the key and value of a `with_toml_value`
-/// (shown instead of the generated text's).
-pub(crate) fn typed_error(
-    e: &serde_path_to_error::Error<toml::de::Error>,
-    text: &str,
-    set: Option<(&str, &toml::Value)>,
-) -> Error {
-    let inner = e.inner();
-    let mut key = String::new();
-    let segs: Vec<_> = e.path().iter().collect();
-    for (i, seg) in segs.iter().enumerate() {
-        use serde_path_to_error::Segment;
-        let part = match seg {
-            Segment::Map { key: k } | Segment::Enum { variant: k } => k.clone(),
-            // An entry of an array of tables ([[patch]]): its number from 1,
-            // as overrides write it (patch.2.x).
-            Segment::Seq { index } if matches!(segs.get(i + 1), Some(Segment::Map { .. })) => (index + 1).to_string(),
-            _ => continue,
-        };
-        if !key.is_empty() {
-            key.push('.');
-        }
-        key.push_str(&part);
-    }
-    let mut reason = inner.message().trim_end().to_string();
-    if reason == "wanted string or table" {
-        // toml's words for a non-string given to a named choice (gpl.pattern, analysis.theory).
-        reason = "invalid type: expected a string naming one of the choices".to_string();
-    }
-    // serde quotes the value in its reason: a long one is shown once, cut.
-    if let Some(q) = reason.split('`').nth(1).filter(|q| q.chars().count() > 200).map(str::to_string) {
-        let cut: String = q.chars().take(200).collect();
-        reason = reason.replacen(&q, &format!("{cut}…"), 1);
-    }
-    match set {
-        Some((k, v)) => Error::invalid(if key.is_empty() { k } else { &key }, v, reason),
-        None if key.is_empty() => Error::Parse(inner.to_string().trim_end().to_string()),
-        None => {
-            let span = inner.span();
-            let value = span.clone().and_then(|r| text.get(r)).unwrap_or("?").to_string();
-            let at = span
-                .map(|r| {
-                    let before = &text[..r.start.min(text.len())];
-                    let line = before.matches('\n').count() + 1;
-                    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
-                    format!(" (line {line}, column {column})")
-                })
-                .unwrap_or_default();
-            Error::invalid(&key, value, format!("{reason}{at}"))
-        }
-    }
 }
 
 /// Exactly two numbers (serde's fixed-size arrays let extra elements pass).
@@ -688,9 +601,6 @@ impl Default for AnalysisConfig {
 /// retained modes and the paper-style 8 x 4, with the commands that measure
 /// them: docs/RESULTS.md.
 pub const DEFAULT_MODES: (usize, usize, Option<usize>) = (48, 16, Some(40));
-
-/// Upper bound on x * y sine modes (the state matrix is 2N x 2N, dense).
-pub const MAX_MODES: usize = 2500;
 
 /// Upper bound on the memory estimate of a basis' dense matrices, 8 bytes
 /// x (4 N^2 + 6 (2k)^2) for N structural coordinates and k retained modes

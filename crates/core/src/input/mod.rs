@@ -3,6 +3,7 @@
 
 pub(crate) mod checks;
 pub mod config;
+pub(crate) mod config_error;
 pub mod discretization;
 pub mod mesh;
 pub mod overrides;

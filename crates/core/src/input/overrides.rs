@@ -5,7 +5,8 @@
 //! of a file.
 
 use crate::error::{Error, Result};
-use crate::input::config::{typed_error, Config, ControlConfig, LoadConfig, Patches};
+use crate::input::config::{Config, ControlConfig, LoadConfig, Patches};
+use crate::input::config_error::typed_error;
 
 impl Config {
     /// A copy with one dotted key set, e.g. `("gpl.weight_fraction", "0.01")`

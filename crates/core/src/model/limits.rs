@@ -13,6 +13,9 @@ pub const DEFAULT_MAX_MEMORY: u64 = 4 << 30;
 /// on one core of a laptop; docs/reliability.md gives the measured rate).
 pub const DEFAULT_MAX_WORK: f64 = 1e12;
 
+/// Upper bound on x * y sine modes (the state matrix is 2N x 2N, dense).
+pub const MAX_MODES: usize = 2500;
+
 /// What one request may take; [`Limits::default`] is the documented default.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limits {

@@ -3,6 +3,7 @@
 //! its fields are private, so it cannot be changed into one that did not.
 
 pub mod control;
+pub mod flow;
 pub mod geometry;
 pub mod laminate;
 pub mod limits;
@@ -11,41 +12,23 @@ pub mod patch;
 pub mod piston;
 pub mod ply;
 pub mod prestress;
+pub mod search;
 pub mod structure;
+pub mod theory;
 
 use crate::discretization::Discretization;
-use crate::input::config::{Config, ConvergenceTarget, Theory};
+use crate::input::config::Config;
 use crate::model::control::Control;
 use crate::model::geometry::Rect;
 use crate::model::laminate::Laminate;
 use crate::model::limits::Limits;
 use crate::model::patch::Patch;
 use crate::model::structure::Structure;
+use crate::model::theory::Theory;
 use std::sync::Arc;
 
-/// The air of first-order piston theory.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Flow {
-    /// rho_air (kg/m^3).
-    pub air_density: f64,
-    /// c_air (m/s).
-    pub speed_of_sound: f64,
-    /// Whether the damping term mu Ad is kept.
-    pub aerodynamic_damping: bool,
-}
-
-/// Settings of the critical-Mach search (`[analysis]`).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Search {
-    /// Lowest Mach number searched.
-    pub mach_min: f64,
-    /// Highest Mach number searched.
-    pub mach_max: f64,
-    /// Largest scan step.
-    pub mach_step: f64,
-    /// Tolerance on the critical Mach number.
-    pub tolerance: f64,
-}
+pub use flow::Flow;
+pub use search::{ConvergenceTarget, Search};
 
 /// A validated case: structure, flow, discretization and search settings.
 #[derive(Debug, Clone)]

@@ -2,7 +2,7 @@
 //! (MODEL.md section 4).
 
 use crate::error::{Error, Result};
-use crate::model::Flow;
+use crate::model::flow::Flow;
 
 /// Highest Mach number any analysis accepts. First-order piston theory is a
 /// high-Mach approximation with no upper validity bound of its own; the cap

@@ -3,12 +3,12 @@
 //! in-plane prestress and the direction of the flow over it. Nothing here
 //! depends on a basis.
 
-use crate::input::config::{InPlane, Theory};
 use crate::model::control::Control;
 use crate::model::geometry::Rect;
 use crate::model::laminate::Laminate;
 use crate::model::patch::Patch;
 use crate::model::prestress::Prestress;
+use crate::model::theory::{InPlane, Theory};
 
 /// The validated structure of a case (MODEL.md sections 1-3, 5, 11 and 12).
 #[derive(Debug, Clone, PartialEq)]

@@ -3,11 +3,14 @@
 //! points of a study share; the paper's tables and figures reproduced, with
 //! the data of their plots and the text of their tables.
 
+pub mod axis;
 pub mod chart;
 pub mod convergence;
+pub mod extrapolation;
 pub mod preset_response;
 pub mod preset_study;
 pub mod reproduce;
 pub mod reuse;
+pub mod row;
 pub mod study;
 pub mod tables;

@@ -82,15 +82,34 @@ impl StructureCache {
 /// slowest (in their given order), the others fastest, so that each group
 /// (one combination of the structural axes' values) is a run of
 /// consecutive positions. With the structural axes already first it is the
-/// index order.
+/// index order. For a list of points ([`Schedule::of_points`]) a group is
+/// the points with equal overrides of the structural keys, in the order of
+/// their first point, each group's points in index order.
 #[derive(Debug, Clone)]
 pub struct Schedule {
-    /// Length of each axis, in the study's order.
-    lens: Vec<usize>,
-    /// The axes in running order (structural first).
-    order: Vec<usize>,
-    /// Points per group (the product of the non-structural axes' lengths).
-    group_size: usize,
+    order: Order,
+}
+
+#[derive(Debug, Clone)]
+enum Order {
+    /// The product of axes, computed on demand (a grid may hold a million points).
+    Axes {
+        /// Length of each axis, in the study's order.
+        lens: Vec<usize>,
+        /// The axes in running order (structural first).
+        order: Vec<usize>,
+        /// Points per group (the product of the non-structural axes' lengths).
+        group_size: usize,
+    },
+    /// An explicit list.
+    List {
+        /// The point index run at each position.
+        index: Vec<usize>,
+        /// The group of each position.
+        group: Vec<usize>,
+        /// The points of each group.
+        sizes: Vec<usize>,
+    },
 }
 
 impl Schedule {
@@ -100,28 +119,74 @@ impl Schedule {
         let (mut order, free): (Vec<usize>, Vec<usize>) = (0..axes.len()).partition(|&k| enters_structure(axes[k].0));
         let group_size = free.iter().map(|&k| lens[k]).product();
         order.extend(free);
-        Schedule { lens, order, group_size }
+        Schedule { order: Order::Axes { lens, order, group_size } }
+    }
+
+    /// The schedule of an explicit list of points, each its (key, value)
+    /// overrides: points whose overrides of the keys that enter the
+    /// structure ([`enters_structure`]) are equal (in any order) form one
+    /// group.
+    pub fn of_points(points: &[Vec<(String, toml::Value)>]) -> Schedule {
+        let signature = |p: &Vec<(String, toml::Value)>| {
+            let mut s: Vec<String> =
+                p.iter().filter(|(k, _)| enters_structure(k)).map(|(k, v)| format!("{k}={v}")).collect();
+            s.sort();
+            s
+        };
+        let mut first: HashMap<Vec<String>, usize> = HashMap::new();
+        let mut members: Vec<Vec<usize>> = Vec::new();
+        for (i, p) in points.iter().enumerate() {
+            let g = *first.entry(signature(p)).or_insert_with(|| {
+                members.push(Vec::new());
+                members.len() - 1
+            });
+            members[g].push(i);
+        }
+        let sizes = members.iter().map(Vec::len).collect();
+        let group = members.iter().enumerate().flat_map(|(g, m)| std::iter::repeat_n(g, m.len())).collect();
+        let index = members.into_iter().flatten().collect();
+        Schedule { order: Order::List { index, group, sizes } }
     }
 
     /// The point index run at position `pos` (first axis slowest in the index).
     pub fn index_at(&self, pos: usize) -> usize {
-        let mut value = vec![0; self.lens.len()];
-        let mut rest = pos;
-        for &k in self.order.iter().rev() {
-            value[k] = rest % self.lens[k];
-            rest /= self.lens[k];
+        match &self.order {
+            Order::Axes { lens, order, .. } => {
+                let mut value = vec![0; lens.len()];
+                let mut rest = pos;
+                for &k in order.iter().rev() {
+                    value[k] = rest % lens[k];
+                    rest /= lens[k];
+                }
+                value.iter().zip(lens).fold(0, |i, (v, n)| i * n + v)
+            }
+            Order::List { index, .. } => index.get(pos).copied().unwrap_or(pos),
         }
-        value.iter().zip(&self.lens).fold(0, |i, (v, n)| i * n + v)
     }
 
     /// The group of position `pos`.
     pub fn group_at(&self, pos: usize) -> usize {
-        pos / self.group_size.max(1)
+        match &self.order {
+            Order::Axes { group_size, .. } => pos / (*group_size).max(1),
+            Order::List { group, .. } => group.get(pos).copied().unwrap_or(0),
+        }
     }
 
-    /// Points per group.
+    /// Points per group (of a grid, where every group has as many; the
+    /// largest group of a list).
     pub fn group_size(&self) -> usize {
-        self.group_size
+        match &self.order {
+            Order::Axes { group_size, .. } => *group_size,
+            Order::List { sizes, .. } => sizes.iter().copied().max().unwrap_or(0),
+        }
+    }
+
+    /// Points in group `group`.
+    pub fn size_of(&self, group: usize) -> usize {
+        match &self.order {
+            Order::Axes { group_size, .. } => *group_size,
+            Order::List { sizes, .. } => sizes.get(group).copied().unwrap_or(0),
+        }
     }
 }
 
@@ -219,6 +284,28 @@ mod tests {
         let s = Schedule::new(&[("gpl.weight_fraction", 4), ("control.kd", 3)]);
         assert!((0..12).all(|p| s.index_at(p) == p));
         assert_eq!(s.group_at(5), 1);
+    }
+
+    #[test]
+    fn a_list_schedule_groups_equal_structures_and_visits_every_point_once() {
+        let pt = |kv: &[(&str, f64)]| kv.iter().map(|(k, v)| (k.to_string(), toml::Value::Float(*v))).collect();
+        // Points 0, 2, 3 share the structure (g = 0.01, the gains and the air
+        // differ; the keys in another order at 3), 1 and 4 another.
+        let points: Vec<Vec<(String, toml::Value)>> = vec![
+            pt(&[("gpl.weight_fraction", 0.01), ("control.kd", 0.0)]),
+            pt(&[("gpl.weight_fraction", 0.0), ("control.kd", 0.0)]),
+            pt(&[("gpl.weight_fraction", 0.01), ("control.kd", 1.0)]),
+            pt(&[("flow.air_density", 1.0), ("gpl.weight_fraction", 0.01)]),
+            pt(&[("gpl.weight_fraction", 0.0)]),
+        ];
+        let s = Schedule::of_points(&points);
+        assert_eq!((0..5).map(|p| s.index_at(p)).collect::<Vec<_>>(), vec![0, 2, 3, 1, 4]);
+        assert_eq!((0..5).map(|p| s.group_at(p)).collect::<Vec<_>>(), vec![0, 0, 0, 1, 1]);
+        assert_eq!((s.size_of(0), s.size_of(1), s.group_size()), (3, 2, 3));
+        // A structural key in one point only: its own group.
+        let s = Schedule::of_points(&[pt(&[("control.kd", 0.0)]), pt(&[("flow.angle", 5.0)]), pt(&[])]);
+        assert_eq!((0..3).map(|p| s.group_at(p)).collect::<Vec<_>>(), vec![0, 0, 1]);
+        assert_eq!((0..3).map(|p| s.index_at(p)).collect::<Vec<_>>(), vec![0, 2, 1]);
     }
 
     #[test]

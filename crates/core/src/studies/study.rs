@@ -41,139 +41,26 @@ use crate::analysis::flutter::FlutterResult;
 use crate::analysis::spectrum::NaturalMode;
 use crate::error::{Error, Result};
 use crate::input::config::Config;
-use crate::input::overrides::{apply, parse_value, Override};
+use crate::input::overrides::{apply, Override};
 use crate::model::limits::{show_bytes, Limits};
 use crate::model::Model;
+use crate::studies::axis::integral_axis;
 use crate::studies::convergence::{grown_to_target_with, Build, FlutterConvergence, Fresh};
 use crate::studies::reuse::{GroupCaches, Schedule, StructureCache};
 use crate::system::cost::Request;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 
+// The axis grammar and the row schema have their own files; their items
+// keep their paths here.
+pub use crate::studies::axis::{parse_range, Axis, MAX_POINTS};
+pub use crate::studies::row::{StudyRow, ROW_FREQUENCIES};
+
 /// Largest worker-thread count a study accepts.
 pub const MAX_THREADS: usize = 1024;
 
-/// Largest number of values one range may expand to, and of points in a study.
-pub const MAX_POINTS: usize = 1_000_000;
-
-/// One varied key and its values, in order.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Axis {
-    /// Dotted config key, e.g. `gpl.weight_fraction`.
-    pub key: String,
-    /// The values taken, as typed TOML values.
-    pub values: Vec<toml::Value>,
-}
-
-impl Axis {
-    /// Parse `KEY=START:STOP:STEP` (an inclusive arithmetic range; STOP is
-    /// reached when it lies on the grid, to within 1e-9 steps) or
-    /// `KEY=v1,v2,...` (a list of TOML values; bare words are strings, e.g.
-    /// `gpl.pattern=X,O`). Errors name the key (or `--vary` when there is
-    /// none), the text and what is wrong.
-    pub fn parse(spec: &str) -> Result<Axis> {
-        if spec.contains(['\n', '\r']) {
-            return Err(Error::invalid("--vary", spec.escape_debug(), "a value must be on one line"));
-        }
-        let (key, list) = spec
-            .split_once('=')
-            .ok_or_else(|| Error::invalid("--vary", spec, "expected KEY=START:STOP:STEP or KEY=v1,v2,..."))?;
-        let key = key.trim();
-        if key.is_empty() {
-            return Err(Error::invalid("--vary", spec, "the key before `=` is empty"));
-        }
-        let list = list.trim();
-        let values = if list.contains(':') && !list.starts_with('[') {
-            parse_range(key, list)?.into_iter().map(toml::Value::Float).collect()
-        } else {
-            split_list(list)
-                .into_iter()
-                .map(
-                    |v| if v.is_empty() { Err(Error::invalid(key, list, "an empty value in the list")) } else { Ok(v) },
-                )
-                .map(|v| v.map(|v| parse_value(&v)))
-                .collect::<Result<Vec<_>>>()?
-        };
-        if values.is_empty() {
-            return Err(Error::invalid(key, list, "no values given"));
-        }
-        Ok(Axis { key: key.to_string(), values })
-    }
-}
-
-/// Split a comma-separated list at bracket depth 0 (so `[0.1,0.3],[0.2,0.4]`
-/// is two array values).
-fn split_list(s: &str) -> Vec<String> {
-    let (mut out, mut cur, mut depth) = (Vec::new(), String::new(), 0i32);
-    for ch in s.chars() {
-        match ch {
-            '[' => depth += 1,
-            ']' => depth -= 1,
-            ',' if depth == 0 => {
-                out.push(cur.trim().to_string());
-                cur.clear();
-                continue;
-            }
-            _ => {}
-        }
-        cur.push(ch);
-    }
-    out.push(cur.trim().to_string());
-    out
-}
-
-/// Expand `START:STOP:STEP` into its values start + i step, i = 0..n, with
-/// STOP included when it lies on the grid (to within 1e-9 steps). A
-/// negative STEP counts down. Each value is rounded to 12 significant
-/// digits, so 0:0.01:0.0005 gives 0.0015, not 0.0015000000000000002.
-/// Errors (naming `key`): not three numbers, a non-finite number, a step
-/// of zero, a step pointing away from STOP, more than [`MAX_POINTS`] values.
-pub fn parse_range(key: &str, spec: &str) -> Result<Vec<f64>> {
-    let parts: Vec<&str> = spec.split(':').map(str::trim).collect();
-    if parts.len() != 3 {
-        return Err(Error::invalid(key, spec, "a range is START:STOP:STEP, e.g. 0:0.01:0.0005"));
-    }
-    let mut num = [0.0; 3];
-    for (i, (p, name)) in parts.iter().zip(["START", "STOP", "STEP"]).enumerate() {
-        num[i] = p.parse::<f64>().map_err(|_| Error::invalid(key, spec, format!("{name} `{p}` is not a number")))?;
-        if !num[i].is_finite() {
-            return Err(Error::invalid(key, spec, format!("{name} must be finite")));
-        }
-    }
-    let [start, stop, step] = num;
-    if step == 0.0 {
-        return Err(Error::invalid(key, spec, "STEP must not be zero"));
-    }
-    let span = (stop - start) / step;
-    if span < -1e-9 {
-        return Err(Error::invalid(key, spec, "STEP points away from STOP (use a negative STEP to count down)"));
-    }
-    let n = (span + 1e-9).floor() + 1.0;
-    if n > MAX_POINTS as f64 {
-        return Err(Error::invalid(key, spec, format!("expands to {n:.0} values, more than {MAX_POINTS}")));
-    }
-    Ok((0..n as usize).map(|i| round12(start + i as f64 * step)).collect())
-}
-
-/// A range of whole numbers over an integer key (`modes.x=10:12:1`): its
-/// float values become integers when the key refuses the float and takes
-/// the integer.
-fn integral_axis(base: &Config, axis: &mut Axis) {
-    let whole = |v: &toml::Value| v.as_float().filter(|f| f.fract() == 0.0 && f.abs() < 9.0e15);
-    if !axis.values.iter().all(|v| whole(v).is_some()) {
-        return;
-    }
-    let Some(first) = axis.values.first().cloned() else { return };
-    let as_int = |v: &toml::Value| toml::Value::Integer(whole(v).map_or(0, |f| f as i64));
-    if base.with_toml_value(&axis.key, first.clone()).is_err()
-        && base.with_toml_value(&axis.key, as_int(&first)).is_ok()
-    {
-        axis.values = axis.values.iter().map(as_int).collect();
-    }
-}
-
-fn round12(v: f64) -> f64 {
-    format!("{v:.11e}").parse().unwrap_or(v)
-}
+/// One point of an explicit list ([`Study::from_points`]): the (key,
+/// value) overrides of the base case, in order.
+pub type PointOverrides = Vec<(String, toml::Value)>;
 
 /// What each point of a study computes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -216,9 +103,11 @@ pub struct PointResult {
 /// One finished point of a study.
 #[derive(Debug, Clone, PartialEq)]
 pub struct StudyPoint {
-    /// Index in the product (see the module docs for the order).
+    /// Index in the product (see the module docs for the order), or in
+    /// the list of [`Study::from_points`].
     pub index: usize,
-    /// The value of each axis at this point, in axis order.
+    /// The value of each axis at this point, in axis order (of each of its
+    /// keys, for a list: [`Study::keys_at`]).
     pub values: Vec<toml::Value>,
     /// The results, or why this point failed.
     pub outcome: Result<PointResult>,
@@ -229,8 +118,12 @@ pub struct StudyPoint {
 pub struct Study {
     /// The case every point starts from.
     pub base: Config,
-    /// The varied keys; the points are their product.
+    /// The varied keys; the points are their product (empty for a study
+    /// of explicit points).
     pub axes: Vec<Axis>,
+    /// The explicit points of [`Study::from_points`], in order (`None`:
+    /// the product of `axes`).
+    pub points: Option<Vec<PointOverrides>>,
     /// What each point computes.
     pub compute: Compute,
     /// Worker threads (`None`: rayon's default, one per core).
@@ -251,6 +144,50 @@ pub struct Study {
     pub limits: Limits,
 }
 
+/// Check `axes` against `base` (no key twice, every key known to the
+/// config, integral ranges typed for integer keys) and give the number of
+/// points of their product (saturating).
+fn checked_axes(base: &Config, axes: &mut [Axis]) -> Result<usize> {
+    let mut total: usize = 1;
+    for (i, a) in axes.iter().enumerate() {
+        if axes[..i].iter().any(|b| b.key == a.key) {
+            return Err(Error::invalid(&a.key, "(varied twice)", "each key may be varied only once"));
+        }
+    }
+    for a in axes.iter_mut() {
+        integral_axis(base, a);
+    }
+    for a in axes.iter() {
+        let Some(first) = a.values.first() else {
+            return Err(Error::invalid(&a.key, "[]", "no values given"));
+        };
+        if let Err(e) = apply(base, &[Override::new(&a.key, first.clone())]) {
+            // An unknown key fails for every value: the study cannot run.
+            let unknown = match &e {
+                Error::UnknownKey { .. } => true,
+                Error::InvalidParameter { reason, .. } => reason.contains("table.field"),
+                _ => true,
+            };
+            if unknown {
+                return Err(e);
+            }
+        }
+        total = total.saturating_mul(a.values.len());
+    }
+    Ok(total)
+}
+
+/// The worker-thread count asked: at least 1, at most [`MAX_THREADS`].
+fn check_threads(threads: Option<usize>) -> Result<()> {
+    if threads == Some(0) {
+        return Err(Error::invalid("threads", 0, "must be at least 1"));
+    }
+    if let Some(t) = threads.filter(|&t| t > MAX_THREADS) {
+        return Err(Error::invalid("threads", t, format!("must not exceed {MAX_THREADS}")));
+    }
+    Ok(())
+}
+
 /// Most points a study's memory estimate samples ([`Study::thread_plan`]).
 const COST_SAMPLES: usize = 64;
 
@@ -261,43 +198,52 @@ impl Study {
     pub fn new(base: &Model, axes: Vec<Axis>, compute: Compute, threads: Option<usize>) -> Result<Study> {
         let limits = base.limits();
         let base = base.config().clone();
-        let mut total: usize = 1;
         let mut axes = axes;
-        for (i, a) in axes.iter().enumerate() {
-            if axes[..i].iter().any(|b| b.key == a.key) {
-                return Err(Error::invalid(&a.key, "(varied twice)", "each key may be varied only once"));
-            }
-        }
-        for a in &mut axes {
-            integral_axis(&base, a);
-        }
-        for a in &axes {
-            let Some(first) = a.values.first() else {
-                return Err(Error::invalid(&a.key, "[]", "no values given"));
-            };
-            if let Err(e) = apply(&base, &[Override::new(&a.key, first.clone())]) {
-                // An unknown key fails for every value: the study cannot run.
-                let unknown = match &e {
-                    Error::UnknownKey { .. } => true,
-                    Error::InvalidParameter { reason, .. } => reason.contains("table.field"),
-                    _ => true,
-                };
-                if unknown {
-                    return Err(e);
-                }
-            }
-            total = total.saturating_mul(a.values.len());
-        }
+        let total = checked_axes(&base, &mut axes)?;
         if total > MAX_POINTS {
             return Err(Error::invalid("--vary", total, format!("the product has more than {MAX_POINTS} points")));
         }
-        if threads == Some(0) {
-            return Err(Error::invalid("threads", 0, "must be at least 1"));
+        check_threads(threads)?;
+        Ok(Study { base, axes, points: None, compute, threads, convergence: false, reuse: true, limits })
+    }
+
+    /// A study of exactly `points` (e.g. Monte Carlo draws), in order:
+    /// point `i` is the base case with the overrides `points[i]`. Each
+    /// point's keys are checked as [`Study::new`] checks axes (a key given
+    /// twice in one point, or unknown, is refused at once; an integral float
+    /// set on an integer key becomes the integer); a value a key rejects is
+    /// reported in that point's row. Its points share their structures as a
+    /// grid's do: those with equal overrides of the keys that enter the
+    /// structure run together ([`Schedule::of_points`]), and each point's
+    /// result is to the bit the one computed alone.
+    pub fn from_points(
+        base: &Model,
+        points: Vec<PointOverrides>,
+        compute: Compute,
+        threads: Option<usize>,
+    ) -> Result<Study> {
+        let limits = base.limits();
+        let base = base.config().clone();
+        if points.len() > MAX_POINTS {
+            return Err(Error::invalid("points", points.len(), format!("a study has at most {MAX_POINTS} points")));
         }
-        if let Some(t) = threads.filter(|&t| t > MAX_THREADS) {
-            return Err(Error::invalid("threads", t, format!("must not exceed {MAX_THREADS}")));
+        let mut checked = Vec::with_capacity(points.len());
+        for p in points {
+            let mut axes: Vec<Axis> = p.into_iter().map(|(key, v)| Axis { key, values: vec![v] }).collect();
+            checked_axes(&base, &mut axes)?;
+            checked.push(axes.into_iter().map(|mut a| (a.key, a.values.swap_remove(0))).collect());
         }
-        Ok(Study { base, axes, compute, threads, convergence: false, reuse: true, limits })
+        check_threads(threads)?;
+        Ok(Study {
+            base,
+            axes: Vec::new(),
+            points: Some(checked),
+            compute,
+            threads,
+            convergence: false,
+            reuse: true,
+            limits,
+        })
     }
 
     /// What one point asks of its model.
@@ -324,6 +270,9 @@ impl Study {
     pub fn thread_plan(&self) -> Result<(usize, Option<String>)> {
         let asked = self.threads.unwrap_or_else(rayon::current_num_threads);
         let n = self.len();
+        if n == 0 {
+            return Ok((asked, None));
+        }
         let samples = n.clamp(1, COST_SAMPLES);
         let mut largest: Option<(f64, usize)> = None;
         for s in 0..samples {
@@ -368,22 +317,43 @@ impl Study {
 
     /// The order the points run in ([`Schedule`]).
     pub fn schedule(&self) -> Schedule {
+        if let Some(points) = &self.points {
+            return Schedule::of_points(points);
+        }
         let axes: Vec<(&str, usize)> = self.axes.iter().map(|a| (a.key.as_str(), a.values.len())).collect();
         Schedule::new(&axes)
     }
 
-    /// Number of points (the product of the axes' lengths; 1 with no axes).
+    /// Number of points (the product of the axes' lengths, 1 with no axes;
+    /// or the number of explicit points).
     pub fn len(&self) -> usize {
-        self.axes.iter().map(|a| a.values.len()).product()
+        match &self.points {
+            Some(points) => points.len(),
+            None => self.axes.iter().map(|a| a.values.len()).product(),
+        }
     }
 
-    /// Whether the study has no points (never: an axis has at least one value).
+    /// Whether the study has no points (never for a grid, whose axes have
+    /// at least one value; an empty list of points has none).
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
 
-    /// The axis values of point `index`, first axis slowest.
+    /// The keys set at point `index`: the axes' keys, or the point's own
+    /// (in its order) for a list.
+    pub fn keys_at(&self, index: usize) -> Vec<&str> {
+        match &self.points {
+            Some(points) => points.get(index).map_or(Vec::new(), |p| p.iter().map(|(k, _)| k.as_str()).collect()),
+            None => self.axes.iter().map(|a| a.key.as_str()).collect(),
+        }
+    }
+
+    /// The axis values of point `index`, first axis slowest (for a list,
+    /// the point's values in the order of [`Study::keys_at`]).
     pub fn values_at(&self, index: usize) -> Vec<toml::Value> {
+        if let Some(points) = &self.points {
+            return points.get(index).map_or(Vec::new(), |p| p.iter().map(|(_, v)| v.clone()).collect());
+        }
         let mut rest = index;
         let mut out = vec![toml::Value::Boolean(false); self.axes.len()];
         for (k, a) in self.axes.iter().enumerate().rev() {
@@ -396,7 +366,7 @@ impl Study {
     /// The config of point `index`: the base with each axis value set.
     pub fn config_at(&self, index: usize) -> Result<Config> {
         let overrides: Vec<Override> =
-            self.axes.iter().zip(self.values_at(index)).map(|(a, v)| Override::new(&a.key, v)).collect();
+            self.keys_at(index).into_iter().zip(self.values_at(index)).map(|(k, v)| Override::new(k, v)).collect();
         apply(&self.base, &overrides)
     }
 
@@ -490,7 +460,7 @@ impl Study {
             let i = schedule.index_at(pos);
             if self.reuse {
                 let g = schedule.group_at(pos);
-                let cache = groups.acquire(g, schedule.group_size());
+                let cache = groups.acquire(g, schedule.size_of(g));
                 let p = self.point_in(i, &cache);
                 drop(cache);
                 groups.release(g);
@@ -509,84 +479,6 @@ impl Study {
     }
 }
 
-/// Lowest natural frequencies a study row reports.
-pub const ROW_FREQUENCIES: usize = 6;
-
-/// A study point as one record (a JSON Lines row of `aeroplate study`):
-/// `index`, each axis key with its value, `status` (`error`, `ok` or the
-/// flutter status), and, as the study computes them, `critical_mach`,
-/// `flutter_frequency_hz`, `basis` with `convergence`, `modes` (the lowest
-/// [`ROW_FREQUENCIES`] natural modes: p, q, frequency_hz, omega_bar) and
-/// `error`.
-#[derive(Debug, Clone, Copy)]
-pub struct StudyRow<'a> {
-    /// The study the point belongs to.
-    pub study: &'a Study,
-    /// The finished point.
-    pub point: &'a StudyPoint,
-}
-
-impl StudyRow<'_> {
-    /// `error` for a failed point, else the flutter status, else `ok`.
-    pub fn status(&self) -> &'static str {
-        match &self.point.outcome {
-            Err(_) => "error",
-            Ok(r) => r.flutter.as_ref().map(|f| f.status.as_str()).unwrap_or("ok"),
-        }
-    }
-}
-
-impl serde::Serialize for StudyRow<'_> {
-    fn serialize<S: serde::Serializer>(&self, ser: S) -> std::result::Result<S::Ok, S::Error> {
-        use serde::ser::SerializeMap;
-        #[derive(serde::Serialize)]
-        struct Mode {
-            p: usize,
-            q: usize,
-            frequency_hz: f64,
-            omega_bar: f64,
-        }
-        let (study, p) = (self.study, self.point);
-        let ok = p.outcome.as_ref().ok();
-        let flutter = ok.and_then(|r| r.flutter.as_ref());
-        let mut map = ser.serialize_map(None)?;
-        map.serialize_entry("index", &p.index)?;
-        for (a, v) in study.axes.iter().zip(&p.values) {
-            map.serialize_entry(&a.key, v)?;
-        }
-        map.serialize_entry("status", self.status())?;
-        if study.compute.flutter() {
-            map.serialize_entry("critical_mach", &flutter.and_then(|f| f.critical_mach))?;
-            map.serialize_entry("flutter_frequency_hz", &flutter.and_then(|f| f.flutter_frequency_hz))?;
-            if study.convergence {
-                map.serialize_entry("basis", &flutter.map(|f| f.modes))?;
-                let conv = ok.and_then(|r| r.convergence.as_ref()).map(FlutterConvergence::report);
-                map.serialize_entry("convergence", &conv)?;
-            }
-            // With a nonzero gain: the closed loop's stability without flow.
-            if let Some(sp) = flutter.and_then(|f| f.spillover.as_ref()) {
-                map.serialize_entry("spillover", sp)?;
-            }
-        }
-        if study.compute.frequencies() {
-            let modes: Vec<Mode> = ok
-                .and_then(|r| r.frequencies.as_ref())
-                .map(|m| {
-                    m.iter()
-                        .take(ROW_FREQUENCIES)
-                        .map(|m| Mode { p: m.p, q: m.q, frequency_hz: m.frequency_hz, omega_bar: m.omega_bar })
-                        .collect()
-                })
-                .unwrap_or_default();
-            map.serialize_entry("modes", &modes)?;
-        }
-        if let Err(e) = &p.outcome {
-            map.serialize_entry("error", &e.to_string())?;
-        }
-        map.end()
-    }
-}
-
 #[cfg(test)]
 #[allow(clippy::unwrap_used)]
 mod tests {
@@ -602,40 +494,33 @@ mod tests {
     }
 
     #[test]
-    fn ranges_include_stop_and_round() {
-        assert_eq!(parse_range("k", "0:0.002:0.0005").unwrap(), vec![0.0, 0.0005, 0.001, 0.0015, 0.002]);
-        assert_eq!(parse_range("k", "3:1:-1").unwrap(), vec![3.0, 2.0, 1.0]);
-        assert_eq!(parse_range("k", "1:1:0.1").unwrap(), vec![1.0]);
-        // STOP off the grid: the last value is below it.
-        assert_eq!(parse_range("k", "0:1:0.3").unwrap(), vec![0.0, 0.3, 0.6, 0.9]);
-    }
-
-    #[test]
-    fn bad_ranges_name_the_key_and_the_fault() {
-        for (spec, needle) in [
-            ("0:1:0", "zero"),
-            ("0:1:-0.1", "away"),
-            ("0:1", "START:STOP:STEP"),
-            ("0:x:1", "STOP `x`"),
-            ("0:inf:1", "finite"),
-            ("0:1e9:1e-3", "more than"),
-        ] {
-            let e = parse_range("gpl.weight_fraction", spec).unwrap_err();
-            let msg = e.to_string();
-            assert!(msg.contains("gpl.weight_fraction") && msg.contains(needle), "{spec}: {msg}");
-        }
-    }
-
-    #[test]
-    fn lists_and_arrays() {
-        let a = Axis::parse("gpl.pattern=X,O").unwrap();
-        assert_eq!(a.values, vec![toml::Value::String("X".into()), toml::Value::String("O".into())]);
-        let a = Axis::parse("patch.x=[0.1,0.3],[0.2,0.4]").unwrap();
-        assert_eq!(a.values.len(), 2);
-        assert!(a.values[1].is_array());
-        assert!(Axis::parse("gpl.pattern").is_err());
-        assert!(Axis::parse("=1,2").is_err());
-        assert!(Axis::parse("control.kd=1,,2").is_err());
+    fn a_list_of_points_checks_its_keys_and_types_integral_values() {
+        let m = small().validate().unwrap();
+        let pt = |kv: &[(&str, toml::Value)]| kv.iter().map(|(k, v)| (k.to_string(), v.clone())).collect::<Vec<_>>();
+        let f = toml::Value::Float;
+        // An unknown key, or a key twice in one point: refused at once.
+        let e = Study::from_points(&m, vec![pt(&[("gpl.weight", f(0.0))])], Compute::Both, None).unwrap_err();
+        assert!(e.is_input_error() && e.key() == Some("gpl.weight"), "{e}");
+        let twice = pt(&[("control.kd", f(0.0)), ("control.kd", f(1.0))]);
+        let e = Study::from_points(&m, vec![pt(&[]), twice], Compute::Both, None).unwrap_err();
+        assert_eq!(e.key(), Some("control.kd"));
+        let e = Study::from_points(&m, vec![pt(&[])], Compute::Both, Some(0)).unwrap_err();
+        assert_eq!(e.key(), Some("threads"));
+        // A whole float on an integer key becomes the integer; each point
+        // keeps its own keys, in order; a refused value is its point's error.
+        let points =
+            vec![pt(&[("modes.x", f(5.0)), ("control.kd", f(1.0))]), pt(&[("gpl.weight_fraction", f(-0.01))]), pt(&[])];
+        let s = Study::from_points(&m, points, Compute::Frequencies, Some(1)).unwrap();
+        assert_eq!((s.len(), s.axes.len()), (3, 0));
+        assert_eq!(s.keys_at(0), vec!["modes.x", "control.kd"]);
+        assert_eq!(s.values_at(0), vec![toml::Value::Integer(5), f(1.0)]);
+        assert_eq!(s.config_at(0).unwrap().modes.x, Some(5));
+        assert_eq!(s.config_at(2).unwrap(), s.base);
+        assert_eq!(s.point(1).outcome.unwrap_err().key(), Some("gpl.weight_fraction"));
+        // No points: an empty study, which runs nothing.
+        let empty = Study::from_points(&m, Vec::new(), Compute::Both, None).unwrap();
+        assert!(empty.is_empty());
+        empty.run(|_| panic!("no point")).unwrap();
     }
 
     #[test]

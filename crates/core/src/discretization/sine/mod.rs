@@ -11,8 +11,9 @@ pub mod refinement;
 
 use crate::discretization::{Discretization, Level, Matrices, Refinement};
 use crate::error::Result;
-use crate::input::config::{Theory, MAX_MODES};
+use crate::model::limits::MAX_MODES;
 use crate::model::structure::Structure;
+use crate::model::theory::Theory;
 use basis::SineBasis;
 use std::sync::Arc;
 

@@ -27,10 +27,10 @@ use super::labels::HalfWaves;
 use super::space::{Field, SplineSpace};
 use crate::discretization::Matrices;
 use crate::error::{Error, Result};
-use crate::input::config::Theory;
 use crate::linalg::op::Op;
 use crate::model::control::{active_sparse, sensor_rows};
 use crate::model::structure::Structure;
+use crate::model::theory::Theory;
 use faer::sparse::{SparseColMat, Triplet};
 use std::sync::Arc;
 

@@ -24,7 +24,7 @@
 
 use super::space::Field;
 use crate::error::{Error, Result};
-use crate::input::config::{InPlane, Theory};
+use crate::model::theory::{InPlane, Theory};
 use std::fmt;
 use std::str::FromStr;
 

@@ -15,8 +15,8 @@ use super::bspline::BSplineBasis;
 use super::edges::Edges;
 use super::knots::{axis_basis, SplineSpec};
 use crate::error::{Error, Result};
-use crate::input::config::{InPlane, Theory};
 use crate::model::geometry::Rect;
+use crate::model::theory::{InPlane, Theory};
 use std::ops::Range;
 
 /// Which field a coordinate belongs to.
