@@ -10,9 +10,7 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
-/// Largest case file read (bytes): a larger one is refused, and at most
-/// one byte more than this is ever read (so `/dev/zero` ends at once).
-pub use aeroplate::input::config::MAX_CONFIG_BYTES;
+use aeroplate::input::case_file::{case_config, READ_LIMIT};
 
 /// An error with where it came from.
 #[derive(Debug)]
@@ -107,20 +105,14 @@ pub fn origin(file: Option<&Path>, preset: Option<&str>, sets: &[String], vary: 
     }
 }
 
-/// The text of the case file `path`, read with the [`MAX_CONFIG_BYTES`] cap.
-fn read_capped(path: &Path) -> Result<String, Error> {
-    let file = std::fs::File::open(path).map_err(|e| Error::Parse(format!("cannot read the file: {e}")))?;
+/// The case in the file `path`: at most [`READ_LIMIT`] bytes read, then the
+/// core's checks of a case file ([`case_config`]: the size cap, UTF-8, TOML).
+fn read_case(path: &Path) -> Result<Config, Error> {
     let mut bytes = Vec::new();
-    file.take(MAX_CONFIG_BYTES + 1)
-        .read_to_end(&mut bytes)
-        .map_err(|e| Error::Parse(format!("cannot read the file: {e}")))?;
-    if bytes.len() as u64 > MAX_CONFIG_BYTES {
-        return Err(Error::Parse(format!(
-            "the file is larger than {} MiB, the limit for a case file",
-            MAX_CONFIG_BYTES / (1024 * 1024)
-        )));
-    }
-    String::from_utf8(bytes).map_err(|e| Error::Parse(format!("the file is not UTF-8 text: {e}")))
+    std::fs::File::open(path)
+        .and_then(|f| f.take(READ_LIMIT).read_to_end(&mut bytes))
+        .map_err(aeroplate::input::case_file::read_error)?;
+    case_config(bytes)
 }
 
 /// Read `path` (or the preset `preset`, or the built-in case) and apply `sets`.
@@ -137,10 +129,7 @@ pub fn config(path: Option<&Path>, preset: Option<&str>, sets: &[String]) -> Res
         }
         (None, Some(name)) => aeroplate::input::presets::preset(name)?.config,
         (None, None) => Config::default(),
-        (Some(p), None) => {
-            let text = read_capped(p).map_err(with_file)?;
-            Config::from_toml_str(&text).map_err(with_file)?
-        }
+        (Some(p), None) => read_case(p).map_err(with_file)?,
     };
     apply(cfg, sets)
 }

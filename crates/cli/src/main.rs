@@ -142,8 +142,8 @@ enum Command {
         #[arg(long, value_name = "KEY=VALUES")]
         vary: Vec<String>,
         /// What each point computes [default: critical-mach, or what a study preset computes].
-        #[arg(long, value_enum)]
-        compute: Option<ComputeArg>,
+        #[arg(long, value_name = "WHAT", value_parser = compute_parser())]
+        compute: Option<Compute>,
         /// Worker threads, 1 to 1024 [default: one per core; without --threads,
         /// RAYON_NUM_THREADS when set, where 0 means one per core].
         #[arg(long, env = "RAYON_NUM_THREADS", hide_env_values = true, value_parser = threads_text)]
@@ -228,15 +228,24 @@ pub enum Format {
     Csv,
 }
 
-/// What a study computes.
-#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
-enum ComputeArg {
-    /// The critical flutter Mach number.
-    CriticalMach,
-    /// The lowest natural frequencies.
-    Frequencies,
-    /// Both.
-    Both,
+/// `--compute`: the core's names of [`Compute`] (its `FromStr`), shown as
+/// `critical-mach`, `frequencies` and `both`, each with what it computes;
+/// the core's other spellings (`critical_mach`, `flutter`) are accepted too.
+fn compute_parser() -> impl clap::builder::TypedValueParser<Value = Compute> {
+    use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
+    let help = |c: Compute| match c {
+        Compute::CriticalMach => "The critical flutter Mach number",
+        Compute::Frequencies => "The lowest natural frequencies",
+        Compute::Both => "Both",
+    };
+    let values = Compute::ALL.map(|c| {
+        // The kebab-case spelling where the core reads one (the CLI's convention).
+        let kebab = c.as_str().replace('_', "-");
+        let shown = c.aliases().iter().copied().find(|a| *a == kebab).unwrap_or(c.as_str());
+        let names = std::iter::once(c.as_str()).chain(c.aliases().iter().copied());
+        PossibleValue::new(shown).help(help(c)).aliases(names.filter(|a| *a != shown).collect::<Vec<_>>())
+    });
+    PossibleValuesParser::new(values).try_map(|s| s.parse::<Compute>())
 }
 
 /// Exit status 2: bad input; 1: a failed analysis.
@@ -417,12 +426,7 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
                     (vary.iter().map(|v| Axis::parse(v)).collect::<aeroplate::Result<Vec<_>>>()?, Compute::CriticalMach)
                 }
             };
-            let compute = match compute {
-                Some(ComputeArg::CriticalMach) => Compute::CriticalMach,
-                Some(ComputeArg::Frequencies) => Compute::Frequencies,
-                Some(ComputeArg::Both) => Compute::Both,
-                None => preset_compute,
-            };
+            let compute = compute.unwrap_or(preset_compute);
             // --reuse 0 (AEROPLATE_STUDY_REUSE=0, for measurements) builds
             // every point from scratch; the rows are the same to the bit.
             let reuse = reuse.as_deref() != Some("0");

@@ -270,5 +270,3 @@ impl Drop for Stream {
         }
     }
 }
-
-pub use aeroplate::studies::tables::csv_field;

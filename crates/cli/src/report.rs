@@ -4,22 +4,72 @@
 use crate::Format;
 use aeroplate::studies::convergence::FlutterConvergence;
 use aeroplate::studies::convergence::FlutterReport;
+use aeroplate::studies::tables::{csv_records, num, Num};
 use aeroplate::{AeroelasticSystem, Buckling, FlutterResult, Model};
+use serde::Serialize;
 use serde_json::json;
 use std::fmt::Write;
+
+/// A row of `frequencies --format csv`: one natural mode.
+#[derive(Serialize)]
+struct ModeRow {
+    index: usize,
+    p: usize,
+    q: usize,
+    omega: Num,
+    frequency_hz: Num,
+    omega_bar: Num,
+}
+
+/// The row of `flutter --format csv`: the critical point, its coalescing
+/// pair and, with a convergence report, the extrapolation.
+#[derive(Serialize)]
+struct FlutterRow {
+    status: &'static str,
+    critical_mach: Option<Num>,
+    flutter_frequency_hz: Option<Num>,
+    critical_lambda: Option<Num>,
+    mode_a_p: Option<usize>,
+    mode_a_q: Option<usize>,
+    mode_b_p: Option<usize>,
+    mode_b_q: Option<usize>,
+    modes_x: usize,
+    modes_y: usize,
+    eigen_solves: usize,
+    extrapolated_mach: Option<Num>,
+    estimated_error: Option<Num>,
+    order: Option<Num>,
+    aligned: Option<bool>,
+    retained_effect: Option<Num>,
+}
+
+/// The row of `buckling --format csv`.
+#[derive(Serialize)]
+struct BucklingRow {
+    load_factor: Num,
+    p: usize,
+    q: usize,
+    critical_nx: Num,
+    critical_ny: Num,
+    critical_nxy: Num,
+    modes_x: usize,
+    modes_y: usize,
+    residual: Num,
+}
 
 /// The structure's natural modes, ascending.
 pub fn frequencies(sys: &AeroelasticSystem, format: Format) -> String {
     let modes = sys.natural_modes();
     match format {
         Format::Json => format!("{:#}\n", json!({ "modes": to_json(&modes) })),
-        Format::Csv => {
-            let mut s = String::from("index,p,q,omega,frequency_hz,omega_bar\n");
-            for (i, m) in modes.iter().enumerate() {
-                let _ = writeln!(s, "{},{},{},{},{},{}", i + 1, m.p, m.q, m.omega, m.frequency_hz, m.omega_bar);
-            }
-            s
-        }
+        Format::Csv => csv_records(modes.iter().enumerate().map(|(i, m)| ModeRow {
+            index: i + 1,
+            p: m.p,
+            q: m.q,
+            omega: Num(m.omega),
+            frequency_hz: Num(m.frequency_hz),
+            omega_bar: Num(m.omega_bar),
+        })),
         Format::Table => {
             let (mx, my) = sys.model().discretization().size();
             let what = basis_words(sys.model().discretization().name());
@@ -69,25 +119,25 @@ pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergenc
             format!("{:#}\n", to_json(&doc))
         }
         Format::Csv => {
-            let opt = |v: Option<f64>| v.map(|v| v.to_string()).unwrap_or_default();
-            let pair = |i: usize| r.coalescing_modes.map(|m| format!("{},{}", m[i].0, m[i].1)).unwrap_or_default();
-            format!(
-                "status,critical_mach,flutter_frequency_hz,critical_lambda,mode_a_p,mode_a_q,mode_b_p,mode_b_q,modes_x,modes_y,eigen_solves,extrapolated_mach,estimated_error,order,aligned,retained_effect\n{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n",
-                r.status.as_str(),
-                opt(r.critical_mach),
-                opt(r.flutter_frequency_hz),
-                opt(r.critical_lambda),
-                if r.coalescing_modes.is_some() { pair(0) } else { ",".into() },
-                if r.coalescing_modes.is_some() { pair(1) } else { ",".into() },
-                r.modes.0,
-                r.modes.1,
-                r.eigen_solves,
-                opt(ext.map(|e| e.limit)),
-                opt(ext.map(|e| e.error)),
-                opt(ext.and_then(|e| e.order)),
-                conv.map(|c| c.aligned.to_string()).unwrap_or_default(),
-                opt(conv.and_then(|c| c.retained_effect())),
-            )
+            let mode = |i: usize| r.coalescing_modes.map(|m| m[i]);
+            csv_records([FlutterRow {
+                status: r.status.as_str(),
+                critical_mach: num(r.critical_mach),
+                flutter_frequency_hz: num(r.flutter_frequency_hz),
+                critical_lambda: num(r.critical_lambda),
+                mode_a_p: mode(0).map(|m| m.0),
+                mode_a_q: mode(0).map(|m| m.1),
+                mode_b_p: mode(1).map(|m| m.0),
+                mode_b_q: mode(1).map(|m| m.1),
+                modes_x: r.modes.0,
+                modes_y: r.modes.1,
+                eigen_solves: r.eigen_solves,
+                extrapolated_mach: num(ext.map(|e| e.limit)),
+                estimated_error: num(ext.map(|e| e.error)),
+                order: num(ext.and_then(|e| e.order)),
+                aligned: conv.map(|c| c.aligned),
+                retained_effect: num(conv.and_then(|c| c.retained_effect())),
+            }])
         }
         Format::Table => {
             let s = model.search();
@@ -237,10 +287,17 @@ pub fn buckling(model: &Model, b: &Buckling, format: Format) -> String {
     let n = &b.critical;
     match format {
         Format::Json => format!("{:#}\n", to_json(b)),
-        Format::Csv => format!(
-            "load_factor,p,q,critical_nx,critical_ny,critical_nxy,modes_x,modes_y,residual\n{},{},{},{},{},{},{},{},{}\n",
-            b.load_factor, b.mode.0, b.mode.1, n.nx, n.ny, n.nxy, b.modes.0, b.modes.1, b.residual
-        ),
+        Format::Csv => csv_records([BucklingRow {
+            load_factor: Num(b.load_factor),
+            p: b.mode.0,
+            q: b.mode.1,
+            critical_nx: Num(n.nx),
+            critical_ny: Num(n.ny),
+            critical_nxy: Num(n.nxy),
+            modes_x: b.modes.0,
+            modes_y: b.modes.1,
+            residual: Num(b.residual),
+        }]),
         Format::Table => {
             let l = &model.structure().prestress;
             let mut out = format!(
@@ -256,7 +313,8 @@ pub fn buckling(model: &Model, b: &Buckling, format: Format) -> String {
             let s = b.load_factor;
             let shown = if s.abs() >= 1e-3 || s == 0.0 { format!("{s:.6}") } else { format!("{s:.6e}") };
             let _ = writeln!(out, "load factor s          {shown}");
-            let _ = writeln!(out, "critical resultants    nx = {:.6e}, ny = {:.6e}, nxy = {:.6e} N/m", n.nx, n.ny, n.nxy);
+            let _ =
+                writeln!(out, "critical resultants    nx = {:.6e}, ny = {:.6e}, nxy = {:.6e} N/m", n.nx, n.ny, n.nxy);
             let _ = writeln!(out, "buckling mode          ({},{})", b.mode.0, b.mode.1);
             let _ = writeln!(out, "eigen-solver residual  {:.2e}", b.residual);
             if b.load_factor < 1.0 {

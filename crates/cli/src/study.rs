@@ -8,10 +8,11 @@
 //! (JSON Lines), so an interrupted study's output parses line by line.
 
 use crate::load::CliError;
-use crate::output::{csv_field, Stream};
+use crate::output::Stream;
 use crate::plot::{Curve, Panel};
 use crate::Format;
 use aeroplate::studies::study::{Study, StudyPoint, StudyRow, ROW_FREQUENCIES};
+use aeroplate::studies::tables::csv_record;
 use std::sync::Mutex;
 
 /// Natural frequencies a study row reports.
@@ -49,7 +50,7 @@ pub fn header(study: &Study, format: Format) -> String {
     }
     cols.push("error".into());
     match format {
-        Format::Csv => cols.join(",") + "\n",
+        Format::Csv => csv_record(&cols),
         Format::Json => String::new(),
         Format::Table => cols.iter().map(|c| format!("{c:>14}")).collect::<Vec<_>>().join(" ") + "\n",
     }
@@ -96,7 +97,7 @@ pub fn row(study: &Study, p: &StudyPoint, format: Format) -> String {
     }
     cols.push(error.unwrap_or_default());
     match format {
-        Format::Csv => cols.iter().map(|c| csv_field(c)).collect::<Vec<_>>().join(",") + "\n",
+        Format::Csv => csv_record(&cols),
         _ => cols.iter().map(|c| format!("{c:>14}")).collect::<Vec<_>>().join(" ") + "\n",
     }
 }

@@ -59,6 +59,9 @@ mod _aeroplate {
     fn init(m: &Bound<'_, PyModule>) -> PyResult<()> {
         // As in the CLI: each solve runs on one core (faer sequential);
         // parallelism is over points (study, Python threads, processes).
+        // The setting is this extension module's own: its faer is compiled
+        // into it, so another extension using faer in the same process
+        // keeps its own global setting.
         faer::set_global_parallelism(faer::Par::Seq);
         m.add("__version__", env!("CARGO_PKG_VERSION"))?;
         Ok(())

@@ -2,7 +2,7 @@
 //! (the core's checks) and assembles the Mach-independent matrices once;
 //! every analysis after that releases the GIL while it runs.
 
-use crate::convert::{from_toml, mat, to_toml, vec_c64, vec_f64};
+use crate::convert::{mat, to_toml, vec_c64, vec_f64};
 use crate::error::{to_py_err, IntoPyResult};
 use crate::response::{rows, spec_of, PyResponse};
 use crate::results::{PyBuckling, PyConvergence, PyFlutterResult, PyNaturalModes, PySweep};
@@ -112,16 +112,11 @@ impl PyModel {
     #[classmethod]
     fn from_toml(_cls: &Bound<'_, PyType>, py: Python<'_>, path: std::path::PathBuf) -> PyResult<Self> {
         let shown = path.display().to_string();
-        let cap = aeroplate::input::config::MAX_CONFIG_BYTES;
+        // Read as the CLI reads a case file: at most READ_LIMIT bytes, then the core's checks.
         let mut bytes = Vec::new();
-        std::io::Read::read_to_end(&mut std::io::Read::take(std::fs::File::open(&path)?, cap + 1), &mut bytes)?;
-        if bytes.len() as u64 > cap {
-            let e = Error::Parse(format!("the file is larger than {} MiB, the limit for a case file", cap >> 20));
-            return Err(to_py_err(py, e, Some(&shown)));
-        }
-        let text = String::from_utf8(bytes)
-            .map_err(|e| to_py_err(py, Error::Parse(format!("the file is not UTF-8 text: {e}")), Some(&shown)))?;
-        let cfg = Config::from_toml_str(&text).map_err(|e| to_py_err(py, e, Some(&shown)))?;
+        let limit = aeroplate::input::case_file::READ_LIMIT;
+        std::io::Read::read_to_end(&mut std::io::Read::take(std::fs::File::open(&path)?, limit), &mut bytes)?;
+        let cfg = aeroplate::input::case_file::case_config(bytes).map_err(|e| to_py_err(py, e, Some(&shown)))?;
         let sys = py.detach(move || assemble(cfg)).map_err(|e| to_py_err(py, e, Some(&shown)))?;
         Ok(PyModel { system: Arc::new(sys), origin: Some(shown.into()) })
     }
@@ -177,10 +172,11 @@ impl PyModel {
         self.config().to_toml_string().py_err(py)
     }
 
-    /// The case as a nested dict (``Model.from_dict`` reads it back).
+    /// The case as a nested dict (``Model.from_dict`` reads it back): the
+    /// core's ``Config`` by serde, pythonized (arrays as lists, the keys a
+    /// case file leaves out absent).
     fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
-        let v = toml::Value::try_from(self.config()).map_err(|e| to_py_err(py, Error::Parse(e.to_string()), None))?;
-        from_toml(py, &v)
+        crate::results::json_form(py, self.config())
     }
 
     /// Number of generalised coordinates of the aeroelastic analyses (the

@@ -16,16 +16,6 @@ use std::sync::Mutex;
 
 type Point = Vec<(String, toml::Value)>;
 
-/// The compute option's names, as the CLI's `study --compute` spells them.
-fn compute_of(name: &str) -> Result<Compute, Error> {
-    match name {
-        "critical_mach" | "critical-mach" | "flutter" => Ok(Compute::CriticalMach),
-        "frequencies" => Ok(Compute::Frequencies),
-        "both" => Ok(Compute::Both),
-        other => Err(Error::invalid("compute", other, "expected critical_mach, frequencies or both")),
-    }
-}
-
 /// Run `study` (a grid, or a list of points) on its worker threads; the
 /// outcome of every point in order.
 fn run_all(study: &Study) -> aeroplate::Result<Vec<StudyPoint>> {
@@ -100,7 +90,7 @@ pub fn study(
     let base = model.get().system().model().clone();
     let case = Some(model.get().config().to_toml_string().py_err(py)?);
     let grid_given = grid.cast::<PyDict>().is_ok();
-    let what = compute_of(compute).py_err(py)?;
+    let what = compute.parse::<Compute>().py_err(py)?;
     let (study, shape, points): (Study, Vec<usize>, Vec<Point>) = if let Ok(d) = grid.cast::<PyDict>() {
         let axes = axes_of(d)?;
         let s = Study::new(&base, axes, what, threads).py_err(py)?.with_convergence(convergence);
@@ -152,7 +142,7 @@ pub fn study_preset(
     let overrides = set.map(read_overrides).transpose()?.unwrap_or_default();
     let cfg = crate::model::apply_overrides(&preset.config, &overrides).py_err(py)?;
     let base = py.detach(move || cfg.validate()).py_err(py)?;
-    let what = compute.map(compute_of).transpose().py_err(py)?.unwrap_or(own);
+    let what = compute.map(str::parse::<Compute>).transpose().py_err(py)?.unwrap_or(own);
     let s = Study::new(&base, axes, what, threads).py_err(py)?.with_convergence(convergence);
     let shape = s.axes.iter().map(|a| a.values.len()).collect();
     let points = (0..s.len()).map(|i| s.axes.iter().map(|a| a.key.clone()).zip(s.values_at(i)).collect()).collect();

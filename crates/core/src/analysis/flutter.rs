@@ -178,6 +178,7 @@ impl AeroelasticSystem {
             mach_step: s.mach_step,
             tolerance: s.tolerance,
             threshold: INSTABILITY_THRESHOLD * self.time_scale(),
+            tuning: Default::default(),
         };
         let blocks = Blocks::find(self);
         let report = match how {

@@ -17,29 +17,39 @@
 //!    smallest Delta with r_k + s_k Delta + c_k Delta^2 / 2 = threshold over
 //!    the branches k (r_k = Re lambda_k, s_k its slope, c_k the change of
 //!    s_k over the last step divided by that step; only the roots with
-//!    Delta > 0), times 1.1, so that the scan lands just past a predicted
-//!    crossing. It is capped by `mach_step` and by a cap halved when the
-//!    first-order prediction of g = max Re lambda misses the new sample by
-//!    more than a quarter of its distance to the threshold (doubled again,
-//!    up to `mach_step`, when within 5 %); it is never below `mach_step / 64`.
+//!    Delta > 0), times [`SearchTuning::overshoot`], so that the scan lands
+//!    just past a predicted crossing. It is capped by `mach_step` and by a
+//!    cap halved when the first-order prediction of g = max Re lambda misses
+//!    the new sample by more than [`SearchTuning::halve_cap_above`] of its
+//!    distance to the threshold (doubled again, up to `mach_step`, when
+//!    within [`SearchTuning::double_cap_below`]); it is never below
+//!    `mach_step` / [`SearchTuning::min_step_divisor`].
 //! 2. **Hermite model between samples.** On every interval between two
 //!    neighbouring samples each branch's Re lambda is modelled by the cubic
 //!    Hermite interpolant of its two values and two slopes. When that cubic
-//!    has an interior maximum above `threshold - (peak - max(end values)) / 4`
-//!    (a predicted hump, or one within a quarter of its own height of the
-//!    threshold) the search samples the peak; an unstable peak brackets the
-//!    crossing, a stable one splits the interval and both halves are modelled
-//!    again (down to `mach_step / 200`). Without exact slopes an interval is
-//!    modelled again once the sample after it gives its right end a central
-//!    slope, and a local maximum of g over three samples that stands out of
-//!    rounding is also searched by golden section (down to `mach_step / 200`).
+//!    has an interior maximum above `threshold - b (peak - max(end values))`,
+//!    b = [`SearchTuning::bulge_margin`] (a predicted hump, or one within
+//!    that fraction of its own height of the threshold) the search samples
+//!    the peak (at most [`SearchTuning::max_probes`] per interval); an
+//!    unstable peak brackets the crossing, a stable one splits the interval
+//!    and both halves are modelled again (down to the resolution `mach_step`
+//!    / [`SearchTuning::resolution_divisor`]). Without exact slopes an
+//!    interval is modelled again once the sample after it gives its right
+//!    end a central slope, and a local maximum of g over three samples that
+//!    stands out of rounding is also searched by golden section (down to the
+//!    same resolution).
 //! 3. **Refinement.** The bracket [stable, unstable] is closed by a
 //!    safeguarded Newton iteration on Re lambda - threshold of the branch
 //!    that is unstable at the bracket's unstable end, started from the end
 //!    nearer the threshold, each Newton point moved past the predicted root
-//!    by 0.4 `tolerance` so that the next sample lands on the other side;
-//!    bisection when Newton leaves the bracket or two steps have not halved
-//!    it. Every sample keeps the bracket [stable, unstable].
+//!    by [`SearchTuning::newton_overshoot`] `tolerance` so that the next
+//!    sample lands on the other side; bisection when Newton leaves the
+//!    bracket or two steps have not shrunk it to
+//!    [`SearchTuning::stall_ratio`] of its width. Every sample keeps the
+//!    bracket [stable, unstable].
+//!
+//! The numbers of these rules are [`SearchTuning`]'s, documented there
+//! once; [`SearchTuning::default`] is the search every analysis runs.
 //!
 //! # Guarantees and their limits
 //! - The bracket returned always holds a change from stable to unstable
@@ -67,7 +77,8 @@
 //!   w > h (H / (32 (threshold - cubic max)))^(1/4). On the
 //!   manufactured Gaussian humps of the tests, a hump unstable over two
 //!   thirds of `mach_step` is found at every phase against the samples, with
-//!   exact or with neighbour slopes. Smaller `mach_step` shrinks the window.
+//!   exact or with neighbour slopes (the default tuning). Smaller
+//!   `mach_step` shrinks the window.
 //! - Neighbour slopes (no perturbation) make the right end of the newest
 //!   interval one-sided until the next sample: that interval's model is
 //!   the parabola through the last three samples, and it is modelled again
@@ -94,6 +105,62 @@ pub struct SearchSettings {
     pub tolerance: f64,
     /// Re(lambda) above which a point counts as unstable (same units as the spectrum).
     pub threshold: f64,
+    /// The numbers of the search's rules ([`SearchTuning::default`]).
+    pub tuning: SearchTuning,
+}
+
+/// The tuning numbers of the first-crossing search (module docs: where
+/// each rule uses them). [`SearchTuning::default`] is the search of every
+/// analysis; its values are those the search's tests (this module's, and
+/// the manufactured humps and spectra of `tests/search_cost.rs`) were
+/// written against. A change of any of them changes every critical Mach
+/// number in its last digits (and the eigen-solve counts).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SearchTuning {
+    /// The predicted scan step is this times the smallest positive root of
+    /// the branches' quadratic prediction, so that the scan lands just past
+    /// a predicted crossing (default 1.1).
+    pub overshoot: f64,
+    /// The smallest scan step is `mach_step` / this (default 64).
+    pub min_step_divisor: f64,
+    /// The Hermite guard and the golden-section hump search stop below a
+    /// width of `mach_step` / this (default 200).
+    pub resolution_divisor: f64,
+    /// The step cap is halved when the first-order prediction of g misses
+    /// the new sample by more than this fraction of its distance to the
+    /// threshold (default 0.25).
+    pub halve_cap_above: f64,
+    /// The step cap is doubled again (up to `mach_step`) when the miss is
+    /// below this fraction of that distance (default 0.05).
+    pub double_cap_below: f64,
+    /// A branch's Hermite peak is sampled when it comes within this fraction
+    /// of its bulge (peak minus the larger end value) of the threshold
+    /// (default 0.25).
+    pub bulge_margin: f64,
+    /// Most peaks sampled per scan interval by the Hermite guard (default 32).
+    pub max_probes: usize,
+    /// Each Newton point is moved past the predicted root by this times the
+    /// tolerance, so that the next sample lands on the other side (default 0.4).
+    pub newton_overshoot: f64,
+    /// The refinement bisects when the bracket, two steps on, is wider than
+    /// this fraction of its width then (default 0.5: two steps must halve it).
+    pub stall_ratio: f64,
+}
+
+impl Default for SearchTuning {
+    fn default() -> SearchTuning {
+        SearchTuning {
+            overshoot: 1.1,
+            min_step_divisor: 64.0,
+            resolution_divisor: 200.0,
+            halve_cap_above: 0.25,
+            double_cap_below: 0.05,
+            bulge_margin: 0.25,
+            max_probes: 32,
+            newton_overshoot: 0.4,
+            stall_ratio: 0.5,
+        }
+    }
 }
 
 /// Where the first crossing is.
@@ -332,8 +399,9 @@ fn search<F: FnMut(f64) -> Result<Vec<Eigen>>>(mut ev: Evaluator<'_, F>, s: &Sea
     if ev.unstable(first) {
         return Ok(SearchReport { outcome: Outcome::BelowRange, evaluations: ev.evaluations });
     }
-    let h_min = s.mach_step / 64.0;
-    let resolution = s.mach_step / 200.0;
+    let tune = &s.tuning;
+    let h_min = s.mach_step / tune.min_step_divisor;
+    let resolution = s.mach_step / tune.resolution_divisor;
     let mut cap = s.mach_step;
     // The scan's last three samples, oldest first.
     let mut hist: Vec<usize> = vec![first];
@@ -358,9 +426,9 @@ fn search<F: FnMut(f64) -> Result<Vec<Eigen>>>(mut ev: Evaluator<'_, F>, s: &Sea
             let g = ev.samples[next].g;
             let margin = (s.threshold - g).abs().max(f64::MIN_POSITIVE);
             let err = (g - predicted).abs();
-            if err > 0.25 * margin {
+            if err > tune.halve_cap_above * margin {
                 cap = (cap / 2.0).max(h_min);
-            } else if err < 0.05 * margin {
+            } else if err < tune.double_cap_below * margin {
                 cap = (2.0 * cap).min(s.mach_step);
             }
         }
@@ -395,7 +463,7 @@ fn search<F: FnMut(f64) -> Result<Vec<Eigen>>>(mut ev: Evaluator<'_, F>, s: &Sea
     Ok(SearchReport { outcome: Outcome::Crossing { lo, hi }, evaluations: ev.evaluations })
 }
 
-/// The scan step predicted from the newest sample: 1.1 times the smallest
+/// The scan step predicted from the newest sample: [`SearchTuning::overshoot`] times the smallest
 /// positive root of r + s Delta + c Delta^2 / 2 = threshold over the branches.
 fn predicted_step<F: FnMut(f64) -> Result<Vec<Eigen>>>(
     ev: &Evaluator<'_, F>,
@@ -435,7 +503,7 @@ fn predicted_step<F: FnMut(f64) -> Result<Vec<Eigen>>>(
         };
         best = best.min(t);
     }
-    1.1 * best
+    s.tuning.overshoot * best
 }
 
 /// Check the interval between samples `a` and `b` (neighbours, a below b)
@@ -452,7 +520,7 @@ fn guard<F: FnMut(f64) -> Result<Vec<Eigen>>>(
     let mut probes = 0;
     while let Some((a, b)) = work.pop() {
         let (xa, xb) = (ev.mach(a), ev.mach(b));
-        if xb - xa < resolution || probes >= 32 {
+        if xb - xa < resolution || probes >= s.tuning.max_probes {
             continue;
         }
         let mut peak: Option<(f64, f64)> = None;
@@ -462,7 +530,7 @@ fn guard<F: FnMut(f64) -> Result<Vec<Eigen>>>(
             let (da, db) = (ev.slope(a, j), ev.slope(b, k));
             if let Some((t, v)) = hermite_peak(xa, xb, ya, yb, da, db) {
                 let bulge = v - ya.max(yb);
-                if v > s.threshold - 0.25 * bulge && peak.is_none_or(|p| v > p.1) {
+                if v > s.threshold - s.tuning.bulge_margin * bulge && peak.is_none_or(|p| v > p.1) {
                     peak = Some((t, v));
                 }
             }
@@ -543,11 +611,11 @@ fn refine<F: FnMut(f64) -> Result<Vec<Eigen>>>(
             }
             let d0 = ev.slope(i0, k0);
             let step = -r0 / d0;
-            let x = x0 + step + 0.4 * s.tolerance * step.signum();
+            let x = x0 + step + s.tuning.newton_overshoot * s.tolerance * step.signum();
             (step.is_finite() && x > a && x < b).then_some(x)
         });
         // Bisection when Newton leaves the bracket or the last two steps did not halve it.
-        let stalled = widths.len() >= 3 && widths[widths.len() - 1] > 0.5 * widths[widths.len() - 3];
+        let stalled = widths.len() >= 3 && widths[widths.len() - 1] > s.tuning.stall_ratio * widths[widths.len() - 3];
         let x = match newton {
             Some(x) if !stalled => x,
             _ => 0.5 * (a + b),
@@ -570,7 +638,14 @@ mod tests {
     use super::*;
 
     fn settings() -> SearchSettings {
-        SearchSettings { mach_min: 1.5, mach_max: 10.0, mach_step: 0.25, tolerance: 1e-6, threshold: 1e-9 }
+        SearchSettings {
+            mach_min: 1.5,
+            mach_max: 10.0,
+            mach_step: 0.25,
+            tolerance: 1e-6,
+            threshold: 1e-9,
+            tuning: SearchTuning::default(),
+        }
     }
 
     /// A spectrum of two well-damped branches and one that crosses at `mc`.
@@ -727,5 +802,21 @@ mod tests {
         let Outcome::Crossing { lo, hi } = r.outcome else { panic!("{r:?}") };
         assert!(lo <= mc && hi >= mc - 1e-6 && hi - lo <= 1e-6, "{lo} {hi} {mc}");
         assert!(r.evaluations <= 24, "{}", r.evaluations);
+    }
+
+    #[test]
+    fn the_tuning_is_what_the_search_runs_on() {
+        // The Newton overshoot sets where each refinement point lands past
+        // its predicted root: a larger one takes the same bracket in a
+        // different number of evaluations.
+        let base = first_crossing(smooth(4.321), &settings()).unwrap();
+        let wide =
+            SearchSettings { tuning: SearchTuning { newton_overshoot: 20.0, ..SearchTuning::default() }, ..settings() };
+        let other = first_crossing(smooth(4.321), &wide).unwrap();
+        let (Outcome::Crossing { lo, hi }, Outcome::Crossing { lo: l2, hi: h2 }) = (base.outcome, other.outcome) else {
+            panic!("{base:?} {other:?}")
+        };
+        assert!(hi - lo <= 1e-6 && h2 - l2 <= 1e-6 && (lo - l2).abs() <= 1e-6, "{lo} {hi} {l2} {h2}");
+        assert_ne!((lo, hi, base.evaluations), (l2, h2, other.evaluations));
     }
 }

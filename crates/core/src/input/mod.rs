@@ -1,6 +1,7 @@
 //! Input: the case as read (TOML, serde), its overrides, its validation
 //! into a [`crate::Model`], and the paper's cases built in.
 
+pub mod case_file;
 pub(crate) mod checks;
 pub mod config;
 pub(crate) mod config_error;

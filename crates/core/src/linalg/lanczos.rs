@@ -332,7 +332,7 @@ fn polish(
 
 /// The lowest `count` eigenpairs by a dense solve (M = L L^T,
 /// L^-1 K L^-T by [`crate::linalg::eigen::symmetric_eigen`], as
-/// crates/core/src/structural.rs), values refined as Rayleigh quotients:
+/// crates/core/src/system/structural.rs), values refined as Rayleigh quotients:
 /// the O(N^3) reference for small problems.
 pub fn dense_modes(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>, count: usize) -> Result<Eigenpairs> {
     let n = k.nrows();

@@ -5,8 +5,10 @@
 
 pub mod axis;
 pub mod chart;
+pub mod compute;
 pub mod convergence;
 pub mod extrapolation;
+pub mod preset_info;
 pub mod preset_response;
 pub mod preset_study;
 pub mod reproduce;

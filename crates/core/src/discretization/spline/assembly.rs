@@ -1,5 +1,5 @@
 //! Sparse assembly of the Mach-independent matrices in the spline space
-//! (MODEL.md sections 2-5, 10, 11; Mindlin as crates/core/src/mindlin.rs).
+//! (MODEL.md sections 2-5, 10, 11; Mindlin as discretization/sine/mindlin.rs).
 //!
 //! Every matrix is a second variation sum_ab C_ab int_R eps_a(W_p) eps_b(W_q) dA
 //! of strain components eps that are combinations of derivatives of the

@@ -19,7 +19,7 @@
 //!
 //! On an edge x = const the normal rotation is phi_x and the tangential one
 //! phi_y; on y = const the other way round. Hard SS is what the sine
-//! basis' Mindlin family (sin/cos, crates/core/src/mindlin.rs) satisfies,
+//! basis' Mindlin family (sin/cos, crates/core/src/discretization/sine/mindlin.rs) satisfies,
 //! so SSSS gives the same physics in both.
 
 use super::space::Field;

@@ -3,7 +3,7 @@
 //! functions kept after the edge conditions ([`super::edges`]).
 //!
 //! Coordinate ordering: fields in blocks, `[w]` for Kirchhoff and
-//! `[w | phi_x | phi_y]` for Mindlin (as crates/core/src/mindlin.rs), then
+//! `[w | phi_x | phi_y]` for Mindlin (as discretization/sine/mindlin.rs), then
 //! `[u | v]`, the in-plane displacements of the reference (mid-)plane, when
 //! the laminate couples stretching and bending (B != 0, MODEL.md section 10). Inside a
 //! block, x-major: the function X_i(x) Y_j(y) (i, j the kept indices,

@@ -6,12 +6,18 @@
 const TABLE1: &str = include_str!("../../../../../data/table1.csv");
 const FLUTTER: &str = include_str!("../../../../../data/paper_flutter.csv");
 
-/// The data rows of a CSV (comments, blank lines and the header skipped), cells trimmed.
+/// The data rows of a CSV (`#` comment lines, blank lines and the header
+/// skipped), cells trimmed, read by the csv crate. The files are compiled
+/// in and read by a test: a row it could not read would be left out.
 fn rows_of(text: &str) -> Vec<Vec<String>> {
-    text.lines()
-        .filter(|l| !l.starts_with('#') && !l.trim().is_empty())
-        .skip(1)
-        .map(|l| l.split(',').map(|s| s.trim().to_string()).collect())
+    csv::ReaderBuilder::new()
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .flexible(true)
+        .from_reader(text.as_bytes())
+        .records()
+        .filter_map(|r| r.ok())
+        .map(|r| r.iter().map(str::to_string).collect())
         .collect()
 }
 
@@ -42,4 +48,22 @@ pub(super) fn flutter_mach(kd: f64, ka: f64) -> String {
         .find(|r| r.len() > 3 && r[1].parse::<f64>().ok() == Some(kd) && r[2].parse::<f64>().ok() == Some(ka))
         .map(|r| if r[3].is_empty() { "(not stated)".to_string() } else { r[3].clone() })
         .unwrap_or_else(|| "-".into())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_compiled_in_tables_are_read_whole() {
+        // Every data line of the files, counted as text (no csv reader).
+        let data_lines = |t: &str| t.lines().filter(|l| !l.starts_with('#') && !l.trim().is_empty()).count() - 1;
+        assert_eq!(Table1::load().0.len(), data_lines(TABLE1));
+        assert_eq!(rows_of(FLUTTER).len(), data_lines(FLUTTER));
+        assert_eq!(Table1::load().cell("O", "paper", (3, 2)), "0.5949");
+        assert_eq!(Table1::load().cell("O", "paper", (9, 9)), "-");
+        assert_eq!(flutter_mach(3e5, 0.5), "4.5");
+        assert_eq!(flutter_mach(1.5e5, 0.0), "(not stated)");
+        assert_eq!(flutter_mach(1.0, 2.0), "-");
+    }
 }

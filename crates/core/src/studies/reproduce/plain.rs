@@ -10,6 +10,7 @@ use crate::input::config::Config;
 use crate::input::presets::{self, Figure};
 use crate::studies::chart::{plotted, Curve, Panel};
 use crate::studies::study::{Axis, Compute, Study, StudyPoint};
+use crate::studies::tables::{csv_records, Num};
 use std::fmt::Write;
 
 /// One point (g, pattern) of Figs. 3 and 4.
@@ -33,6 +34,27 @@ pub struct PlainRow {
     pub critical_mach_plotted: Option<f64>,
     /// The plotted Ma_c on the larger basis.
     pub critical_mach_larger_basis: Option<f64>,
+}
+
+/// A row of `fig3.csv` (6 decimals for omega_bar_1, 4 for the changes, `-` for none).
+#[derive(serde::Serialize)]
+struct Fig3Csv {
+    weight_fraction: Num,
+    pattern: String,
+    omega_bar1: String,
+    relative_change_percent: String,
+    relative_change_percent_larger_basis: String,
+}
+
+/// A row of `fig4.csv` (6 decimals, `-` for none).
+#[derive(serde::Serialize)]
+struct Fig4Csv {
+    weight_fraction: Num,
+    pattern: String,
+    status: &'static str,
+    critical_mach: String,
+    critical_mach_plotted: String,
+    critical_mach_larger_basis: String,
 }
 
 /// A value's text in a table (strings unquoted).
@@ -78,11 +100,7 @@ pub(super) fn run(out: &mut Outputs, md: &mut String, threads: Option<usize>, pl
         pts.iter().find(|q| q.values[0].as_float() == Some(0.0) && &q.values[1] == pattern).and_then(omega)
     };
     let mut rows = Vec::new();
-    let mut csv3 = String::from(
-        "weight_fraction,pattern,omega_bar1,relative_change_percent,relative_change_percent_larger_basis\n",
-    );
-    let mut csv4 =
-        String::from("weight_fraction,pattern,status,critical_mach,critical_mach_plotted,critical_mach_larger_basis\n");
+    let (mut csv3, mut csv4) = (Vec::new(), Vec::new());
     let _ = write!(
         md,
         "## Figs. 3 and 4: GPL weight fraction, X vs O (Section 4.2 plate, no patch)\n\n\
@@ -104,9 +122,21 @@ pub(super) fn run(out: &mut Outputs, md: &mut String, threads: Option<usize>, pl
         let ma_raw = a.outcome.as_ref().ok().and_then(|r| r.flutter.as_ref()).and_then(|f| f.critical_mach);
         let omega_bar =
             a.outcome.as_ref().ok().and_then(|r| r.frequencies.as_ref()).and_then(|m| m.first()).map(|m| m.omega_bar);
-        let _ = writeln!(csv3, "{g},{pat},{},{},{}", opt(omega_bar, 6), opt(ch_a, 4), opt(ch_b, 4));
-        let _ =
-            writeln!(csv4, "{g},{pat},{},{},{},{}", status(a).as_str(), opt(ma_raw, 6), opt(ma(a), 6), opt(ma(b), 6));
+        csv3.push(Fig3Csv {
+            weight_fraction: Num(g),
+            pattern: pat.clone(),
+            omega_bar1: opt(omega_bar, 6),
+            relative_change_percent: opt(ch_a, 4),
+            relative_change_percent_larger_basis: opt(ch_b, 4),
+        });
+        csv4.push(Fig4Csv {
+            weight_fraction: Num(g),
+            pattern: pat.clone(),
+            status: status(a).as_str(),
+            critical_mach: opt(ma_raw, 6),
+            critical_mach_plotted: opt(ma(a), 6),
+            critical_mach_larger_basis: opt(ma(b), 6),
+        });
         let _ = writeln!(
             md,
             "| {g} | {pat} | {} | {} | {} | {} |",
@@ -138,8 +168,8 @@ pub(super) fn run(out: &mut Outputs, md: &mut String, threads: Option<usize>, pl
             }
         }
     }
-    out.text("fig3.csv", csv3);
-    out.text("fig4.csv", csv4);
+    out.text("fig3.csv", csv_records(csv3));
+    out.text("fig4.csv", csv_records(csv4));
     let panel = |title: &str, y: &str, curves: Vec<Curve>| Panel {
         title: title.into(),
         x_label: "GPL weight fraction g [-]".into(),

@@ -9,6 +9,7 @@ use crate::analysis::spectrum::NaturalMode;
 use crate::error::Result;
 use crate::input::presets::{self, Figure};
 use crate::studies::chart::{Curve, Panel};
+use crate::studies::tables::csv_records;
 use std::fmt::Write;
 
 /// One row of Table 1.
@@ -32,13 +33,27 @@ pub struct Table1Row {
     pub ansys: Option<f64>,
 }
 
+/// A row of `table1.csv`: the computed values with 6 decimals and the
+/// published ones as printed (`-` for none).
+#[derive(serde::Serialize)]
+struct Table1Csv {
+    pattern: String,
+    p: usize,
+    q: usize,
+    omega_bar: String,
+    omega_bar_larger_basis: String,
+    omega_bar_mindlin: String,
+    paper: String,
+    song_fsdt: String,
+    ansys: String,
+}
+
 pub(super) fn run(out: &mut Outputs, md: &mut String, plan: &Plan) -> Result<Vec<Table1Row>> {
     let p = presets::preset("table1")?;
     let Figure::Frequencies { series, modes } = &p.figure else { return Ok(Vec::new()) };
     let paper = Table1::load();
     let mut table = Vec::new();
-    let mut csv =
-        String::from("pattern,p,q,omega_bar,omega_bar_larger_basis,omega_bar_mindlin,paper,song_fsdt,ansys\n");
+    let mut csv = Vec::new();
     let _ = write!(
         md,
         "## Table 1: dimensionless frequencies omega h sqrt(rho_M/E_M)\n\nSquare plate a = b = 0.45 m, \
@@ -68,17 +83,17 @@ pub(super) fn run(out: &mut Outputs, md: &mut String, plan: &Plan) -> Result<Vec
                 paper.cell(&s.label, "Song et al. (FSDT)", m),
                 paper.cell(&s.label, "ANSYS", m),
             ];
-            let _ = writeln!(
-                csv,
-                "{},{},{},{},{},{},{}",
-                s.label,
-                m.0,
-                m.1,
-                opt(a, 6),
-                opt(b, 6),
-                opt(fsdt, 6),
-                cells.join(",")
-            );
+            csv.push(Table1Csv {
+                pattern: s.label.clone(),
+                p: m.0,
+                q: m.1,
+                omega_bar: opt(a, 6),
+                omega_bar_larger_basis: opt(b, 6),
+                omega_bar_mindlin: opt(fsdt, 6),
+                paper: cells[0].clone(),
+                song_fsdt: cells[1].clone(),
+                ansys: cells[2].clone(),
+            });
             let _ = writeln!(
                 md,
                 "| {} | ({},{}) | {} | {} | {} | {} | {} | {} |",
@@ -120,7 +135,7 @@ pub(super) fn run(out: &mut Outputs, md: &mut String, plan: &Plan) -> Result<Vec
          four digits; their X and O rows are not reproduced with the stated parameters (X +1.5 to +2.1 %, \
          O -3.8 to -4.4 %): see docs/theory-mindlin.md.\n\n",
     );
-    out.text("table1.csv", csv);
+    out.text("table1.csv", csv_records(csv));
     let panel = Panel {
         title: "Table 1: dimensionless frequencies".into(),
         x_label: "mode number (1,1) (2,1) (2,2) (3,1) (3,2) [-]".into(),
