@@ -78,15 +78,15 @@ fn a_plain_plate_stays_on_the_sine_basis_and_other_cases_go_to_the_spline() {
     assert!(m.target().is_none(), "no spline target on the sine basis");
     // ... unless a spline key says otherwise: then the sine size is an error naming it.
     c.discretization.spans = Some(8);
-    let err = c.validate().unwrap_err().to_string();
-    assert!(err.contains("modes.x") && err.contains("sine basis only"), "{err}");
+    let err = c.validate().unwrap_err();
+    assert_eq!(err.key(), Some("modes.x"), "{err}");
     // On clamped edges, modes.x under auto asks for the sine basis, which refuses them by name.
     let mut c = auto();
     c.discretization.spans = None;
     c.modes.x = Some(12);
     c.plate.edges = "CCCC".into();
-    let err = c.validate().unwrap_err().to_string();
-    assert!(err.contains("plate.edges") && err.contains("drop modes.x"), "{err}");
+    let err = c.validate().unwrap_err();
+    assert_eq!(err.parts().map(|p| (p.0, p.1)), Some(("plate.edges", "\"CCCC\"")), "{err}");
 }
 
 #[test]

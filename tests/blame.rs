@@ -89,9 +89,9 @@ fn numerical_failures_of_an_assembly_are_not_blamed_on_a_key() {
     assert_eq!(key(&e), "patch.1.ka", "{e}");
     let e = Config::default().with_value("control.ka", "-1e5").unwrap().validate().unwrap().system().unwrap_err();
     assert_eq!(key(&e), "control.ka", "{e}");
-    // A solver failure stays a solver failure, with no key.
-    let e = Error::Solver("K - sigma M is not positive definite".into());
-    assert!(!e.is_input_error() && e.key().is_none());
+    // A numerical failure stays a numerical failure, with no key.
+    let e = Error::NotPositiveDefinite { matrix: "K - sigma M".into(), pivot: Some(3), value: None };
+    assert!(!e.is_input_error() && e.is_numerical() && e.key().is_none());
 }
 
 fn stack(extra: &str, layers: &[(&str, &str)]) -> String {

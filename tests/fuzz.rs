@@ -143,12 +143,12 @@ fn check(cfg: &Config) -> Result<(), String> {
             return Err(format!("a buckling load factor that is not finite and positive: {b:?}"))
         }
         Ok(_) => {}
-        Err(e) if named(&e, false) || matches!(e, Error::Solver(_)) => {}
+        Err(e) if named(&e, false) || e.is_numerical() => {}
         Err(e) => return Err(format!("buckling: {e:?}")),
     }
     let sys = match model.system() {
         Ok(s) => s,
-        Err(e) if named(&e, false) || matches!(e, Error::Solver(_)) => return Ok(()),
+        Err(e) if named(&e, false) || e.is_numerical() => return Ok(()),
         Err(e) => return Err(format!("system: {e:?}")),
     };
     for mode in sys.natural_modes() {
@@ -162,7 +162,7 @@ fn check(cfg: &Config) -> Result<(), String> {
                 return Err(format!("a non-finite eigenvalue {l:?}"));
             }
         }
-        Err(e) if named(&e, false) || matches!(e, Error::Solver(_)) => {}
+        Err(e) if named(&e, false) || e.is_numerical() => {}
         Err(e) => return Err(format!("eigenvalues: {e:?}")),
     }
     Ok(())
@@ -442,7 +442,7 @@ fn structural(genes: &[u32]) -> Result<(), String> {
         Err(e) if named(&e, false) => return Ok(()),
         Err(e) => return Err(format!("validate: an error naming no key: {e:?}\n{text}")),
     };
-    let typed = |e: &Error| named(e, false) || matches!(e, Error::Solver(_));
+    let typed = |e: &Error| named(e, false) || e.is_numerical();
     if !model.structure().prestress.is_zero() {
         match model.buckling() {
             Ok(b) if !(finite(b.load_factor) && b.load_factor > 0.0) => return Err(format!("buckling {b:?}\n{text}")),

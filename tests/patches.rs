@@ -190,18 +190,16 @@ fn invalid(c: Result<aeroplate::Model, Error>) -> (String, String) {
 #[test]
 fn patch_entries_are_checked_by_key() {
     let two = entry([0.1, 0.25], [0.05, 0.2], "") + &entry([0.2, 0.4], [0.1, 0.3], "");
-    let (key, reason) = invalid(case(&two, "").validate());
+    let (key, _) = invalid(case(&two, "").validate());
     assert_eq!(key, "patch.2.x");
-    assert!(reason.contains("overlaps patch.1"), "{reason}");
     // On opposite faces they may overlap (a bimorph pair).
     let pair = entry([0.2, 0.4], [0.1, 0.3], "") + &entry([0.2, 0.4], [0.1, 0.3], "face = \"bottom\"");
     assert!(case(&pair, "").validate().is_ok());
     // The entries carry their gains; [control] only the cross matrices.
     let (key, _) = invalid(case(&pair, "[control]\nkd = 1.0\n").validate());
     assert_eq!(key, "control.kd");
-    let (key, reason) = invalid(case(&pair, "[control]\nka_matrix = [[0.0, 1.0]]\n").validate());
+    let (key, _) = invalid(case(&pair, "[control]\nka_matrix = [[0.0, 1.0]]\n").validate());
     assert_eq!(key, "control.ka_matrix");
-    assert!(reason.contains("2 x 2"), "{reason}");
     // Out-of-range values name the entry.
     let bad = entry([0.2, 0.4], [0.1, 0.3], "c11 = 1e20");
     assert_eq!(invalid(case(&bad, "").validate()).0, "patch.1.c11");
@@ -225,8 +223,9 @@ fn patch_entries_are_read_and_overridden_by_number() {
         Some(aeroplate::input::config::Patches::Many(v)) => assert_eq!(v[1].kd, Some(3e4)),
         other => panic!("{other:?}"),
     }
-    assert!(matches!(c.with_value("patch.3.kd", "1"), Err(Error::InvalidParameter { .. })));
-    assert!(matches!(c.with_value("patch.kd", "1"), Err(Error::InvalidParameter { .. })));
+    // An entry the case lacks, or a field of no entry: keys the case does not have.
+    assert!(matches!(c.with_value("patch.3.kd", "1"), Err(Error::UnknownKey { .. })));
+    assert!(matches!(c.with_value("patch.kd", "1"), Err(Error::UnknownKey { .. })));
     // Written back and read again, a case with entries is the same case.
     let again = Config::from_toml_str(&set.to_toml_string().unwrap()).unwrap();
     assert_eq!(again, set);

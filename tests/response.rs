@@ -429,14 +429,18 @@ fn refuses_bad_input() {
     let short = InitialState::Coordinates { displacement: vec![0.0; 3], velocity: vec![0.0; 8] };
     assert_eq!(key(&with(&|s| s.initial = short.clone())), "initial.displacement");
     assert_eq!(key(&with(&|s| s.initial = InitialState::Impulse { impulse: f64::NAN })), "initial.impulse");
-    // The message says why.
-    let msg = sys.response(&with(&|s| s.probes = vec![[0.7, 0.1]])).unwrap_err().to_string();
-    assert!(msg.contains("0.7") && msg.contains("plate"), "{msg}");
+    // The error names the probe off the plate.
+    let e = sys.response(&with(&|s| s.probes = vec![[0.7, 0.1]])).unwrap_err();
+    assert_eq!(e.parts().map(|p| (p.0, p.1)), Some(("probe", "(0.7, 0.1)")), "{e}");
     // Far above the flutter point a long record overflows: an error, not NaN.
     let mut spec = ResponseSpec::new(20.0, 200.0, 11);
     spec.coordinates = false;
     match sys.response(&spec) {
-        Err(Error::Solver(m)) => assert!(m.contains("overflow"), "{m}"),
+        // The propagator exp(A t) of the record's step overflows first, or the state does.
+        Err(Error::Overflow { what, value, .. }) => {
+            assert!(what == "the matrix exponential" || (what == "the response" && value <= 200.0), "{what}");
+            assert!(value > 0.0);
+        }
         other => panic!("expected an overflow error, got {other:?}"),
     }
     assert_eq!(sys.mach_at_ratio(-1.0).unwrap_err().key(), Some("mach_ratio"));

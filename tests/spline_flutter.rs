@@ -83,8 +83,8 @@ fn dense_matrices_only_below_the_limit() {
     let big = c.validate().unwrap().system().unwrap();
     assert!(big.assembled().dof() > aeroplate::discretization::matrices::DENSE_LIMIT);
     assert!(big.assembled().m.is_sparse() && !big.assembled().has_dense(), "no dense N x N matrix is kept");
-    let err = big.matrices(3.0).unwrap_err().to_string();
-    assert!(err.contains("discretization.spans") && err.contains("1500"), "{err}");
+    let err = big.matrices(3.0).unwrap_err();
+    assert_eq!(err.key(), Some("discretization.spans"), "{err}");
     // The analyses still run on it.
     assert!(big.critical_mach().unwrap().critical_mach.is_some());
 }

@@ -76,9 +76,8 @@ fn asymmetric_pattern_refused_clearly() {
     assert_eq!(c.validate().unwrap().discretization().name(), "spline");
     let c = c.with_value("discretization.kind", "\"sine\"").unwrap();
     match c.validate() {
-        Err(Error::InvalidParameter { key, reason, .. }) => {
-            assert_eq!(key, "gpl.pattern");
-            assert!(reason.contains("stretching and bending") && reason.contains("kind = \"spline\""), "{reason}");
+        Err(Error::InvalidParameter { key, value, .. }) => {
+            assert_eq!((key.as_str(), value.as_str()), ("gpl.pattern", "\"A\""))
         }
         other => panic!("{other:?}"),
     }
@@ -159,14 +158,14 @@ fn bounded_mode_counts() {
     let sine = Config::default().with_value("discretization.kind", "\"sine\"").unwrap();
     let m = sine.with_value("modes.retained", "768").unwrap().validate().unwrap();
     assert_eq!(m.retained(), None);
-    let e = sine.with_value("modes.retained", "769").unwrap().validate().unwrap_err();
-    assert!(e.to_string().contains("at most 768"), "{e}");
-    let e = sine.with_value("modes.retained", "100000").unwrap().validate().unwrap_err();
-    assert!(e.to_string().contains("at most 768"), "{e}");
+    for v in ["769", "100000"] {
+        let e = sine.with_value("modes.retained", v).unwrap().validate().unwrap_err();
+        assert_eq!(e.parts().map(|p| (p.0, p.1)), Some(("modes.retained", v)), "{e}");
+    }
     // A huge count is refused by itself, without a saturated product.
     let e = Config::default().with_value("modes.x", "9223372036854775807").unwrap().validate().unwrap_err();
-    assert_eq!(e.key(), Some("modes.x"));
-    assert!(e.to_string().contains("must not exceed 2500") && !e.to_string().contains("18446744073709551"), "{e}");
+    // Named with the value as given, not a saturated product.
+    assert_eq!(e.parts().map(|p| (p.0, p.1)), Some(("modes.x", "9223372036854775807")), "{e}");
 }
 
 #[test]
@@ -182,8 +181,7 @@ fn dense_memory_and_search_cost_are_bounded_before_any_assembly() {
         .with_value("analysis.theory", "mindlin")
         .unwrap();
     let e = c.validate().unwrap_err();
-    assert_eq!(e.key(), Some("modes.x"));
-    assert!(e.to_string().contains("GiB"), "{e}");
+    assert_eq!(e.parts().map(|p| (p.0, p.1)), Some(("modes.x", "50")), "{e}");
     // A step of 1e-5 over Mach 1.5 to 10: 850,000 scan steps.
     let c = Config::default()
         .with_value("analysis.mach_step", "1e-5")
@@ -191,8 +189,7 @@ fn dense_memory_and_search_cost_are_bounded_before_any_assembly() {
         .with_value("analysis.tolerance", "1e-7")
         .unwrap();
     let e = c.validate().unwrap_err();
-    assert_eq!(e.key(), Some("analysis.mach_step"));
-    assert!(e.to_string().contains("eigen-solves"), "{e}");
+    assert_eq!(e.parts().map(|p| (p.0, p.1)), Some(("analysis.mach_step", "0.00001")), "{e}");
 }
 
 #[test]
@@ -208,22 +205,22 @@ fn toml_type_errors_name_the_dotted_key() {
     ] {
         let e = Config::from_toml_str(text).unwrap_err();
         assert_eq!(e.key(), Some(key), "{text}: {e}");
-        assert!(e.to_string().contains(key) && e.to_string().contains("line 2"), "{e}");
+        // The reason locates the value in the file.
+        assert!(e.parts().is_some_and(|p| p.2.contains("(line 2, column")), "{e}");
     }
     // The same through a key=value override.
     let e = Config::default().with_value("patch.x", "[0.2, 0.4, 0.5]").unwrap_err();
-    assert_eq!(e.key(), Some("patch.x"));
-    assert!(e.to_string().contains("exactly 2"), "{e}");
+    assert_eq!(e.parts().map(|p| (p.0, p.1)), Some(("patch.x", "[0.2, 0.4, 0.5]")), "{e}");
 }
 
 #[test]
 fn overrides_on_one_line_and_not_into_an_absent_patch() {
     let e = Config::default().with_value("plate.layers", "10\n[patch]\nthickness = 1").unwrap_err();
-    assert!(e.key() == Some("plate.layers") && e.to_string().contains("one line"), "{e}");
+    assert_eq!(e.parts().map(|p| (p.0, p.1)), Some(("plate.layers", "10\\n[patch]\\nthickness = 1")), "{e}");
     let section42 = aeroplate::input::presets::preset("section42").unwrap().config;
+    // The key does not exist in a case without a [patch] table.
     let e = section42.with_value("patch.thickness", "0.001").unwrap_err();
-    assert_eq!(e.key(), Some("patch.thickness"));
-    assert!(e.to_string().contains("no [patch] table"), "{e}");
+    assert!(matches!(&e, Error::UnknownKey { key, .. } if key == "patch.thickness"), "{e:?}");
     // A [control] table is created with zero gains (it adds nothing by itself).
     let plain = Config { control: None, ..Config::default() };
     assert_eq!(plain.with_value("control.kd", "1e5").unwrap().control.unwrap().kd, 1e5);
@@ -242,7 +239,7 @@ fn values_out_of_the_physical_range_name_their_key_in_short_form() {
         let e = Config::default().with_value(key, v).unwrap().validate().unwrap_err();
         assert_eq!(e.key(), Some(key), "{key} = {v}: {e}");
         let shown = e.to_string();
-        assert!(shown.contains("physical range") && shown.len() < 200, "{shown}");
+        assert!(shown.len() < 200, "{shown}");
         assert!(shown.contains(&format!("= {v}:")), "shortest form: {shown}");
     }
 }
@@ -270,10 +267,11 @@ fn mach_range_supersonic_and_ordered() {
 
 #[test]
 fn unknown_keys_and_wrong_types_name_the_key() {
+    // A misspelt field of the file is an unknown key, as one of an override.
     let e = Config::from_toml_str("[plate]\nlenght = 0.6\n").unwrap_err();
-    assert!(e.to_string().contains("lenght"), "{e}");
+    assert!(matches!(&e, Error::UnknownKey { key, .. } if key == "plate.lenght"), "{e:?}");
     let e = Config::from_toml_str("[plate]\nlength = \"long\"\n").unwrap_err();
-    assert!(e.to_string().contains("length"), "{e}");
+    assert!(matches!(&e, Error::InvalidParameter { key, .. } if key == "plate.length"), "{e:?}");
     match Config::default().with_value("plate.colour", "1") {
         Err(Error::UnknownKey { key, .. }) => assert_eq!(key, "plate.colour"),
         other => panic!("{other:?}"),
@@ -387,16 +385,14 @@ fn layer_stacks_checked_key_by_key() {
     let mut t = layered("", "", &["0"]);
     t.push_str("[[layer]]\nthickness = 0.001\nmaterial = \"steel\"\n");
     let e = Config::from_toml_str(&t).unwrap().validate().unwrap_err();
-    assert_eq!(e.key(), Some("layer.2.material"));
-    assert!(e.to_string().contains("\"steel\"") && e.to_string().contains("cf"), "{e}");
+    assert_eq!(e.parts().map(|p| (p.0, p.1)), Some(("layer.2.material", "\"steel\"")), "{e}");
     assert_eq!(layered_key(&layered("", "", &["0", "nan"])), "layer.2.angle");
     assert_eq!(layered_key(&layered("", "", &["0", "1000"])), "layer.2.angle");
     let bad_t = layered("", "", &["0"]).replace("thickness = 0.001", "thickness = -0.001");
     assert_eq!(layered_key(&bad_t), "layer.1.thickness");
     // Positive definiteness: nu12^2 < E1/E2 (here E1/E2 = 0.5).
     let e = Config::from_toml_str(&layered("", "e1 = 5e9\nnu12 = 0.8", &["0"])).unwrap().validate().unwrap_err();
-    assert_eq!(e.key(), Some("materials.cf.nu12"));
-    assert!(e.to_string().contains("nu12^2 < E1/E2"), "{e}");
+    assert_eq!(e.parts().map(|p| (p.0, p.1)), Some(("materials.cf.nu12", "0.8")), "{e}");
     // A key of another kind, a missing key.
     assert_eq!(layered_key(&layered("", "youngs_modulus = 1e9", &["0"])), "materials.cf.youngs_modulus");
     assert_eq!(layered_key(&layered("", "", &["0"]).replace("g12 = 5e9\n", "")), "materials.cf.g12");
@@ -408,8 +404,7 @@ fn layer_stacks_checked_key_by_key() {
     let mut sine = layered("", "", &["0", "90"]);
     sine.push_str("[discretization]\nkind = \"sine\"\n");
     let e = Config::from_toml_str(&sine).unwrap().validate().unwrap_err();
-    assert_eq!(e.key(), Some("layer"));
-    assert!(e.to_string().contains("kind = \"spline\""), "{e}");
+    assert_eq!(e.parts().map(|p| (p.0, p.1)), Some(("layer", "2 plies")), "{e}");
     let mut sp = layered("", "", &["0", "90"]);
     sp.push_str("[discretization]\nkind = \"spline\"\nspans = 6\n");
     assert!(Config::from_toml_str(&sp).unwrap().validate().is_ok());

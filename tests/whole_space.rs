@@ -173,3 +173,23 @@ fn continued_levels_equal_their_own_search_and_refinement() {
     let coarse = model.with_discretization(first, Some(40)).system().unwrap().critical_mach().unwrap();
     assert_eq!(r.modal_mach, coarse.modal_mach, "the search ran on the coarsest level");
 }
+
+#[test]
+fn a_refinement_that_is_not_taken_says_why() {
+    // The built-in case on 8 x 4 sine modes reduced to 16: the reduction
+    // flutters at 8.6166, the whole 32-coordinate basis at 8.5569. With the
+    // search starting at Mach 8.58 the reduction's point is found, but its
+    // refinement lands below the range: the result stays the reduction's,
+    // and says so.
+    use aeroplate::analysis::flutter::RefinementFailure;
+    let mut c = aeroplate_suite::paper_plate(8, 4, Some(16));
+    let whole = c.validate().unwrap().system().unwrap().critical_mach().unwrap();
+    assert_eq!(whole.refinement_failure, None);
+    let (reduced, refined) = (whole.modal_mach.unwrap(), whole.critical_mach.unwrap());
+    assert!(refined < 8.58 && reduced > 8.58, "{reduced} {refined}");
+    c.analysis.mach_min = 8.58;
+    let r = c.validate().unwrap().system().unwrap().critical_mach().unwrap();
+    assert_eq!(r.refinement_failure, Some(RefinementFailure::OutsideRange));
+    assert_eq!(r.modal_mach, None);
+    assert!((r.critical_mach.unwrap() - reduced).abs() < 2e-6, "{r:?} vs {reduced}");
+}

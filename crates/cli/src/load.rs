@@ -22,6 +22,21 @@ pub enum CliError {
         /// The core's error.
         error: Error,
     },
+    /// Some points of a study failed (their rows hold the reasons): an input
+    /// error (exit status 2) when any failed on its input, else a failed
+    /// analysis (1).
+    Points {
+        /// The config file (and the options that made the case), if any.
+        file: Option<String>,
+        /// How many points failed.
+        failed: usize,
+        /// How many points the study has.
+        total: usize,
+        /// The error of the first failed point.
+        first: Error,
+        /// Whether any point failed on its input.
+        input: bool,
+    },
     /// Reading or writing a file (or stdout) failed: exit status 1.
     Io {
         /// The file (`-` for stdout).
@@ -34,7 +49,7 @@ pub enum CliError {
 impl CliError {
     /// The core's error `error`, found in the config file `file`.
     pub fn in_file(file: Option<String>, error: Error) -> Self {
-        CliError::Core { file, error }
+        CliError::Core { file, error: flagged(error) }
     }
 
     /// An I/O failure on `path`.
@@ -47,6 +62,9 @@ impl CliError {
     pub fn with_origin(self, origin: Option<String>) -> Self {
         match self {
             CliError::Core { file, error } => CliError::Core { file: origin.or(file), error },
+            CliError::Points { file, failed, total, first, input } => {
+                CliError::Points { file: origin.or(file), failed, total, first, input }
+            }
             other => other,
         }
     }
@@ -55,6 +73,7 @@ impl CliError {
     pub fn is_input(&self) -> bool {
         match self {
             CliError::Core { error, .. } => error.is_input_error(),
+            CliError::Points { input, .. } => *input,
             CliError::Io { .. } => false,
         }
     }
@@ -68,17 +87,44 @@ impl CliError {
 
 impl From<Error> for CliError {
     fn from(error: Error) -> Self {
-        CliError::Core { file: None, error }
+        CliError::Core { file: None, error: flagged(error) }
+    }
+}
+
+/// The CLI flag that gives the input a core key names when that input is
+/// not a case key: `override` (a `KEY=VALUE` text) is `--set`,
+/// `study.axis` (a `KEY=VALUES` text) and `study.points` (the product of
+/// the axes) are `--vary`.
+pub fn flag_of(key: &str) -> Option<&'static str> {
+    match key {
+        "override" => Some("--set"),
+        "study.axis" | "study.points" => Some("--vary"),
+        _ => None,
+    }
+}
+
+/// `error` with a key that names a front-end input ([`flag_of`]) renamed
+/// to its CLI flag, as the user typed it.
+pub fn flagged(error: Error) -> Error {
+    match error {
+        Error::InvalidParameter { key, value, reason } => match flag_of(&key) {
+            Some(flag) => Error::InvalidParameter { key: flag.to_string(), value, reason },
+            None => Error::InvalidParameter { key, value, reason },
+        },
+        other => other,
     }
 }
 
 impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            CliError::Core { file: Some(file), error } => {
-                write!(f, "{}: {error}", aeroplate::error::escaped(file))
+            CliError::Core { file, error } => f.write_str(&aeroplate::error::in_context(file.as_deref(), error)),
+            CliError::Points { file, failed, total, first, .. } => {
+                if let Some(file) = file {
+                    write!(f, "{}: ", aeroplate::error::escaped(file))?;
+                }
+                write!(f, "{failed} of {total} points failed (their rows give the reasons); the first: {first}")
             }
-            CliError::Core { file: None, error } => write!(f, "{error}"),
             CliError::Io { path, source } if path.as_os_str() == "-" => write!(f, "cannot write to stdout: {source}"),
             CliError::Io { path, source } => write!(f, "cannot write {}: {source}", path.display()),
         }

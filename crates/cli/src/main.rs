@@ -482,6 +482,7 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
         Command::Reproduce { output_dir, threads, quick, set } => {
             let mut plan = if *quick { reproduce::Plan::quick() } else { reproduce::Plan::full() };
             plan.sets = set.clone();
+            plan.limits = limits_of(cli)?;
             reproduce::run(Path::new(output_dir), threads_of(threads.as_ref())?, &plan)
         }
         Command::Completions { shell } => output::write_all(None, &manual::completions(command(), *shell)),

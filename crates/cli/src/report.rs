@@ -223,6 +223,13 @@ pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergenc
                                 100.0 * c.retained_effect().unwrap_or(0.0)
                             );
                         }
+                        if let Some(f) = r.refinement_failure {
+                            let _ = writeln!(
+                                out,
+                                "note                   the whole-space refinement was not taken ({}): Ma_c is the reduction's",
+                                serde_json::to_value(f).ok().and_then(|v| v.as_str().map(str::to_string)).unwrap_or_default()
+                            );
+                        }
                         if let (Some(m0), None) = (r.modal_mach, c.retained_check) {
                             let searched = c.sequence.first().map_or(r.modes, |s| s.0);
                             let _ = writeln!(

@@ -129,7 +129,7 @@ pub fn run(study: &Study, format: Format, out: Stream) -> Result<Vec<StudyPoint>
     })?;
     bar.finish_and_clear();
     let (out, mut points, err) =
-        state.into_inner().map_err(|_| aeroplate::Error::Solver("a worker thread panicked".into()))?;
+        state.into_inner().map_err(|_| aeroplate::Error::Internal("a worker thread panicked".into()))?;
     if let Some(e) = err {
         return Err(e);
     }
@@ -192,11 +192,11 @@ pub fn axis_label(key: &str) -> String {
 pub fn failures(points: &[StudyPoint]) -> Result<(), CliError> {
     let failed: Vec<&aeroplate::Error> = points.iter().filter_map(|p| p.outcome.as_ref().err()).collect();
     let Some(first) = failed.first() else { return Ok(()) };
-    let reason =
-        format!("{} of {} points failed (their rows give the reasons); the first: {first}", failed.len(), points.len());
-    Err(CliError::from(if failed.iter().any(|e| e.is_input_error()) {
-        aeroplate::Error::Parse(reason)
-    } else {
-        aeroplate::Error::Solver(reason)
-    }))
+    Err(CliError::Points {
+        file: None,
+        failed: failed.len(),
+        total: points.len(),
+        first: crate::load::flagged((*first).clone()),
+        input: failed.iter().any(|e| e.is_input_error()),
+    })
 }

@@ -63,8 +63,8 @@ pub use system::aeroelastic::AeroelasticSystem;
 
 impl Model {
     /// Assemble this model's aeroelastic system (once; any Mach number after).
-    /// A numerical failure of the assembly is an [`Error::Solver`] saying
-    /// what failed; the inputs known to cause one (a sliver patch, a graded
+    /// A numerical failure of the assembly is a numerical error
+    /// ([`Error::is_numerical`]) whose variant says what failed; the inputs known to cause one (a sliver patch, a graded
     /// mesh finer than rounding allows) are refused by [`Config::validate`]
     /// first, naming their key.
     pub fn system(&self) -> Result<AeroelasticSystem> {

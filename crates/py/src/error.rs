@@ -1,8 +1,13 @@
 //! The core's errors as Python exceptions: input errors (a bad key, value
 //! or file) become `aeroplate.ConfigError` (a `ValueError`), numerical
-//! failures `aeroplate.SolverError` (a `RuntimeError`). The message is the
-//! core's, word for word; `InvalidParameter`'s key, value and reason are
-//! also attributes of the exception.
+//! failures (`Error::is_numerical`: a matrix not positive definite or
+//! singular, a residual above its limit, no convergence, an overflow)
+//! `aeroplate.SolverError` (a `RuntimeError`), and a thread pool that could
+//! not start or an internal error a plain `RuntimeError`. The message is
+//! the core's, word for word; every exception has the attribute `kind`
+//! (`Error::kind`: `invalid_parameter`, `not_positive_definite`, ...), and
+//! `InvalidParameter`'s and `UnknownKey`'s key, value and reason are also
+//! attributes of a `ConfigError`.
 
 use aeroplate::Error;
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
@@ -21,18 +26,21 @@ pyo3::create_exception!(
     SolverError,
     PyRuntimeError,
     "A numerical step of an analysis failed (an eigen-decomposition that did not \
-     converge, a non-finite state matrix, a singular matrix)."
+     converge, a non-finite state matrix, a singular matrix, a matrix not positive \
+     definite, a residual above its limit).\n\n\
+     Attribute ``kind`` names the failure without its message \
+     (``not_positive_definite``, ``singular_mass``, ``no_convergence``, ...)."
 );
 
 /// Turn a core error into the matching Python exception, with `context`
 /// (e.g. a file name) put in front of the message when given.
 pub fn to_py_err(py: Python<'_>, e: Error, context: Option<&str>) -> PyErr {
-    let msg = match context {
-        Some(c) => format!("{c}: {e}"),
-        None => e.to_string(),
-    };
+    let msg = aeroplate::error::in_context(context, &e);
     if !e.is_input_error() {
-        return SolverError::new_err(msg);
+        let err = if e.is_numerical() { SolverError::new_err(msg) } else { PyRuntimeError::new_err(msg) };
+        // Setting an attribute on a fresh exception cannot fail in practice.
+        let _ = err.value(py).setattr("kind", e.kind());
+        return err;
     }
     let err = ConfigError::new_err(msg);
     let (key, value, reason) = match e.parts() {
@@ -45,6 +53,7 @@ pub fn to_py_err(py: Python<'_>, e: Error, context: Option<&str>) -> PyErr {
     let _ = v.setattr("key", key);
     let _ = v.setattr("value", value);
     let _ = v.setattr("reason", reason);
+    let _ = v.setattr("kind", e.kind());
     err
 }
 

@@ -52,8 +52,13 @@ impl PyModel {
 
     /// A core error of this model's analyses as a Python exception, with
     /// the model's file in front of the message.
-    fn error(&self, py: Python<'_>, e: Error) -> PyErr {
+    pub(crate) fn error(&self, py: Python<'_>, e: Error) -> PyErr {
         to_py_err(py, e, self.origin.as_deref())
+    }
+
+    /// The file this model's case was read from, if any.
+    pub(crate) fn origin(&self) -> Option<&str> {
+        self.origin.as_deref()
     }
 
     /// The configuration this model was built from.

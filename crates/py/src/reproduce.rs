@@ -25,6 +25,7 @@ pub fn _reproduce(
 ) -> PyResult<Bound<'_, PyAny>> {
     let mut plan = if quick { Plan::quick() } else { Plan::full() };
     plan.sets = set.unwrap_or_default();
+    plan.limits = crate::limits::current();
     let report = py.detach(move || reproduce(&plan, threads)).py_err(py)?;
     Ok(pythonize(py, &report)?)
 }

@@ -187,14 +187,26 @@ impl PyFlutterResult {
     fn eigen_solves(&self) -> usize {
         self.r.eigen_solves
     }
-    /// On the spline basis: Ma_c of the reduction to ``modes.retained``
-    /// structural modes, from which ``critical_mach`` was refined to the
-    /// critical point of every coordinate (with a convergence report: the
-    /// coarsest level's reduction, whose refined point every finer level
-    /// continues); None when not refined.
+    /// On a basis refined in the whole space: Ma_c of the reduction to
+    /// ``modes.retained`` structural modes, from which ``critical_mach`` was
+    /// refined to the critical point of every coordinate (with a
+    /// convergence report: the coarsest level's reduction, whose refined
+    /// point every finer level continues); None when not refined.
     #[getter]
     fn modal_mach(&self) -> Option<f64> {
         self.r.modal_mach
+    }
+    /// Why the whole-space refinement was tried and not taken
+    /// (``"no_convergence"``, ``"another_branch"``, ``"outside_range"``):
+    /// the result is then the reduction's. None otherwise.
+    #[getter]
+    fn refinement_failure(&self) -> Option<&'static str> {
+        use aeroplate::analysis::flutter::RefinementFailure as F;
+        self.r.refinement_failure.map(|f| match f {
+            F::NoConvergence => "no_convergence",
+            F::AnotherBranch => "another_branch",
+            F::OutsideRange => "outside_range",
+        })
     }
     /// True when the search found a crossing in the range.
     #[getter]

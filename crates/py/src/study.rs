@@ -27,12 +27,12 @@ fn run_all(study: &Study) -> aeroplate::Result<Vec<StudyPoint>> {
             o[i] = Some(p);
         }
     })?;
-    let out = out.into_inner().map_err(|_| Error::Solver("a study worker failed".into()))?;
+    let out = out.into_inner().map_err(|_| Error::Internal("a study worker failed".into()))?;
     Ok(out.into_iter().enumerate().map(|(i, p)| p.unwrap_or_else(|| lost(i))).collect())
 }
 
 fn lost(i: usize) -> StudyPoint {
-    StudyPoint { index: i, values: Vec::new(), outcome: Err(Error::Solver("a study worker stopped".into())) }
+    StudyPoint { index: i, values: Vec::new(), outcome: Err(Error::Internal("a study worker stopped".into())) }
 }
 
 /// Read a grid dict into the core's axes.
@@ -87,13 +87,14 @@ pub fn study(
     threads: Option<usize>,
     convergence: bool,
 ) -> PyResult<PyStudyResult> {
-    let base = model.get().system().model().clone();
-    let case = Some(model.get().config().to_toml_string().py_err(py)?);
+    let m = model.get();
+    let base = m.system().model().clone();
+    let case = Some(m.config().to_toml_string().py_err(py)?);
     let grid_given = grid.cast::<PyDict>().is_ok();
     let what = compute.parse::<Compute>().py_err(py)?;
     let (study, shape, points): (Study, Vec<usize>, Vec<Point>) = if let Ok(d) = grid.cast::<PyDict>() {
         let axes = axes_of(d)?;
-        let s = Study::new(&base, axes, what, threads).py_err(py)?.with_convergence(convergence);
+        let s = Study::new(&base, axes, what, threads).map_err(|e| m.error(py, e))?.with_convergence(convergence);
         let shape = s.axes.iter().map(|a| a.values.len()).collect();
         let points = (0..s.len()).map(|i| s.axes.iter().map(|a| a.key.clone()).zip(s.values_at(i)).collect()).collect();
         (s, shape, points)
@@ -116,8 +117,12 @@ pub fn study(
     if study.is_empty() {
         return Ok(PyStudyResult { points, shape, results: Vec::new(), case, grid: grid_given });
     }
-    let outcomes = py.detach(move || run_all(&study)).py_err(py)?;
-    let results = outcomes.into_iter().map(|p| p.outcome.map(Entry::from_core).map_err(|e| e.to_string())).collect();
+    let outcomes = py.detach(move || run_all(&study)).map_err(|e| m.error(py, e))?;
+    // Each failed point's message starts with the model's file, as the CLI's.
+    let results = outcomes
+        .into_iter()
+        .map(|p| p.outcome.map(Entry::from_core).map_err(|e| aeroplate::error::in_context(m.origin(), &e)))
+        .collect();
     Ok(PyStudyResult { points, shape, results, case, grid: grid_given })
 }
 

@@ -119,6 +119,28 @@ pub struct FlutterResult {
     /// continues. Absent when no refinement was made.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub modal_mach: Option<f64>,
+    /// Why the whole-space refinement of a reduction's critical point was
+    /// not taken, when it was tried and failed: the result is then the
+    /// reduction's, truncation and all (and a convergence report measures
+    /// that truncation by doubling the retained modes). Absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub refinement_failure: Option<RefinementFailure>,
+}
+
+/// Why a whole-space refinement ([`crate::analysis::refine`]) left a
+/// flutter result at its reduction's critical point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum RefinementFailure {
+    /// Newton's iteration on T(i omega, Ma) r = 0 stopped without
+    /// converging (a singular or non-finite step, a Mach number below 1,
+    /// or its step limit).
+    NoConvergence,
+    /// Newton converged more than 5 % away from the reduction's point in
+    /// Ma or omega: another branch's critical point, not this one's.
+    AnotherBranch,
+    /// The refined point lies outside the searched Mach range.
+    OutsideRange,
 }
 
 /// Where the search takes each branch's slope dlambda/dMa from.
@@ -225,6 +247,7 @@ impl AeroelasticSystem {
             spillover: None,
             flow_angle: Some(self.model().structure().flow_angle).filter(|&l| l != 0.0),
             modal_mach: None,
+            refinement_failure: None,
         };
         if status == FlutterStatus::NoneInRange {
             return r;
@@ -269,10 +292,16 @@ impl AeroelasticSystem {
         }
         let phi = &self.modes().phi;
         let r0: Vec<c64> = (0..s.dof()).map(|row| (0..q.len()).map(|k| q[k] * phi[(row, k)]).sum()).collect();
-        let Some(p) = refine_critical_point(&s, self.model().flow(), mach, lam.im, &r0) else { return };
-        if accepts(&p, mach, lam.im, range) {
-            r.modal_mach = Some(mach);
-            r.move_to(&p, self.model());
+        let Some(p) = refine_critical_point(&s, self.model().flow(), mach, lam.im, &r0) else {
+            r.refinement_failure = Some(RefinementFailure::NoConvergence);
+            return;
+        };
+        match rejection(&p, mach, lam.im, range) {
+            None => {
+                r.modal_mach = Some(mach);
+                r.move_to(&p, self.model());
+            }
+            failure => r.refinement_failure = failure,
         }
     }
 }
@@ -283,10 +312,18 @@ impl AeroelasticSystem {
 /// a larger move would be another branch) and inside the searched Mach
 /// range (status `flutter` promises mach_min < Ma_c <= mach_max).
 pub(crate) fn accepts(p: &CriticalPoint, mach: f64, omega: f64, range: &Search) -> bool {
-    (p.mach - mach).abs() <= 0.05 * mach
-        && (p.omega - omega).abs() <= 0.05 * omega
-        && p.mach > range.mach_min
-        && p.mach <= range.mach_max
+    rejection(p, mach, omega, range).is_none()
+}
+
+/// Why [`accepts`] refuses `p`, or `None` when it takes it.
+fn rejection(p: &CriticalPoint, mach: f64, omega: f64, range: &Search) -> Option<RefinementFailure> {
+    if (p.mach - mach).abs() > 0.05 * mach || (p.omega - omega).abs() > 0.05 * omega {
+        Some(RefinementFailure::AnotherBranch)
+    } else if p.mach <= range.mach_min || p.mach > range.mach_max {
+        Some(RefinementFailure::OutsideRange)
+    } else {
+        None
+    }
 }
 
 impl FlutterResult {

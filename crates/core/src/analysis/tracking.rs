@@ -105,7 +105,7 @@ impl BranchSweep {
 /// normalised modal coordinates.
 fn upper_half(sys: &AeroelasticSystem, mach: f64) -> Result<(Vec<c64>, Vec<Vec<c64>>)> {
     let sp = sys.spectrum(mach, true)?;
-    let vecs = sp.vectors.ok_or_else(|| Error::Solver("the eigen-solver returned no eigenvectors".into()))?;
+    let vecs = sp.vectors.ok_or_else(|| Error::Internal("the eigen-solver returned no eigenvectors".into()))?;
     let n = sys.dof();
     let mut idx: Vec<usize> = (0..sp.values.len()).collect();
     idx.sort_by(|&a, &b| sp.values[b].im.total_cmp(&sp.values[a].im).then(sp.values[b].re.total_cmp(&sp.values[a].re)));
@@ -116,8 +116,12 @@ fn upper_half(sys: &AeroelasticSystem, mach: f64) -> Result<(Vec<c64>, Vec<Vec<c
         let y: Vec<c64> = (0..vecs.nrows()).map(|r| vecs[(r, j)]).collect();
         let mut q = sys.modal_of_state(&y);
         let norm = q.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-        if norm <= 0.0 || !norm.is_finite() {
-            return Err(Error::Solver(format!("a zero or non-finite eigenvector at Mach {mach}")));
+        if !norm.is_finite() {
+            return Err(Error::NonFinite { what: format!("eigenvector at Mach {}", crate::error::num(mach)) });
+        }
+        if norm <= 0.0 {
+            let what = format!("eigenvector at Mach {} (its modal part is zero)", crate::error::num(mach));
+            return Err(Error::RankDeficient { what, column: j });
         }
         q.iter_mut().for_each(|z| *z /= norm);
         values.push(sp.values[j]);
@@ -398,7 +402,7 @@ mod tests {
         let (m, _) = sweep.first_crossing().unwrap();
         assert!((m - flutter.critical_mach.unwrap()).abs() < 0.1, "{m} vs {:?}", flutter.critical_mach);
         let e = sys.track_branches(&[1.5, 0.9]).unwrap_err();
-        assert!(e.is_input_error() && e.to_string().contains("0.9"), "{e}");
+        assert_eq!(e.parts().map(|p| (p.0, p.1)), Some(("mach", "0.9")), "{e}");
     }
 
     #[test]

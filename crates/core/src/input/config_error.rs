@@ -41,8 +41,15 @@ pub(crate) fn typed_error(
         let cut: String = q.chars().take(200).collect();
         reason = reason.replacen(&q, &format!("{cut}…"), 1);
     }
+    // serde's deny_unknown_fields error, the only one that starts so: the
+    // key is unknown, not its value.
+    let unknown = reason.starts_with("unknown field");
+    let invalid = |key: &str, value: String, reason: String| match Error::invalid(key, value, reason) {
+        Error::InvalidParameter { key, value, reason } if unknown => Error::UnknownKey { key, value, reason },
+        other => other,
+    };
     match set {
-        Some((k, v)) => Error::invalid(if key.is_empty() { k } else { &key }, v, reason),
+        Some((k, v)) => invalid(if key.is_empty() { k } else { &key }, v.to_string(), reason),
         None if key.is_empty() => Error::Parse(inner.to_string().trim_end().to_string()),
         None => {
             let span = inner.span();
@@ -55,7 +62,7 @@ pub(crate) fn typed_error(
                     format!(" (line {line}, column {column})")
                 })
                 .unwrap_or_default();
-            Error::invalid(&key, value, format!("{reason}{at}"))
+            invalid(&key, value, format!("{reason}{at}"))
         }
     }
 }

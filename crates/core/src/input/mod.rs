@@ -6,6 +6,7 @@ pub(crate) mod checks;
 pub mod config;
 pub(crate) mod config_error;
 pub mod discretization;
+pub mod load;
 pub mod mesh;
 pub mod overrides;
 pub(crate) mod patches;

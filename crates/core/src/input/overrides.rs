@@ -46,11 +46,12 @@ impl Override {
         Ok(Override::new(key, parse_value(text)))
     }
 
-    /// Read `KEY=VALUE` as given to `--set`; errors name `--set` or the key.
+    /// Read `KEY=VALUE` (the CLI's `--set`); errors name the key, or
+    /// `override` when the text has none.
     pub fn parse(spec: &str) -> Result<Override> {
         let (k, v) = spec
             .split_once('=')
-            .ok_or_else(|| Error::invalid("--set", spec, "expected KEY=VALUE, e.g. gpl.pattern=O"))?;
+            .ok_or_else(|| Error::invalid("override", spec, "expected KEY=VALUE, e.g. gpl.pattern=O"))?;
         Override::from_text(k.trim(), v.trim())
     }
 }
@@ -95,44 +96,35 @@ fn set(mut cfg: Config, key: &str, value: &toml::Value) -> Result<Config> {
         _ if path.iter().any(|s| s.is_empty()) => None,
         ["patch", n, _] => match n.parse::<usize>() {
             Ok(n) => Some(Inner::Entry(n)),
-            Err(_) => return Err(Error::invalid(key, value, "an entry's key is patch.N.field, N = 1, 2, ...")),
+            Err(_) => return Err(unknown("an entry's key is patch.N.field, N = 1, 2, ...".into())),
         },
         ["layer", n, _] => match n.parse::<usize>() {
             Ok(n) => Some(Inner::Entry(n)),
-            Err(_) => {
-                return Err(Error::invalid(key, value, "a ply's key is layer.N.field, N = 1, 2, ... from the bottom"))
-            }
+            Err(_) => return Err(unknown("a ply's key is layer.N.field, N = 1, 2, ... from the bottom".into())),
         },
         ["materials", name, _] => Some(Inner::Named(name.to_string())),
         _ => None,
     };
     if path.iter().any(|s| s.is_empty()) || (path.len() != 2 && inner.is_none()) {
-        return Err(Error::invalid(key, value, "keys are written table.field, e.g. gpl.weight_fraction"));
+        return Err(unknown("keys are written table.field, e.g. gpl.weight_fraction".into()));
     }
     match (path[0], &inner) {
-        ("layer", None) => {
-            return Err(Error::invalid(key, value, "a ply's key is layer.N.field, N = 1, 2, ... from the bottom"))
-        }
+        ("layer", None) => return Err(unknown("a ply's key is layer.N.field, N = 1, 2, ... from the bottom".into())),
         ("materials", None) => {
-            return Err(Error::invalid(key, value, "a material's key is materials.NAME.field, e.g. materials.cfrp.e1"))
+            return Err(unknown("a material's key is materials.NAME.field, e.g. materials.cfrp.e1".into()))
         }
         ("patch", Some(Inner::Entry(n))) => {
             let count =
                 match &cfg.patch {
                     Some(Patches::Many(v)) => v.len(),
-                    _ => return Err(Error::invalid(
-                        key,
-                        value,
+                    _ => return Err(unknown(
                         "this case has no [[patch]] entries (patch.N.field sets a field of entry N; the one [patch] \
-                         table is patch.field)",
+                         table is patch.field)"
+                            .into(),
                     )),
                 };
             if *n == 0 || *n > count {
-                return Err(Error::invalid(
-                    key,
-                    value,
-                    format!("there is no patch entry {n}: the case has {count} (1..={count})"),
-                ));
+                return Err(unknown(format!("there is no patch entry {n}: the case has {count} (1..={count})")));
             }
         }
         ("layer", Some(Inner::Entry(n))) => {
@@ -154,12 +146,11 @@ fn set(mut cfg: Config, key: &str, value: &toml::Value) -> Result<Config> {
     }
     match path[0] {
         "patch" if cfg.patch.is_none() => {
-            return Err(Error::invalid(
-                key,
-                value,
+            return Err(unknown(
                 "this case has no [patch] table, and setting one key would add a whole default patch: write the \
                  [patch] table (every field) into the case file, or start from a case that has one (e.g. the \
-                 built-in case)",
+                 built-in case)"
+                    .into(),
             ))
         }
         "control" if cfg.control.is_none() => cfg.control = Some(ControlConfig::default()),
@@ -175,19 +166,14 @@ fn set(mut cfg: Config, key: &str, value: &toml::Value) -> Result<Config> {
     }
     .and_then(|t| t.as_table_mut())
     .ok_or_else(|| match (path[0], &cfg.patch) {
-        ("patch", Some(Patches::Many(_))) => Error::invalid(
-            key,
-            value,
-            "this case has [[patch]] entries: set a field of one entry as patch.N.field, N = 1, 2, ...",
-        ),
+        ("patch", Some(Patches::Many(_))) => {
+            unknown("this case has [[patch]] entries: set a field of one entry as patch.N.field, N = 1, 2, ...".into())
+        }
         _ => unknown(format!("unknown table `{}`", path[0])),
     })?;
     table.insert(path[path.len() - 1].to_string(), value.clone());
     let text = toml::to_string(&tree).map_err(|e| Error::Parse(e.to_string()))?;
     let de = toml::Deserializer::parse(&text).map_err(|e| Error::Parse(e.to_string()))?;
-    serde_path_to_error::deserialize(de).map_err(|e| match typed_error(&e, &text, Some((key, value))) {
-        // serde's deny_unknown_fields error: the only one that starts so.
-        Error::InvalidParameter { reason, .. } if reason.starts_with("unknown field") => unknown(reason),
-        other => other,
-    })
+    // An unknown field is already [`Error::UnknownKey`] ([`typed_error`]).
+    serde_path_to_error::deserialize(de).map_err(|e| typed_error(&e, &text, Some((key, value))))
 }

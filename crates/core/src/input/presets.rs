@@ -423,6 +423,6 @@ mod tests {
         let Figure::Response { relative_to_critical, .. } = preset("fig7").unwrap().figure else { panic!("fig7") };
         assert_eq!(relative_to_critical, vec![1.0]);
         let e = preset("fig99").unwrap_err();
-        assert!(e.is_input_error() && e.to_string().contains("fig14"));
+        assert_eq!(e.parts().map(|p| (p.0, p.1)), Some(("preset", "fig99")), "{e}");
     }
 }

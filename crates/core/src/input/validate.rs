@@ -77,6 +77,7 @@ impl Config {
             let nt = laminate.thermal_resultants(delta_t);
             Prestress { nx: -nt[0], ny: -nt[1], nxy: -nt[2] }
         };
+        crate::input::load::check_load_scale(&laminate, (a, b), &mechanical, &thermal, delta_t)?;
         let prestress = Prestress::total(&[mechanical, thermal]);
 
         let md = &self.modes;

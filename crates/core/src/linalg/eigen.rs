@@ -23,15 +23,16 @@ use faer::{c64, Mat, MatRef, Par};
 pub fn symmetric_eigen(a: MatRef<'_, f64>) -> Result<(Vec<f64>, Mat<f64>)> {
     let n = a.nrows();
     if a.col_iter().any(|c| c.iter().any(|v| !v.is_finite())) {
-        return Err(Error::Solver("the symmetric matrix holds a non-finite entry".into()));
+        return Err(Error::NonFinite { what: "symmetric matrix".into() });
     }
     let mut params: SelfAdjointEvdParams = faer::Auto::<f64>::auto();
     params.recursion_threshold = usize::MAX;
     let mut s = Diag::<f64>::zeros(n);
     let mut u = Mat::<f64>::zeros(n, n);
     let mut mem = MemBuffer::new(self_adjoint_evd_scratch::<f64>(n, ComputeEigenvectors::Yes, Par::Seq, params.into()));
-    self_adjoint_evd(a, s.as_mut(), Some(u.as_mut()), Par::Seq, MemStack::new(&mut mem), params.into())
-        .map_err(|e| Error::Solver(format!("symmetric eigen-decomposition did not converge ({e:?})")))?;
+    self_adjoint_evd(a, s.as_mut(), Some(u.as_mut()), Par::Seq, MemStack::new(&mut mem), params.into()).map_err(
+        |_| Error::NoConvergence { what: "symmetric eigen-decomposition (implicit QR)".into(), iterations: None },
+    )?;
     let s = s.column_vector();
     Ok(((0..n).map(|i| s[i]).collect(), u))
 }
@@ -65,7 +66,7 @@ pub fn real_eigen(a: MatRef<'_, f64>, vectors: bool) -> Result<(Vec<c64>, Option
 
 fn check_finite(a: MatRef<'_, f64>) -> Result<()> {
     if a.col_iter().any(|c| c.iter().any(|v| !v.is_finite())) {
-        return Err(Error::Solver("the state matrix holds a non-finite entry".into()));
+        return Err(Error::NonFinite { what: "state matrix".into() });
     }
     Ok(())
 }
@@ -96,7 +97,7 @@ fn dense_eigen(a: MatRef<'_, f64>, vectors: bool) -> Result<(Vec<c64>, Option<Ma
         MemStack::new(&mut mem),
         Default::default(),
     )
-    .map_err(|e| Error::Solver(format!("eigenvalue iteration did not converge ({e:?})")))?;
+    .map_err(|_| Error::NoConvergence { what: "eigenvalue iteration (Francis QR)".into(), iterations: None })?;
     let (re, im) = (re.column_vector(), im.column_vector());
     let values: Vec<c64> = (0..n).map(|i| c64::new(re[i], im[i])).collect();
     let vecs = u.map(|u| {

@@ -99,10 +99,10 @@ fn pade13(a: &Mat<f64>) -> (Mat<f64>, Mat<f64>) {
 pub fn expm(a: MatRef<'_, f64>) -> Result<Mat<f64>> {
     let n = a.nrows();
     if a.ncols() != n {
-        return Err(Error::Solver(format!("matrix exponential of a non-square {n} x {} matrix", a.ncols())));
+        return Err(Error::NotSquare { what: "argument of the matrix exponential".into(), rows: n, cols: a.ncols() });
     }
     if a.col_iter().any(|c| c.iter().any(|v| !v.is_finite())) {
-        return Err(Error::Solver("matrix exponential of a matrix with a non-finite entry".into()));
+        return Err(Error::NonFinite { what: "argument of the matrix exponential".into() });
     }
     if n == 0 {
         return Ok(Mat::zeros(0, 0));
@@ -119,7 +119,7 @@ pub fn expm(a: MatRef<'_, f64>) -> Result<Mat<f64>> {
     let theta13 = THETA[4].1;
     let s = if norm > theta13 { (norm / theta13).log2().ceil() as i32 } else { 0 };
     if s > 1000 {
-        return Err(Error::Solver(format!("matrix exponential of a matrix of 1-norm {norm:e} overflows")));
+        return Err(overflow(norm));
     }
     let scaled = &a * 0.5f64.powi(s);
     let (u, v) = pade13(&scaled);
@@ -128,9 +128,14 @@ pub fn expm(a: MatRef<'_, f64>) -> Result<Mat<f64>> {
         r = &r * &r;
     }
     if r.col_iter().any(|c| c.iter().any(|v| !v.is_finite())) {
-        return Err(Error::Solver(format!("matrix exponential of a matrix of 1-norm {norm:e} overflows")));
+        return Err(overflow(norm));
     }
     Ok(r)
+}
+
+/// The overflow of exp(A) for an A of 1-norm `norm`.
+fn overflow(norm: f64) -> Error {
+    Error::Overflow { what: "the matrix exponential".into(), quantity: "1-norm of its argument".into(), value: norm }
 }
 
 /// r = (V - U)^-1 (V + U).
@@ -139,7 +144,7 @@ fn solve_pade(u: &Mat<f64>, v: &Mat<f64>) -> Result<Mat<f64>> {
     let q = v - u;
     let r = q.partial_piv_lu().solve(&p);
     if r.col_iter().any(|c| c.iter().any(|x| !x.is_finite())) {
-        return Err(Error::Solver("the Pade denominator of the matrix exponential is singular".into()));
+        return Err(Error::Singular { matrix: "Pade denominator V - U of the matrix exponential".into(), mach: None });
     }
     Ok(r)
 }

@@ -153,7 +153,7 @@ pub fn lowest_modes(
 ) -> Result<Eigenpairs> {
     let n = k.nrows();
     if count == 0 || count > n {
-        return Err(Error::Solver(format!("asked for {count} modes of a {n}-coordinate problem")));
+        return Err(Error::ModeCount { requested: count, coordinates: n });
     }
     let (dk, dm) = (diagonal(k), diagonal(m));
     let sigma = opts.shift.unwrap_or_else(|| {
@@ -161,7 +161,7 @@ pub fn lowest_modes(
     });
     let llt = shifted(k, m, sigma)
         .sp_cholesky(Side::Lower)
-        .map_err(|e| Error::Solver(format!("K - sigma M (sigma = {sigma:e}) is not positive definite ({e:?})")))?;
+        .map_err(|e| Error::from_sparse_llt(&format!("shifted stiffness K - sigma M (sigma = {sigma:e})"), e))?;
     let block = opts.block.clamp(1, n);
     let cap = opts.max_dim.unwrap_or(8 * count + 80).clamp(count.min(n), n);
     let mut state = opts.seed;
@@ -296,7 +296,7 @@ fn polish(
         spmv(m, &v, &mut mv);
         let nv = dot(&v, &mv).sqrt();
         if !(nv > 0.0 && nv.is_finite()) {
-            return Err(Error::Solver("the polished Ritz block is rank deficient".into()));
+            return Err(Error::RankDeficient { what: "polished Ritz block".into(), column: c });
         }
         let mut kv = vec![0.0; n];
         v.iter_mut().for_each(|a| *a /= nv);
@@ -337,8 +337,7 @@ fn polish(
 pub fn dense_modes(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>, count: usize) -> Result<Eigenpairs> {
     let n = k.nrows();
     let (kd, md) = (k.to_dense(), m.to_dense());
-    let llt =
-        md.llt(Side::Lower).map_err(|e| Error::Solver(format!("the mass matrix is not positive definite ({e:?})")))?;
+    let llt = md.llt(Side::Lower).map_err(|e| Error::from_llt("mass matrix M", e))?;
     let mut linv = Mat::<f64>::identity(n, n);
     llt.L().solve_lower_triangular_in_place(linv.as_mut());
     let s = &linv * &kd * linv.transpose();

@@ -120,8 +120,8 @@ mod tests {
         assert_eq!(parse_bytes("m", "100").unwrap(), 100);
         assert_eq!(parse_bytes("m", "3KB").unwrap(), 3000);
         for bad in ["", "GiB", "-1GiB", "4 parsecs", "nan", "inf", "0", "1e30"] {
-            let e = parse_bytes("--max-memory", bad).unwrap_err();
-            assert_eq!(e.key(), Some("--max-memory"), "{bad}");
+            let e = parse_bytes("max_memory", bad).unwrap_err();
+            assert_eq!(e.key(), Some("max_memory"), "{bad}");
         }
         assert_eq!(show_bytes(4.0 * (1u64 << 30) as f64), "4 GiB");
         assert_eq!(show_bytes(1536.0), "1.5 KiB");

@@ -27,14 +27,14 @@ impl Axis {
     /// none), the text and what is wrong.
     pub fn parse(spec: &str) -> Result<Axis> {
         if spec.contains(['\n', '\r']) {
-            return Err(Error::invalid("--vary", spec.escape_debug(), "a value must be on one line"));
+            return Err(Error::invalid("study.axis", spec.escape_debug(), "a value must be on one line"));
         }
         let (key, list) = spec
             .split_once('=')
-            .ok_or_else(|| Error::invalid("--vary", spec, "expected KEY=START:STOP:STEP or KEY=v1,v2,..."))?;
+            .ok_or_else(|| Error::invalid("study.axis", spec, "expected KEY=START:STOP:STEP or KEY=v1,v2,..."))?;
         let key = key.trim();
         if key.is_empty() {
-            return Err(Error::invalid("--vary", spec, "the key before `=` is empty"));
+            return Err(Error::invalid("study.axis", spec, "the key before `=` is empty"));
         }
         let list = list.trim();
         let values = if list.contains(':') && !list.starts_with('[') {
@@ -156,7 +156,7 @@ mod tests {
         ] {
             let e = parse_range("gpl.weight_fraction", spec).unwrap_err();
             let msg = e.to_string();
-            assert!(msg.contains("gpl.weight_fraction") && msg.contains(needle), "{spec}: {msg}");
+            assert_eq!(e.key(), Some("gpl.weight_fraction"), "{spec} ({needle}): {msg}");
         }
     }
 

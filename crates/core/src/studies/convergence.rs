@@ -339,7 +339,7 @@ pub(crate) fn critical_mach_converged_with(model: &Model, build: Build) -> Resul
             measures.push(level.measure);
         }
     }
-    let result = finest.ok_or_else(|| Error::Solver("the requested basis was not computed".into()))?;
+    let result = finest.ok_or_else(|| Error::Internal("the requested basis was not computed".into()))?;
     if !result.status.is_crossing() {
         sequence.clear();
         measures.clear();

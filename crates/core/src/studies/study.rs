@@ -165,7 +165,7 @@ fn checked_axes(base: &Config, axes: &mut [Axis]) -> Result<usize> {
             // An unknown key fails for every value: the study cannot run.
             let unknown = match &e {
                 Error::UnknownKey { .. } => true,
-                Error::InvalidParameter { reason, .. } => reason.contains("table.field"),
+                Error::InvalidParameter { .. } => false,
                 _ => true,
             };
             if unknown {
@@ -201,7 +201,11 @@ impl Study {
         let mut axes = axes;
         let total = checked_axes(&base, &mut axes)?;
         if total > MAX_POINTS {
-            return Err(Error::invalid("--vary", total, format!("the product has more than {MAX_POINTS} points")));
+            return Err(Error::invalid(
+                "study.points",
+                total,
+                format!("the product has more than {MAX_POINTS} points"),
+            ));
         }
         check_threads(threads)?;
         Ok(Study { base, axes, points: None, compute, threads, convergence: false, reuse: true, limits })
@@ -444,7 +448,7 @@ impl Study {
         };
         let (threads, _) = self.thread_plan()?;
         let builder = rayon::ThreadPoolBuilder::new().num_threads(threads);
-        let pool = builder.build().map_err(|e| Error::Solver(format!("cannot start the worker threads: {e}")))?;
+        let pool = builder.build().map_err(|e| Error::ThreadPool(e.to_string()))?;
         let n = self.len();
         let schedule = self.schedule();
         let groups = GroupCaches::default();
@@ -541,9 +545,9 @@ mod tests {
     fn a_key_varied_twice_or_a_value_of_several_lines_is_refused() {
         let axes = vec![Axis::parse("control.kd=0,1").unwrap(), Axis::parse("control.kd=2,3").unwrap()];
         let e = Study::new(&small().validate().unwrap(), axes, Compute::Frequencies, None).unwrap_err();
-        assert!(e.key() == Some("control.kd") && e.to_string().contains("only once"), "{e}");
+        assert_eq!(e.parts().map(|p| (p.0, p.1)), Some(("control.kd", "(varied twice)")), "{e}");
         let e = Axis::parse("control.kd=1\n[patch]").unwrap_err();
-        assert!(e.to_string().contains("one line"), "{e}");
+        assert_eq!(e.parts().map(|p| (p.0, p.1)), Some(("study.axis", "control.kd=1\\n[patch]")), "{e}");
     }
 
     #[test]
@@ -573,11 +577,11 @@ mod tests {
         let e =
             Study::new(&small().validate().unwrap(), vec![Axis::parse("gpl.weight=0,1").unwrap()], Compute::Both, None)
                 .unwrap_err();
-        assert!(e.is_input_error() && e.to_string().contains("gpl.weight"), "{e}");
+        assert!(matches!(&e, Error::UnknownKey { key, .. } if key == "gpl.weight"), "{e:?}");
         let e =
             Study::new(&small().validate().unwrap(), vec![Axis::parse("nosuch.key=0,1").unwrap()], Compute::Both, None)
                 .unwrap_err();
-        assert!(e.to_string().contains("nosuch"), "{e}");
+        assert!(matches!(&e, Error::UnknownKey { key, .. } if key == "nosuch.key"), "{e:?}");
     }
 
     #[test]

@@ -130,7 +130,7 @@ impl AeroelasticSystem {
         if let Some(c) = model.control().filter(|c| c.has_mass()) {
             let det = mass_determinant_ratio(c, &sine, phi);
             if !det.is_finite() {
-                return Err(Error::Solver("the closed-loop mass matrix holds a non-finite entry".into()));
+                return Err(Error::NonFinite { what: "closed-loop mass matrix M + Mp".into() });
             }
             if det <= 1e-8 {
                 let (key, value) = acceleration_key(&model, c);

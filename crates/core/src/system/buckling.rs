@@ -110,9 +110,7 @@ pub fn solve_by(mats: &Matrices, prestress: &Prestress, path: Path) -> Result<Bu
     };
     let (factor, v, residual) = path.map_err(|e| e.unwrap_or_else(none))?;
     if residual.is_nan() || residual > BUCKLING_RESIDUAL {
-        return Err(Error::Solver(format!(
-            "the buckling eigenpair has residual {residual:.2e}, above {BUCKLING_RESIDUAL:e}"
-        )));
+        return Err(Error::Residual { what: "buckling eigenpair".into(), value: residual, limit: BUCKLING_RESIDUAL });
     }
     let n = v.len();
     let mode = mats.labels_of(Mat::from_fn(n, 1, |i, _| v[i]).as_ref())[0];
@@ -133,9 +131,7 @@ type PathResult = std::result::Result<(f64, Vec<f64>, f64), Option<Error>>;
 fn dense(k: &Mat<f64>, kg: &Mat<f64>) -> PathResult {
     let n = k.nrows();
     let ke = k - kg;
-    let llt = ke
-        .llt(Side::Lower)
-        .map_err(|e| Some(Error::Solver(format!("the elastic stiffness matrix is not positive definite ({e:?})"))))?;
+    let llt = ke.llt(Side::Lower).map_err(|e| Some(Error::from_llt("elastic stiffness matrix K_e", e)))?;
     let mut linv = Mat::<f64>::identity(n, n);
     llt.L().solve_lower_triangular_in_place(linv.as_mut());
     let sm = &linv * kg * linv.transpose();
@@ -182,9 +178,12 @@ fn sparse(k: &SparseColMat<usize, f64>, kg: &SparseColMat<usize, f64>) -> PathRe
         loop {
             c *= 2.0;
             if c > 1e12 {
-                return Err(Some(Error::Solver(
-                    "no shift makes Kg + c K_e positive definite (the elastic stiffness is not)".into(),
-                )));
+                // No shift makes Kg + c K_e positive definite: K_e is not.
+                return Err(Some(Error::NotPositiveDefinite {
+                    matrix: "elastic stiffness matrix K_e (no shift c makes Kg + c K_e so)".into(),
+                    pivot: None,
+                    value: None,
+                }));
             }
             if pd(c) {
                 break;

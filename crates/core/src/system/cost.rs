@@ -407,8 +407,8 @@ pub fn check_against(model: &Model, request: &Request, cost: &Cost, limits: &Lim
         &key,
         value,
         format!(
-            "{} {what}; this key drives the cost: lower it, or raise the limit (CLI --max-memory / --max-work, \
-             Python aeroplate.set_limits)",
+            "{} {what}; this key drives the cost: lower it, or raise the limit (max_memory / max_work \
+             of the Limits)",
             request.name()
         ),
     ))

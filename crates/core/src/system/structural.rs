@@ -59,9 +59,7 @@ impl StructuralModes {
             let nb = idx.len();
             let mb = Mat::from_fn(nb, nb, |i, j| m[(idx[i], idx[j])]);
             let kb = Mat::from_fn(nb, nb, |i, j| k[(idx[i], idx[j])]);
-            let llt = mb
-                .llt(Side::Lower)
-                .map_err(|e| Error::Solver(format!("the mass matrix is not positive definite ({e:?})")))?;
+            let llt = mb.llt(Side::Lower).map_err(|e| Error::from_llt("mass matrix M", e))?;
             let mut linv = Mat::<f64>::identity(nb, nb);
             llt.L().solve_lower_triangular_in_place(linv.as_mut());
             let sm = &linv * &kb * linv.transpose();
@@ -73,9 +71,11 @@ impl StructuralModes {
             for c in 0..nb {
                 let w2 = values[c];
                 if w2.is_nan() || w2 <= 0.0 {
-                    return Err(Error::Solver(format!(
-                        "the stiffness matrix is not positive definite (omega^2 = {w2:e})"
-                    )));
+                    return Err(Error::NotPositiveDefinite {
+                        matrix: "stiffness matrix K".into(),
+                        pivot: None,
+                        value: Some(w2),
+                    });
                 }
                 let mut col = vec![0.0; n];
                 for (r, &g) in idx.iter().enumerate() {
@@ -103,9 +103,12 @@ impl StructuralModes {
         let mut omega = Vec::with_capacity(count);
         for &w2 in &pairs.values {
             if w2.is_nan() || w2 <= 0.0 {
-                return Err(Error::Solver(format!(
-                    "the stiffness matrix is not positive definite (omega^2 = {w2:e}): the edges leave a rigid-body mode"
-                )));
+                // The edges leave a rigid-body mode.
+                return Err(Error::NotPositiveDefinite {
+                    matrix: "stiffness matrix K (the edges leave a rigid-body mode)".into(),
+                    pivot: None,
+                    value: Some(w2),
+                });
             }
             omega.push(w2.sqrt());
         }

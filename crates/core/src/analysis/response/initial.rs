@@ -126,10 +126,10 @@ impl AeroelasticSystem {
                 let stiff = Mat::from_fn(n, n, |i, j| gk[(i, j)] + zeta * ga[(i, j)]);
                 let q = stiff.partial_piv_lu().solve(gf * *pressure);
                 if q.iter().any(|v| !v.is_finite()) {
-                    return Err(Error::Solver(
-                        "no static deflection: the stiffness K + Kp + zeta Ax is singular at this Mach number (divergence)"
-                            .into(),
-                    ));
+                    return Err(Error::Singular {
+                        matrix: "static stiffness K + Kp + zeta Ax (divergence)".into(),
+                        mach: None,
+                    });
                 }
                 Ok(from(q, Col::zeros(n)))
             }

@@ -228,10 +228,7 @@ impl AeroelasticSystem {
                     z = propagator(t - t_cur)? * &z;
                 }
                 if z.iter().any(|v| !v.is_finite()) {
-                    return Err(Error::Solver(format!(
-                        "the response overflows at t = {t} s: the motion grows beyond the range of a double \
-                         (shorten the duration)"
-                    )));
+                    return Err(Error::Overflow { what: "the response".into(), quantity: "t [s]".into(), value: t });
                 }
             }
             for (o, row) in out_w.iter_mut().zip(&probe_rows) {

@@ -102,14 +102,14 @@ pub(super) fn run(out: &mut Outputs, md: &mut String, threads: Option<usize>, pl
     if let Some(n) = threads {
         pool = pool.num_threads(n);
     }
-    let pool = pool.build().map_err(|e| Error::Solver(format!("cannot start the worker threads: {e}")))?;
+    let pool = pool.build().map_err(|e| Error::ThreadPool(e.to_string()))?;
     // Critical points first (search up to Mach 30): the sweep range must hold the largest.
     let systems: Vec<(Series, AeroelasticSystem, Config)> = unique
         .iter()
         .map(|s| {
             let mut c = s.apply(&base)?;
             c.analysis.mach_max = 30.0;
-            let sys = with_basis(&c, plan.patch.0).validate()?.system()?;
+            let sys = plan.model(&with_basis(&c, plan.patch.0))?.system()?;
             Ok((s.clone(), sys, c))
         })
         .collect::<Result<_>>()?;
@@ -119,10 +119,10 @@ pub(super) fn run(out: &mut Outputs, md: &mut String, threads: Option<usize>, pl
             .par_iter()
             .map(|(_, sys, c)| {
                 let flutter = sys.critical_mach()?;
-                let (larger, conv) = critical_mach_converged(&with_basis(c, plan.patch.1).validate()?)?;
+                let (larger, conv) = critical_mach_converged(&plan.model(&with_basis(c, plan.patch.1))?)?;
                 let spline = match plan.spline {
                     Some(sp) => {
-                        let (r, conv) = critical_mach_converged(&on_spline(c, sp).validate()?)?;
+                        let (r, conv) = critical_mach_converged(&plan.model(&on_spline(c, sp))?)?;
                         Some((r, conv.extrapolation))
                     }
                     None => None,
@@ -162,11 +162,10 @@ pub(super) fn run(out: &mut Outputs, md: &mut String, threads: Option<usize>, pl
         shown.push(figure(out, md, p.name, p.title, series, &cases, plan));
     }
     // The response figures are fractions of the uncontrolled gain set's Ma_c.
-    let uncontrolled = cases
-        .iter()
-        .find(|c| c.gains == (0.0, 0.0))
-        .and_then(|c| c.flutter.critical_mach)
-        .ok_or_else(|| Error::Solver("no uncontrolled flutter point for the response figures".into()))?;
+    let uncontrolled =
+        cases.iter().find(|c| c.gains == (0.0, 0.0)).and_then(|c| c.flutter.critical_mach).ok_or_else(|| {
+            Error::NoFlutter("the uncontrolled case (gains 0, 0), whose Ma_c scales the response figures".into())
+        })?;
     let responses = responses::run(out, md, &systems, uncontrolled, plan)?;
     Ok((cases, shown, responses))
 }

@@ -33,6 +33,8 @@ use crate::input::config::Config;
 use crate::input::discretization::Kind;
 use crate::input::overrides::{apply, Override};
 use crate::input::presets;
+use crate::model::limits::Limits;
+use crate::model::Model;
 use crate::studies::chart::Panel;
 use std::fmt::Write;
 
@@ -58,6 +60,10 @@ pub struct Plan {
     pub quick: bool,
     /// `KEY=VALUE` overrides applied to every case before its series and basis.
     pub sets: Vec<String>,
+    /// The memory and work limits of every case's requests
+    /// ([`Limits::default`] unless the caller raises or lowers them).
+    #[serde(skip)]
+    pub limits: Limits,
 }
 
 impl Plan {
@@ -71,6 +77,7 @@ impl Plan {
             step: 0.05,
             quick: false,
             sets: Vec::new(),
+            limits: Limits::default(),
         }
     }
 
@@ -85,6 +92,7 @@ impl Plan {
             step: 0.25,
             quick: true,
             sets: Vec::new(),
+            limits: Limits::default(),
         }
     }
 
@@ -92,9 +100,14 @@ impl Plan {
     /// that a bad `KEY=VALUE` is refused before any work.
     pub fn check(&self) -> Result<()> {
         for p in presets::all() {
-            self.base(&p.config)?.validate()?;
+            self.model(&self.base(&p.config)?)?;
         }
         Ok(())
+    }
+
+    /// `c` validated, with this plan's [`Plan::limits`]: every case's model.
+    fn model(&self, c: &Config) -> Result<Model> {
+        Ok(c.validate()?.with_limits(self.limits))
     }
 
     /// A preset's config on the paper's method (the sine basis, unless the

@@ -65,16 +65,16 @@ fn value_text(v: &toml::Value) -> String {
     }
 }
 
-fn run_study(cfg: &Config, vary: &[String], threads: Option<usize>) -> Result<Vec<StudyPoint>> {
+fn run_study(cfg: &Config, vary: &[String], threads: Option<usize>, plan: &Plan) -> Result<Vec<StudyPoint>> {
     let axes = vary.iter().map(|v| Axis::parse(v)).collect::<Result<Vec<_>>>()?;
-    let study = Study::new(&cfg.validate()?, axes, Compute::Both, threads)?;
+    let study = Study::new(&plan.model(cfg)?, axes, Compute::Both, threads)?;
     let points = std::sync::Mutex::new(Vec::new());
     study.run(|p| {
         if let Ok(mut v) = points.lock() {
             v.push(p);
         }
     })?;
-    let mut points = points.into_inner().map_err(|_| Error::Solver("a worker thread panicked".into()))?;
+    let mut points = points.into_inner().map_err(|_| Error::Internal("a worker thread panicked".into()))?;
     points.sort_by_key(|p| p.index);
     Ok(points)
 }
@@ -83,8 +83,8 @@ pub(super) fn run(out: &mut Outputs, md: &mut String, threads: Option<usize>, pl
     let p = presets::preset("fig4")?;
     let Figure::Study { vary, .. } = &p.figure else { return Ok(Vec::new()) };
     let base = plan.base(&p.config)?;
-    let small = run_study(&with_basis(&base, plan.plain.0), vary, threads)?;
-    let large = run_study(&with_basis(&base, plan.plain.1), vary, threads)?;
+    let small = run_study(&with_basis(&base, plan.plain.0), vary, threads, plan)?;
+    let large = run_study(&with_basis(&base, plan.plain.1), vary, threads, plan)?;
     let omega = |pt: &StudyPoint| pt.outcome.as_ref().ok()?.frequencies.as_ref()?.first().map(|m| m.omega);
     let ma = |pt: &StudyPoint| plotted(pt, true);
     let status = |pt: &StudyPoint| {

@@ -98,7 +98,7 @@ pub(super) fn run(
                 Some((_, sys, _)) => Ok((s.label.clone(), sys.clone())),
                 None => Ok((
                     s.label.clone(),
-                    with_basis(&s.apply(&plan.base(&p.config)?)?, plan.patch.0).validate()?.system()?,
+                    plan.model(&with_basis(&s.apply(&plan.base(&p.config)?)?, plan.patch.0))?.system()?,
                 )),
             })
             .collect::<Result<_>>()?;

@@ -67,11 +67,10 @@ pub(super) fn run(out: &mut Outputs, md: &mut String, plan: &Plan) -> Result<Vec
     let mut curves = Vec::new();
     for (si, s) in series.iter().enumerate() {
         let base = s.apply(&plan.base(&p.config)?)?;
-        let small = with_basis(&base, plan.table1.0).validate()?.system()?.natural_modes();
-        let large = with_basis(&base, plan.table1.1).validate()?.system()?.natural_modes();
-        let mindlin = with_basis(&base, plan.table1.0)
-            .with_value("analysis.theory", "mindlin")?
-            .validate()?
+        let small = plan.model(&with_basis(&base, plan.table1.0))?.system()?.natural_modes();
+        let large = plan.model(&with_basis(&base, plan.table1.1))?.system()?.natural_modes();
+        let mindlin = plan
+            .model(&with_basis(&base, plan.table1.0).with_value("analysis.theory", "mindlin")?)?
             .system()?
             .natural_modes();
         let find = |ms: &[NaturalMode], m: (usize, usize)| ms.iter().find(|n| (n.p, n.q) == m).map(|n| n.omega_bar);
