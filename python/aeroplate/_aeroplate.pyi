@@ -45,9 +45,14 @@ class ConfigError(ValueError):
     """The refused value as written, or ``None``."""
     reason: Optional[str]
     """Why the value is refused, or ``None``."""
+    kind: str
+    """The failure's kind without its message: ``"invalid_parameter"``, ``"unknown_key"`` or ``"parse"``."""
 
 class SolverError(RuntimeError):
     """A numerical step of an analysis failed."""
+
+    kind: str
+    """The failure's kind without its message (``"not_positive_definite"``, ``"singular_mass"``, ``"no_convergence"``, ...)."""
 
 @final
 class NaturalModes:

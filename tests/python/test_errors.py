@@ -30,24 +30,25 @@ def test_invalid_value_names_key_value_and_reason(small: aeroplate.Model) -> Non
 
 
 @pytest.mark.parametrize(
-    "overrides, needle",
+    "overrides, kind, key",
     [
-        ({"gpl.nope": 1}, "unknown field `nope`"),
-        ({"nope.x": 1}, "nope"),
-        ({"gpl": 1}, "table.field"),
-        ({"gpl.pattern": "Q"}, "unknown variant `Q`"),
-        ({"plate.layers": 2.5}, "plate.layers"),
-        ({"plate.thickness": "thick"}, "plate.thickness"),
-        ({"plate.thickness": float("nan")}, "plate.thickness"),
-        ({"plate.thickness": object()}, "not a `object`"),
-        ({"modes.x": 2**70}, "64-bit"),
-        ({"modes.retained": 1}, "at least 2"),
+        ({"gpl.nope": 1}, "unknown_key", "gpl.nope"),
+        ({"nope.x": 1}, "unknown_key", "nope.x"),
+        ({"gpl": 1}, "unknown_key", "gpl"),
+        ({"gpl.pattern": "Q"}, "invalid_parameter", "gpl.pattern"),
+        ({"plate.layers": 2.5}, "invalid_parameter", "plate.layers"),
+        ({"plate.thickness": "thick"}, "invalid_parameter", "plate.thickness"),
+        ({"plate.thickness": float("nan")}, "invalid_parameter", "plate.thickness"),
+        ({"plate.thickness": object()}, "invalid_parameter", "plate.thickness"),
+        ({"modes.x": 2**70}, "invalid_parameter", "modes.x"),
+        ({"modes.retained": 1}, "invalid_parameter", "modes.retained"),
     ],
 )
-def test_bad_overrides(small: aeroplate.Model, overrides: dict[str, Any], needle: str) -> None:
+def test_bad_overrides(small: aeroplate.Model, overrides: dict[str, Any], kind: str, key: str) -> None:
+    # The failure is read from the exception's attributes, never its text.
     with pytest.raises(aeroplate.ConfigError, match=None) as e:
         small.with_(**overrides)
-    assert needle in str(e.value), str(e.value)
+    assert (e.value.kind, e.value.key) == (kind, key), str(e.value)
 
 
 def test_bad_files_and_text(tmp_path: Path) -> None:
@@ -60,9 +61,10 @@ def test_bad_files_and_text(tmp_path: Path) -> None:
     assert str(e.value).startswith(str(bad)) and e.value.key == "plate.thickness"
     with pytest.raises(aeroplate.ConfigError) as e2:
         aeroplate.Model.from_toml_str("[plate\n")
-    assert e2.value.key is None and "TOML parse error" in str(e2.value)
-    with pytest.raises(aeroplate.ConfigError, match="unknown field"):
+    assert e2.value.key is None and e2.value.kind == "parse"
+    with pytest.raises(aeroplate.ConfigError) as e3:
         aeroplate.Model.from_toml_str("[plate]\nlenght = 1\n")
+    assert (e3.value.kind, e3.value.key) == ("unknown_key", "plate.lenght")
     with pytest.raises(aeroplate.ConfigError):
         aeroplate.Model.from_dict({"plate": {"thickness": [1, 2]}})
     with pytest.raises(aeroplate.ConfigError):

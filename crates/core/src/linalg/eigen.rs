@@ -11,6 +11,23 @@ use faer::linalg::evd::{
 };
 use faer::{c64, Mat, MatRef, Par};
 
+/// The eigenpairs of the symmetric-definite pencil A x = lambda B x (B
+/// positive definite): Cholesky B = L L^T, then [`symmetric_eigen`] of
+/// the symmetrised L^-1 A L^-T. Returns the eigenvalues (ascending) and
+/// the B-orthonormal eigenvectors x = L^-T u (columns). `b_name` names B
+/// in the error when it is not positive definite.
+pub fn pencil_eigen(a: MatRef<'_, f64>, b: MatRef<'_, f64>, b_name: &str) -> Result<(Vec<f64>, Mat<f64>)> {
+    let n = a.nrows();
+    let llt = b.llt(faer::Side::Lower).map_err(|e| Error::from_llt(b_name, e))?;
+    let mut linv = Mat::<f64>::identity(n, n);
+    llt.L().solve_lower_triangular_in_place(linv.as_mut());
+    let s = &linv * a * linv.transpose();
+    // Symmetrise against rounding before the self-adjoint solver.
+    let s = Mat::from_fn(n, n, |i, j| 0.5 * (s[(i, j)] + s[(j, i)]));
+    let (values, u) = symmetric_eigen(s.as_ref())?;
+    Ok((values, linv.transpose() * u))
+}
+
 /// Eigenvalues (ascending) and orthonormal eigenvectors (columns) of a real
 /// symmetric matrix (its lower triangle is read), by Householder
 /// tridiagonalisation and the implicit QR algorithm.

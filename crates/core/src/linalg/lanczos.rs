@@ -330,21 +330,16 @@ fn polish(
     Ok(Eigenpairs { values, vectors, residuals, floors, dimension: 0 })
 }
 
-/// The lowest `count` eigenpairs by a dense solve (M = L L^T,
-/// L^-1 K L^-T by [`crate::linalg::eigen::symmetric_eigen`], as
-/// crates/core/src/system/structural.rs), values refined as Rayleigh quotients:
+/// The lowest `count` eigenpairs by a dense solve
+/// ([`crate::linalg::eigen::pencil_eigen`], as the structural modes'
+/// dense path), values refined as Rayleigh quotients:
 /// the O(N^3) reference for small problems.
 pub fn dense_modes(k: &SparseColMat<usize, f64>, m: &SparseColMat<usize, f64>, count: usize) -> Result<Eigenpairs> {
     let n = k.nrows();
     let (kd, md) = (k.to_dense(), m.to_dense());
-    let llt = md.llt(Side::Lower).map_err(|e| Error::from_llt("mass matrix M", e))?;
-    let mut linv = Mat::<f64>::identity(n, n);
-    llt.L().solve_lower_triangular_in_place(linv.as_mut());
-    let s = &linv * &kd * linv.transpose();
-    let s = Mat::from_fn(n, n, |i, j| 0.5 * (s[(i, j)] + s[(j, i)]));
-    let (_, u) = crate::linalg::eigen::symmetric_eigen(s.as_ref())?;
+    let (_, x) = crate::linalg::eigen::pencil_eigen(kd.as_ref(), md.as_ref(), "mass matrix M")?;
     let count = count.min(n);
-    let mut vectors = (linv.transpose() * u.subcols(0, count)).to_owned();
+    let mut vectors = x.subcols(0, count).to_owned();
     fix_signs(&mut vectors);
     let cols: Vec<Vec<f64>> = (0..count).map(|c| (0..n).map(|r| vectors[(r, c)]).collect()).collect();
     // Rayleigh quotients x^T K x / x^T M x of the computed vectors: their

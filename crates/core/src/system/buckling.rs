@@ -131,19 +131,16 @@ type PathResult = std::result::Result<(f64, Vec<f64>, f64), Option<Error>>;
 fn dense(k: &Mat<f64>, kg: &Mat<f64>) -> PathResult {
     let n = k.nrows();
     let ke = k - kg;
-    let llt = ke.llt(Side::Lower).map_err(|e| Some(Error::from_llt("elastic stiffness matrix K_e", e)))?;
-    let mut linv = Mat::<f64>::identity(n, n);
-    llt.L().solve_lower_triangular_in_place(linv.as_mut());
-    let sm = &linv * kg * linv.transpose();
-    let sm = Mat::from_fn(n, n, |i, j| 0.5 * (sm[(i, j)] + sm[(j, i)]));
-    let (values, vectors) = crate::linalg::eigen::symmetric_eigen(sm.as_ref()).map_err(Some)?;
+    // Kg x = mu K_e x: s = -1 / mu of the most negative mu.
+    let (values, vectors) =
+        crate::linalg::eigen::pencil_eigen(kg.as_ref(), ke.as_ref(), "elastic stiffness matrix K_e").map_err(Some)?;
     let scale = values.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let mu = values[0];
     if mu.is_nan() || mu >= -1e-12 * scale {
         return Err(None);
     }
     let s = -1.0 / mu;
-    let x = linv.transpose() * vectors.col(0);
+    let x = vectors.col(0).to_owned();
     let v: Vec<f64> = (0..n).map(|i| x[i]).collect();
     let (kev, kgv) = (&ke * &x, kg * &x);
     let kev: Vec<f64> = (0..n).map(|i| kev[i]).collect();

@@ -9,7 +9,7 @@ use crate::error::{Error, Result};
 use crate::linalg::lanczos::{lowest_modes, LanczosOptions};
 use crate::linalg::op::Op;
 use crate::linalg::partition::{partition, COUPLING_TOLERANCE};
-use faer::{Mat, Side};
+use faer::Mat;
 
 /// The structural modes: frequencies ascending, M-orthonormal shapes.
 #[derive(Debug, Clone)]
@@ -59,15 +59,8 @@ impl StructuralModes {
             let nb = idx.len();
             let mb = Mat::from_fn(nb, nb, |i, j| m[(idx[i], idx[j])]);
             let kb = Mat::from_fn(nb, nb, |i, j| k[(idx[i], idx[j])]);
-            let llt = mb.llt(Side::Lower).map_err(|e| Error::from_llt("mass matrix M", e))?;
-            let mut linv = Mat::<f64>::identity(nb, nb);
-            llt.L().solve_lower_triangular_in_place(linv.as_mut());
-            let sm = &linv * &kb * linv.transpose();
-            // Symmetrise against rounding before the self-adjoint solver.
-            let sm = Mat::from_fn(nb, nb, |i, j| 0.5 * (sm[(i, j)] + sm[(j, i)]));
             // QR, not divide and conquer: see `eigen::symmetric_eigen`.
-            let (values, vectors) = crate::linalg::eigen::symmetric_eigen(sm.as_ref())?;
-            let shapes = linv.transpose() * &vectors;
+            let (values, shapes) = crate::linalg::eigen::pencil_eigen(kb.as_ref(), mb.as_ref(), "mass matrix M")?;
             for c in 0..nb {
                 let w2 = values[c];
                 if w2.is_nan() || w2 <= 0.0 {
