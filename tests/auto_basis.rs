@@ -58,6 +58,23 @@ fn a_plain_plate_stays_on_the_sine_basis_and_other_cases_go_to_the_spline() {
     let m = c.validate().unwrap();
     assert_eq!(m.discretization().name(), "spline");
     assert!(m.target().is_none());
+    // Bending-twist coupling (D16, D26 != 0, [45/-45]s): the sine basis
+    // cannot meet the free-moment condition of its S edges, so auto takes
+    // the spline; a cross-ply (D16 = D26 = 0) stays on the sine basis.
+    let stack = |angles: &[f64]| {
+        let mut t = String::from(
+            "[plate]\nlength = 0.6\nwidth = 0.4\n[materials.cf]\nkind = \"orthotropic\"\ne1 = 181e9\ne2 = 10.3e9\ng12 = 7.17e9\nnu12 = 0.28\n\
+             g13 = 7.17e9\ng23 = 3.5e9\ndensity = 1600.0\n",
+        );
+        for a in angles {
+            t.push_str(&format!("[[layer]]\nthickness = 0.0005\nangle = {a}\nmaterial = \"cf\"\n"));
+        }
+        Config::from_toml_str(&t).unwrap().validate().unwrap()
+    };
+    let angle = stack(&[45.0, -45.0, -45.0, 45.0]);
+    assert!(angle.laminate().bending_twist_measure() > 0.1);
+    assert_eq!(angle.discretization().name(), "spline");
+    assert_eq!(stack(&[0.0, 90.0, 90.0, 0.0]).discretization().name(), "sine");
     // A spline key says which basis is meant.
     let mut c = auto();
     c.patch = None;

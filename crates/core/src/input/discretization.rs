@@ -59,12 +59,14 @@ pub struct DiscretizationConfig {
 
 impl DiscretizationConfig {
     /// The basis `kind` stands for, for a case with or without a patch,
-    /// with SSSS edges or not, with a stack that couples stretching and
-    /// bending or not, and with the sine basis' size (`modes.x`, `modes.y`)
-    /// given or not. `auto` is the basis the keys ask for: the spline basis
-    /// when a spline key (`degree`, `spans`, `levels`, `grading`) is given,
-    /// else the sine basis when `sine_keys`; with neither, the spline basis
-    /// when any of `patch`, `!ssss`, `coupled` holds, else the sine basis.
+    /// with SSSS edges or not, with a stack the sine basis cannot carry or
+    /// converge on (`coupled`: stretching-bending coupling B != 0, or
+    /// bending-twist coupling D16, D26 != 0) or not, and with the sine
+    /// basis' size (`modes.x`, `modes.y`) given or not. `auto` is the basis
+    /// the keys ask for: the spline basis when a spline key (`degree`,
+    /// `spans`, `levels`, `grading`) is given, else the sine basis when
+    /// `sine_keys`; with neither, the spline basis when any of `patch`,
+    /// `!ssss`, `coupled` holds, else the sine basis.
     /// `sine` and `spline` stand for themselves.
     pub fn resolved(&self, patch: bool, ssss: bool, coupled: bool, sine_keys: bool) -> Kind {
         match self.kind {

@@ -31,8 +31,11 @@ impl Config {
         let patches = crate::input::patches::patches(self, a, b, h)?;
         let control = crate::input::patches::control(self, &patches, a, b)?;
         let ssss = self.plate.edges.parse::<Edges>().map_or(true, |e| e == Edges([Edge::S; 4]));
-        let kind =
-            self.discretization.resolved(!patches.is_empty(), ssss, laminate.is_coupled(), self.modes.has_sine_keys());
+        // A stack the sine basis cannot carry (B != 0) or converge on (D16,
+        // D26 != 0: its w-only modes cannot meet the free-moment condition
+        // M_n = 0 of an S edge with bending-twist coupling).
+        let unsuited = laminate.is_coupled() || laminate.bending_twist_measure() > 1e-12;
+        let kind = self.discretization.resolved(!patches.is_empty(), ssss, unsuited, self.modes.has_sine_keys());
         if kind == Kind::Sine && laminate.is_coupled() {
             let (key, value) = if self.layer.is_empty() {
                 ("gpl.pattern", format!("\"{}\"", self.gpl.pattern.as_str()))
