@@ -171,3 +171,56 @@ fn a_study_of_the_default_case_gives_its_frequencies_on_the_grown_spline() {
         assert_eq!(g.omega, e.omega);
     }
 }
+
+/// An undamped square SSSS skin of T300/5208 plies at `angles`, 0.25 mm each (2 mm for 8).
+fn skin(a: f64, b: f64, angles: &[f64], flow_angle: f64) -> Config {
+    let mut t = format!(
+        "[plate]\nlength = {a}\nwidth = {b}\n[flow]\naerodynamic_damping = false\nangle = {flow_angle}\n\
+         [analysis]\nmach_max = 60.0\n[materials.cf]\nkind = \"orthotropic\"\ndensity = 1600.0\ne1 = 181e9\n\
+         e2 = 10.3e9\ng12 = 7.17e9\nnu12 = 0.28\ng13 = 7.17e9\ng23 = 3.5e9\n"
+    );
+    let h = 0.002 / angles.len() as f64;
+    for a in angles {
+        t.push_str(&format!("[[layer]]\nthickness = {h}\nangle = {a}\nmaterial = \"cf\"\n"));
+    }
+    Config::from_toml_str(&t).unwrap()
+}
+
+/// An undamped aluminium plate a x b x `h`, the flow at `flow_angle`.
+fn aluminium(a: f64, b: f64, h: f64, flow_angle: f64) -> Config {
+    let t = format!(
+        "[plate]\nlength = {a}\nwidth = {b}\n[flow]\naerodynamic_damping = false\nangle = {flow_angle}\n\
+         [analysis]\nmach_max = 60.0\n[materials.al]\nkind = \"isotropic\"\nyoungs_modulus = 70e9\n\
+         poisson_ratio = 0.3\ndensity = 2700.0\n[[layer]]\nthickness = {h}\nmaterial = \"al\"\n"
+    );
+    Config::from_toml_str(&t).unwrap()
+}
+
+#[test]
+fn plain_plates_meet_a_converged_peer_code_inside_their_bar() {
+    // lambda_cr = zeta a^3 / D11 of undamped plain plates by a peer code
+    // (Bardell functions converged to 30 x 30, rotary inertia removed),
+    // against the default report (auto: the sine basis 48 x 16, refined in
+    // the whole basis; the spline for D16, D26 != 0): the peer's value lies
+    // inside the reported Ma_c +- error, and within 1e-5 of the value.
+    let q = [0.0, 90.0, 0.0, 90.0, 90.0, 0.0, 90.0, 0.0];
+    let ap = [45.0, -45.0, 45.0, -45.0, -45.0, 45.0, -45.0, 45.0];
+    let cases = [
+        ("Al square", aluminium(0.3, 0.3, 0.002, 0.0), 512.650778),
+        ("[0/90]2s", skin(0.3, 0.3, &q, 0.0), 365.175452),
+        ("Al 2:1", aluminium(0.6, 0.3, 0.005, 0.0), 1106.648635),
+        ("Al 2:1 yawed 30 deg", aluminium(0.6, 0.3, 0.005, 30.0), 1231.696066),
+        ("[45/-45]2s", skin(0.3, 0.3, &ap, 0.0), 696.47918),
+    ];
+    for (name, c, peer) in cases {
+        let m = c.validate().unwrap();
+        let (r, conv) = critical_mach_to_target(&m).unwrap();
+        let e = conv.extrapolation.unwrap();
+        let lambda = |mach: f64| aeroplate::Piston::new(m.flow(), mach).zeta * m.length().powi(3) / m.d11();
+        let (lo, hi) = (lambda(e.limit - e.error), lambda(e.limit + e.error));
+        let value = r.critical_lambda.unwrap();
+        println!("{name}: lambda {value:.6} in [{lo:.6}, {hi:.6}], peer {peer}");
+        assert!(lo <= peer && peer <= hi, "{name}: peer {peer} outside [{lo}, {hi}]");
+        assert!((value / peer - 1.0).abs() < 1e-5, "{name}: {value} vs {peer}");
+    }
+}

@@ -68,12 +68,12 @@ pub const STEP_TOLERANCE: f64 = 1e-7;
 /// (no aerodynamic damping, no velocity feedback). There T(i omega, Ma) r
 /// = 0 holds along the neutral curves below the coalescence, so Newton
 /// lands on such a curve near, not exactly at, the coalescence, by more
-/// than its step tolerance (measured on the sine basis' default 48 x 16,
-/// levels continued from 12 x 4: 4e-8 to 4e-7 against a converged
-/// Bardell-function code on five plain plates, docs/convergence.md). A
-/// convergence report adds this bound (times Ma_c) to its bar in place of
-/// [`STEP_TOLERANCE`].
-pub const NEUTRAL_TOLERANCE: f64 = 1e-6;
+/// than its step tolerance. Measured against a converged Bardell-function
+/// code (docs/convergence.md, `tests/auto_basis.rs`): 4e-8 to 4e-7 on
+/// five plain plates on the sine basis' default 48 x 16, 3.4e-6 on a
+/// [45/-45]2s skin on the default spline space. A convergence report adds
+/// this bound (times Ma_c) to its bar in place of [`STEP_TOLERANCE`].
+pub const NEUTRAL_TOLERANCE: f64 = 5e-6;
 
 /// Whether the aeroelastic operator of `flow` and `mats` has damping
 /// (aerodynamic damping, or the velocity feedback's Cp): then its critical
