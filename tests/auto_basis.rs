@@ -224,3 +224,31 @@ fn plain_plates_meet_a_converged_peer_code_inside_their_bar() {
         assert!((value / peer - 1.0).abs() < 1e-5, "{name}: {value} vs {peer}");
     }
 }
+
+#[test]
+fn natural_frequencies_report_an_error_that_covers_the_converged_value() {
+    use aeroplate::studies::frequency_convergence::frequencies_converged;
+    // The built-in case on its default spline space: omega_1 against its
+    // converged 597.5049 rad/s (tests/spline.rs); on the sine basis 48 x 16
+    // (1/m convergence) against the same; and a clamped square (CCCC,
+    // isotropic) against Leissa's Omega_1 = omega a^2 sqrt(rho h / D) = 35.9852.
+    let covers = |c: Config, exact: f64, scale: f64, max_rel: f64| {
+        let sys = c.validate().unwrap().system().unwrap();
+        let conv = frequencies_converged(&sys).unwrap();
+        let w = sys.natural_modes()[0].omega;
+        let rel = conv.relative_error(0, w).expect("an estimate for the fundamental");
+        println!("omega_1 {w} ({:.6} scaled), estimated relative error {rel:.2e}, exact {exact}", w / scale);
+        assert!((w / scale / exact - 1.0).abs() <= rel, "{w} vs {exact} +- {rel}");
+        assert!(rel < max_rel, "{rel}");
+        assert_eq!(conv.levels.len(), conv.levels.iter().collect::<std::collections::BTreeSet<_>>().len());
+    };
+    covers(Config::default(), 597.5049, 1.0, 1e-4);
+    covers(Config::default().with_value("discretization.kind", "sine").unwrap(), 597.5049, 1.0, 0.05);
+    let mut cccc = aluminium(0.3, 0.3, 0.002, 0.0);
+    cccc.plate.edges = "CCCC".into();
+    let m = cccc.validate().unwrap();
+    let d = 70e9 * 0.002f64.powi(3) / (12.0 * (1.0 - 0.09));
+    let scale = (d / (2700.0 * 0.002)).sqrt() / (0.3 * 0.3);
+    assert_eq!(m.discretization().name(), "spline");
+    covers(cccc, 35.9852, scale, 1e-4);
+}

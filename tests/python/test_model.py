@@ -236,3 +236,15 @@ def test_presets() -> None:
 
 def test_version() -> None:
     assert isinstance(aeroplate.__version__, str) and aeroplate.__version__.count(".") == 2
+
+
+def test_frequencies_report_their_error() -> None:
+    # The built-in case on its default spline space: omega_1 against its
+    # converged 597.5049 rad/s (tests/spline.rs), inside the estimate.
+    m = aeroplate.Model()
+    c = m.frequencies_converged()
+    omega = m.frequencies().omega
+    assert len(c["relative_error"]) == len(omega) and len(c["levels"]) >= 3
+    rel = c["relative_error"][0]
+    assert abs(omega[0] / 597.5049 - 1) <= rel < 1e-4
+    assert c["extrapolated"][0] == pytest.approx(597.5049, rel=rel)

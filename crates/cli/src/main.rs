@@ -345,7 +345,8 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
         Command::Frequencies(c) => {
             let sys = case_system(c)?;
             ui::verbose(|| c.describe(sys.model()));
-            output::write_all(c.output.as_deref(), &report::frequencies(&sys, c.format))
+            let conv = aeroplate::studies::frequency_convergence::frequencies_converged(&sys)?;
+            output::write_all(c.output.as_deref(), &report::frequencies(&sys, &conv, c.format))
         }
         Command::Flutter { case: c, no_convergence } => {
             let model = load::model(c.config.as_deref(), c.preset.as_deref(), &c.set)?;

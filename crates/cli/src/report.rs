@@ -4,6 +4,7 @@
 use crate::Format;
 use aeroplate::studies::convergence::FlutterConvergence;
 use aeroplate::studies::convergence::FlutterReport;
+use aeroplate::studies::frequency_convergence::FrequencyConvergence;
 use aeroplate::studies::tables::{csv_records, num, Num};
 use aeroplate::{AeroelasticSystem, Buckling, FlutterResult, Model};
 use serde::Serialize;
@@ -58,10 +59,10 @@ struct BucklingRow {
 }
 
 /// The structure's natural modes, ascending.
-pub fn frequencies(sys: &AeroelasticSystem, format: Format) -> String {
+pub fn frequencies(sys: &AeroelasticSystem, conv: &FrequencyConvergence, format: Format) -> String {
     let modes = sys.natural_modes();
     match format {
-        Format::Json => format!("{:#}\n", json!({ "modes": to_json(&modes) })),
+        Format::Json => format!("{:#}\n", json!({ "modes": to_json(&modes), "convergence": to_json(conv) })),
         Format::Csv => csv_records(modes.iter().enumerate().map(|(i, m)| ModeRow {
             index: i + 1,
             p: m.p,
@@ -76,21 +77,29 @@ pub fn frequencies(sys: &AeroelasticSystem, format: Format) -> String {
             let mut s = format!("natural frequencies ({mx} x {my} {what}, no flow)\n");
             let _ = writeln!(
                 s,
-                "{:>4} {:>3} {:>3} {:>14} {:>14} {:>10}",
-                "#", "p", "q", "omega [rad/s]", "f [Hz]", "omega_bar"
+                "{:>4} {:>3} {:>3} {:>14} {:>14} {:>10} {:>10}",
+                "#", "p", "q", "omega [rad/s]", "f [Hz]", "omega_bar", "rel. error"
             );
             for (i, m) in modes.iter().enumerate().take(20) {
+                let err = conv.relative_error(i, m.omega).map_or_else(|| "-".to_string(), |e| format!("{e:.1e}"));
                 let _ = writeln!(
                     s,
-                    "{:>4} {:>3} {:>3} {:>14.3} {:>14.3} {:>10.5}",
+                    "{:>4} {:>3} {:>3} {:>14.3} {:>14.3} {:>10.5} {:>10}",
                     i + 1,
                     m.p,
                     m.q,
                     m.omega,
                     m.frequency_hz,
-                    m.omega_bar
+                    m.omega_bar,
+                    err
                 );
             }
+            let sizes: Vec<String> = conv.levels.iter().map(|(x, y)| format!("{x}x{y}")).collect();
+            let _ = writeln!(
+                s,
+                "rel. error: estimated from the levels {} (the mode's omega extrapolated over them)",
+                sizes.join(", ")
+            );
             if modes.len() > 20 {
                 let _ = writeln!(s, "... {} more (use --format json for all)", modes.len() - 20);
             }

@@ -25,7 +25,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
-use crate::studies::extrapolation::spread_of_last_three;
+use crate::studies::extrapolation::unscaled_meshes;
 pub use crate::studies::extrapolation::{extrapolate, Extrapolation};
 
 /// The convergence report of a critical Mach number, as computed (its
@@ -375,22 +375,9 @@ pub(crate) fn critical_mach_converged_with(model: &Model, build: Build) -> Resul
         let truncation = 2.0 * (c.critical_mach - v).abs() + model.search().tolerance;
         e.error = e.error.max(truncation);
     }
-    // Levels whose meshes are not scaled copies of one another scatter about
-    // their trend, and a fitted order can then claim far too much (measured:
-    // 12, 16, 20, 24 spans on the built-in case fit order 5.4 and +- 2e-6,
-    // 2e-4 from the converged value). No extrapolation is claimed then: the
-    // value itself, with the distance to the limit of an order-1 law through
-    // the coarsest and finest levels (every order measured on scaled
-    // meshes is above 1, so this over-estimates the trend's tail) plus the
-    // spread of the last three levels (the scatter). (The sine basis'
-    // unaligned levels keep their fit: its oscillation is measured in its
-    // own tests.)
-    if let (true, false, Some(e), [first, .., last]) =
-        (refinement.meshes, refinement.aligned, extrapolation.as_mut(), &vs[..])
-    {
-        let (m0, m1) = (measures[0], measures[measures.len() - 1]);
-        let tail = (first - last).abs() * m0 / (m1 - m0);
-        *e = Extrapolation { limit: *last, order: None, error: tail + spread_of_last_three(&vs) };
+    // Unscaled meshes claim no order (`unscaled_meshes`).
+    if let (true, false, Some(e)) = (refinement.meshes, refinement.aligned, extrapolation.as_mut()) {
+        *e = unscaled_meshes(&measures, &vs).unwrap_or(*e);
     }
     // A refined value is the whole space's critical point to the Newton
     // step tolerance, not to the search's; undamped, to the neutral

@@ -32,6 +32,27 @@ pub struct Extrapolation {
     pub error: f64,
 }
 
+/// The estimate of a sequence on meshes that are not scaled copies of one
+/// another (`Refinement::meshes` and not `aligned`): they scatter about
+/// their trend, and a fitted order can then claim far too much (measured:
+/// 12, 16, 20, 24 spans on the built-in case fit order 5.4 and +- 2e-6,
+/// 2e-4 from the converged value). No extrapolation is claimed: the finest
+/// value itself, with the distance to the limit of an order-1 law through
+/// the coarsest and finest levels (every order measured on scaled meshes
+/// is above 1, so this over-estimates the trend's tail) plus the spread of
+/// the last three levels (the scatter). (The sine basis' unaligned levels
+/// keep their fit: its oscillation is measured in its own tests.) `None`
+/// for fewer than two levels.
+pub fn unscaled_meshes(m: &[f64], values: &[f64]) -> Option<Extrapolation> {
+    let (&first, &last) = (values.first()?, values.last()?);
+    let (m0, m1) = (*m.first()?, *m.last()?);
+    if values.len() < 2 || m1 == m0 {
+        return None;
+    }
+    let tail = (first - last).abs() * m0 / (m1 - m0);
+    Some(Extrapolation { limit: last, order: None, error: tail + spread_of_last_three(values) })
+}
+
 fn triple(m: [f64; 3], v: [f64; 3]) -> Option<(f64, f64)> {
     let (d12, d23) = (v[0] - v[1], v[1] - v[2]);
     let r = d12 / d23;
@@ -58,7 +79,7 @@ fn triple(m: [f64; 3], v: [f64; 3]) -> Option<(f64, f64)> {
 
 /// The largest distance of the last three of `values` (fewer when there
 /// are fewer) from the last one.
-pub(crate) fn spread_of_last_three(values: &[f64]) -> f64 {
+fn spread_of_last_three(values: &[f64]) -> f64 {
     let last = values.last().copied().unwrap_or(0.0);
     values[values.len().saturating_sub(3)..].iter().fold(0.0f64, |s, v| s.max((v - last).abs()))
 }
