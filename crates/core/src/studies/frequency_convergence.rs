@@ -36,7 +36,7 @@ impl FrequencyConvergence {
 /// The natural modes of `sys` on every level of its discretization's
 /// refinement, and the extrapolation of each mode's omega over them (module
 /// docs). Each coarser level keeps `modes.retained` (at most its own
-/// coordinates).
+/// coordinates); a level that fails is left out of `levels`.
 pub fn frequencies_converged(sys: &AeroelasticSystem) -> Result<FrequencyConvergence> {
     let model = sys.model();
     let refinement = model.discretization().refinement(model.structure());
@@ -49,9 +49,15 @@ pub fn frequencies_converged(sys: &AeroelasticSystem) -> Result<FrequencyConverg
         let modes = if same {
             mine.clone()
         } else {
+            // A coarser level that cannot be solved (refused by a limit,
+            // say) leaves no values: the modes it would give are then
+            // extrapolated over the others, or not at all.
             let dof = level.discretization.dof(model.structure());
             let retained = model.retained().map(|k| k.min(dof));
-            model.with_discretization(level.discretization.clone(), retained).system()?.natural_modes()
+            match model.with_discretization(level.discretization.clone(), retained).system() {
+                Ok(sys) => sys.natural_modes(),
+                Err(_) => continue,
+            }
         };
         levels.push(level.size);
         measures.push(level.measure);
