@@ -61,16 +61,7 @@ fn a_plain_plate_stays_on_the_sine_basis_and_other_cases_go_to_the_spline() {
     // Bending-twist coupling (D16, D26 != 0, [45/-45]s): the sine basis
     // cannot meet the free-moment condition of its S edges, so auto takes
     // the spline; a cross-ply (D16 = D26 = 0) stays on the sine basis.
-    let stack = |angles: &[f64]| {
-        let mut t = String::from(
-            "[plate]\nlength = 0.6\nwidth = 0.4\n[materials.cf]\nkind = \"orthotropic\"\ne1 = 181e9\ne2 = 10.3e9\ng12 = 7.17e9\nnu12 = 0.28\n\
-             g13 = 7.17e9\ng23 = 3.5e9\ndensity = 1600.0\n",
-        );
-        for a in angles {
-            t.push_str(&format!("[[layer]]\nthickness = 0.0005\nangle = {a}\nmaterial = \"cf\"\n"));
-        }
-        Config::from_toml_str(&t).unwrap().validate().unwrap()
-    };
+    let stack = |angles: &[f64]| skin(0.6, 0.4, angles, 0.0).validate().unwrap();
     let angle = stack(&[45.0, -45.0, -45.0, 45.0]);
     assert!(angle.laminate().bending_twist_measure() > 0.1);
     assert_eq!(angle.discretization().name(), "spline");
@@ -172,7 +163,7 @@ fn a_study_of_the_default_case_gives_its_frequencies_on_the_grown_spline() {
     }
 }
 
-/// An undamped square SSSS skin of T300/5208 plies at `angles`, 0.25 mm each (2 mm for 8).
+/// An undamped a x b SSSS skin of T300/5208 plies at `angles`, 2 mm thick in all.
 fn skin(a: f64, b: f64, angles: &[f64], flow_angle: f64) -> Config {
     let mut t = format!(
         "[plate]\nlength = {a}\nwidth = {b}\n[flow]\naerodynamic_damping = false\nangle = {flow_angle}\n\

@@ -7,7 +7,7 @@
 //! matrices; the spline basis: sparse banded ones); everything above it
 //! reads an operator only through what this type offers: the product A x,
 //! the projection Phi^T A Phi onto a set of modes, the diagonal, a dense
-//! copy, the pattern of its couplings, and a factorisation of a
+//! copy, its asymmetry, and a factorisation of a
 //! combination. So no stage above the discretization branches on the basis.
 
 use faer::linalg::solvers::Solve;
@@ -52,16 +52,6 @@ pub fn spmv(a: &SparseColMat<usize, f64>, x: &[f64], y: &mut [f64]) {
 }
 
 impl Op {
-    /// The N x N zero operator in the storage of `like` (sparse with no
-    /// entries, or dense zeros).
-    pub fn zeros_like(like: &Op) -> Op {
-        let n = like.dim();
-        match like {
-            Op::Dense(_) => Op::Dense(Mat::zeros(n, n)),
-            Op::Sparse(_) => Op::Sparse(sparse_from(n, &[])),
-        }
-    }
-
     /// N, the number of rows (and columns).
     pub fn dim(&self) -> usize {
         match self {
@@ -165,19 +155,8 @@ impl Op {
         match self {
             Op::Dense(a) => phi.transpose() * a * phi,
             Op::Sparse(a) => {
-                let (n, k) = (phi.nrows(), phi.ncols());
-                let mut ap = Mat::<f64>::zeros(n, k);
-                let mut y = vec![0.0; n];
-                let mut x = vec![0.0; n];
-                for c in 0..k {
-                    for (r, v) in x.iter_mut().enumerate() {
-                        *v = phi[(r, c)];
-                    }
-                    spmv(a, &x, &mut y);
-                    for (r, v) in y.iter().enumerate() {
-                        ap[(r, c)] = *v;
-                    }
-                }
+                let mut ap = Mat::<f64>::zeros(phi.nrows(), phi.ncols());
+                sparse_dense_matmul(ap.as_mut(), Accum::Replace, a.as_ref(), phi.as_ref(), 1.0, Par::Seq);
                 phi.transpose() * ap
             }
         }
@@ -200,33 +179,6 @@ impl Op {
             Op::Dense(a) => crate::linalg::partition::max_abs(a),
             Op::Sparse(a) => a.val().iter().fold(0.0f64, |m, v| m.max(v.abs())),
         }
-    }
-
-    /// Every (i, j) with |A_ij| above `tol`, column by column.
-    pub fn couplings(&self, tol: f64) -> Vec<(usize, usize)> {
-        let mut out = Vec::new();
-        match self {
-            Op::Dense(a) => {
-                for j in 0..a.ncols() {
-                    for i in 0..a.nrows() {
-                        if a[(i, j)].abs() > tol {
-                            out.push((i, j));
-                        }
-                    }
-                }
-            }
-            Op::Sparse(a) => {
-                let (cp, ri, val) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
-                for j in 0..a.ncols() {
-                    for t in cp[j]..cp[j + 1] {
-                        if val[t].abs() > tol {
-                            out.push((ri[t], j));
-                        }
-                    }
-                }
-            }
-        }
-        out
     }
 
     /// The relative asymmetry max |A_ij - A_ji| / max |A_ij| (0 for a
@@ -252,14 +204,6 @@ impl Op {
                 let diff = shifted_sum(a, &t, -1.0);
                 diff.val().iter().fold(0.0f64, |m, v| m.max(v.abs())) / scale
             }
-        }
-    }
-
-    /// A + s B in the storage of A (B converted when the storage differs).
-    pub fn plus_scaled(&self, b: &Op, s: f64) -> Op {
-        match self {
-            Op::Dense(a) => Op::Dense(a + b.to_dense() * s),
-            Op::Sparse(a) => Op::Sparse(shifted_sum(a, &b.to_sparse(), s)),
         }
     }
 }
@@ -514,7 +458,6 @@ mod tests {
         }
         assert_eq!(d.diagonal(), s.diagonal());
         assert_eq!(d.max_abs(), s.max_abs());
-        assert_eq!(d.couplings(0.0), s.couplings(0.0));
         assert!((d.asymmetry() - s.asymmetry()).abs() < 1e-15 && d.asymmetry() > 0.0);
         let sym = &a + a.transpose();
         assert_eq!(Op::Dense(sym.clone()).asymmetry(), 0.0);

@@ -102,6 +102,23 @@ impl Model {
     pub fn target(&self) -> Option<ConvergenceTarget> {
         self.target
     }
+    /// Whether the growth to the convergence target starts one step grown,
+    /// its first report skipped: under `kind = "auto"` with no spline key
+    /// and no `modes.target` of the case's own, on a sparse (spline)
+    /// basis. The default space's report cannot meet 1e-5 on a patch case
+    /// (the patch corners limit its levels to an order near 1.4: the
+    /// built-in case and every patch preset report 1.1e-4 there), so the
+    /// first growth is taken unmeasured (0.17 s of 0.9 s on the built-in
+    /// case; the final report is the same). Read by the growth
+    /// ([`crate::studies::convergence`]) and by its cost estimate.
+    pub fn starts_grown(&self) -> bool {
+        let c = &self.config;
+        self.target.is_some()
+            && c.discretization.kind == crate::input::discretization::Kind::Auto
+            && !c.discretization.has_spline_keys()
+            && c.modes.target.is_none()
+            && self.discretization.shape(&self.structure).sparse
+    }
     /// The structure: plate, laminate, patch, control, theory.
     pub fn structure(&self) -> &Structure {
         &self.structure

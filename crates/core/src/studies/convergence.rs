@@ -399,21 +399,6 @@ pub fn critical_mach_to_target(model: &Model) -> Result<(FlutterResult, FlutterC
     critical_mach_to_target_with(model, &Fresh)
 }
 
-/// Whether the growth to `AUTO_TARGET` skips the report on the default
-/// spline space: under `kind = "auto"`, with no spline key and no
-/// `modes.target` of the case's own, the default space's report cannot
-/// meet 1e-5 on a patch case (the patch corners limit its levels to an
-/// order near 1.4: the built-in case and every patch preset report 1.1e-4
-/// there), so the first growth is taken unmeasured (0.17 s of 0.9 s on the
-/// built-in case; the final report is the same).
-fn starts_grown(model: &Model) -> bool {
-    let c = model.config();
-    c.discretization.kind == crate::input::discretization::Kind::Auto
-        && !c.discretization.has_spline_keys()
-        && c.modes.target.is_none()
-        && model.discretization().shape(model.structure()).sparse
-}
-
 /// [`critical_mach_to_target`] with each level's system from `build`.
 pub(crate) fn critical_mach_to_target_with(model: &Model, build: Build) -> Result<(FlutterResult, FlutterConvergence)> {
     grown_to_target_with(model, build).map(|(_, r, conv)| (r, conv))
@@ -426,7 +411,7 @@ pub(crate) fn grown_to_target_with(model: &Model, build: Build) -> Result<(Model
         return critical_mach_converged_with(model, build).map(|(r, conv)| (model.clone(), r, conv));
     };
     let mut m = model.clone();
-    if starts_grown(model) {
+    if model.starts_grown() {
         if let Some(d) = m.discretization().grown(m.structure()) {
             let retained = m.retained();
             m = m.with_discretization(d, retained);

@@ -216,13 +216,7 @@ fn search_cost(model: &Model, shape: &Shape, retained: Option<usize>) -> Cost {
 /// to a convergence target may start one step grown,
 /// [`crate::studies::convergence`]).
 fn first_attempt(model: &Model) -> std::sync::Arc<dyn Discretization> {
-    let c = model.config();
-    let grown = model.target().is_some()
-        && c.discretization.kind == crate::input::discretization::Kind::Auto
-        && !c.discretization.has_spline_keys()
-        && c.modes.target.is_none()
-        && model.discretization().shape(model.structure()).sparse;
-    if grown {
+    if model.starts_grown() {
         if let Some(d) = model.discretization().grown(model.structure()) {
             return d;
         }
