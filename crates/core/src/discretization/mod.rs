@@ -9,6 +9,7 @@ pub mod matrices;
 pub mod shape;
 pub mod sine;
 pub mod spline;
+pub mod von_karman;
 
 pub use matrices::{Matrices, Operator};
 pub use shape::Shape;
