@@ -338,7 +338,7 @@ impl FlutterResult {
     }
 }
 
-/// lambda_cr = zeta(Ma) a^3 / D11 of `model` at `mach`.
-fn critical_lambda(model: &Model, mach: f64) -> f64 {
+/// The dimensionless dynamic pressure lambda = zeta(Ma) a^3 / D11 of `model` at `mach` (MODEL.md section 4).
+pub fn critical_lambda(model: &Model, mach: f64) -> f64 {
     Piston::new(model.flow(), mach).zeta * model.length().powi(3) / model.d11()
 }

@@ -6,6 +6,7 @@
 pub mod buckling;
 pub mod excitation;
 pub mod flutter;
+pub mod nonlinear;
 pub mod refine;
 pub mod response;
 pub mod search;

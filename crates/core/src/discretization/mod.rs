@@ -59,6 +59,13 @@ pub trait Discretization: Debug + Send + Sync + SameAs {
     /// Values at (x, y) of its w shape functions, in the order of the w
     /// coordinates of [`Matrices`].
     fn w_values(&self, x: f64, y: f64) -> Vec<f64>;
+    /// The slopes (w_x, w_y) on the tensor grid `xs` x `ys` (rows x,
+    /// columns y) of the deflection w = sum_c w_c N_c whose w coordinates
+    /// are `w` (in the order of [`Self::w_values`]): what the von Karman
+    /// membrane needs ([`von_karman`]). `None` when the basis cannot give them.
+    fn w_slopes_on_grid(&self, _xs: &[f64], _ys: &[f64], _w: &[f64]) -> Option<[faer::Mat<f64>; 2]> {
+        None
+    }
     /// Assemble every Mach-independent matrix of `structure`, dense or
     /// sparse as the discretization stores them ([`crate::linalg::op::Op`]).
     fn assemble(&self, structure: &Structure) -> Result<Matrices>;

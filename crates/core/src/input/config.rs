@@ -447,6 +447,28 @@ pub struct AnalysisConfig {
     pub shear_correction: f64,
 }
 
+/// `[nonlinear]`: the large-deflection (von Karman) reduced model of the
+/// limit-cycle and nonlinear response analyses (docs/nonlinear.md).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct NonlinearConfig {
+    /// The lowest structural modes the reduced model keeps; absent:
+    /// [`crate::system::nonlinear::DEFAULT_NONLINEAR_MODES`] (the LCO
+    /// amplitude's convergence in it is in docs/nonlinear.md).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub modes: Option<usize>,
+    /// Harmonics of the harmonic-balance periodic orbit; absent: 9.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub harmonics: Option<usize>,
+}
+
+impl NonlinearConfig {
+    /// True when nothing is given (the table is not printed).
+    pub fn is_default(&self) -> bool {
+        *self == NonlinearConfig::default()
+    }
+}
+
 /// A whole case. Field names are the TOML keys, the `--set` keys of the CLI
 /// and the keys of the Python package.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
@@ -482,6 +504,9 @@ pub struct Config {
     /// The basis (`[discretization]`, [`DiscretizationConfig`]).
     #[serde(default)]
     pub discretization: DiscretizationConfig,
+    /// `[nonlinear]`.
+    #[serde(default, skip_serializing_if = "NonlinearConfig::is_default")]
+    pub nonlinear: NonlinearConfig,
     /// `[materials.NAME]`: the ply materials of `[[layer]]`.
     #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
     pub materials: BTreeMap<String, MaterialConfig>,
@@ -632,6 +657,7 @@ impl Default for Config {
             modes: ModesConfig::default(),
             analysis: AnalysisConfig::default(),
             discretization: DiscretizationConfig::default(),
+            nonlinear: NonlinearConfig::default(),
             materials: BTreeMap::new(),
             layer: Vec::new(),
         }

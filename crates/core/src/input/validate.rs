@@ -7,7 +7,7 @@ use crate::discretization::spline::{Edge, Edges, SplineBasis};
 use crate::discretization::Discretization;
 use crate::error::{Error, Result};
 use crate::input::config::{
-    Config, ConvergenceTarget, InPlane, Theory, DEFAULT_LAYERS, DEFAULT_THICKNESS, MAX_MEMORY_BYTES, MAX_MODES,
+    Config, ConvergenceTarget, Theory, DEFAULT_LAYERS, DEFAULT_THICKNESS, MAX_MEMORY_BYTES, MAX_MODES,
     MAX_SEARCH_SOLVES,
 };
 use crate::input::discretization::{Kind, AUTO_TARGET};
@@ -309,15 +309,12 @@ impl Config {
                         "leaves the plate a rigid-body motion (zero frequency): clamp one edge or simply support two",
                     ));
                 }
-                if structure.inplane_fields() == Some(InPlane::Movable) {
-                    // Tangential u held on y = const edges, v on x = const; a
-                    // rotation about a corner is held only by two parallel held edges.
-                    let held = |e: [Edge; 2]| e.iter().filter(|&&e| e != Edge::F).count();
-                    let (hx, hy) = (held(edges.x_ends()), held(edges.y_ends()));
-                    if hx == 0 || hy == 0 || (hx < 2 && hy < 2) {
+                if let Some(c) = structure.inplane_fields() {
+                    let holds = c.holds(edges.0.map(|e| e == Edge::F));
+                    if crate::model::theory::leaves_rigid_motion(holds, structure.length(), structure.width()) {
                         return Err(Error::invalid(
                             "plate.inplane",
-                            "\"movable\"",
+                            format!("\"{c}\""),
                             format!(
                                 "with edges \"{edges_text}\" the in-plane displacements u, v of the unsymmetric stack \
                                  keep a rigid-body motion (a translation or a rotation): hold two opposite edges and \

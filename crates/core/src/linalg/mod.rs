@@ -9,6 +9,7 @@ pub mod eigen;
 pub mod expm;
 pub mod hqr;
 pub mod lanczos;
+pub mod ode;
 pub mod op;
 pub mod partition;
 pub mod sensitivity;

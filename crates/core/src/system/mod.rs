@@ -8,4 +8,5 @@ pub mod blocks;
 pub mod buckling;
 pub mod cost;
 pub mod shared;
+pub mod nonlinear;
 pub mod structural;

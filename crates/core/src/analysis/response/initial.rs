@@ -56,7 +56,7 @@ impl Default for InitialState {
 
 impl AeroelasticSystem {
     /// Modal load vector (I + Phi^T Mp Phi)^-1 Phi^T F: q_tt per unit uniform pressure.
-    pub(super) fn modal_load(&self) -> Col<f64> {
+    pub(crate) fn modal_load(&self) -> Col<f64> {
         let n = self.dof();
         let phi = &self.modes().phi;
         let mut mt = self.assembled().project(crate::discretization::matrices::Operator::Mp, phi);
@@ -68,7 +68,7 @@ impl AeroelasticSystem {
     }
 
     /// Scaled initial state y0 = [Omega q0; q_t0].
-    pub(super) fn initial_state(&self, init: &InitialState, zeta: f64, gf: &Col<f64>) -> Result<Col<f64>> {
+    pub(crate) fn initial_state(&self, init: &InitialState, zeta: f64, gf: &Col<f64>) -> Result<Col<f64>> {
         let n = self.dof();
         let nb = self.assembled().dof();
         let w = &self.modes().omega;

@@ -35,6 +35,19 @@ impl Discretization for SineBasis {
         self.values_at(x, y)
     }
 
+    /// w = sum c_ij sin(alpha_i x) sin(beta_j y): w_x = CX C SY^T and
+    /// w_y = SX C CY^T with the cosine and sine tables of the grid.
+    fn w_slopes_on_grid(&self, xs: &[f64], ys: &[f64], w: &[f64]) -> Option<[faer::Mat<f64>; 2]> {
+        use faer::Mat;
+        let c = Mat::from_fn(self.mx, self.my, |i, j| w[self.index(i + 1, j + 1)]);
+        let (al, be) = (|i: usize| self.alpha(i + 1), |j: usize| self.beta(j + 1));
+        let cx = Mat::from_fn(xs.len(), self.mx, |p, i| al(i) * (al(i) * xs[p]).cos());
+        let sx = Mat::from_fn(xs.len(), self.mx, |p, i| (al(i) * xs[p]).sin());
+        let cy = Mat::from_fn(ys.len(), self.my, |q, j| be(j) * (be(j) * ys[q]).cos());
+        let sy = Mat::from_fn(ys.len(), self.my, |q, j| (be(j) * ys[q]).sin());
+        Some([&cx * &c * sy.transpose(), &sx * &c * cy.transpose()])
+    }
+
     /// A laminate with bending-twist coupling (|D16| or |D26| > 1e-12 D11,
     /// MODEL.md section 10) couples the sine modes of unlike parity, so the
     /// series converges slowly (docs/laminates.md).

@@ -128,6 +128,22 @@ impl Discretization for SplineBasis {
         r
     }
 
+    /// w = sum c_ij X_i(x) Y_j(y) on the w block: w_x = X' C Y^T and
+    /// w_y = X C Y'^T with the B-spline tables of the grid.
+    fn w_slopes_on_grid(&self, xs: &[f64], ys: &[f64], w: &[f64]) -> Option<[faer::Mat<f64>; 2]> {
+        use faer::Mat;
+        let f = &self.space.fields[0];
+        let (nx, ny) = (f.x.len(), f.y.len());
+        let c = Mat::from_fn(nx, ny, |i, j| w[i * ny + j]);
+        let table = |nodes: &[f64], b: &super::bspline::BSplineBasis, r: &std::ops::Range<usize>, k: usize| {
+            let rows: Vec<Vec<f64>> = nodes.iter().map(|&x| b.all(x, k)).collect();
+            Mat::from_fn(nodes.len(), r.len(), |p, i| rows[p][r.start + i])
+        };
+        let (vx, dx) = (table(xs, &self.space.bx, &f.x, 0), table(xs, &self.space.bx, &f.x, 1));
+        let (vy, dy) = (table(ys, &self.space.by, &f.y, 0), table(ys, &self.space.by, &f.y, 1));
+        Some([&dx * &c * vy.transpose(), &vx * &c * dy.transpose()])
+    }
+
     /// [`super::assembly::assemble`]: sparse matrices, coordinate labels the
     /// functions' (i, j) indices (1-based), mode labels from half-wave
     /// counts.

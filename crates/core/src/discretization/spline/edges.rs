@@ -70,14 +70,11 @@ impl Edges {
     /// dropped at each end along x (`along_x`) or y, under the in-plane
     /// condition `c` (module docs).
     pub fn dropped_inplane(&self, c: InPlane, field: Field, along_x: bool) -> [usize; 2] {
-        let ends = if along_x { self.x_ends() } else { self.y_ends() };
+        let holds = c.holds(self.0.map(|e| e == Edge::F));
+        let ends = if along_x { [holds[0], holds[2]] } else { [holds[1], holds[3]] };
         // The normal displacement of an edge x = const is u; of y = const, v.
         let normal = (field == Field::U) == along_x;
-        ends.map(|e| match (e, c) {
-            (Edge::F, _) => 0,
-            (_, InPlane::Immovable) => 1,
-            (_, InPlane::Movable) => usize::from(!normal),
-        })
+        ends.map(|(n, t)| usize::from(if normal { n } else { t }))
     }
 }
 

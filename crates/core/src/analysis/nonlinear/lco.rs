@@ -1,0 +1,272 @@
+//! Limit cycles against Mach number (MODEL.md section 14): the branch of
+//! periodic orbits of the reduced von Karman model from its Hopf point,
+//! by harmonic balance and pseudo-arclength continuation, each orbit's
+//! amplitude at a probe, its extremes, frequency, Floquet stability and
+//! the patches' peak voltages.
+
+use super::continuation::{trace, Branch};
+use super::floquet::multipliers;
+use super::harmonic::Balance;
+use super::hopf::Hopf;
+use crate::analysis::flutter::critical_lambda;
+use crate::error::{Error, Result};
+use crate::system::nonlinear::NonlinearSystem;
+use serde::Serialize;
+use std::f64::consts::PI;
+
+/// The highest (odd) harmonic of the balance when `nonlinear.harmonics` is not given.
+pub const DEFAULT_HARMONICS: usize = 9;
+
+/// The classical probe of panel-flutter amplitudes, as fractions of a and b.
+pub const DEFAULT_PROBE: [f64; 2] = [0.75, 0.5];
+
+/// The largest amplitude (plate thicknesses, at the probe) a branch is
+/// followed to: far past the moderate rotations von Karman's strains assume.
+pub const MAX_AMPLITUDE: f64 = 12.0;
+
+/// One state of the panel at one Mach number: a limit cycle, or the flat
+/// plate where it is the stable state (below the Hopf point).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LcoPoint {
+    /// Mach number.
+    pub mach: f64,
+    /// Dimensionless dynamic pressure lambda = zeta a^3 / D11.
+    pub lambda: f64,
+    /// max |w| / h over the period at the probe.
+    pub amplitude: f64,
+    /// min w / h over the period at the probe.
+    pub w_min: f64,
+    /// max w / h over the period at the probe.
+    pub w_max: f64,
+    /// The orbit's fundamental frequency omega / 2 pi (Hz); none for the flat plate.
+    pub frequency_hz: Option<f64>,
+    /// Whether the state is stable (every Floquet multiplier but the
+    /// trivial one inside the unit circle; the flat plate below the Hopf point).
+    pub stable: bool,
+    /// The largest |multiplier| other than the trivial one (none for the flat plate).
+    pub floquet_max: Option<f64>,
+    /// The peak |V| over the period of each patch (V).
+    pub voltage_peak: Vec<f64>,
+    /// "harmonic balance" or "flat".
+    pub method: String,
+}
+
+/// The limit cycles of a case over the requested Mach numbers.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LcoReport {
+    /// The Hopf point of the reduced model: its linear critical Mach number.
+    pub hopf_mach: f64,
+    /// lambda at the Hopf point.
+    pub hopf_lambda: f64,
+    /// The flutter frequency at the Hopf point (Hz).
+    pub hopf_frequency_hz: f64,
+    /// Structural modes of the reduced model.
+    pub modes: usize,
+    /// The highest harmonic of the balance (the odd ones up to it are kept).
+    pub harmonics: usize,
+    /// The probe (x, y) (m).
+    pub probe: [f64; 2],
+    /// The states at the requested Mach numbers, in their order; several at
+    /// one Mach number where branches coexist (a subcritical onset).
+    pub points: Vec<LcoPoint>,
+    /// The traced branch itself, orbit by orbit from the Hopf point (its
+    /// folds included): the curve of amplitude against Mach.
+    pub branch: Vec<LcoPoint>,
+    /// Why the continuation stopped.
+    pub stop: String,
+    /// |mu - 1| of the trivial Floquet multiplier, largest over the
+    /// reported orbits (the accuracy check of orbit and integration).
+    pub trivial_multiplier_defect: f64,
+}
+
+/// What an orbit's measures need: the probe row and sensor rows on q.
+struct Rows {
+    probe: Vec<f64>,
+    sensors: Vec<Vec<f64>>,
+    h: f64,
+}
+
+impl NonlinearSystem {
+    /// The limit cycles at `machs` (module docs), w measured at `probe`
+    /// (m). The Hopf point is searched in the model's `[analysis]` Mach range.
+    pub fn lco(&self, machs: &[f64], probe: [f64; 2]) -> Result<LcoReport> {
+        for &m in machs {
+            crate::model::piston::check_mach("mach", m)?;
+        }
+        if machs.is_empty() {
+            return Err(Error::invalid("mach", "[]", "give at least one Mach number"));
+        }
+        let model = self.linear().model();
+        let search = model.search();
+        let hopf = self.hopf(search.mach_min, search.mach_max)?;
+        let harmonics = model.config().nonlinear.harmonics.unwrap_or(DEFAULT_HARMONICS);
+        if harmonics == 0 || harmonics > 41 {
+            return Err(Error::invalid("nonlinear.harmonics", harmonics.to_string(), "must be between 1 and 41"));
+        }
+        let rows = Rows {
+            probe: self.w_modal_row(probe[0], probe[1]),
+            sensors: self.sensor_rows(),
+            h: model.structure().thickness,
+        };
+        let wshape: f64 = rows.probe.iter().zip(&hopf.shape).map(|(r, z)| z * *r).sum::<faer::c64>().norm();
+        let sq = rows.h / wshape.max(1e-12 * rows.h);
+        let bal = Balance {
+            sys: self,
+            harmonics: Balance::odd(harmonics),
+            samples: 4 * harmonics + 4,
+            dominant: hopf.dominant,
+            scale: [sq, hopf.omega, hopf.mach],
+        };
+        let lo = machs.iter().copied().fold(f64::INFINITY, f64::min);
+        let hi = machs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        let branch = trace(&bal, &hopf, lo.min(hopf.mach) * 0.999, hi.max(hopf.mach * 1.001), MAX_AMPLITUDE)?;
+        let mut defect: f64 = 0.0;
+        let mut curve = Vec::with_capacity(branch.points.len());
+        for y in &branch.points[1..] {
+            let (p, d) = self.orbit_point(&bal, y, &rows, model)?;
+            defect = defect.max(d);
+            curve.push(p);
+        }
+        let mut points = Vec::new();
+        for &m in machs {
+            if m < hopf.mach {
+                points.push(flat(m, critical_lambda(model, m), rows.sensors.len()));
+            }
+            for y in crossings(&bal, &branch, &hopf, m) {
+                let (p, d) = self.orbit_point(&bal, &y, &rows, model)?;
+                defect = defect.max(d);
+                points.push(p);
+            }
+        }
+        Ok(LcoReport {
+            hopf_mach: hopf.mach,
+            hopf_lambda: critical_lambda(model, hopf.mach),
+            hopf_frequency_hz: hopf.omega / (2.0 * PI),
+            modes: self.modes(),
+            harmonics,
+            probe,
+            points,
+            branch: curve,
+            stop: branch.stop,
+            trivial_multiplier_defect: defect,
+        })
+    }
+
+    /// The measures of the orbit `y`, and its trivial multiplier's defect.
+    fn orbit_point(&self, bal: &Balance<'_>, y: &[f64], rows: &Rows, model: &crate::Model) -> Result<(LcoPoint, f64)> {
+        let x = bal.coefficients(y);
+        let (omega, mach) = bal.omega_mach(y);
+        let w = |th: f64| dot(&rows.probe, &bal.q_at(&x, th)) / rows.h;
+        let (w_min, w_max) = (extreme(&w, false), extreme(&w, true));
+        let control = model.control();
+        let voltage_peak = match control {
+            None => Vec::new(),
+            Some(c) => (0..c.patches())
+                .map(|k| {
+                    let v = |th: f64| {
+                        let [q, dq, ddq] = bal.derivatives(&x, th);
+                        (0..c.patches())
+                            .map(|j| {
+                                let s = &rows.sensors[j];
+                                c.kd[k][j] * dot(s, &q) + c.kv[k][j] * omega * dot(s, &dq)
+                                    - c.ka[k][j] * omega * omega * dot(s, &ddq)
+                            })
+                            .sum::<f64>()
+                    };
+                    extreme(&|th| v(th).abs(), true)
+                })
+                .collect(),
+        };
+        let fm = multipliers(self, mach, omega, &bal.q_at(&x, 0.0), &bal.dq_at(&x, 0.0), bal.scale[0])?;
+        let point = LcoPoint {
+            mach,
+            lambda: critical_lambda(model, mach),
+            amplitude: w_max.abs().max(w_min.abs()),
+            w_min,
+            w_max,
+            frequency_hz: Some(omega / (2.0 * PI)),
+            stable: fm.largest < 1.0,
+            floquet_max: Some(fm.largest),
+            voltage_peak,
+            method: "harmonic balance".to_string(),
+        };
+        Ok((point, fm.trivial_defect))
+    }
+}
+
+fn flat(mach: f64, lambda: f64, patches: usize) -> LcoPoint {
+    LcoPoint {
+        mach,
+        lambda,
+        amplitude: 0.0,
+        w_min: 0.0,
+        w_max: 0.0,
+        frequency_hz: None,
+        stable: true,
+        floquet_max: None,
+        voltage_peak: vec![0.0; patches],
+        method: "flat".to_string(),
+    }
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// The largest (or smallest) value of a smooth 2 pi-periodic function: the
+/// best of 512 samples, refined by golden-section search between its neighbours.
+fn extreme(f: &dyn Fn(f64) -> f64, largest: bool) -> f64 {
+    let sign = if largest { 1.0 } else { -1.0 };
+    let g = |t: f64| sign * f(t);
+    let ns = 512;
+    let dt = 2.0 * PI / ns as f64;
+    let best = (0..ns).max_by(|&a, &b| g(a as f64 * dt).total_cmp(&g(b as f64 * dt))).unwrap_or(0);
+    let (mut a, mut b) = ((best as f64 - 1.0) * dt, (best as f64 + 1.0) * dt);
+    let r = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut c, mut d) = (b - r * (b - a), a + r * (b - a));
+    for _ in 0..80 {
+        if g(c) > g(d) {
+            b = d;
+        } else {
+            a = c;
+        }
+        c = b - r * (b - a);
+        d = a + r * (b - a);
+    }
+    sign * g(0.5 * (a + b)).max(g(best as f64 * dt))
+}
+
+/// The orbits of `branch` at Mach number `m`: Newton at fixed Ma from each
+/// segment of the branch that crosses it (the first segment, from the
+/// Hopf point, with the amplitude's square-root growth).
+fn crossings(bal: &Balance<'_>, branch: &Branch, hopf: &Hopf, m: f64) -> Vec<Vec<f64>> {
+    let nx = bal.nx();
+    let ms = m / bal.scale[2];
+    let pts = &branch.points;
+    let mut out: Vec<Vec<f64>> = Vec::new();
+    for k in 0..pts.len().saturating_sub(1) {
+        let (a, b) = (&pts[k], &pts[k + 1]);
+        let (ma, mb) = (a[nx + 1], b[nx + 1]);
+        if (ma - ms) * (mb - ms) > 0.0 || ma == mb {
+            continue;
+        }
+        let t = (ms - ma) / (mb - ma);
+        let guess: Vec<f64> = if k == 0 {
+            let s = t.max(0.0).sqrt();
+            (0..b.len()).map(|j| if j < nx { s * b[j] } else { a[j] + t * (b[j] - a[j]) }).collect()
+        } else {
+            (0..a.len()).map(|j| a[j] + t * (b[j] - a[j])).collect()
+        };
+        let mut c = vec![0.0; nx + 2];
+        c[nx + 1] = 1.0;
+        if let Ok((y, _)) = bal.solve(guess, &[(c, ms)]) {
+            let amp = (0..nx).map(|j| y[j].abs()).fold(0.0, f64::max);
+            let dup = out.iter().any(|o| (0..nx).map(|j| (o[j] - y[j]).abs()).fold(0.0, f64::max) < 1e-7);
+            if amp > 1e-9 && !dup {
+                out.push(y);
+            }
+        }
+    }
+    let _ = hopf;
+    out
+}

@@ -1,0 +1,195 @@
+//! The large-deflection (von Karman) reduced model on the lowest structural
+//! modes (MODEL.md section 14):
+//!
+//!     (I + Phi^T Mp Phi) q_tt + (mu Phi^T Ad Phi + Phi^T Cp Phi) q_t
+//!         + (Omega^2 + Phi^T Kp Phi + zeta Phi^T Ax Phi) q + f(q) = 0,
+//!
+//! the linear reduced system of [`AeroelasticSystem`] on its lowest
+//! `nonlinear.modes` modes plus the cubic membrane force f(q) of
+//! [`crate::discretization::von_karman`], condensed once per structure. The
+//! prestress of the case (section 11) is in Omega^2 (the flat plate's
+//! membrane force); a symmetric stack about a flat state has no quadratic
+//! term. In the form the analyses integrate everything is premultiplied by
+//! (I + Phi^T Mp Phi)^-1:
+//!
+//!     q_tt = -(Ke + zeta Ka) q - (mu Kd + Kc) q_t - G^-1 f(q).
+
+use crate::discretization::matrices::Operator;
+use crate::discretization::von_karman::{condense, CubicStiffness, EdgeHolds, Grid, ModeSlopes};
+use crate::error::{Error, Result};
+use crate::model::theory::Theory;
+use crate::model::Model;
+use crate::system::aeroelastic::AeroelasticSystem;
+use faer::prelude::*;
+use faer::Mat;
+
+/// The reduced model's size when `nonlinear.modes` is not given: the
+/// lowest 8 structural modes (the LCO amplitude's convergence in the
+/// number of modes is measured in docs/nonlinear.md).
+pub const DEFAULT_NONLINEAR_MODES: usize = 8;
+
+/// Degree of the integrated-Legendre in-plane fields along each side.
+pub const INPLANE_DEGREE: usize = 24;
+
+/// Cells and Gauss points per cell, along each side, of the membrane's quadrature grid.
+pub const GRID: (usize, usize) = (8, 12);
+
+/// The reduced von Karman model of a case (module docs).
+#[derive(Debug, Clone)]
+pub struct NonlinearSystem {
+    linear: AeroelasticSystem,
+    /// G^-1 = (I + Phi^T Mp Phi)^-1.
+    ginv: Mat<f64>,
+    cubic: CubicStiffness,
+    /// Ke = G^-1 (Omega^2 + Phi^T Kp Phi), Ka, Kd, Kc (zero without velocity feedback).
+    ke: Mat<f64>,
+    ka: Mat<f64>,
+    kd: Mat<f64>,
+    kc: Mat<f64>,
+}
+
+impl NonlinearSystem {
+    /// Assemble `model`'s structure and build its reduced model on
+    /// `nonlinear.modes` modes.
+    pub fn new(model: &Model) -> Result<Self> {
+        Self::from_linear(&AeroelasticSystem::new(model)?)
+    }
+
+    /// The reduced model of an assembled system: its lowest
+    /// `nonlinear.modes` modes and their condensed membrane.
+    pub fn from_linear(system: &AeroelasticSystem) -> Result<Self> {
+        let model = system.model();
+        let n = model.config().nonlinear.modes.unwrap_or(DEFAULT_NONLINEAR_MODES);
+        if model.structure().theory != Theory::Kirchhoff {
+            return Err(Error::invalid(
+                "analysis.theory",
+                "\"mindlin\"",
+                "the large-deflection (von Karman) model is Kirchhoff only: use theory = \"kirchhoff\"",
+            ));
+        }
+        if model.structure().laminate.is_coupled() {
+            return Err(Error::invalid(
+                "layer",
+                "an unsymmetric stack (B != 0)",
+                "the large-deflection model condenses u, v of a symmetric stack only (B = 0): with B != 0 the \
+                 membrane couples to bending linearly, which it does not carry yet",
+            ));
+        }
+        if n == 0 || n > system.dof() {
+            return Err(Error::invalid(
+                "nonlinear.modes",
+                n.to_string(),
+                format!("must be between 1 and the {} structural modes the linear model keeps", system.dof()),
+            ));
+        }
+        let linear = if n < system.dof() { system.truncated(n)? } else { system.clone() };
+        let mats = linear.assembled();
+        let phi = &linear.modes().phi;
+        let s = model.structure();
+        let (a, b) = (s.length(), s.width());
+        let grid = Grid::new(a, b, GRID.0, GRID.1);
+        let w_index: Vec<usize> = (0..mats.dof()).filter(|&i| mats.is_w[i]).collect();
+        let disc = model.discretization();
+        let mut slopes = ModeSlopes { wx: Vec::with_capacity(n), wy: Vec::with_capacity(n) };
+        for k in 0..n {
+            let w: Vec<f64> = w_index.iter().map(|&i| phi[(i, k)]).collect();
+            let [wx, wy] = disc.w_slopes_on_grid(&grid.x, &grid.y, &w).ok_or_else(|| {
+                Error::invalid(
+                    "discretization.kind",
+                    format!("\"{}\"", disc.name()),
+                    "this basis gives no slopes for the large-deflection model",
+                )
+            })?;
+            slopes.wx.push(wx);
+            slopes.wy.push(wy);
+        }
+        let edges = &model.config().plate.edges;
+        let free: Vec<bool> = edges.chars().map(|c| c == 'F').collect();
+        let bending_free = std::array::from_fn(|e| free.get(e).copied().unwrap_or(false));
+        let holds = EdgeHolds(s.inplane.holds(bending_free));
+        let cubic = condense(&s.laminate.a, [a, b], holds, INPLANE_DEGREE, &grid, &slopes)?;
+        let mut g = mats.project(Operator::Mp, phi);
+        for i in 0..n {
+            g[(i, i)] += 1.0;
+        }
+        let ginv = g.partial_piv_lu().solve(Mat::<f64>::identity(n, n));
+        let (gk, ga, gd) = linear.reduced();
+        let kc = linear.reduced_damping().cloned().unwrap_or_else(|| Mat::zeros(n, n));
+        let (ke, ka, kd) = (gk.clone(), ga.clone(), gd.clone());
+        Ok(NonlinearSystem { linear, ginv, cubic, ke, ka, kd, kc })
+    }
+
+    /// The linear reduced system on the same modes.
+    pub fn linear(&self) -> &AeroelasticSystem {
+        &self.linear
+    }
+
+    /// Number of modal coordinates n.
+    pub fn modes(&self) -> usize {
+        self.ke.nrows()
+    }
+
+    /// The condensed membrane stiffness on the modal coordinates.
+    pub fn cubic(&self) -> &CubicStiffness {
+        &self.cubic
+    }
+
+    /// The premultiplied linear stiffness Ke + zeta Ka and damping
+    /// mu Kd + Kc at `mach` (module docs).
+    pub fn linear_parts(&self, mach: f64) -> (Mat<f64>, Mat<f64>) {
+        let p = self.linear.piston(mach);
+        (&self.ke + &self.ka * p.zeta, &self.kd * p.mu + &self.kc)
+    }
+
+    /// d/dMa of [`Self::linear_parts`] (piston coefficients by central differences).
+    pub fn linear_parts_slope(&self, mach: f64) -> (Mat<f64>, Mat<f64>) {
+        let h = 1e-6 * mach;
+        let (p1, p0) = (self.linear.piston(mach + h), self.linear.piston(mach - h));
+        let (dz, dm) = ((p1.zeta - p0.zeta) / (2.0 * h), (p1.mu - p0.mu) / (2.0 * h));
+        (&self.ka * dz, &self.kd * dm)
+    }
+
+    /// The premultiplied membrane force G^-1 f(q).
+    pub fn force(&self, q: &[f64]) -> Vec<f64> {
+        let f = self.cubic.force(q);
+        let n = q.len();
+        (0..n).map(|i| (0..n).map(|j| self.ginv[(i, j)] * f[j]).sum()).collect()
+    }
+
+    /// Its Jacobian G^-1 df/dq.
+    pub fn force_jacobian(&self, q: &[f64]) -> Mat<f64> {
+        &self.ginv * self.cubic.jacobian(q)
+    }
+
+    /// The unpremultiplied membrane force f(q) and the modal mass G^-1's inverse, for energy balances.
+    pub fn membrane_force(&self, q: &[f64]) -> Vec<f64> {
+        self.cubic.force(q)
+    }
+
+    /// The row of modal coordinates to w(x, y): Phi^T W(x, y).
+    pub fn w_modal_row(&self, x: f64, y: f64) -> Vec<f64> {
+        let row = self.linear.w_row(x, y);
+        let phi = &self.linear.modes().phi;
+        (0..self.modes()).map(|k| (0..row.len()).map(|i| row[i] * phi[(i, k)]).sum()).collect()
+    }
+
+    /// The rows s_k^T Phi of each patch's sensor on the modal coordinates.
+    pub fn sensor_rows(&self) -> Vec<Vec<f64>> {
+        let phi = &self.linear.modes().phi;
+        self.linear
+            .assembled()
+            .sensors
+            .iter()
+            .map(|s| (0..self.modes()).map(|k| (0..s.len()).map(|i| s[i] * phi[(i, k)]).sum()).collect())
+            .collect()
+    }
+
+    /// q_tt at (q, q_t) and `mach` (module docs), for given linear parts.
+    pub fn acceleration(&self, k: &Mat<f64>, c: &Mat<f64>, q: &[f64], qt: &[f64]) -> Vec<f64> {
+        let n = q.len();
+        let f = self.force(q);
+        (0..n)
+            .map(|i| -(0..n).map(|j| k[(i, j)] * q[j] + c[(i, j)] * qt[j]).sum::<f64>() - f[i])
+            .collect()
+    }
+}
