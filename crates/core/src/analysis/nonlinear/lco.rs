@@ -74,6 +74,13 @@ pub struct LcoReport {
     pub branch: Vec<LcoPoint>,
     /// Why the continuation stopped.
     pub stop: String,
+    /// The critical Mach number of the same n-mode reduction refined in the
+    /// whole discretization (the linear model without truncation, as
+    /// `flutter` reports it), when the basis refines; else the reduction's.
+    pub whole_space_mach: Option<f64>,
+    /// hopf_mach - whole_space_mach: the reduced model's retained-mode
+    /// truncation of the onset.
+    pub truncation: Option<f64>,
     /// |mu - 1| of the trivial Floquet multiplier, largest over the
     /// reported orbits (the accuracy check of orbit and integration).
     pub trivial_multiplier_defect: f64,
@@ -138,7 +145,10 @@ impl NonlinearSystem {
                 points.push(p);
             }
         }
+        let whole_space_mach = self.linear().critical_mach().ok().and_then(|r| r.critical_mach);
         Ok(LcoReport {
+            whole_space_mach,
+            truncation: whole_space_mach.map(|w| hopf.mach - w),
             hopf_mach: hopf.mach,
             hopf_lambda: critical_lambda(model, hopf.mach),
             hopf_frequency_hz: hopf.omega / (2.0 * PI),
@@ -191,6 +201,48 @@ impl NonlinearSystem {
             method: "harmonic balance".to_string(),
         };
         Ok((point, fm.trivial_defect))
+    }
+}
+
+impl crate::Model {
+    /// The limit cycles of this case at `machs` (MODEL.md section 14;
+    /// [`NonlinearSystem::lco`]), w at `probe` (m; default
+    /// [`DEFAULT_PROBE`] of a and b).
+    pub fn lco(&self, machs: &[f64], probe: Option<[f64; 2]>) -> Result<LcoReport> {
+        let probe = self.probe_or_default(probe)?;
+        NonlinearSystem::new(self)?.lco(machs, probe)
+    }
+
+    /// `probe` checked on the plate, or the classical probe (0.75 a, 0.5 b).
+    pub fn probe_or_default(&self, probe: Option<[f64; 2]>) -> Result<[f64; 2]> {
+        let (a, b) = (self.length(), self.structure().width());
+        match probe {
+            None => Ok([DEFAULT_PROBE[0] * a, DEFAULT_PROBE[1] * b]),
+            Some(p) => {
+                crate::input::checks::finite("probe", p[0])?;
+                crate::input::checks::finite("probe", p[1])?;
+                if !(0.0..=a).contains(&p[0]) || !(0.0..=b).contains(&p[1]) {
+                    return Err(Error::invalid(
+                        "probe",
+                        format!("[{}, {}]", p[0], p[1]),
+                        format!("must lie on the plate [0, {a}] x [0, {b}] (m)"),
+                    ));
+                }
+                Ok(p)
+            }
+        }
+    }
+
+    /// The Mach number at which lambda = zeta a^3 / D11 equals `lambda`
+    /// (the inverse of [`critical_lambda`], on piston theory's branch Ma > sqrt 2).
+    pub fn mach_for_lambda(&self, lambda: f64) -> Result<f64> {
+        crate::input::checks::positive("lambda", lambda)?;
+        let zeta = lambda * self.d11() / self.length().powi(3);
+        let m = crate::model::piston::Piston::mach_for_zeta(self.flow(), zeta);
+        if !m.is_finite() {
+            return Err(Error::invalid("lambda", crate::error::num(lambda), "has no Mach number in piston theory"));
+        }
+        Ok(m)
     }
 }
 

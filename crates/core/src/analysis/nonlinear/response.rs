@@ -49,6 +49,23 @@ impl NonlinearResponse {
     }
 }
 
+impl crate::Model {
+    /// The nonlinear time response of this case at `mach` from `init`
+    /// ([`NonlinearSystem::response`]), w at `probe` (default the
+    /// classical probe, 0.75 a, 0.5 b).
+    pub fn nonlinear_response(
+        &self,
+        mach: f64,
+        init: &InitialState,
+        duration: f64,
+        samples: usize,
+        probe: Option<[f64; 2]>,
+    ) -> Result<NonlinearResponse> {
+        let probe = self.probe_or_default(probe)?;
+        NonlinearSystem::new(self)?.response(mach, init, duration, samples, probe)
+    }
+}
+
 impl NonlinearSystem {
     /// The response at `mach` from `init` over `duration` (s), `samples`
     /// output times, w at `probe` (m).
@@ -62,8 +79,12 @@ impl NonlinearSystem {
     ) -> Result<NonlinearResponse> {
         crate::model::piston::check_mach("mach", mach)?;
         crate::input::checks::positive("duration", duration)?;
-        if samples < 2 {
-            return Err(Error::invalid("samples", samples.to_string(), "must be at least 2"));
+        if samples < 2 || samples > crate::analysis::response::MAX_RESPONSE_VALUES {
+            return Err(Error::invalid(
+                "samples",
+                samples.to_string(),
+                format!("must be between 2 and {}", crate::analysis::response::MAX_RESPONSE_VALUES),
+            ));
         }
         let lin = self.linear();
         let n = self.modes();
