@@ -1,12 +1,16 @@
 //! The large-deflection (von Karman) reduced model, its limit cycles and
 //! its nonlinear time response (MODEL.md section 14) against independent
-//! figures: the linear model, a second method, closed forms.
+//! figures: the linear model's critical point, a second method (time
+//! integration against harmonic balance), the energy balance of an orbit,
+//! the Airy closed form of the membrane, convergence in the retained modes.
 
-use aeroplate::analysis::nonlinear::lco::DEFAULT_PROBE;
+use aeroplate::analysis::nonlinear::harmonic::Balance;
+use aeroplate::analysis::response::InitialState;
 use aeroplate::input::config::Config;
+use aeroplate::linalg::ode::{integrate, Tolerances};
 use aeroplate::system::nonlinear::NonlinearSystem;
 
-/// An aluminium plate a x b x h on the sine basis, air damping on.
+/// An aluminium plate a x b x h (sine basis), air damping on, with `extra` TOML.
 fn aluminium(a: f64, b: f64, h: f64, extra: &str) -> Config {
     let t = format!(
         "[plate]\nlength = {a}\nwidth = {b}\n[analysis]\nmach_min = 1.5\nmach_max = 60.0\n[materials.al]\nkind = \"isotropic\"\n\
@@ -15,45 +19,205 @@ fn aluminium(a: f64, b: f64, h: f64, extra: &str) -> Config {
     Config::from_toml_str(&t).unwrap()
 }
 
+/// The 0.3 m square, 2 mm, sine 12 x 4, `modes` retained in the reduced model.
+fn square(modes: usize) -> NonlinearSystem {
+    let c = aluminium(0.3, 0.3, 0.002, &format!("[modes]\nx = 12\ny = 4\n[nonlinear]\nmodes = {modes}\n"));
+    NonlinearSystem::new(&c.validate().unwrap()).unwrap()
+}
+
+const PROBE: [f64; 2] = [0.225, 0.15];
+
 #[test]
-fn explore_builtin() {
-    for modes in [4, 6, 8, 10, 12] {
-        let mut c = Config::default();
-        c.nonlinear.modes = Some(modes);
-        let m = c.validate().unwrap();
-        let t0 = std::time::Instant::now();
-        let sys = NonlinearSystem::new(&m).unwrap();
-        let tb = t0.elapsed();
-        let hopf = sys.hopf(m.search().mach_min, m.search().mach_max).unwrap();
-        let probe = [DEFAULT_PROBE[0] * m.length(), DEFAULT_PROBE[1] * m.structure().width()];
-        let machs: Vec<f64> = (0..40).map(|k| hopf.mach * (1.0 + 0.005 * k as f64)).collect();
-        let r = sys.lco(&machs, probe).unwrap();
-        let p = r.points.iter().rfind(|p| p.mach < hopf.mach * 1.1 + 1e-9).unwrap();
-        println!("builtin modes {modes}: build {tb:?}, hopf {:.6} amp@{:.4} {:.8} f {:.6} V {:?} in {:?} (branch {})", hopf.mach, p.mach, p.amplitude, p.frequency_hz.unwrap(), p.voltage_peak, t0.elapsed(), r.branch.len());
+fn hopf_point_is_the_critical_point_of_the_reduced_linear_model() {
+    // The reduced model's linearisation is the linear model on its modes:
+    // its Hopf point (bisection on the 2n-state matrix) is the flutter
+    // search's Ma_c of the same n-mode reduction before any whole-space
+    // refinement, to 1e-6; and the report gives the onset's truncation
+    // against the whole-space value.
+    for n in [6, 10] {
+        let sys = square(n);
+        let hopf = sys.hopf(1.5, 60.0).unwrap();
+        let lin = sys.linear().critical_mach().unwrap();
+        let reduced = lin.modal_mach.or(lin.critical_mach).unwrap();
+        println!("{n} modes: hopf {:.9}, reduced linear {:.9}, whole space {:?}", hopf.mach, reduced, lin.critical_mach);
+        assert!((hopf.mach / reduced - 1.0).abs() < 1e-6, "{} vs {reduced}", hopf.mach);
+        // Tiny amplitudes: the membrane force is cubic (no linear part).
+        let q: Vec<f64> = (0..n).map(|i| 1e-6 * (1.0 + i as f64)).collect();
+        let f1 = sys.force(&q);
+        let f2 = sys.force(&q.iter().map(|v| 2.0 * v).collect::<Vec<_>>());
+        for i in 0..n {
+            assert!((f2[i] - 8.0 * f1[i]).abs() <= 1e-9 * f2[i].abs().max(1e-300), "{} {}", f2[i], f1[i]);
+        }
     }
 }
 
 #[test]
-fn explore() {
-    let probe = [DEFAULT_PROBE[0] * 0.3, DEFAULT_PROBE[1] * 0.3];
-    for (modes, harm) in [(4, 9), (6, 9), (8, 5), (8, 9), (8, 13), (10, 9), (12, 9), (16, 9)] {
-        let c = aluminium(0.3, 0.3, 0.002, &format!("[modes]\nx = 16\ny = 6\n[nonlinear]\nmodes = {modes}\nharmonics = {harm}\n"));
-        let m = c.validate().unwrap();
-        let t0 = std::time::Instant::now();
-        let sys = NonlinearSystem::new(&m).unwrap();
-        let hopf = sys.hopf(1.5, 60.0).unwrap();
-        let r = sys.lco(&[hopf.mach * 1.1], probe).unwrap();
-        let p = r.points.last().unwrap();
-        println!("modes {modes} harm {harm}: hopf {:.6} amp {:.8} f {:.6} in {:?}", hopf.mach, p.amplitude, p.frequency_hz.unwrap(), t0.elapsed());
-    }
-    let c = aluminium(0.3, 0.3, 0.002, "[modes]\nx = 16\ny = 6\n");
-    let m = c.validate().unwrap();
-    let sys = NonlinearSystem::new(&m).unwrap();
+fn onset_is_supercritical_with_square_root_growth_at_the_flutter_frequency() {
+    // Near the Hopf point the amplitude grows as sqrt(lambda - lambda_h)
+    // (a fitted coefficient that settles) and the frequency tends to the
+    // flutter frequency; every orbit of the symmetric plate's branch is
+    // stable (a supercritical onset).
+    let sys = square(8);
     let hopf = sys.hopf(1.5, 60.0).unwrap();
-    let mach = hopf.mach * 1.1;
-    let r = sys.lco(&[mach], probe).unwrap();
-    let t0 = std::time::Instant::now();
-    let init = aeroplate::analysis::response::InitialState::Mode { p: 1, q: 1, amplitude: 1e-4 };
-    let resp = sys.response(mach, &init, 1.0, 1000, probe).unwrap();
-    println!("response {:?} steps {:?}; settled {:.8} vs hb {:.8}", t0.elapsed(), resp.steps, resp.settled_amplitude(0.05), r.points[0].amplitude);
+    let machs: Vec<f64> = [1.0005, 1.001, 1.002, 1.004, 1.1].iter().map(|r| r * hopf.mach).collect();
+    let r = sys.lco(&machs, PROBE).unwrap();
+    let coef: Vec<f64> = r.points[..4].iter().map(|p| p.amplitude / (p.lambda - r.hopf_lambda).sqrt()).collect();
+    println!("lambda_h {:.6}: A / sqrt(lambda - lambda_h) = {coef:?}", r.hopf_lambda);
+    for w in coef.windows(2) {
+        assert!((w[1] / w[0] - 1.0).abs() < 2e-3, "{coef:?}");
+    }
+    // The frequency moves linearly in lambda - lambda_h; its line through the
+    // two nearest orbits meets lambda_h at the flutter frequency.
+    let (p0, p1) = (&r.points[0], &r.points[1]);
+    let (f0, f1) = (p0.frequency_hz.unwrap(), p1.frequency_hz.unwrap());
+    let at_onset = f0 - (f1 - f0) / (p1.lambda - p0.lambda) * (p0.lambda - r.hopf_lambda);
+    println!("frequency {f0:.6} {f1:.6} -> {at_onset:.8} at the onset; flutter {:.8}", r.hopf_frequency_hz);
+    assert!((at_onset / r.hopf_frequency_hz - 1.0).abs() < 1e-6, "{at_onset} vs {}", r.hopf_frequency_hz);
+    assert!(r.points.iter().all(|p| p.stable && p.method == "harmonic balance"));
+    assert!(r.trivial_multiplier_defect < 1e-5, "{}", r.trivial_multiplier_defect);
+    // Below the onset the flat plate is the stable state.
+    let below = sys.lco(&[0.9 * hopf.mach], PROBE).unwrap();
+    assert_eq!(below.points.len(), 1);
+    assert!(below.points[0].method == "flat" && below.points[0].amplitude == 0.0 && below.points[0].stable);
+}
+
+#[test]
+fn time_integration_settles_on_the_harmonic_balance_orbit() {
+    // Two independent methods: the adaptive Runge-Kutta response from a
+    // small deflection, run until it settles, and the harmonic-balance
+    // orbit at the same Mach number: the same amplitude to 1e-4 (measured
+    // 1e-8); below the onset the response decays.
+    let sys = square(8);
+    let hopf = sys.hopf(1.5, 60.0).unwrap();
+    let mach = 1.1 * hopf.mach;
+    let hb = sys.lco(&[mach], PROBE).unwrap().points[0].clone();
+    let init = InitialState::Mode { p: 1, q: 1, amplitude: 1e-4 };
+    let resp = sys.response(mach, &init, 1.0, 2000, PROBE).unwrap();
+    let settled = resp.settled_amplitude(0.05);
+    println!("settled {settled:.10} vs harmonic balance {:.10}; steps {:?}", hb.amplitude, resp.steps);
+    assert!((settled / hb.amplitude - 1.0).abs() < 1e-4, "{settled} vs {}", hb.amplitude);
+    let below = sys.response(0.9 * hopf.mach, &init, 0.5, 500, PROBE).unwrap();
+    let first = below.peaks.iter().take(4).map(|p| p.1.abs()).fold(0.0, f64::max);
+    assert!(below.settled_amplitude(0.1) < 0.1 * first, "{} vs {first}", below.settled_amplitude(0.1));
+}
+
+#[test]
+fn aerodynamic_work_over_an_orbit_equals_its_dissipation() {
+    // Over one period of the limit cycle the structure (symmetric Omega^2,
+    // the membrane's gradient force) stores and returns its energy: the
+    // work the flow's circulatory force -zeta Ka q puts in equals what its
+    // damping -mu Kd q_t takes out, to the integrator's tolerance.
+    let sys = square(8);
+    let hopf = sys.hopf(1.5, 60.0).unwrap();
+    let mach = 1.1 * hopf.mach;
+    let r = sys.lco(&[mach], PROBE).unwrap();
+    let omega = 2.0 * std::f64::consts::PI * r.points[0].frequency_hz.unwrap();
+    // Settle by time integration, then integrate one period with the two works as extra states.
+    let init = InitialState::Mode { p: 1, q: 1, amplitude: 1e-4 };
+    let n = sys.modes();
+    let (k, c) = sys.linear_parts(mach);
+    let (za, md) = sys.aerodynamic_parts(mach);
+    let tol = Tolerances { rtol: 1e-11, atol: 1e-16, h_max: 1e-4, max_steps: 10_000_000 };
+    let rhs = |_: f64, z: &[f64], d: &mut [f64]| {
+        let a = sys.acceleration(&k, &c, &z[..n], &z[n..2 * n]);
+        d[..n].copy_from_slice(&z[n..2 * n]);
+        d[n..2 * n].copy_from_slice(&a);
+        let (q, qt) = (&z[..n], &z[n..2 * n]);
+        let mut circ = 0.0;
+        let mut damp = 0.0;
+        for i in 0..n {
+            for j in 0..n {
+                circ += qt[i] * za[(i, j)] * q[j];
+                damp += qt[i] * md[(i, j)] * qt[j];
+            }
+        }
+        d[2 * n] = -circ;
+        d[2 * n + 1] = damp;
+    };
+    let lin = sys.linear();
+    let y0 = lin.state_matrix(mach); // only to reach the modal scale below
+    let _ = y0;
+    let settle = sys.response(mach, &init, 0.6, 2, PROBE).unwrap();
+    let _ = settle;
+    // Start on the settled orbit: integrate the plain system for 0.6 s first.
+    let mut z0 = vec![0.0; 2 * n + 2];
+    z0[0] = 1e-4 / lin.modes().phi.as_ref().col(0).iter().map(|v| v.abs()).fold(0.0, f64::max);
+    let (_, z, _) = integrate(rhs, 0.0, &z0, 0.6, tol, |_| true).unwrap();
+    let mut z1 = z.clone();
+    z1[2 * n] = 0.0;
+    z1[2 * n + 1] = 0.0;
+    let (_, end, _) = integrate(rhs, 0.0, &z1, 2.0 * std::f64::consts::PI / omega, tol, |_| true).unwrap();
+    let (input, dissipated) = (end[2 * n], end[2 * n + 1]);
+    println!("aerodynamic work in {input:.6e}, dissipated {dissipated:.6e}");
+    assert!(dissipated > 0.0);
+    assert!((input / dissipated - 1.0).abs() < 1e-6, "{input} vs {dissipated}");
+}
+
+#[test]
+fn amplitude_converges_in_the_retained_modes_and_harmonics() {
+    // The amplitude at one Mach number (lambda about 1.1 lambda_cr of the
+    // converged onset) as the reduced model keeps more structural modes
+    // (the square's flutter needs the (3, 1) and (4, 1) modes, the 9th and
+    // 10th) and more harmonics. Measured: 10 modes 0.45693, 12 0.45767, 16 0.45771.
+    let mach = 7.4;
+    let amp = |modes: usize, harmonics: usize| {
+        let c = aluminium(
+            0.3,
+            0.3,
+            0.002,
+            &format!("[modes]\nx = 16\ny = 6\n[nonlinear]\nmodes = {modes}\nharmonics = {harmonics}\n"),
+        );
+        let sys = NonlinearSystem::new(&c.validate().unwrap()).unwrap();
+        let r = sys.lco(&[mach], PROBE).unwrap();
+        r.points.iter().map(|p| p.amplitude).fold(0.0, f64::max)
+    };
+    let (a10, a12, a16) = (amp(10, 9), amp(12, 9), amp(16, 9));
+    println!("modes 10 {a10:.6}, 12 {a12:.6}, 16 {a16:.6}");
+    assert!((a16 - a12).abs() < 0.2 * (a12 - a10).abs(), "{a10} {a12} {a16}");
+    assert!((a16 / a12 - 1.0).abs() < 5e-4, "{a12} {a16}");
+    let (h5, h9, h13) = (amp(10, 5), a10, amp(10, 13));
+    println!("harmonics 5 {h5:.9}, 9 {h9:.9}, 13 {h13:.9}");
+    assert!((h13 / h9 - 1.0).abs() < 1e-7 && (h5 / h9 - 1.0).abs() < 1e-5, "{h5} {h9} {h13}");
+}
+
+#[test]
+fn harmonic_balance_residual_and_jacobian_agree() {
+    // The balance's analytic Jacobian against central differences of its
+    // residual, at a point off the solution.
+    let sys = square(4);
+    let bal = Balance { sys: &sys, harmonics: Balance::odd(5), samples: 24, dominant: 0, scale: [1e-3, 1500.0, 7.0] };
+    let nu = bal.nx() + 2;
+    let y: Vec<f64> = (0..nu).map(|j| if j < bal.nx() { 0.3 * ((j as f64) * 0.7).sin() } else { 1.05 }).collect();
+    let (_, jac) = bal.residual(&y);
+    let h = 1e-6;
+    for j in 0..nu {
+        let (mut yp, mut ym) = (y.clone(), y.clone());
+        yp[j] += h;
+        ym[j] -= h;
+        let (rp, _) = bal.residual(&yp);
+        let (rm, _) = bal.residual(&ym);
+        for i in 0..bal.nx() {
+            let d = (rp[i] - rm[i]) / (2.0 * h);
+            assert!((d - jac[(i, j)]).abs() < 1e-6 * (1.0 + jac[(i, j)].abs()), "({i}, {j}): {d} vs {}", jac[(i, j)]);
+        }
+    }
+}
+
+#[test]
+fn bad_inputs_are_named() {
+    let c = aluminium(0.3, 0.3, 0.002, "[modes]\nx = 6\ny = 2\n[nonlinear]\nmodes = 40\n");
+    let e = NonlinearSystem::new(&c.validate().unwrap()).unwrap_err().to_string();
+    assert!(e.contains("nonlinear.modes"), "{e}");
+    let mut c = aluminium(0.3, 0.3, 0.002, "[modes]\nx = 6\ny = 2\n");
+    c.analysis.theory = aeroplate::input::config::Theory::Mindlin;
+    let e = NonlinearSystem::new(&c.validate().unwrap()).unwrap_err().to_string();
+    assert!(e.contains("analysis.theory"), "{e}");
+    let m = aluminium(0.3, 0.3, 0.002, "[modes]\nx = 6\ny = 2\n").validate().unwrap();
+    let e = m.lco(&[5.0], Some([1.0, 0.1])).unwrap_err().to_string();
+    assert!(e.contains("probe"), "{e}");
+    let e = m.lco(&[0.5], None).unwrap_err().to_string();
+    assert!(e.contains("mach"), "{e}");
+    let e = m.mach_for_lambda(-3.0).unwrap_err().to_string();
+    assert!(e.contains("lambda"), "{e}");
+    assert!("HHXH".parse::<aeroplate::model::theory::InPlane>().unwrap_err().contains("HHXH"));
 }

@@ -141,6 +141,13 @@ impl NonlinearSystem {
         (&self.ke + &self.ka * p.zeta, &self.kd * p.mu + &self.kc)
     }
 
+    /// The aerodynamic parts of [`Self::linear_parts`] alone: zeta Ka and mu Kd
+    /// (piston theory's stiffness and damping on the modes, premultiplied).
+    pub fn aerodynamic_parts(&self, mach: f64) -> (Mat<f64>, Mat<f64>) {
+        let p = self.linear.piston(mach);
+        (&self.ka * p.zeta, &self.kd * p.mu)
+    }
+
     /// d/dMa of [`Self::linear_parts`] (piston coefficients by central differences).
     pub fn linear_parts_slope(&self, mach: f64) -> (Mat<f64>, Mat<f64>) {
         let h = 1e-6 * mach;
