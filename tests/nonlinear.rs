@@ -221,3 +221,54 @@ fn bad_inputs_are_named() {
     assert!(e.contains("lambda"), "{e}");
     assert!("HHXH".parse::<aeroplate::model::theory::InPlane>().unwrap_err().contains("HHXH"));
 }
+
+/// A 0.3 m square aluminium plate, 2 mm, alpha 23e-6 1/K, edges holding
+/// `inplane`, the lowest `modes` modes of a sine 12 x 12 basis.
+fn heated(inplane: &str, modes: usize) -> aeroplate::Model {
+    let t = format!(
+        "[plate]\nlength = 0.3\nwidth = 0.3\ninplane = \"{inplane}\"\n[materials.al]\nkind = \"isotropic\"\n\
+         youngs_modulus = 70e9\npoisson_ratio = 0.3\ndensity = 2700.0\nthermal_expansion = 23e-6\n[[layer]]\n\
+         thickness = 0.002\nmaterial = \"al\"\n[modes]\nx = 12\ny = 12\n[nonlinear]\nmodes = {modes}\n"
+    );
+    Config::from_toml_str(&t).unwrap().validate().unwrap()
+}
+
+#[test]
+fn thermal_post_buckling_meets_the_one_term_galerkin_solution_and_converges() {
+    // Sliding edges (normal displacement held, shear free), one mode
+    // W sin(pi x / a) sin(pi y / b): the Airy stress function gives the
+    // membrane exactly, and the static equation
+    // D (alpha^2 + beta^2)^2 W (1 - dT / dT_cr) + c W^3 = 0 gives
+    // (W / h)^2 = (dT / dT_cr - 1) / 1.31625 for the square with nu = 0.3
+    // (c / (D (alpha^2 + beta^2)^2) = 3 (1 - nu^2) (1/8 + 1/(4 (1 - nu))) / h^2, docs/nonlinear.md).
+    let nu: f64 = 0.3;
+    let k = 3.0 * (1.0 - nu * nu) * (0.125 + 1.0 / (4.0 * (1.0 - nu)));
+    let dt_cr = std::f64::consts::PI.powi(2) * 0.002f64.powi(2) * (2.0 / 0.09) / (12.0 * (1.0 + nu) * 23e-6);
+    let values = [0.5 * dt_cr, 1.5 * dt_cr, 2.0 * dt_cr, 3.0 * dt_cr];
+    let r = heated("SSSS", 1).postbuckling("load.delta_t", &values).unwrap();
+    println!("dT_cr {dt_cr:.6} (closed form), {:.6} (reduced model)", r.critical);
+    assert!((r.critical / dt_cr - 1.0).abs() < 1e-9, "{} vs {dt_cr}", r.critical);
+    for &v in &values[1..] {
+        let exact = ((v / dt_cr - 1.0) / k).sqrt();
+        let p = r.points.iter().find(|p| p.value == v && p.branch == 1).unwrap();
+        println!("dT/dT_cr {:.2}: W/h {:.9} vs one-term {exact:.9}", v / dt_cr, p.centre_deflection);
+        assert!((p.centre_deflection / exact - 1.0).abs() < 1e-8, "{} vs {exact}", p.centre_deflection);
+        assert!(p.stable);
+        let flat = r.points.iter().find(|p| p.value == v && p.branch == 0).unwrap();
+        assert!(!flat.stable && flat.centre_deflection == 0.0);
+    }
+    let below = r.points.iter().filter(|p| p.value == values[0]).collect::<Vec<_>>();
+    assert!(below.len() == 1 && below[0].stable && below[0].branch == 0);
+    // More modes: the deflection converges; held edges (u = v = 0) stiffen
+    // the membrane, so the same heating deflects the plate less.
+    let at = |inplane: &str, modes: usize| {
+        let r = heated(inplane, modes).postbuckling("load.delta_t", &[2.0 * dt_cr]).unwrap();
+        r.points.iter().find(|p| p.branch == 1).unwrap().centre_deflection
+    };
+    let s: Vec<f64> = [1, 6, 10, 15].iter().map(|&m| at("SSSS", m)).collect();
+    let h: Vec<f64> = [1, 6, 10, 15].iter().map(|&m| at("HHHH", m)).collect();
+    println!("dT = 2 dT_cr, W/h over 1, 6, 10, 15 modes: sliding {s:?}, held {h:?}");
+    assert!((s[3] - s[2]).abs() < 0.1 * (s[1] - s[0]).abs().max(1e-12) && (s[3] / s[2] - 1.0).abs() < 1e-3, "{s:?}");
+    assert!((h[3] / h[2] - 1.0).abs() < 1e-3, "{h:?}");
+    assert!(h.iter().zip(&s).all(|(a, b)| a < b), "{h:?} {s:?}");
+}

@@ -24,9 +24,9 @@ use faer::prelude::*;
 use faer::Mat;
 
 /// The reduced model's size when `nonlinear.modes` is not given: the
-/// lowest 8 structural modes (the LCO amplitude's convergence in the
+/// lowest 12 structural modes (the LCO amplitude's convergence in the
 /// number of modes is measured in docs/nonlinear.md).
-pub const DEFAULT_NONLINEAR_MODES: usize = 8;
+pub const DEFAULT_NONLINEAR_MODES: usize = 12;
 
 /// Degree of the integrated-Legendre in-plane fields along each side.
 pub const INPLANE_DEGREE: usize = 24;
@@ -139,6 +139,17 @@ impl NonlinearSystem {
     pub fn linear_parts(&self, mach: f64) -> (Mat<f64>, Mat<f64>) {
         let p = self.linear.piston(mach);
         (&self.ke + &self.ka * p.zeta, &self.kd * p.mu + &self.kc)
+    }
+
+    /// The premultiplied structural stiffness Ke = G^-1 (Omega^2 + Phi^T Kp Phi)
+    /// (its prestress included), without the flow.
+    pub fn stiffness(&self) -> &Mat<f64> {
+        &self.ke
+    }
+
+    /// G^-1 A for an n x n modal matrix A (the premultiplication of every part).
+    pub fn premultiplied(&self, a: &Mat<f64>) -> Mat<f64> {
+        &self.ginv * a
     }
 
     /// The aerodynamic parts of [`Self::linear_parts`] alone: zeta Ka and mu Kd

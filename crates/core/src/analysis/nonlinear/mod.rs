@@ -8,4 +8,5 @@ pub mod floquet;
 pub mod harmonic;
 pub mod hopf;
 pub mod lco;
+pub mod postbuckling;
 pub mod response;
