@@ -87,6 +87,8 @@ pub struct CubicStiffness {
     pair: Vec<usize>,
     /// G_(ij)(kl), symmetric, npairs x npairs.
     g: Mat<f64>,
+    /// The same, row-major and contiguous (the products' fast path).
+    rows: Vec<f64>,
 }
 
 impl CubicStiffness {
@@ -113,7 +115,7 @@ impl CubicStiffness {
     fn contracted(&self, q: &[f64]) -> Vec<f64> {
         let s = self.products(q);
         let np = s.len();
-        (0..np).map(|p| (0..np).map(|r| self.g[(p, r)] * s[r]).sum()).collect()
+        self.rows.chunks_exact(np).map(|row| row.iter().zip(&s).map(|(g, x)| g * x).sum()).collect()
     }
 
     /// The membrane force f_m(q) = 1/2 sum_jkl G_(mj)(kl) q_j q_k q_l on
@@ -124,6 +126,58 @@ impl CubicStiffness {
         (0..n).map(|m| 0.5 * (0..n).map(|j| q[j] * t[self.pair[m * n + j]]).sum::<f64>()).collect()
     }
 
+    /// [`Self::force`] into `out` with the caller's buffers `s`, `t` (pairs
+    /// long): no allocation, for time integration.
+    pub fn force_into(&self, q: &[f64], s: &mut [f64], t: &mut [f64], out: &mut [f64]) {
+        let n = self.n;
+        let np = s.len();
+        for k in 0..n {
+            for l in k..n {
+                s[self.pair[k * n + l]] = if k == l { q[k] * q[k] } else { 2.0 * q[k] * q[l] };
+            }
+        }
+        for (tp, row) in t.iter_mut().zip(self.rows.chunks_exact(np)) {
+            *tp = dot4(row, s);
+        }
+        for m in 0..n {
+            let idx = &self.pair[m * n..(m + 1) * n];
+            out[m] = 0.5 * idx.iter().zip(q).map(|(&p, x)| x * t[p]).sum::<f64>();
+        }
+    }
+
+    /// [`Self::jacobian`] into `out` (row-major n x n) with the caller's
+    /// buffers `s`, `t` (pairs long) and `h` (pairs x n): no allocation.
+    pub fn jacobian_into(&self, q: &[f64], s: &mut [f64], t: &mut [f64], h: &mut [f64], out: &mut [f64]) {
+        let n = self.n;
+        let np = s.len();
+        for k in 0..n {
+            for l in k..n {
+                s[self.pair[k * n + l]] = if k == l { q[k] * q[k] } else { 2.0 * q[k] * q[l] };
+            }
+        }
+        for (p, row) in self.rows.chunks_exact(np).enumerate() {
+            t[p] = dot4(row, s);
+            for r in 0..n {
+                let idx = &self.pair[r * n..(r + 1) * n];
+                h[p * n + r] = idx.iter().zip(q).map(|(&c, x)| row[c] * x).sum();
+            }
+        }
+        for m in 0..n {
+            for r in 0..n {
+                let mut v = 0.5 * t[self.pair[m * n + r]];
+                for j in 0..n {
+                    v += q[j] * h[self.pair[m * n + j] * n + r];
+                }
+                out[m * n + r] = v;
+            }
+        }
+    }
+
+    /// Number of unordered pairs of modes, n (n + 1) / 2.
+    pub fn pairs(&self) -> usize {
+        self.g.nrows()
+    }
+
     /// The tangent stiffness df_m/dq_r = 1/2 t_(mr) + sum_jl q_j q_l G_(mj)(rl)
     /// (symmetric), row-major n x n.
     pub fn jacobian(&self, q: &[f64]) -> Mat<f64> {
@@ -131,14 +185,16 @@ impl CubicStiffness {
         let t = self.contracted(q);
         // h[(p, r)] = sum_l G_(p)(rl) q_l
         let np = t.len();
-        let mut h = Mat::<f64>::zeros(np, n);
-        for p in 0..np {
+        // h[p * n + r] = sum_l G_(p)(rl) q_l
+        let mut h = vec![0.0; np * n];
+        for (p, row) in self.rows.chunks_exact(np).enumerate() {
             for r in 0..n {
-                h[(p, r)] = (0..n).map(|l| self.g[(p, self.pair[r * n + l])] * q[l]).sum();
+                let idx = &self.pair[r * n..(r + 1) * n];
+                h[p * n + r] = idx.iter().zip(q).map(|(&c, x)| row[c] * x).sum();
             }
         }
         Mat::from_fn(n, n, |m, r| {
-            0.5 * t[self.pair[m * n + r]] + (0..n).map(|j| q[j] * h[(self.pair[m * n + j], r)]).sum::<f64>()
+            0.5 * t[self.pair[m * n + r]] + (0..n).map(|j| q[j] * h[self.pair[m * n + j] * n + r]).sum::<f64>()
         })
     }
 
@@ -166,8 +222,30 @@ impl CubicStiffness {
             }
         }
         let g = &c * &self.g * c.transpose();
-        CubicStiffness { n: k, pair: pair_k, g }
+        CubicStiffness::from_parts(k, pair_k, g)
     }
+}
+
+impl CubicStiffness {
+    fn from_parts(n: usize, pair: Vec<usize>, g: Mat<f64>) -> Self {
+        let np = g.nrows();
+        let rows = (0..np * np).map(|e| g[(e / np, e % np)]).collect();
+        CubicStiffness { n, pair, g, rows }
+    }
+}
+
+/// A dot product with four running sums (which the compiler vectorises).
+fn dot4(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let tail: f64 = ra.iter().zip(rb).map(|(x, y)| x * y).sum();
+    (acc[0] + acc[1]) + (acc[2] + acc[3]) + tail
 }
 
 /// The pair index of n modes (i * n + j -> unordered pair) and the count.
@@ -368,7 +446,7 @@ pub fn condense(
     if !(0..np).all(|p| (0..np).all(|r| g[(p, r)].is_finite())) {
         return Err(Error::NonFinite { what: "the condensed membrane stiffness".into() });
     }
-    Ok(CubicStiffness { n, pair, g })
+    Ok(CubicStiffness::from_parts(n, pair, g))
 }
 
 #[cfg(test)]

@@ -202,6 +202,28 @@ impl NonlinearSystem {
             .collect()
     }
 
+    /// The first-order system z' = [q_t; q_tt] at `mach` as an allocation-free
+    /// evaluator (time integration's right-hand side).
+    pub fn dynamics(&self, mach: f64) -> Dynamics<'_> {
+        let n = self.modes();
+        let (k, c) = self.linear_parts(mach);
+        let flat = |m: &Mat<f64>| (0..n * n).map(|e| m[(e / n, e % n)]).collect::<Vec<f64>>();
+        let identity = (0..n).all(|i| (0..n).all(|j| self.ginv[(i, j)] == if i == j { 1.0 } else { 0.0 }));
+        let np = self.cubic.pairs();
+        Dynamics {
+            n,
+            k: flat(&k),
+            c: flat(&c),
+            ginv: (!identity).then(|| flat(&self.ginv)),
+            cubic: &self.cubic,
+            s: vec![0.0; np],
+            t: vec![0.0; np],
+            h: vec![0.0; np * n],
+            f: vec![0.0; n],
+            jf: vec![0.0; n * n],
+        }
+    }
+
     /// q_tt at (q, q_t) and `mach` (module docs), for given linear parts.
     pub fn acceleration(&self, k: &Mat<f64>, c: &Mat<f64>, q: &[f64], qt: &[f64]) -> Vec<f64> {
         let n = q.len();
@@ -209,5 +231,65 @@ impl NonlinearSystem {
         (0..n)
             .map(|i| -(0..n).map(|j| k[(i, j)] * q[j] + c[(i, j)] * qt[j]).sum::<f64>() - f[i])
             .collect()
+    }
+}
+
+/// The right-hand side of the reduced model's first-order form at one Mach
+/// number, with its buffers ([`NonlinearSystem::dynamics`]).
+#[derive(Debug)]
+pub struct Dynamics<'a> {
+    n: usize,
+    k: Vec<f64>,
+    c: Vec<f64>,
+    ginv: Option<Vec<f64>>,
+    cubic: &'a CubicStiffness,
+    s: Vec<f64>,
+    t: Vec<f64>,
+    h: Vec<f64>,
+    f: Vec<f64>,
+    jf: Vec<f64>,
+}
+
+impl Dynamics<'_> {
+    /// The premultiplied stiffness and damping at this Mach number, row-major.
+    pub fn linear(&self) -> (&[f64], &[f64]) {
+        (&self.k, &self.c)
+    }
+
+    /// G^-1 f(q) and G^-1 df/dq (row-major) at q, in this evaluator's buffers.
+    pub fn force_and_jacobian(&mut self, q: &[f64]) -> (&[f64], &[f64]) {
+        let n = self.n;
+        self.cubic.force_into(q, &mut self.s, &mut self.t, &mut self.f);
+        self.cubic.jacobian_into(q, &mut self.s, &mut self.t, &mut self.h, &mut self.jf);
+        if let Some(g) = &self.ginv {
+            let (f, jf) = (self.f.clone(), self.jf.clone());
+            for i in 0..n {
+                self.f[i] = (0..n).map(|k| g[i * n + k] * f[k]).sum();
+                for j in 0..n {
+                    self.jf[i * n + j] = (0..n).map(|k| g[i * n + k] * jf[k * n + j]).sum();
+                }
+            }
+        }
+        (&self.f, &self.jf)
+    }
+
+    /// d = [q_t; -(K q + C q_t + G^-1 f(q))] at z = [q; q_t].
+    pub fn eval(&mut self, z: &[f64], d: &mut [f64]) {
+        let n = self.n;
+        let (q, qt) = z.split_at(n);
+        self.cubic.force_into(q, &mut self.s, &mut self.t, &mut self.f);
+        if let Some(g) = &self.ginv {
+            let raw = self.f.clone();
+            for i in 0..n {
+                self.f[i] = g[i * n..(i + 1) * n].iter().zip(&raw).map(|(a, b)| a * b).sum();
+            }
+        }
+        d[..n].copy_from_slice(qt);
+        for i in 0..n {
+            let kr = &self.k[i * n..(i + 1) * n];
+            let cr = &self.c[i * n..(i + 1) * n];
+            let lin: f64 = kr.iter().zip(q).map(|(a, b)| a * b).sum::<f64>() + cr.iter().zip(qt).map(|(a, b)| a * b).sum::<f64>();
+            d[n + i] = -lin - self.f[i];
+        }
     }
 }

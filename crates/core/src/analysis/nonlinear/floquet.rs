@@ -18,6 +18,7 @@ use crate::linalg::ode::{integrate, Tolerances};
 use crate::system::nonlinear::NonlinearSystem;
 use faer::{c64, Mat};
 
+
 /// The multipliers of an orbit, and what they say.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Multipliers {
@@ -36,7 +37,11 @@ pub struct Multipliers {
 pub fn multipliers(sys: &NonlinearSystem, mach: f64, omega: f64, q0: &[f64], p0: &[f64], sq: f64) -> Result<Multipliers> {
     let n = q0.len();
     let m = 2 * n;
-    let (k, c) = sys.linear_parts(mach);
+    let mut dynamics = sys.dynamics(mach);
+    let (k, c) = {
+        let (k, c) = dynamics.linear();
+        (k.to_vec(), c.to_vec())
+    };
     let w2 = omega * omega;
     let mut z0 = vec![0.0; m + m * m];
     for i in 0..n {
@@ -46,32 +51,38 @@ pub fn multipliers(sys: &NonlinearSystem, mach: f64, omega: f64, q0: &[f64], p0:
     for i in 0..m {
         z0[m + i * m + i] = 1.0; // column-major Phi, column i starts at m + i m
     }
+    let mut q = vec![0.0; n];
+    let mut kt = vec![0.0; n * n];
     let rhs = |_: f64, z: &[f64], d: &mut [f64]| {
-        let q: Vec<f64> = (0..n).map(|i| z[i] * sq).collect();
-        let f = sys.force(&q);
-        let jf = sys.force_jacobian(&q);
+        for i in 0..n {
+            q[i] = z[i] * sq;
+        }
+        let (f, jf) = dynamics.force_and_jacobian(&q);
+        for e in 0..n * n {
+            kt[e] = k[e] + jf[e];
+        }
         for i in 0..n {
             d[i] = z[n + i];
-            let mut acc = f[i] / sq;
-            for j in 0..n {
-                acc += k[(i, j)] * z[j] + omega * c[(i, j)] * z[n + j];
-            }
+            let (kr, cr) = (&k[i * n..(i + 1) * n], &c[i * n..(i + 1) * n]);
+            let acc = f[i] / sq
+                + kr.iter().zip(&z[..n]).map(|(a, b)| a * b).sum::<f64>()
+                + omega * cr.iter().zip(&z[n..m]).map(|(a, b)| a * b).sum::<f64>();
             d[n + i] = -acc / w2;
         }
         // Phi' = A Phi, A = [[0, I], [-(K + JF) / w2, -omega C / w2]].
         for col in 0..m {
             let phi = &z[m + col * m..m + (col + 1) * m];
+            let out = &mut d[m + col * m..m + (col + 1) * m];
+            out[..n].copy_from_slice(&phi[n..]);
             for i in 0..n {
-                d[m + col * m + i] = phi[n + i];
-                let mut acc = 0.0;
-                for j in 0..n {
-                    acc += (k[(i, j)] + jf[(i, j)]) * phi[j] + omega * c[(i, j)] * phi[n + j];
-                }
-                d[m + col * m + n + i] = -acc / w2;
+                let (kr, cr) = (&kt[i * n..(i + 1) * n], &c[i * n..(i + 1) * n]);
+                let acc = kr.iter().zip(&phi[..n]).map(|(a, b)| a * b).sum::<f64>()
+                    + omega * cr.iter().zip(&phi[n..]).map(|(a, b)| a * b).sum::<f64>();
+                out[n + i] = -acc / w2;
             }
         }
     };
-    let tol = Tolerances { rtol: 1e-9, atol: 1e-11, h_max: 0.25, max_steps: 2_000_000 };
+    let tol = Tolerances { rtol: 1e-8, atol: 1e-10, h_max: 0.25, max_steps: 2_000_000 };
     let (_, z1, _) = integrate(rhs, 0.0, &z0, std::f64::consts::PI, tol, |_| true)?;
     let half = Mat::from_fn(m, m, |i, j| -z1[m + j * m + i]);
     let (half_mu, _) = real_eigen(half.as_ref(), false)?;

@@ -13,7 +13,7 @@ use crate::system::nonlinear::NonlinearSystem;
 use serde::Serialize;
 
 /// The relative tolerance of the nonlinear time integration.
-pub const RESPONSE_RTOL: f64 = 1e-9;
+pub const RESPONSE_RTOL: f64 = 1e-8;
 
 /// The largest number of integration steps of one response.
 pub const MAX_STEPS: usize = 20_000_000;
@@ -114,11 +114,8 @@ impl NonlinearSystem {
         let row = self.w_modal_row(probe[0], probe[1]);
         let sensors = self.sensor_rows();
         let control = self.linear().model().control().cloned();
-        let rhs = |_: f64, z: &[f64], d: &mut [f64]| {
-            let a = self.acceleration(&k, &c, &z[..n], &z[n..]);
-            d[..n].copy_from_slice(&z[n..]);
-            d[n..].copy_from_slice(&a);
-        };
+        let mut dynamics = self.dynamics(mach);
+        let rhs = |_: f64, z: &[f64], d: &mut [f64]| dynamics.eval(z, d);
         let omega_max = self.linear().modes().omega.iter().copied().fold(0.0, f64::max);
         let scale = z0[..n].iter().map(|v| v.abs()).fold(0.0, f64::max).max(1e-6 * h);
         let tol = Tolerances {
