@@ -272,3 +272,34 @@ fn thermal_post_buckling_meets_the_one_term_galerkin_solution_and_converges() {
     assert!((h[3] / h[2] - 1.0).abs() < 1e-3, "{h:?}");
     assert!(h.iter().zip(&s).all(|(a, b)| a < b), "{h:?} {s:?}");
 }
+
+#[test]
+fn displacement_feedback_shrinks_the_limit_cycle_and_both_methods_agree_on_its_voltage() {
+    // The built-in case (spline basis, the patch with its centre sensor)
+    // at Ma = 8.7, past its reduced model's onset, without and with the
+    // paper's Kd = 3e5: the gain delays the onset and shrinks the cycle;
+    // the time integration settles on the same amplitude (1e-4) and the
+    // same peak voltage (1e-4) as the harmonic balance.
+    use aeroplate::input::overrides::{apply, Override};
+    let plain = Config::default().validate().unwrap();
+    let controlled = apply(&Config::default(), &[Override::parse("control.kd=3e5").unwrap()]).unwrap().validate().unwrap();
+    let mach = 8.7;
+    let r0 = plain.lco(&[mach], None).unwrap();
+    let r1 = controlled.lco(&[mach], None).unwrap();
+    let (a0, p1) = (r0.points[0].amplitude, &r1.points[0]);
+    println!(
+        "onset {:.6} -> {:.6}; amplitude {a0:.6} -> {:.6}, peak voltage {:.3} V",
+        r0.hopf_mach, r1.hopf_mach, p1.amplitude, p1.voltage_peak[0]
+    );
+    assert!(r1.hopf_mach > r0.hopf_mach && p1.amplitude < a0 && p1.stable);
+    let sys = NonlinearSystem::new(&controlled).unwrap();
+    let probe = controlled.probe_or_default(None).unwrap();
+    let init = InitialState::default();
+    let resp = sys.response(mach, &init, 1.0, 200_001, probe).unwrap();
+    let settled = resp.settled_amplitude(0.05);
+    let n = resp.time.len();
+    let vmax = resp.voltage[0][n - n / 20..].iter().map(|v| v.abs()).fold(0.0, f64::max);
+    println!("time integration: amplitude {settled:.8} vs {:.8}, voltage {vmax:.6} vs {:.6}", p1.amplitude, p1.voltage_peak[0]);
+    assert!((settled / p1.amplitude - 1.0).abs() < 1e-4);
+    assert!((vmax / p1.voltage_peak[0] - 1.0).abs() < 1e-4);
+}
