@@ -67,6 +67,7 @@ nav:
       - Converged answers: docs/convergence.md
       - The B-spline basis: docs/spline.md
       - Mindlin plate theory: docs/theory-mindlin.md
+      - Limit cycles and post-buckling: docs/nonlinear.md
   - Validation:
       - Measured results: docs/RESULTS.md
       - The paper reproduced: gallery/reproduce/report.md

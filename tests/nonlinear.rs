@@ -39,7 +39,10 @@ fn hopf_point_is_the_critical_point_of_the_reduced_linear_model() {
         let hopf = sys.hopf(1.5, 60.0).unwrap();
         let lin = sys.linear().critical_mach().unwrap();
         let reduced = lin.modal_mach.or(lin.critical_mach).unwrap();
-        println!("{n} modes: hopf {:.9}, reduced linear {:.9}, whole space {:?}", hopf.mach, reduced, lin.critical_mach);
+        println!(
+            "{n} modes: hopf {:.9}, reduced linear {:.9}, whole space {:?}",
+            hopf.mach, reduced, lin.critical_mach
+        );
         assert!((hopf.mach / reduced - 1.0).abs() < 1e-6, "{} vs {reduced}", hopf.mach);
         // Tiny amplitudes: the membrane force is cubic (no linear part).
         let q: Vec<f64> = (0..n).map(|i| 1e-6 * (1.0 + i as f64)).collect();
@@ -282,7 +285,8 @@ fn displacement_feedback_shrinks_the_limit_cycle_and_both_methods_agree_on_its_v
     // same peak voltage (1e-4) as the harmonic balance.
     use aeroplate::input::overrides::{apply, Override};
     let plain = Config::default().validate().unwrap();
-    let controlled = apply(&Config::default(), &[Override::parse("control.kd=3e5").unwrap()]).unwrap().validate().unwrap();
+    let controlled =
+        apply(&Config::default(), &[Override::parse("control.kd=3e5").unwrap()]).unwrap().validate().unwrap();
     let mach = 8.7;
     let r0 = plain.lco(&[mach], None).unwrap();
     let r1 = controlled.lco(&[mach], None).unwrap();
@@ -299,7 +303,10 @@ fn displacement_feedback_shrinks_the_limit_cycle_and_both_methods_agree_on_its_v
     let settled = resp.settled_amplitude(0.05);
     let n = resp.time.len();
     let vmax = resp.voltage[0][n - n / 20..].iter().map(|v| v.abs()).fold(0.0, f64::max);
-    println!("time integration: amplitude {settled:.8} vs {:.8}, voltage {vmax:.6} vs {:.6}", p1.amplitude, p1.voltage_peak[0]);
+    println!(
+        "time integration: amplitude {settled:.8} vs {:.8}, voltage {vmax:.6} vs {:.6}",
+        p1.amplitude, p1.voltage_peak[0]
+    );
     assert!((settled / p1.amplitude - 1.0).abs() < 1e-4);
     assert!((vmax / p1.voltage_peak[0] - 1.0).abs() < 1e-4);
 }

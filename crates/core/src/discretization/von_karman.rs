@@ -139,9 +139,9 @@ impl CubicStiffness {
         for (tp, row) in t.iter_mut().zip(self.rows.chunks_exact(np)) {
             *tp = dot4(row, s);
         }
-        for m in 0..n {
+        for (m, o) in out.iter_mut().enumerate().take(n) {
             let idx = &self.pair[m * n..(m + 1) * n];
-            out[m] = 0.5 * idx.iter().zip(q).map(|(&p, x)| x * t[p]).sum::<f64>();
+            *o = 0.5 * idx.iter().zip(q).map(|(&p, x)| x * t[p]).sum::<f64>();
         }
     }
 
@@ -293,7 +293,10 @@ fn family(nodes: &[f64], len: f64, degree: usize, held: [bool; 2]) -> (Mat<f64>,
             let (val, der) = match f {
                 0 => (0.5 * (1.0 - xi), -0.5),
                 1 => (0.5 * (1.0 + xi), 0.5),
-                k => ((p[k] - p[k - 2]) / (2.0 * (2 * k - 1) as f64).sqrt(), ((2 * k - 1) as f64 / 2.0).sqrt() * p[k - 1]),
+                k => (
+                    (p[k] - p[k - 2]) / (2.0 * (2 * k - 1) as f64).sqrt(),
+                    ((2 * k - 1) as f64 / 2.0).sqrt() * p[k - 1],
+                ),
             };
             v[(r, q)] = val;
             d[(r, q)] = der * scale;
@@ -485,7 +488,8 @@ mod tests {
             let exact = a * b / 4.0
                 * eh
                 * ((al.powi(4) + be.powi(4)) / 16.0
-                    + (al * al * (al * al + nu * be * be) + be * be * (be * be + nu * al * al)) / (8.0 * (1.0 - nu * nu)));
+                    + (al * al * (al * al + nu * be * be) + be * be * (be * be + nu * al * al))
+                        / (8.0 * (1.0 - nu * nu)));
             let f = c.force(&[1.0])[0];
             assert!((f / exact - 1.0).abs() < 1e-10, "{f} vs {exact}");
         }

@@ -153,8 +153,12 @@ pub fn integrate(
 pub fn hermite(s: &Step<'_>, t: f64, out: &mut [f64]) {
     let h = s.t1 - s.t0;
     let th = (t - s.t0) / h;
-    let (h00, h10, h01, h11) =
-        (2.0 * th.powi(3) - 3.0 * th * th + 1.0, th.powi(3) - 2.0 * th * th + th, -2.0 * th.powi(3) + 3.0 * th * th, th.powi(3) - th * th);
+    let (h00, h10, h01, h11) = (
+        2.0 * th.powi(3) - 3.0 * th * th + 1.0,
+        th.powi(3) - 2.0 * th * th + th,
+        -2.0 * th.powi(3) + 3.0 * th * th,
+        th.powi(3) - th * th,
+    );
     for (i, o) in out.iter_mut().enumerate() {
         *o = h00 * s.y0[i] + h * h10 * s.f0[i] + h01 * s.y1[i] + h * h11 * s.f1[i];
     }
@@ -207,6 +211,6 @@ mod tests {
             },
         )
         .unwrap();
-        assert!(t >= 1.0 && t < 2.0 && steps == stats.accepted);
+        assert!((1.0..2.0).contains(&t) && steps == stats.accepted);
     }
 }

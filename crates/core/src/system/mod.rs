@@ -7,6 +7,6 @@ pub mod aeroelastic;
 pub mod blocks;
 pub mod buckling;
 pub mod cost;
-pub mod shared;
 pub mod nonlinear;
+pub mod shared;
 pub mod structural;

@@ -228,9 +228,7 @@ impl NonlinearSystem {
     pub fn acceleration(&self, k: &Mat<f64>, c: &Mat<f64>, q: &[f64], qt: &[f64]) -> Vec<f64> {
         let n = q.len();
         let f = self.force(q);
-        (0..n)
-            .map(|i| -(0..n).map(|j| k[(i, j)] * q[j] + c[(i, j)] * qt[j]).sum::<f64>() - f[i])
-            .collect()
+        (0..n).map(|i| -(0..n).map(|j| k[(i, j)] * q[j] + c[(i, j)] * qt[j]).sum::<f64>() - f[i]).collect()
     }
 }
 
@@ -288,7 +286,8 @@ impl Dynamics<'_> {
         for i in 0..n {
             let kr = &self.k[i * n..(i + 1) * n];
             let cr = &self.c[i * n..(i + 1) * n];
-            let lin: f64 = kr.iter().zip(q).map(|(a, b)| a * b).sum::<f64>() + cr.iter().zip(qt).map(|(a, b)| a * b).sum::<f64>();
+            let lin: f64 =
+                kr.iter().zip(q).map(|(a, b)| a * b).sum::<f64>() + cr.iter().zip(qt).map(|(a, b)| a * b).sum::<f64>();
             d[n + i] = -lin - self.f[i];
         }
     }

@@ -18,7 +18,6 @@ use crate::linalg::ode::{integrate, Tolerances};
 use crate::system::nonlinear::NonlinearSystem;
 use faer::{c64, Mat};
 
-
 /// The multipliers of an orbit, and what they say.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Multipliers {
@@ -34,7 +33,14 @@ pub struct Multipliers {
 
 /// The monodromy of the orbit through (q0, p0 = dq/dtheta) at `mach` with
 /// frequency `omega`, coordinates scaled by `sq`.
-pub fn multipliers(sys: &NonlinearSystem, mach: f64, omega: f64, q0: &[f64], p0: &[f64], sq: f64) -> Result<Multipliers> {
+pub fn multipliers(
+    sys: &NonlinearSystem,
+    mach: f64,
+    omega: f64,
+    q0: &[f64],
+    p0: &[f64],
+    sq: f64,
+) -> Result<Multipliers> {
     let n = q0.len();
     let m = 2 * n;
     let mut dynamics = sys.dynamics(mach);

@@ -76,9 +76,7 @@ impl Model {
         for &v in values {
             crate::input::checks::finite(key, v)?;
         }
-        let at = |v: f64| -> Result<Model> {
-            self.config().with_toml_value(key, toml::Value::Float(v))?.validate()
-        };
+        let at = |v: f64| -> Result<Model> { self.config().with_toml_value(key, toml::Value::Float(v))?.validate() };
         let m0 = at(0.0)?;
         let sys = NonlinearSystem::new(&m0)?;
         let m1 = at(1.0)?;
@@ -104,13 +102,15 @@ impl Model {
         };
         // Scales: q by the amplitude giving one thickness at the centre, v by v_cr.
         let wc: f64 = centre.iter().zip(&mode).map(|(a, b)| a * b).sum();
-        let (dom, _) = mode.iter().enumerate().fold((0, 0.0), |acc, (i, v)| if v.abs() > acc.1 { (i, v.abs()) } else { acc });
+        let (dom, _) =
+            mode.iter().enumerate().fold((0, 0.0), |acc, (i, v)| if v.abs() > acc.1 { (i, v.abs()) } else { acc });
         let sq = if wc.abs() > 1e-300 { h / wc.abs() } else { h };
         let sign = if wc < 0.0 { -1.0 } else { 1.0 };
         let scale = [sq, critical.abs()];
         let eq = Equilibria { sys: &sys, ke: &ke, kg: &kg, scale };
         let guess = |amp: f64| -> Vec<f64> {
-            let mut y: Vec<f64> = mode.iter().map(|v| sign * amp * v / mode[dom].abs() * mode[dom].signum().abs()).collect();
+            let mut y: Vec<f64> =
+                mode.iter().map(|v| sign * amp * v / mode[dom].abs() * mode[dom].signum().abs()).collect();
             y.push(critical / scale[1]);
             y
         };
@@ -164,12 +164,22 @@ impl Model {
         let to_point = |y: &[f64], branch: usize| -> Result<PostbucklingPoint> {
             let v = y[n] * scale[1];
             let q: Vec<f64> = y[..n].iter().map(|x| x * sq).collect();
-            Ok(PostbucklingPoint { value: v, centre_deflection: eq.centre(y, &centre) / h, stable: stable(v, &q)?, branch })
+            Ok(PostbucklingPoint {
+                value: v,
+                centre_deflection: eq.centre(y, &centre) / h,
+                stable: stable(v, &q)?,
+                branch,
+            })
         };
         let branch: Vec<PostbucklingPoint> = pts[1..].iter().map(|y| to_point(y, 1)).collect::<Result<_>>()?;
         let mut points = Vec::new();
         for &v in values {
-            points.push(PostbucklingPoint { value: v, centre_deflection: 0.0, stable: stable(v, &vec![0.0; n])?, branch: 0 });
+            points.push(PostbucklingPoint {
+                value: v,
+                centre_deflection: 0.0,
+                stable: stable(v, &vec![0.0; n])?,
+                branch: 0,
+            });
             let vs = v / scale[1];
             let mut found: Vec<Vec<f64>> = Vec::new();
             for k in 0..pts.len() - 1 {
@@ -218,16 +228,21 @@ fn buckling(ke: &Mat<f64>, kg: &Mat<f64>, sign: f64) -> Result<(f64, Vec<f64>)> 
         .map(|l| 1.0 / l.re)
         .min_by(|a, b| a.abs().total_cmp(&b.abs()))
         .ok_or_else(|| {
-            Error::invalid("load", "the varied load", "does not buckle the plate in the requested direction (try the other sign)")
+            Error::invalid(
+                "load",
+                "the varied load",
+                "does not buckle the plate in the requested direction (try the other sign)",
+            )
         })?;
     // Its mode: the null vector of Ke + v Kg, by inverse iteration.
-    let t = Mat::from_fn(n, n, |i, j| ke[(i, j)] + v * kg[(i, j)] + if i == j { 1e-10 * ke[(i, i)].abs() } else { 0.0 });
+    let t =
+        Mat::from_fn(n, n, |i, j| ke[(i, j)] + v * kg[(i, j)] + if i == j { 1e-10 * ke[(i, i)].abs() } else { 0.0 });
     let lu = t.partial_piv_lu();
     let mut x = Mat::<f64>::from_fn(n, 1, |i, _| 1.0 / (1.0 + i as f64));
     for _ in 0..20 {
         x = lu.solve(&x);
         let nrm = (0..n).map(|i| x[(i, 0)].powi(2)).sum::<f64>().sqrt();
-        x = x * (1.0 / nrm);
+        x *= 1.0 / nrm;
     }
     Ok((v, (0..n).map(|i| x[(i, 0)]).collect()))
 }

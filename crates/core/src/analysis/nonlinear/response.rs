@@ -79,7 +79,7 @@ impl NonlinearSystem {
     ) -> Result<NonlinearResponse> {
         crate::model::piston::check_mach("mach", mach)?;
         crate::input::checks::positive("duration", duration)?;
-        if samples < 2 || samples > crate::analysis::response::MAX_RESPONSE_VALUES {
+        if !(2..=crate::analysis::response::MAX_RESPONSE_VALUES).contains(&samples) {
             return Err(Error::invalid(
                 "samples",
                 samples.to_string(),
@@ -135,14 +135,15 @@ impl NonlinearSystem {
         let voltage = |z: &[f64], out: &mut Vec<Vec<f64>>| {
             if let Some(ctl) = &control {
                 let a = self.acceleration(&k, &c, &z[..n], &z[n..]);
-                for kk in 0..ctl.patches() {
+                for (kk, o) in out.iter_mut().enumerate().take(ctl.patches()) {
                     let v: f64 = (0..ctl.patches())
                         .map(|j| {
                             let s = &sensors[j];
-                            ctl.kd[kk][j] * dot(s, &z[..n]) + ctl.kv[kk][j] * dot(s, &z[n..]) - ctl.ka[kk][j] * dot(s, &a)
+                            ctl.kd[kk][j] * dot(s, &z[..n]) + ctl.kv[kk][j] * dot(s, &z[n..])
+                                - ctl.ka[kk][j] * dot(s, &a)
                         })
                         .sum();
-                    out[kk].push(v);
+                    o.push(v);
                 }
             }
         };
