@@ -310,3 +310,29 @@ fn displacement_feedback_shrinks_the_limit_cycle_and_both_methods_agree_on_its_v
     assert!((settled / p1.amplitude - 1.0).abs() < 1e-4);
     assert!((vmax / p1.voltage_peak[0] - 1.0).abs() < 1e-4);
 }
+
+#[test]
+fn a_study_computes_the_limit_cycle_per_point() {
+    // `study --compute lco`: each point's orbit at nonlinear.mach, from the
+    // point's own system; the same amplitude as Model::lco of that case.
+    use aeroplate::studies::study::{Axis, Compute, Study};
+    let base = aluminium(0.3, 0.3, 0.002, "[modes]\nx = 12\ny = 4\n[nonlinear]\nmodes = 6\nmach = 8.0\n");
+    let m = base.validate().unwrap();
+    let study = Study::new(&m, vec![Axis::parse("flow.air_density=1.3,1.5").unwrap()], Compute::Lco, Some(1)).unwrap();
+    let points: Vec<_> = (0..2).map(|i| study.point_without_reuse(i)).collect();
+    for (i, p) in points.iter().enumerate() {
+        let lco = p.outcome.as_ref().unwrap().lco.clone().unwrap();
+        let cfg = aeroplate::input::overrides::apply(
+            &base,
+            &[aeroplate::input::overrides::Override::parse(&format!("flow.air_density={}", [1.3, 1.5][i])).unwrap()],
+        )
+        .unwrap();
+        let direct = cfg.validate().unwrap().lco(&[8.0], None).unwrap();
+        let a = direct.points.iter().map(|p| p.amplitude).fold(0.0, f64::max);
+        println!("rho {}: study {:.9}, direct {a:.9}, onset {:.6}", [1.3, 1.5][i], lco.amplitude, lco.hopf_mach);
+        assert_eq!(lco.mach, 8.0);
+        assert!(a > 0.0 && (lco.amplitude / a - 1.0).abs() < 1e-12 && lco.stable);
+    }
+    let e = aluminium(0.3, 0.3, 0.002, "[nonlinear]\nmach = 0.5\n").validate().unwrap_err().to_string();
+    assert!(e.contains("nonlinear.mach"), "{e}");
+}

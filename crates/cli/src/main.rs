@@ -237,6 +237,7 @@ fn compute_parser() -> impl clap::builder::TypedValueParser<Value = Compute> {
         Compute::CriticalMach => "The critical flutter Mach number",
         Compute::Frequencies => "The lowest natural frequencies",
         Compute::Both => "Both",
+        Compute::Lco => "The limit cycle at nonlinear.mach (amplitude, stability, peak voltages)",
     };
     let values = Compute::ALL.map(|c| {
         // The kebab-case spelling where the core reads one (the CLI's convention).

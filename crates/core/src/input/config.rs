@@ -457,9 +457,13 @@ pub struct NonlinearConfig {
     /// amplitude's convergence in it is in docs/nonlinear.md).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub modes: Option<usize>,
-    /// Harmonics of the harmonic-balance periodic orbit; absent: 9.
+    /// The highest (odd) harmonic of the harmonic-balance periodic orbit; absent: 9.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub harmonics: Option<usize>,
+    /// The Mach number of a study's `lco` column; absent: 1.1 times each
+    /// point's reduced onset.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub mach: Option<f64>,
 }
 
 impl NonlinearConfig {

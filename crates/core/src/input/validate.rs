@@ -54,6 +54,17 @@ impl Config {
             ));
         }
 
+        let nl = &self.nonlinear;
+        if nl.modes == Some(0) {
+            return Err(Error::invalid("nonlinear.modes", 0, "the reduced model needs at least one mode"));
+        }
+        if let Some(h) = nl.harmonics.filter(|h| !(1..=41).contains(h)) {
+            return Err(Error::invalid("nonlinear.harmonics", h, "must be between 1 and 41"));
+        }
+        if let Some(m) = nl.mach {
+            crate::model::piston::check_mach("nonlinear.mach", m)?;
+        }
+
         let f = &self.flow;
         let flow = Flow {
             air_density: positive("flow.air_density", f.air_density)?,

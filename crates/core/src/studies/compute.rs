@@ -2,7 +2,7 @@
 //! grammar for the CLI's `study --compute`, Python's `compute=` and any
 //! serialized study (serde), read by [`FromStr`].
 //!
-//! Canonical names: `critical_mach`, `frequencies`, `both` (as written by
+//! Canonical names: `critical_mach`, `frequencies`, `both`, `lco` (as written by
 //! [`Compute::as_str`], `Display` and serde); `critical-mach` and
 //! `flutter` are read as `critical_mach`.
 
@@ -14,7 +14,7 @@ use std::str::FromStr;
 
 impl Compute {
     /// Every choice, in the order the names list them.
-    pub const ALL: [Compute; 3] = [Compute::CriticalMach, Compute::Frequencies, Compute::Both];
+    pub const ALL: [Compute; 4] = [Compute::CriticalMach, Compute::Frequencies, Compute::Both, Compute::Lco];
 
     /// The canonical name: `critical_mach`, `frequencies` or `both`.
     pub fn as_str(self) -> &'static str {
@@ -22,6 +22,7 @@ impl Compute {
             Compute::CriticalMach => "critical_mach",
             Compute::Frequencies => "frequencies",
             Compute::Both => "both",
+            Compute::Lco => "lco",
         }
     }
 
@@ -29,7 +30,7 @@ impl Compute {
     pub fn aliases(self) -> &'static [&'static str] {
         match self {
             Compute::CriticalMach => &["critical-mach", "flutter"],
-            Compute::Frequencies | Compute::Both => &[],
+            Compute::Frequencies | Compute::Both | Compute::Lco => &[],
         }
     }
 }
@@ -47,7 +48,7 @@ impl FromStr for Compute {
     /// key `compute`, the value and the names it takes.
     fn from_str(s: &str) -> Result<Compute, Error> {
         Compute::ALL.into_iter().find(|c| c.as_str() == s || c.aliases().contains(&s)).ok_or_else(|| {
-            Error::invalid("compute", s, "must be critical_mach (or critical-mach, flutter), frequencies or both")
+            Error::invalid("compute", s, "must be critical_mach (or critical-mach, flutter), frequencies, both or lco")
         })
     }
 }

@@ -75,6 +75,9 @@ impl serde::Serialize for StudyRow<'_> {
                 .unwrap_or_default();
             map.serialize_entry("modes", &modes)?;
         }
+        if study.compute == crate::studies::study::Compute::Lco {
+            map.serialize_entry("lco", &ok.and_then(|r| r.lco.as_ref()))?;
+        }
         if let Err(e) = &p.outcome {
             map.serialize_entry("error", &e.to_string())?;
         }

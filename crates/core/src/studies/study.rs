@@ -58,6 +58,30 @@ pub use crate::studies::row::{StudyRow, ROW_FREQUENCIES};
 /// Largest worker-thread count a study accepts.
 pub const MAX_THREADS: usize = 1024;
 
+/// The limit cycle of a study point at `nonlinear.mach` (absent: 1.1 times
+/// its reduced onset), from the point's own (possibly shared) system.
+fn lco_summary(model: &Model, sys: &crate::AeroelasticSystem) -> Result<LcoSummary> {
+    let nl = crate::system::nonlinear::NonlinearSystem::from_linear(sys)?;
+    let search = model.search();
+    let mach = match model.config().nonlinear.mach {
+        Some(m) => m,
+        None => 1.1 * nl.hopf(search.mach_min, search.mach_max)?.mach,
+    };
+    let r = nl.lco(&[mach], model.probe_or_default(None)?)?;
+    let best = r
+        .points
+        .iter()
+        .max_by(|a, b| a.amplitude.total_cmp(&b.amplitude))
+        .ok_or_else(|| Error::Internal("the limit-cycle report has no point".into()))?;
+    Ok(LcoSummary {
+        mach,
+        hopf_mach: r.hopf_mach,
+        amplitude: best.amplitude,
+        stable: best.stable,
+        voltage_peak: best.voltage_peak.clone(),
+    })
+}
+
 /// One point of an explicit list ([`Study::from_points`]): the (key,
 /// value) overrides of the base case, in order.
 pub type PointOverrides = Vec<(String, toml::Value)>;
@@ -71,6 +95,10 @@ pub enum Compute {
     Frequencies,
     /// Both.
     Both,
+    /// The limit cycle of the large-deflection model at `nonlinear.mach`
+    /// (absent: 1.1 times the point's reduced onset): amplitude, stability,
+    /// peak voltages ([`crate::Model::lco`]).
+    Lco,
 }
 
 impl Compute {
@@ -94,10 +122,28 @@ pub struct PointResult {
     pub frequencies: Option<Vec<NaturalMode>>,
     /// Lowest Mach number searched (the paper plots Ma_c <= mach_min as mach_min).
     pub mach_min: f64,
+    /// The limit cycle, when the study computes it.
+    pub lco: Option<LcoSummary>,
     /// The critical Mach number's convergence report
     /// ([`crate::studies::convergence::critical_mach_to_target`]), when the study asks
     /// for one ([`Study::with_convergence`]) and the flutter search runs.
     pub convergence: Option<FlutterConvergence>,
+}
+
+/// A study point's limit cycle ([`Compute::Lco`]): the largest-amplitude
+/// orbit at the Mach number asked (the flat plate below the onset).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct LcoSummary {
+    /// The Mach number of the orbit.
+    pub mach: f64,
+    /// The reduced model's onset (Hopf) Mach number.
+    pub hopf_mach: f64,
+    /// max |w| / h at the probe (0.75 a, 0.5 b).
+    pub amplitude: f64,
+    /// Whether the orbit is stable (Floquet).
+    pub stable: bool,
+    /// The peak |V| of each patch over the period (V).
+    pub voltage_peak: Vec<f64>,
 }
 
 /// One finished point of a study.
@@ -409,12 +455,19 @@ impl Study {
                 } else {
                     None
                 };
-                return Ok(PointResult { flutter: Some(flutter), frequencies, mach_min, convergence: Some(conv) });
+                return Ok(PointResult {
+                    flutter: Some(flutter),
+                    frequencies,
+                    mach_min,
+                    convergence: Some(conv),
+                    lco: None,
+                });
             }
             let sys = build.system(&model)?;
             let flutter = if self.compute.flutter() { Some(sys.critical_mach()?) } else { None };
             let frequencies = if self.compute.frequencies() { Some(sys.natural_modes()) } else { None };
-            Ok(PointResult { flutter, frequencies, mach_min, convergence: None })
+            let lco = if self.compute == Compute::Lco { Some(lco_summary(&model, &sys)?) } else { None };
+            Ok(PointResult { flutter, frequencies, mach_min, convergence: None, lco })
         });
         StudyPoint { index, values: self.values_at(index), outcome }
     }
