@@ -165,9 +165,13 @@ impl JsonSchema for InPlane {
     }
     fn json_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
         schemars::json_schema!({
-            "description": "The in-plane edge condition: \"immovable\" (u = v = 0 on S and C edges, the default), \"movable\" (normal displacement free, tangential held, on S and C edges), or four letters for the edges x = 0, y = 0, x = a, y = b: H held (u = v = 0), S sliding (normal displacement zero, free along the edge), F free.",
+            "description": "The in-plane edge condition (docs/laminates.md, docs/nonlinear.md).",
             "type": "string",
-            "pattern": "^(immovable|movable|[HSF]{4})$"
+            "oneOf": [
+                { "const": "immovable", "description": "u = v = 0 on every S or C edge, free on F edges (the default; on a simply supported plate the same as \"HHHH\")." },
+                { "const": "movable", "description": "The normal displacement free, the tangential one held, on S and C edges." },
+                { "pattern": "^[HSF]{4}$", "description": "Four letters for the edges x = 0, y = 0, x = a, y = b: H held (u = v = 0), S sliding (normal displacement zero, free along the edge), F free." }
+            ]
         })
     }
 }

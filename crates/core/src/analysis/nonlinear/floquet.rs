@@ -14,7 +14,7 @@
 
 use crate::error::Result;
 use crate::linalg::eigen::real_eigen;
-use crate::linalg::ode::{integrate, Tolerances};
+use crate::linalg::ode::{integrate853, Tolerances};
 use crate::system::nonlinear::NonlinearSystem;
 use faer::{c64, Mat};
 
@@ -89,7 +89,7 @@ pub fn multipliers(
         }
     };
     let tol = Tolerances { rtol: 1e-8, atol: 1e-10, h_max: 0.25, max_steps: 2_000_000 };
-    let (_, z1, _) = integrate(rhs, 0.0, &z0, std::f64::consts::PI, tol, |_| true)?;
+    let (_, z1, _) = integrate853(rhs, 0.0, &z0, std::f64::consts::PI, tol, |_| true)?;
     let half = Mat::from_fn(m, m, |i, j| -z1[m + j * m + i]);
     let (half_mu, _) = real_eigen(half.as_ref(), false)?;
     let all: Vec<c64> = half_mu.iter().map(|z| z * z).collect();

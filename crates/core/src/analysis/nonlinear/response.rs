@@ -8,7 +8,7 @@
 
 use crate::analysis::response::InitialState;
 use crate::error::{Error, Result};
-use crate::linalg::ode::{hermite, integrate, Stats, Tolerances};
+use crate::linalg::ode::{hermite_second_order, integrate853, Stats, Tolerances};
 use crate::system::nonlinear::NonlinearSystem;
 use serde::Serialize;
 
@@ -152,35 +152,46 @@ impl NonlinearSystem {
         w.push(dot(&row, &z0[..n]) / h);
         voltage(z0, &mut volts);
         next += 1;
-        let (_, _, stats): (f64, Vec<f64>, Stats) = integrate(rhs, 0.0, z0, duration, tol, |s| {
+        let (_, _, stats): (f64, Vec<f64>, Stats) = integrate853(rhs, 0.0, z0, duration, tol, |s| {
             while next < samples && (next as f64 * dt <= s.t1 || next == samples - 1 && s.t1 >= duration) {
                 let t = (next as f64 * dt).min(s.t1);
-                hermite(s, t, &mut buf);
+                hermite_second_order(s, t, n, &mut buf);
                 time.push(t);
                 w.push(dot(&row, &buf[..n]) / h);
                 voltage(&buf, &mut volts);
                 next += 1;
             }
-            // A peak of w inside the step: dw/dt changes sign.
+            // A peak of w inside the step: dw/dt changes sign; its value by
+            // golden-section search on the quintic interpolant.
             let (d0, d1) = (dot(&row, &s.y0[n..]), dot(&row, &s.y1[n..]));
             if d0 * d1 < 0.0 || (d1 == 0.0 && d0 != 0.0) {
-                let wt = |t: f64, b: &mut Vec<f64>| {
-                    hermite(s, t, b);
-                    dot(&row, &b[n..])
-                };
-                let (mut lo, mut hi) = (s.t0, s.t1);
+                let sign = d0.signum();
                 let mut b = vec![0.0; 2 * n];
+                let mut w_at = |t: f64| {
+                    hermite_second_order(s, t, n, &mut b);
+                    sign * dot(&row, &b[..n])
+                };
+                let r = (5f64.sqrt() - 1.0) / 2.0;
+                let (mut lo, mut hi) = (s.t0, s.t1);
+                let (mut c, mut d) = (hi - r * (hi - lo), lo + r * (hi - lo));
+                let (mut fc, mut fd) = (w_at(c), w_at(d));
                 for _ in 0..60 {
-                    let mid = 0.5 * (lo + hi);
-                    if wt(mid, &mut b) * d0 > 0.0 {
-                        lo = mid;
+                    if fc > fd {
+                        hi = d;
+                        d = c;
+                        fd = fc;
+                        c = hi - r * (hi - lo);
+                        fc = w_at(c);
                     } else {
-                        hi = mid;
+                        lo = c;
+                        c = d;
+                        fc = fd;
+                        d = lo + r * (hi - lo);
+                        fd = w_at(d);
                     }
                 }
                 let tp = 0.5 * (lo + hi);
-                hermite(s, tp, &mut b);
-                peaks.push((tp, dot(&row, &b[..n]) / h));
+                peaks.push((tp, sign * w_at(tp) / h));
             }
             true
         })?;
@@ -192,7 +203,7 @@ impl NonlinearSystem {
             peaks,
             probe,
             steps: [stats.accepted, stats.rejected, stats.evaluations],
-            method: "Dormand-Prince 5(4), adaptive".to_string(),
+            method: "Dormand-Prince 8(5,3), adaptive (DOP853)".to_string(),
         })
     }
 }
