@@ -402,16 +402,16 @@ pub fn hermite_second_order(s: &Step<'_>, t: f64, n: usize, out: &mut [f64]) {
     let h3 = 0.5 * (t3 - 2.0 * t4 + t5);
     let h4 = -4.0 * t3 + 7.0 * t4 - 3.0 * t5;
     let h5 = 10.0 * t3 - 15.0 * t4 + 6.0 * t5;
-    for i in 0..n {
-        out[i] = h0 * s.y0[i]
+    for (i, o) in out.iter_mut().enumerate().take(n) {
+        *o = h0 * s.y0[i]
             + h * h1 * s.f0[i]
             + h * h * (h2 * s.f0[n + i] + h3 * s.f1[n + i])
             + h * h4 * s.f1[i]
             + h5 * s.y1[i];
     }
     let (c00, c10, c01, c11) = (2.0 * t3 - 3.0 * t2 + 1.0, t3 - 2.0 * t2 + th, -2.0 * t3 + 3.0 * t2, t3 - t2);
-    for i in n..2 * n {
-        out[i] = c00 * s.y0[i] + h * c10 * s.f0[i] + c01 * s.y1[i] + h * c11 * s.f1[i];
+    for (i, o) in out.iter_mut().enumerate().take(2 * n).skip(n) {
+        *o = c00 * s.y0[i] + h * c10 * s.f0[i] + c01 * s.y1[i] + h * c11 * s.f1[i];
     }
 }
 
