@@ -9,6 +9,7 @@
 //! (progress bars, `--verbose` lines) goes through [`ui`]; results go to
 //! stdout or `--output` only.
 
+mod lco;
 mod load;
 mod manual;
 mod output;
@@ -162,8 +163,13 @@ enum Command {
         reuse: Option<String>,
     },
     /// Aeroelastic time response at a fixed Mach number (exact propagator):
-    /// w at probe points and the control voltage.
+    /// w at probe points and the control voltage; with --nonlinear, the
+    /// large-deflection (von Karman) model's response.
     Response(response::ResponseArgs),
+    /// Limit-cycle oscillations of the large-deflection (von Karman) model
+    /// against Mach: the Hopf point, each cycle's amplitude, frequency,
+    /// Floquet stability and patch voltages.
+    Lco(lco::LcoArgs),
     /// The paper's cases built in: list them, or print one as TOML.
     Preset {
         #[command(subcommand)]
@@ -289,6 +295,7 @@ fn check_outputs(command: &Command) -> Result<(), load::CliError> {
             (case.output.as_deref(), plot.as_deref())
         }
         Command::Response(args) => args.outputs(),
+        Command::Lco(args) => args.outputs(),
         Command::Preset { .. } | Command::Reproduce { .. } | Command::Completions { .. } | Command::Man { .. } => {
             (None, None)
         }
@@ -480,6 +487,7 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
             }
         },
         Command::Response(args) => response::run(args),
+        Command::Lco(args) => lco::run(args),
         Command::Reproduce { output_dir, threads, quick, set } => {
             let mut plan = if *quick { reproduce::Plan::quick() } else { reproduce::Plan::full() };
             plan.sets = set.clone();
@@ -537,6 +545,7 @@ fn origin_of(command: &Command) -> Option<String> {
         Command::Sweep { case, .. } => (case, &[]),
         Command::Study { case, vary, .. } => (case, vary),
         Command::Response(args) => (&args.case, &[]),
+        Command::Lco(args) => (&args.case, &[]),
         Command::Reproduce { set, .. } if !set.is_empty() => {
             return Some(format!(
                 "reproduce ({})",

@@ -8,11 +8,25 @@
 use crate::load::CliError;
 use aeroplate::Error;
 use plotters::coord::Shift;
+use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 use std::path::Path;
 use std::sync::Once;
 
 pub use aeroplate::studies::chart::{Curve, Panel};
+
+/// How a curve is drawn: the CLI's own choice beside the core's [`Curve`]
+/// (which has no line style), given per curve to [`render_styled`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Stroke {
+    /// A solid line (and the curve's dots when it asks for them).
+    #[default]
+    Solid,
+    /// A dashed line (e.g. an unstable branch).
+    Dashed,
+    /// Dots only, no line (e.g. requested points on a traced curve).
+    Dots,
+}
 
 /// Pixel size of a figure of `panels` panels.
 pub fn size(panels: usize) -> (u32, u32) {
@@ -51,6 +65,12 @@ fn register_font() {
 /// Draw `panels` into `path` (.svg or .png), atomically (a temporary file
 /// beside it, renamed when complete).
 pub fn render(path: &Path, panels: &[Panel]) -> Result<(), CliError> {
+    render_styled(path, panels, &[])
+}
+
+/// [`render`] with a [`Stroke`] per curve: `strokes[i][j]` for curve `j` of
+/// panel `i` (solid where none is given).
+pub fn render_styled(path: &Path, panels: &[Panel], strokes: &[Vec<Stroke>]) -> Result<(), CliError> {
     check_path(path)?;
     register_font();
     let fail = |e: String| CliError::from(Error::invalid("--plot", path.display(), format!("cannot draw: {e}")));
@@ -60,11 +80,11 @@ pub fn render(path: &Path, panels: &[Panel]) -> Result<(), CliError> {
     let dims = size(panels.len());
     if ext == "png" {
         let root = BitMapBackend::new(&tmp_path, dims).into_drawing_area();
-        draw(&root, panels).map_err(fail)?;
+        draw(&root, panels, strokes).map_err(fail)?;
         root.present().map_err(|e| fail(e.to_string()))?;
     } else {
         let root = SVGBackend::new(&tmp_path, dims).into_drawing_area();
-        draw(&root, panels).map_err(fail)?;
+        draw(&root, panels, strokes).map_err(fail)?;
         root.present().map_err(|e| fail(e.to_string()))?;
     }
     crate::output::publish(tmp, path, "--plot")
@@ -83,10 +103,14 @@ fn range(values: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
-fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, panels: &[Panel]) -> Result<(), String> {
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    panels: &[Panel],
+    strokes: &[Vec<Stroke>],
+) -> Result<(), String> {
     root.fill(&WHITE).map_err(|e| e.to_string())?;
     let areas = root.split_evenly((panels.len().max(1), 1));
-    for (area, panel) in areas.iter().zip(panels) {
+    for (i, (area, panel)) in areas.iter().zip(panels).enumerate() {
         let xs =
             panel.curves.iter().flat_map(|c| c.points.iter().map(|p| p.0)).chain(panel.marks.iter().map(|m| m.at.0));
         let ys =
@@ -111,17 +135,44 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, panels: &[Panel]) -> 
         if panel.zero_line {
             chart.draw_series(LineSeries::new([(x0, 0.0), (x1, 0.0)], BLACK.mix(0.5))).map_err(|e| e.to_string())?;
         }
-        for c in &panel.curves {
+        for (j, c) in panel.curves.iter().enumerate() {
             let color = PALETTE[c.color % PALETTE.len()];
             let pts: Vec<(f64, f64)> =
                 c.points.iter().copied().filter(|p| p.0.is_finite() && p.1.is_finite()).collect();
-            chart
-                .draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
-                .map_err(|e| e.to_string())?
-                .label(c.label.clone())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
-            if c.dots {
-                chart.draw_series(pts.iter().map(|&p| Circle::new(p, 3, color.filled()))).map_err(|e| e.to_string())?;
+            let stroke = strokes.get(i).and_then(|s| s.get(j)).copied().unwrap_or_default();
+            // A curve with an empty label is left out of the legend.
+            let named = !c.label.is_empty();
+            match stroke {
+                Stroke::Solid => {
+                    let drawn = chart
+                        .draw_series(LineSeries::new(pts.clone(), color.stroke_width(2)))
+                        .map_err(|e| e.to_string())?;
+                    if named {
+                        drawn
+                            .label(c.label.clone())
+                            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color.stroke_width(2)));
+                    }
+                }
+                Stroke::Dashed => {
+                    let drawn = chart
+                        .draw_series(DashedLineSeries::new(pts.clone(), 8, 5, color.stroke_width(2)))
+                        .map_err(|e| e.to_string())?;
+                    if named {
+                        drawn.label(c.label.clone()).legend(move |(x, y)| {
+                            DashedPathElement::new(vec![(x, y), (x + 20, y)], 6, 3, color.stroke_width(2))
+                        });
+                    }
+                }
+                Stroke::Dots => {}
+            }
+            if c.dots || stroke == Stroke::Dots {
+                let radius = if stroke == Stroke::Dots { 4 } else { 3 };
+                let drawn = chart
+                    .draw_series(pts.iter().map(|&p| Circle::new(p, radius, color.filled())))
+                    .map_err(|e| e.to_string())?;
+                if named && stroke == Stroke::Dots {
+                    drawn.label(c.label.clone()).legend(move |(x, y)| Circle::new((x + 10, y), 4, color.filled()));
+                }
             }
         }
         for m in &panel.marks {

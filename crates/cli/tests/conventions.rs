@@ -13,13 +13,14 @@ use std::collections::BTreeSet;
 const SMALL: [&str; 6] = ["--set", "modes.x=6", "--set", "modes.y=2", "--set", "modes.retained=12"];
 
 /// The commands, nested ones as `preset list`.
-const COMMANDS: [&str; 12] = [
+const COMMANDS: [&str; 13] = [
     "frequencies",
     "flutter",
     "buckling",
     "sweep",
     "study",
     "response",
+    "lco",
     "preset",
     "preset list",
     "preset show",
