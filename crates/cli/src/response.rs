@@ -15,8 +15,10 @@
 use crate::load::{self, CliError};
 use crate::output;
 use crate::plot;
+use crate::ui;
 use crate::{CaseArgs, Format};
 use aeroplate::analysis::excitation::ShapeName;
+use aeroplate::analysis::nonlinear::response::NonlinearResponse;
 use aeroplate::analysis::series::{response_series, MachChoice, ResponseRun};
 use aeroplate::input::overrides::Override;
 use aeroplate::input::presets;
@@ -100,6 +102,12 @@ pub struct ResponseArgs {
     /// Draw w(t) at the first probe and V0(t) into FILE.svg or FILE.png.
     #[arg(long, value_name = "FILE")]
     plot: Option<PathBuf>,
+    /// The large-deflection (von Karman) reduced model's response instead
+    /// (adaptive Dormand-Prince 5(4); [nonlinear] modes): one case at one
+    /// Mach number (--mach or --mach-ratio), from the initial state, w / h
+    /// at one probe [default: 0.75 a, 0.5 b]; no load, no --coordinates.
+    #[arg(long)]
+    nonlinear: bool,
 }
 
 impl ResponseArgs {
@@ -204,6 +212,9 @@ fn load_of(args: &ResponseArgs) -> Result<Option<Load>, CliError> {
 pub fn run(args: &ResponseArgs) -> Result<(), CliError> {
     if let Some(p) = &args.plot {
         plot::check_path(p)?;
+    }
+    if args.nonlinear {
+        return run_nonlinear(args);
     }
     let case = &args.case;
     let base = load::config(case.config.as_deref(), case.preset.as_deref(), &case.set)?;
@@ -336,4 +347,180 @@ fn table_text(runs: &[ResponseRun]) -> String {
         }
     }
     s
+}
+
+/// The options of a linear response that `--nonlinear` does not take: the
+/// first one given, named by its flag.
+fn linear_only(args: &ResponseArgs) -> Option<(&'static str, String, &'static str)> {
+    if let Some(load) = args.load {
+        let name = load.to_possible_value().map(|v| v.get_name().to_string()).unwrap_or_default();
+        return Some(("--load", name, "the nonlinear response has no load"));
+    }
+    if args.load_start != 0.0 {
+        return Some(("--load-start", args.load_start.to_string(), "the nonlinear response has no load"));
+    }
+    if args.in_vacuo {
+        return Some(("--in-vacuo", "true".into(), "the nonlinear response runs in the flow (--mach or --mach-ratio)"));
+    }
+    if args.relative {
+        return Some(("--relative", "true".into(), "the nonlinear response runs one case at one Mach number"));
+    }
+    if args.coordinates {
+        return Some(("--coordinates", "true".into(), "the nonlinear response reports w / h and the voltages only"));
+    }
+    if args.probe.len() > 1 {
+        return Some(("--probe", args.probe.join(" --probe "), "the nonlinear response takes one probe"));
+    }
+    None
+}
+
+/// `aeroplate response --nonlinear`: the reduced von Karman model's time
+/// response ([`aeroplate::Model::nonlinear_response`]) at one Mach number
+/// (`--mach`, or `--mach-ratio` of the linear Ma_c as the linear response
+/// takes it), from the initial state of the same options; JSON is the
+/// core's [`NonlinearResponse`], CSV `time,w_over_h` and a voltage column
+/// per patch.
+fn run_nonlinear(args: &ResponseArgs) -> Result<(), CliError> {
+    if let Some((flag, value, why)) = linear_only(args) {
+        return Err(CliError::from(Error::invalid(flag, value, format!("does not apply to --nonlinear: {why}"))));
+    }
+    let case = &args.case;
+    if let Some(name) = &case.preset {
+        if matches!(presets::preset(name)?.figure, presets::Figure::Response { .. }) {
+            return Err(CliError::from(Error::invalid(
+                "--preset",
+                name,
+                "is a response preset (several series and Mach numbers); --nonlinear runs one case at one Mach \
+                 number: `aeroplate preset show NAME` gives a case file of one series",
+            )));
+        }
+    }
+    let model = load::model(case.config.as_deref(), case.preset.as_deref(), &case.set)?;
+    let probe = crate::lco::probe_of(&model, args.probe.first().map(String::as_str))?;
+    let init = initial(args)?;
+    // The Mach number (an absolute one checked now), the sampling and the
+    // cost before any structural solve.
+    let mut spec = ResponseSpec::new(0.0, args.duration, args.samples);
+    spec.coordinates = false;
+    let ratio = match (args.mach, args.mach_ratio) {
+        (Some(m), _) => {
+            spec.mach = aeroplate::model::piston::check_mach("--mach", m)?;
+            None
+        }
+        (None, Some(r)) => {
+            MachChoice::Ratio(r).check(&spec).map_err(|e| crate::lco::renamed(e, "mach_ratio", "--mach-ratio"))?;
+            spec.aerodynamics = false;
+            Some(r)
+        }
+        (None, None) => {
+            return Err(CliError::from(Error::invalid(
+                "--mach",
+                "(missing)",
+                "give --mach or --mach-ratio with --nonlinear",
+            )))
+        }
+    };
+    spec.check()?;
+    model.check_cost(&spec.request(&model))?;
+    let (mach, label) = match ratio {
+        Some(r) => {
+            let m = model.system()?.mach_at_ratio(r)?;
+            (m, format!("Ma = {r} x Ma_c = {m:.4}"))
+        }
+        None => (spec.mach, format!("Ma = {}", spec.mach)),
+    };
+    ui::verbose(|| format!("{}; the nonlinear response at {label}", case.describe(&model)));
+    let r = model.nonlinear_response(mach, &init, args.duration, args.samples, probe)?;
+    if let Some(p) = &args.plot {
+        let title = format!("nonlinear response, {label}");
+        plot::render(p, &nonlinear_panels(&title, &r))?;
+    }
+    let text = match case.format {
+        Format::Json => format!("{}\n", crate::report::to_json(&r)),
+        Format::Csv => nonlinear_csv(&r),
+        Format::Table => nonlinear_table(&r, &label),
+    };
+    output::write_all(case.output.as_deref(), &text)
+}
+
+/// `time,w_over_h`, then the voltage of each patch (`voltage`, or
+/// `voltage_1`, ... with several, as the linear response's CSV).
+pub(crate) fn nonlinear_csv(r: &NonlinearResponse) -> String {
+    let mut header = vec!["time".to_string(), "w_over_h".to_string()];
+    header.extend(crate::lco::patch_columns("voltage", r.voltage.len()));
+    let rows = (0..r.time.len()).map(|i| {
+        let mut row = vec![r.time[i].to_string(), r.w_over_h[i].to_string()];
+        row.extend(r.voltage.iter().map(|v| v.get(i).map(f64::to_string).unwrap_or_default()));
+        row
+    });
+    aeroplate::studies::tables::csv_table(header, rows)
+}
+
+fn nonlinear_table(r: &NonlinearResponse, label: &str) -> String {
+    let mut s = String::new();
+    let t_end = r.time.last().copied().unwrap_or(0.0);
+    let _ = writeln!(
+        s,
+        "nonlinear time response (von Karman), {label}, {} samples over {t_end} s (use --format csv or json for the samples)",
+        r.time.len()
+    );
+    let peak = r.w_over_h.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let (x, y) = (crate::lco::short(r.probe[0]), crate::lco::short(r.probe[1]));
+    let _ = writeln!(s, "  w({x}, {y}) / h: peak |w|/h {peak:.6e}");
+    let _ = writeln!(
+        s,
+        "  settled amplitude (peaks of the last tenth) {:.6e}; {} peaks",
+        r.settled_amplitude(0.1),
+        r.peaks.len()
+    );
+    for (k, v) in r.voltage.iter().enumerate() {
+        let peak = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        let _ = writeln!(s, "  peak voltage of patch {} |V| {peak:.4e} V", k + 1);
+    }
+    let _ = writeln!(
+        s,
+        "  {}: {} steps accepted, {} rejected, {} evaluations",
+        r.method, r.steps[0], r.steps[1], r.steps[2]
+    );
+    s
+}
+
+/// w / h at the probe against time, and each patch's voltage.
+fn nonlinear_panels(title: &str, r: &NonlinearResponse) -> Vec<plot::Panel> {
+    use plot::{Curve, Panel};
+    let probe = format!("w({}, {})", crate::lco::short(r.probe[0]), crate::lco::short(r.probe[1]));
+    let mut out = vec![Panel {
+        title: format!("{title}: {probe}"),
+        x_label: "time t [s]".into(),
+        y_label: format!("{probe} / h [-]"),
+        curves: vec![Curve {
+            label: format!("Ma = {}", r.mach),
+            points: r.time.iter().copied().zip(r.w_over_h.iter().copied()).collect(),
+            color: 0,
+            dots: false,
+        }],
+        marks: Vec::new(),
+        zero_line: true,
+    }];
+    if !r.voltage.is_empty() {
+        out.push(Panel {
+            title: format!("{title}: control voltage"),
+            x_label: "time t [s]".into(),
+            y_label: "V [V]".into(),
+            curves: r
+                .voltage
+                .iter()
+                .enumerate()
+                .map(|(k, v)| Curve {
+                    label: format!("patch {}", k + 1),
+                    points: r.time.iter().copied().zip(v.iter().copied()).collect(),
+                    color: k,
+                    dots: false,
+                })
+                .collect(),
+            marks: Vec::new(),
+            zero_line: true,
+        });
+    }
+    out
 }
