@@ -2,7 +2,7 @@
 
 from collections.abc import Mapping, Sequence
 from os import PathLike
-from typing import Any, Optional, Union, final
+from typing import Any, Literal, Optional, Union, final, overload
 
 import numpy as np
 import numpy.typing as npt
@@ -287,6 +287,7 @@ class Model:
     def critical_mach(self, *, convergence: bool = True) -> FlutterResult: ...
     def critical_mach_converged(self) -> Convergence: ...
     def buckling(self) -> Buckling: ...
+    @overload
     def response(
         self,
         mach: Optional[float],
@@ -299,7 +300,28 @@ class Model:
         aerodynamics: bool = True,
         coordinates: bool = False,
         mach_ratio: Optional[float] = None,
+        nonlinear: Literal[False] = False,
     ) -> Response: ...
+    @overload
+    def response(
+        self,
+        mach: Optional[float],
+        duration: float,
+        samples: int = 2001,
+        *,
+        probes: Optional[Sequence[tuple[float, float]]] = None,
+        initial: Optional[Mapping[str, Any]] = None,
+        load: Optional[Mapping[str, Any]] = None,
+        aerodynamics: bool = True,
+        coordinates: bool = False,
+        mach_ratio: Optional[float] = None,
+        nonlinear: Literal[True],
+    ) -> dict[str, Any]: ...
+    def lco(
+        self,
+        machs: Union[Sequence[float], npt.NDArray[np.float64]],
+        probe: Optional[tuple[float, float]] = None,
+    ) -> dict[str, Any]: ...
     def mach_at_ratio(self, ratio: float) -> float: ...
     def matrices(self, mach: float) -> dict[str, Any]: ...
     def labels(self) -> list[tuple[int, int]]: ...

@@ -8,6 +8,7 @@ mod error;
 mod frames;
 mod limits;
 mod model;
+mod nonlinear;
 mod presets;
 mod reproduce;
 mod response;

@@ -9,6 +9,7 @@ use crate::results::{PyBuckling, PyConvergence, PyFlutterResult, PyNaturalModes,
 use aeroplate::analysis::series::MachChoice;
 use aeroplate::discretization::Operator;
 use aeroplate::input::overrides::Override;
+use aeroplate::system::nonlinear::NonlinearSystem;
 use aeroplate::{AeroelasticSystem, Config, Error};
 use numpy::{Complex64, PyArray1};
 use pyo3::prelude::*;
@@ -328,13 +329,25 @@ impl PyModel {
     ///   r(t) and r_t(t);
     /// - ``mach_ratio``: instead of ``mach`` (give ``None``), the Mach number
     ///   as this fraction of the computed Ma_c (``mach_at_ratio``), as the
-    ///   CLI's ``response --mach-ratio`` (the same core function builds both runs).
+    ///   CLI's ``response --mach-ratio`` (the same core function builds both runs);
+    /// - ``nonlinear=True``: the response of the large-deflection (von
+    ///   Karman) reduced model instead (``[nonlinear] modes``; adaptive
+    ///   Dormand-Prince 5(4)), as the CLI's ``response --nonlinear``: from
+    ///   ``initial``, at ``mach`` (or ``mach_ratio``), w / h at one probe
+    ///   (``probes`` of at most one point; default (0.75 a, 0.5 b)). It
+    ///   returns a dict (not a ``Response``): ``time`` (s) and ``w_over_h``
+    ///   (float arrays of ``samples`` entries), ``voltage`` (V, shape
+    ///   (patches, samples); (0, samples) without control), ``peaks`` (the
+    ///   local extrema of w / h, shape (n, 2): time, value), ``mach``,
+    ///   ``probe`` (x, y), ``steps`` (accepted, rejected, evaluations) and
+    ///   ``method``. ``load``, ``aerodynamics=False`` and ``coordinates=True``
+    ///   do not apply to it and raise ``ConfigError`` naming the argument.
     #[pyo3(signature = (mach, duration, samples=2001, *, probes=None, initial=None, load=None,
-                        aerodynamics=true, coordinates=false, mach_ratio=None))]
+                        aerodynamics=true, coordinates=false, mach_ratio=None, nonlinear=false))]
     #[allow(clippy::too_many_arguments)]
-    fn response(
+    fn response<'py>(
         &self,
-        py: Python<'_>,
+        py: Python<'py>,
         mach: Option<f64>,
         duration: f64,
         samples: usize,
@@ -344,7 +357,8 @@ impl PyModel {
         aerodynamics: bool,
         coordinates: bool,
         mach_ratio: Option<f64>,
-    ) -> PyResult<PyResponse> {
+        nonlinear: bool,
+    ) -> PyResult<Bound<'py, PyAny>> {
         let choice = match (mach, mach_ratio) {
             (Some(m), None) => MachChoice::Absolute(m),
             (None, Some(r)) => MachChoice::Ratio(r),
@@ -359,15 +373,91 @@ impl PyModel {
                 ))
             }
         };
+        if nonlinear {
+            let refused = |key: &str, value: &str, why: &str| {
+                let reason = format!("does not apply to nonlinear=True: {why}");
+                Err(to_py_err(py, Error::invalid(key, value, reason), None))
+            };
+            if load.is_some() {
+                return refused("load", "a load", "the nonlinear response has no load");
+            }
+            if !aerodynamics {
+                return refused("aerodynamics", "False", "the nonlinear response runs in the flow");
+            }
+            if coordinates {
+                return refused("coordinates", "True", "the nonlinear response reports w / h and the voltages");
+            }
+            if let Some(p) = probes.as_ref().filter(|p| p.len() > 1) {
+                let shown: Vec<String> = p.iter().map(|(x, y)| format!("({x}, {y})")).collect();
+                return refused("probes", &format!("[{}]", shown.join(", ")), "the nonlinear response takes one probe");
+            }
+        }
         let spec =
             spec_of(py, mach.unwrap_or(0.0), duration, samples, probes, initial, load, aerodynamics, coordinates)?;
         choice.check(&spec).py_err(py)?;
         let sys = Arc::clone(&self.system);
+        if nonlinear {
+            // The probe is checked before any work, named as the argument `probes`.
+            let probe = sys.model().probe_or_default(spec.probes.first().copied()).map_err(|e| match e {
+                Error::InvalidParameter { key, value, reason } if key == "probe" => {
+                    to_py_err(py, Error::InvalidParameter { key: "probes".into(), value, reason }, self.origin())
+                }
+                e => self.error(py, e),
+            })?;
+            let r = py
+                .detach(move || {
+                    let mach = match choice {
+                        MachChoice::Ratio(r) => sys.mach_at_ratio(r)?,
+                        MachChoice::Absolute(m) => m,
+                        MachChoice::InVacuo => 0.0,
+                    };
+                    NonlinearSystem::from_linear(&sys)?.response(mach, &spec.initial, duration, samples, probe)
+                })
+                .map_err(|e| self.error(py, e))?;
+            return Ok(crate::nonlinear::response(py, &r)?.into_any());
+        }
         let mut runs = py
             .detach(move || aeroplate::analysis::series::response_series(&[(String::new(), &*sys)], &[choice], &spec))
             .map_err(|e| self.error(py, e))?;
         let run = runs.pop().ok_or_else(|| pyo3::exceptions::PyRuntimeError::new_err("response: no run"))?;
-        Ok(PyResponse(run.response))
+        Ok(Bound::new(py, PyResponse(run.response))?.into_any())
+    }
+
+    /// The limit cycles of the large-deflection (von Karman) reduced model
+    /// (``[nonlinear] modes`` structural modes, odd harmonics up to
+    /// ``[nonlinear] harmonics``) at the Mach numbers ``machs`` (a sequence
+    /// or 1-D array), w measured at ``probe`` (x, y) (m; default (0.75 a,
+    /// 0.5 b)): the CLI's ``aeroplate lco``. The Hopf point is searched in
+    /// ``[analysis.mach_min, analysis.mach_max]``; below it the state is the
+    /// flat plate, above it the branch of limit cycles is traced from it
+    /// (harmonic balance, pseudo-arclength continuation, Floquet stability).
+    ///
+    /// Returns a dict. The requested states (one per Mach number, several
+    /// where branches coexist), as numpy arrays of one entry per state:
+    /// ``mach``, ``lambda`` (zeta a^3 / D11), ``amplitude`` (max |w| / h over
+    /// the period), ``w_min``, ``w_max`` (w / h), ``frequency_hz`` and
+    /// ``floquet_max`` (the largest non-trivial |Floquet multiplier|), which
+    /// are float arrays holding NaN for a flat-plate state, ``stable``
+    /// (bool), ``voltage_peak`` (V, shape (states, patches); NaN where a
+    /// state has no voltage of that patch) and ``method`` (a list of str,
+    /// ``"harmonic balance"`` or ``"flat"``). The scalars: ``hopf_mach``,
+    /// ``hopf_lambda``, ``hopf_frequency_hz``, ``modes``, ``harmonics``,
+    /// ``probe``, ``whole_space_mach`` and ``truncation`` (hopf_mach -
+    /// whole_space_mach; None when there is no whole-space Ma_c), ``stop``
+    /// (why the continuation stopped) and ``trivial_multiplier_defect``.
+    /// ``branch``: the traced branch orbit by orbit, a dict of the same
+    /// arrays. A bad Mach number or probe raises ``ConfigError`` naming
+    /// ``mach`` or ``probe``.
+    #[pyo3(signature = (machs, probe=None))]
+    fn lco<'py>(&self, py: Python<'py>, machs: Vec<f64>, probe: Option<(f64, f64)>) -> PyResult<Bound<'py, PyDict>> {
+        let sys = Arc::clone(&self.system);
+        let report = py
+            .detach(move || {
+                let probe = sys.model().probe_or_default(probe.map(|(x, y)| [x, y]))?;
+                NonlinearSystem::from_linear(&sys)?.lco(&machs, probe)
+            })
+            .map_err(|e| self.error(py, e))?;
+        crate::nonlinear::report(py, &report)
     }
 
     /// The Mach number ``ratio`` x Ma_c, with Ma_c from ``critical_mach()``
