@@ -31,6 +31,7 @@ def test_stubtest_against_the_compiled_module() -> None:
 
 
 USER_CODE = """
+from typing import Any
 import numpy as np
 import numpy.typing as npt
 import aeroplate
@@ -51,6 +52,8 @@ fig4: aeroplate.StudyResult = aeroplate.study_preset("fig4", set={"modes.x": 4},
 rep: aeroplate.Reproduction = aeroplate.reproduce("out", quick=True)
 md: str | None = rep.text("report.md")
 t: aeroplate.Response = m.response(None, 0.01, 11, mach_ratio=0.9)
+nl: dict[str, Any] = m.response(8.0, 0.01, 11, nonlinear=True)
+lc: dict[str, Any] = m.lco(np.linspace(8, 9, 3), probe=(0.3, 0.2))
 try:
     aeroplate.preset("fig8")
 except aeroplate.ConfigError as e:
