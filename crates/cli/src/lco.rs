@@ -282,10 +282,30 @@ pub fn table_text(r: &LcoReport) -> String {
     s
 }
 
+/// How much of `branch` is drawn: up to its first return to the flat plate
+/// (an amplitude below 1 % of the largest, `top`, after one above 10 %),
+/// included. Through it the continuation goes on along the mirrored orbits
+/// (w -> -w) of the same amplitudes, and may go round the same loop again.
+fn first_return(branch: &[LcoPoint], top: f64) -> usize {
+    let left = branch.iter().position(|p| p.amplitude > 0.1 * top);
+    let back = left.and_then(|i| branch[i..].iter().position(|p| p.amplitude < 0.01 * top).map(|j| i + j + 1));
+    back.unwrap_or(branch.len())
+}
+
+/// Whether the path a -> b -> c turns by more than 120 degrees, on axes
+/// scaled by `scale` (the x and y extents).
+fn turns_back(scale: (f64, f64), a: (f64, f64), b: (f64, f64), c: (f64, f64)) -> bool {
+    let (sx, sy) = (scale.0.max(1e-300), scale.1.max(1e-300));
+    let (u, v) = (((b.0 - a.0) / sx, (b.1 - a.1) / sy), ((c.0 - b.0) / sx, (c.1 - b.1) / sy));
+    let (nu, nv) = (u.0.hypot(u.1), v.0.hypot(v.1));
+    nu > 0.0 && nv > 0.0 && (u.0 * v.0 + u.1 * v.1) < -0.5 * nu * nv
+}
+
 /// The amplitude against Mach: the flat plate (stable below the Hopf
-/// point, unstable above), the traced branch in runs of one stability
-/// (solid stable, dashed unstable), the requested states as dots and the
-/// Hopf point marked; with each curve's stroke.
+/// point, unstable above), the traced branch up to its first return to the
+/// flat plate ([`first_return`]) in runs of one stability (solid stable,
+/// dashed unstable), the requested states as dots and the Hopf point
+/// marked; with each curve's stroke.
 pub fn panel(title: &str, r: &LcoReport) -> (Panel, Vec<Stroke>) {
     let mut curves = Vec::new();
     let mut strokes = Vec::new();
@@ -321,14 +341,31 @@ pub fn panel(title: &str, r: &LcoReport) -> (Panel, Vec<Stroke>) {
     }
     // The branch from the Hopf point, cut where its stability changes (each
     // run starts at the last point of the one before, so the curve is unbroken).
+    // A run is cut where the branch turns back on itself (a fold, or the
+    // branch through zero amplitude): a wide line would draw a miter spike there.
+    let scale = (hi - lo, r.branch.iter().map(|p| p.amplitude).fold(0.0, f64::max));
+    let branch = &r.branch[..first_return(&r.branch, scale.1)];
     let mut seen = [false; 2];
     let mut prev = (r.hopf_mach, 0.0);
     let mut k = 0;
-    while k < r.branch.len() {
-        let stable = r.branch[k].stable;
+    while k < branch.len() {
+        let stable = branch[k].stable;
         let mut pts = vec![prev];
-        while k < r.branch.len() && r.branch[k].stable == stable {
-            pts.push((r.branch[k].mach, r.branch[k].amplitude));
+        while k < branch.len() && branch[k].stable == stable {
+            let next = (branch[k].mach, branch[k].amplitude);
+            if let [.., a, b] = pts[..] {
+                if turns_back(scale, a, b, next) {
+                    curves.push(Curve {
+                        label: legend("limit cycles", stable, &mut seen),
+                        points: pts,
+                        color: 0,
+                        dots: false,
+                    });
+                    strokes.push(if stable { Stroke::Solid } else { Stroke::Dashed });
+                    pts = vec![b];
+                }
+            }
+            pts.push(next);
             k += 1;
         }
         prev = *pts.last().unwrap_or(&prev);
@@ -375,6 +412,27 @@ mod tests {
         assert!(patch_columns("voltage_peak", 0).is_empty());
         assert_eq!(patch_columns("voltage_peak", 1), ["voltage_peak"]);
         assert_eq!(patch_columns("voltage", 2), ["voltage_1", "voltage_2"]);
+    }
+
+    #[test]
+    fn the_drawn_branch_ends_at_its_return_to_the_flat_plate() {
+        let at = |mach: f64, amplitude: f64| LcoPoint {
+            mach,
+            lambda: 0.0,
+            amplitude,
+            w_min: -amplitude,
+            w_max: amplitude,
+            frequency_hz: Some(1.0),
+            stable: true,
+            floquet_max: Some(0.5),
+            voltage_peak: Vec::new(),
+            method: "harmonic balance".into(),
+        };
+        let loop_ = [at(1.1, 0.001), at(1.5, 0.5), at(2.0, 1.0), at(2.1, 0.4), at(2.0, 0.005), at(2.1, 0.4)];
+        assert_eq!(first_return(&loop_, 1.0), 5);
+        assert_eq!(first_return(&loop_[..4], 1.0), 4);
+        assert!(turns_back((1.0, 1.0), (0.0, 0.0), (1.0, 0.0), (0.2, 0.1)));
+        assert!(!turns_back((1.0, 1.0), (0.0, 0.0), (1.0, 0.0), (1.5, 1.0)));
     }
 
     #[test]
