@@ -175,7 +175,7 @@ fn ui_verbose(case: &CaseArgs, model: &Model, machs: &[f64]) {
             "{}; {} Mach numbers; the reduced model on {} modes, harmonics up to {}",
             case.describe(model),
             machs.len(),
-            nl.modes.map_or("the default number of".to_string(), |n| n.to_string()),
+            nl.modes.unwrap_or(aeroplate::system::nonlinear::DEFAULT_NONLINEAR_MODES),
             nl.harmonics.map_or(aeroplate::analysis::nonlinear::lco::DEFAULT_HARMONICS, |h| h)
         )
     });
