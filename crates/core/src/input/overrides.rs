@@ -158,6 +158,12 @@ fn set(mut cfg: Config, key: &str, value: &toml::Value) -> Result<Config> {
         _ => {}
     }
     let mut tree = toml::Value::try_from(&cfg).map_err(|e| Error::Parse(e.to_string()))?;
+    // A table whose defaults are not printed is absent from the tree: give it back empty.
+    if path[0] == "nonlinear" {
+        if let Some(t) = tree.as_table_mut() {
+            t.entry("nonlinear").or_insert_with(|| toml::Value::Table(toml::map::Map::new()));
+        }
+    }
     let top = tree.get_mut(path[0]);
     let table = match &inner {
         Some(Inner::Entry(n)) => top.and_then(|t| t.as_array_mut()).and_then(|a| a.get_mut(n - 1)),

@@ -55,6 +55,7 @@ pub fn trace(bal: &Balance<'_>, hopf: &Hopf, lo: f64, hi: f64, max_amplitude: f6
     let mach_of = |y: &[f64]| y[nx + 1] * bal.scale[2];
     let amplitude = |y: &[f64]| (0..n).map(|i| y[bal.idx(0, i)].hypot(y[bal.idx(1, i)])).fold(0.0, f64::max);
     let stop;
+    let mut largest = 2.0 * eps;
     loop {
         let k = points.len() - 1;
         let (a, b) = (&points[k - 1], &points[k]);
@@ -77,6 +78,11 @@ pub fn trace(bal: &Balance<'_>, hopf: &Hopf, lo: f64, hi: f64, max_amplitude: f6
                 }
                 if m < lo {
                     stop = format!("Ma fell below the smallest requested, {lo}");
+                    break;
+                }
+                largest = largest.max(amp);
+                if amp < 0.5 * eps && largest > 4.0 * eps {
+                    stop = format!("the branch returns to the flat plate at Ma = {m:.6} (a second Hopf point)");
                     break;
                 }
                 if amp > max_amplitude {

@@ -115,8 +115,17 @@ impl NonlinearSystem {
             sensors: self.sensor_rows(),
             h: model.structure().thickness,
         };
-        let wshape: f64 = rows.probe.iter().zip(&hopf.shape).map(|(r, z)| z * *r).sum::<faer::c64>().norm();
-        let sq = rows.h / wshape.max(1e-12 * rows.h);
+        // The amplitude scale: the critical mode's largest deflection over
+        // the plate (a 9 x 9 grid; not the probe, which may sit on a nodal line).
+        let (a, b) = (model.length(), model.structure().width());
+        let mut wshape: f64 = 0.0;
+        for i in 1..10 {
+            for j in 1..10 {
+                let row = self.w_modal_row(a * i as f64 / 10.0, b * j as f64 / 10.0);
+                wshape = wshape.max(row.iter().zip(&hopf.shape).map(|(r, z)| z * *r).sum::<faer::c64>().norm());
+            }
+        }
+        let sq = rows.h / wshape.max(1e-300);
         let bal = Balance {
             sys: self,
             harmonics: Balance::odd(harmonics),
@@ -170,7 +179,7 @@ impl NonlinearSystem {
         let (w_min, w_max) = (extreme(&w, false), extreme(&w, true));
         let control = model.control();
         let voltage_peak = match control {
-            None => Vec::new(),
+            None => vec![0.0; rows.sensors.len()],
             Some(c) => (0..c.patches())
                 .map(|k| {
                     let v = |th: f64| {
@@ -239,8 +248,16 @@ impl crate::Model {
         crate::input::checks::positive("lambda", lambda)?;
         let zeta = lambda * self.d11() / self.length().powi(3);
         let m = crate::model::piston::Piston::mach_for_zeta(self.flow(), zeta);
-        if !m.is_finite() {
-            return Err(Error::invalid("lambda", crate::error::num(lambda), "has no Mach number in piston theory"));
+        let lowest = critical_lambda(self, std::f64::consts::SQRT_2);
+        if !m.is_finite() || lambda < lowest {
+            return Err(Error::invalid(
+                "lambda",
+                crate::error::num(lambda),
+                format!(
+                    "is below piston theory's least lambda, {lowest:.6} at Ma = sqrt 2 (zeta = rho U^2 / \
+                     sqrt(Ma^2 - 1) is smallest there)"
+                ),
+            ));
         }
         Ok(m)
     }
@@ -313,7 +330,8 @@ fn crossings(bal: &Balance<'_>, branch: &Branch, hopf: &Hopf, m: f64) -> Vec<Vec
         c[nx + 1] = 1.0;
         if let Ok((y, _)) = bal.solve(guess, &[(c, ms)]) {
             let amp = (0..nx).map(|j| y[j].abs()).fold(0.0, f64::max);
-            let dup = out.iter().any(|o| (0..nx).map(|j| (o[j] - y[j]).abs()).fold(0.0, f64::max) < 1e-7);
+            let dup =
+                out.iter().any(|o| (0..nx).map(|j| (o[j] - y[j]).abs()).fold(0.0, f64::max) < 1e-6 * amp.max(1.0));
             if amp > 1e-9 && !dup {
                 out.push(y);
             }
