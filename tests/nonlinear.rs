@@ -336,3 +336,59 @@ fn a_study_computes_the_limit_cycle_per_point() {
     let e = aluminium(0.3, 0.3, 0.002, "[nonlinear]\nmach = 0.5\n").validate().unwrap_err().to_string();
     assert!(e.contains("nonlinear.mach"), "{e}");
 }
+
+#[test]
+fn a_fold_in_mach_gives_two_orbits_of_opposite_stability() {
+    // The 8-mode reduction of the square has its branch turn back in Mach
+    // (a fold near Ma 11.78) and end at a second Hopf point near 11.62,
+    // where the flat plate regains stability. Between the two, the branch
+    // holds two orbits at one Mach number: the outer one stable, the inner
+    // one not (the fold exchanges their stability); past the fold, none.
+    let sys = square(8);
+    let r = sys.lco(&[11.7, 11.9], PROBE).unwrap();
+    println!("stop: {}", r.stop);
+    let at = |m: f64| r.points.iter().filter(|p| p.mach == m && p.method == "harmonic balance").collect::<Vec<_>>();
+    let two = at(11.7);
+    for p in &two {
+        println!("Ma 11.7: amplitude {:.6} stable {} |mu| {:?}", p.amplitude, p.stable, p.floquet_max);
+    }
+    assert_eq!(two.len(), 2, "{two:?}");
+    let (inner, outer) = if two[0].amplitude < two[1].amplitude { (two[0], two[1]) } else { (two[1], two[0]) };
+    assert!(outer.stable && !inner.stable);
+    assert!(at(11.9).is_empty());
+    assert!(r.stop.contains("returns to the flat plate"), "{}", r.stop);
+    // The turning point: the branch's largest Mach number lies between them.
+    let top = r.branch.iter().map(|p| p.mach).fold(0.0, f64::max);
+    assert!(top > 11.7 && top < 11.9, "{top}");
+}
+
+#[test]
+fn prestress_lowers_the_onset_and_keeps_it_supercritical() {
+    // Heating to 0.8 dT_cr (held edges) and compressing to 0.8 N_cr
+    // (sliding edges) lower the onset; the branch still leaves the Hopf
+    // point with Ma rising and stable orbits (a supercritical onset: the
+    // quartic membrane energy hardens the flat plate; measured the same over
+    // HHHH and SSSS, dT and Nx at 0, 0.5, 0.8, 0.95 of buckling).
+    let n_cr = 4.0 * std::f64::consts::PI.powi(2) * 70e9 * 0.002f64.powi(3) / (12.0 * 0.91) / 0.09;
+    let mut onsets = Vec::new();
+    for (inplane, load) in
+        [("HHHH", format!("delta_t = {}", 0.8 * 2.445090)), ("SSSS", format!("nx = {}", -0.8 * n_cr))]
+    {
+        let t = format!(
+            "[plate]\nlength = 0.3\nwidth = 0.3\ninplane = \"{inplane}\"\n[analysis]\nmach_min = 1.5\nmach_max = 60.0\n\
+             [materials.al]\nkind = \"isotropic\"\nyoungs_modulus = 70e9\npoisson_ratio = 0.3\ndensity = 2700.0\n\
+             thermal_expansion = 23e-6\n[[layer]]\nthickness = 0.002\nmaterial = \"al\"\n[modes]\nx = 12\ny = 4\n\
+             [nonlinear]\nmodes = 8\n[load]\n{load}\n"
+        );
+        let r = Config::from_toml_str(&t).unwrap().validate().unwrap().lco(&[8.0], None).unwrap();
+        let b = &r.branch;
+        println!(
+            "{inplane} {load}: onset {:.6}, first orbits {:?}",
+            r.hopf_mach,
+            b.iter().take(3).map(|p| (p.mach, p.amplitude)).collect::<Vec<_>>()
+        );
+        assert!(b[0].mach > r.hopf_mach && b[1].mach > b[0].mach && b[0].stable && b[1].stable);
+        onsets.push(r.hopf_mach);
+    }
+    assert!(onsets.iter().all(|&m| m < 7.358), "{onsets:?}");
+}

@@ -6,7 +6,12 @@
 //! amplitudes of the dominant coordinate; from there each step predicts
 //! along the secant and corrects on the hyperplane normal to it at the
 //! step length (Keller's pseudo-arclength), so folds in Ma (subcritical
-//! branches) are passed like any other point.
+//! branches) are passed like any other point. A corrected point farther
+//! than ten step lengths from its prediction (Newton fell onto another
+//! solution) is refused and the step halved. The branch ends where it
+//! returns to the flat plate (the dominant coordinate's a_1, positive from
+//! the start, changes sign: a second Hopf point, past which the
+//! continuation would follow the mirrored orbits back).
 
 use super::harmonic::{Balance, Unknowns};
 use super::hopf::Hopf;
@@ -55,7 +60,6 @@ pub fn trace(bal: &Balance<'_>, hopf: &Hopf, lo: f64, hi: f64, max_amplitude: f6
     let mach_of = |y: &[f64]| y[nx + 1] * bal.scale[2];
     let amplitude = |y: &[f64]| (0..n).map(|i| y[bal.idx(0, i)].hypot(y[bal.idx(1, i)])).fold(0.0, f64::max);
     let stop;
-    let mut largest = 2.0 * eps;
     loop {
         let k = points.len() - 1;
         let (a, b) = (&points[k - 1], &points[k]);
@@ -64,11 +68,17 @@ pub fn trace(bal: &Balance<'_>, hopf: &Hopf, lo: f64, hi: f64, max_amplitude: f6
         t.iter_mut().for_each(|v| *v /= norm);
         let pred: Vec<f64> = (0..nu).map(|j| b[j] + ds * t[j]).collect();
         let d = t.iter().zip(&pred).map(|(x, y)| x * y).sum::<f64>();
-        match bal.solve(pred.clone(), &[(t, d)]) {
-            Ok((y, it)) => {
+        let solved = bal.solve(pred.clone(), &[(t, d)]).ok().filter(|(y, _)| {
+            let far = (0..nu).map(|j| (y[j] - pred[j]).abs()).fold(0.0, f64::max);
+            far <= 10.0 * ds
+        });
+        match solved {
+            Some((y, it)) => {
                 let m = mach_of(&y);
                 let amp = amplitude(&y);
-                points.push(y);
+                if y[bal.idx(0, dom)] > 0.0 {
+                    points.push(y.clone());
+                }
                 if it <= 4 {
                     ds = (ds * 1.5).min(ds_max);
                 }
@@ -80,9 +90,8 @@ pub fn trace(bal: &Balance<'_>, hopf: &Hopf, lo: f64, hi: f64, max_amplitude: f6
                     stop = format!("Ma fell below the smallest requested, {lo}");
                     break;
                 }
-                largest = largest.max(amp);
-                if amp < 0.5 * eps && largest > 4.0 * eps {
-                    stop = format!("the branch returns to the flat plate at Ma = {m:.6} (a second Hopf point)");
+                if y[bal.idx(0, dom)] <= 0.0 {
+                    stop = format!("the branch returns to the flat plate near Ma = {m:.6} (a second Hopf point)");
                     break;
                 }
                 if amp > max_amplitude {
@@ -94,7 +103,7 @@ pub fn trace(bal: &Balance<'_>, hopf: &Hopf, lo: f64, hi: f64, max_amplitude: f6
                     break;
                 }
             }
-            Err(_) => {
+            None => {
                 ds /= 2.0;
                 if ds < ds_min {
                     stop = "the continuation step fell below 1e-6 (the branch ends or turns sharply here)".to_string();

@@ -226,6 +226,9 @@ impl Balance<'_> {
                 break;
             }
             if step < 1e-11 {
+                if y.iter().any(|v| !v.is_finite()) {
+                    break;
+                }
                 return Ok((y, it));
             }
         }
