@@ -392,3 +392,81 @@ fn prestress_lowers_the_onset_and_keeps_it_supercritical() {
     }
     assert!(onsets.iter().all(|&m| m < 7.358), "{onsets:?}");
 }
+
+/// The heated square of the regime chart: sine 12 x 4, 6 modes, alpha 23e-6.
+fn heated_in_flow() -> aeroplate::Model {
+    let t = "[plate]\nlength = 0.3\nwidth = 0.3\n[analysis]\nmach_min = 1.5\nmach_max = 60.0\n[materials.al]\n\
+             kind = \"isotropic\"\nyoungs_modulus = 70e9\npoisson_ratio = 0.3\ndensity = 2700.0\nthermal_expansion = 23e-6\n\
+             [[layer]]\nthickness = 0.002\nmaterial = \"al\"\n[modes]\nx = 12\ny = 4\n[nonlinear]\nmodes = 6\n";
+    Config::from_toml_str(t).unwrap().validate().unwrap()
+}
+
+#[test]
+fn the_regime_chart_finds_flat_buckled_periodic_and_chaotic_motion() {
+    // The classical thermal-flutter chart, four of its points, each against
+    // an independent figure: flat (cold, slow flow); a limit cycle (cold,
+    // past the onset) with the harmonic balance's amplitude; a buckled rest
+    // (hot, slow flow) that is a static aeroelastic equilibrium found by
+    // Newton; and chaos (hot, moderate flow): two runs 1e-9 apart diverge
+    // to the motion's own size, where the limit cycle's stay together.
+    use aeroplate::analysis::nonlinear::chart::Regime;
+    let m = heated_in_flow();
+    let dt_cr = 2.445090;
+    let c = m.regime_chart("load.delta_t", &[0.0, 2.0 * dt_cr, 4.0 * dt_cr], &[2.0, 5.0, 8.0]).unwrap();
+    let at = |v: f64, mach: f64| c.points.iter().find(|p| p.value == v && p.mach == mach).unwrap().clone();
+    for p in &c.points {
+        println!(
+            "dT {:.3} Ma {}: {:?} amplitude {:.6} mean {:.6} levels {}",
+            p.value, p.mach, p.regime, p.amplitude, p.mean, p.levels
+        );
+    }
+    assert_eq!(at(0.0, 2.0).regime, Some(Regime::Flat));
+    let lc = at(0.0, 8.0);
+    assert_eq!(lc.regime, Some(Regime::Periodic));
+    assert_eq!(lc.levels, 1);
+    let hb = m.lco(&[8.0], None).unwrap();
+    let hb_amp = hb.points.iter().map(|p| p.amplitude).fold(0.0, f64::max);
+    assert!((lc.amplitude / hb_amp - 1.0).abs() < 1e-4, "{} vs {hb_amp}", lc.amplitude);
+    let buckled = at(2.0 * dt_cr, 2.0);
+    assert_eq!(buckled.regime, Some(Regime::Buckled));
+    // Newton on (Ke + dT Kg + zeta Ka) q + f(q) = 0 from the in-vacuo buckled shape.
+    let (mut sys, kg) = NonlinearSystem::load_stiffness(&m, "load.delta_t").unwrap();
+    sys.stiffen(&(&kg * (2.0 * dt_cr)));
+    let (k, _) = sys.linear_parts(2.0);
+    let n = sys.modes();
+    let pb = m.postbuckling("load.delta_t", &[2.0 * dt_cr]).unwrap();
+    let centre = sys.w_modal_row(0.15, 0.15);
+    let row = sys.w_modal_row(0.225, 0.15);
+    let w_centre = pb.points.iter().find(|p| p.branch == 1).unwrap().centre_deflection * 0.002;
+    let mut q = vec![0.0; n];
+    q[0] = w_centre / centre[0];
+    for _ in 0..50 {
+        let f = sys.force(&q);
+        let j = sys.force_jacobian(&q);
+        let r = faer::Mat::from_fn(n, 1, |i, _| -(f[i] + (0..n).map(|l| k[(i, l)] * q[l]).sum::<f64>()));
+        let t = faer::Mat::from_fn(n, n, |i, l| k[(i, l)] + j[(i, l)]);
+        let dq = faer::prelude::Solve::solve(&t.partial_piv_lu(), &r);
+        (0..n).for_each(|i| q[i] += dq[(i, 0)]);
+    }
+    let static_w = row.iter().zip(&q).map(|(a, b)| a * b).sum::<f64>() / 0.002;
+    println!("buckled in flow: settled {:.8}, static Newton {static_w:.8}", buckled.mean);
+    assert!((buckled.mean.abs() / static_w.abs() - 1.0).abs() < 1e-4, "{} vs {static_w}", buckled.mean);
+    let chaos = at(4.0 * dt_cr, 5.0);
+    assert_eq!(chaos.regime, Some(Regime::Chaotic));
+    // Sensitivity to the initial state: chaos against the limit cycle.
+    let apart = |sys: &NonlinearSystem, mach: f64| {
+        let h = 0.002;
+        let mut z = vec![0.0; 2 * n];
+        z[0] = 0.01 * h / centre[0].abs();
+        let a = sys.integrate_from(mach, &z, 0.3, 3001, [0.225, 0.15]).unwrap();
+        z[0] *= 1.0 + 1e-9;
+        let b = sys.integrate_from(mach, &z, 0.3, 3001, [0.225, 0.15]).unwrap();
+        a.w_over_h.iter().zip(&b.w_over_h).skip(2700).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max)
+    };
+    let (mut hot, _) = NonlinearSystem::load_stiffness(&m, "load.delta_t").unwrap();
+    hot.stiffen(&(&kg * (4.0 * dt_cr)));
+    let cold = NonlinearSystem::new(&m).unwrap();
+    let (d_chaos, d_cycle) = (apart(&hot, 5.0), apart(&cold, 8.0));
+    println!("runs 1e-9 apart after 0.3 s: chaotic {d_chaos:.3e}, limit cycle {d_cycle:.3e}");
+    assert!(d_chaos > 1e-2 && d_cycle < 1e-6, "{d_chaos} {d_cycle}");
+}

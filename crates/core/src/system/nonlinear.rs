@@ -119,6 +119,33 @@ impl NonlinearSystem {
         Ok(NonlinearSystem { linear, ginv, cubic, ke, ka, kd, kc })
     }
 
+    /// The reduced model of `model` with the `[load]` key `key` (one of
+    /// `load.delta_t`, `load.nx`, `load.ny`, `load.nxy`) set to zero, and the
+    /// premultiplied stiffness of that load per unit, G^-1 Phi^T (K(1) - K(0)) Phi,
+    /// on its modes. The loads enter K linearly, so `loaded.stiffen(v kg)`
+    /// is the model at `key = v`, past buckling too (the modes stay those
+    /// of the unloaded plate).
+    pub fn load_stiffness(model: &Model, key: &str) -> Result<(Self, Mat<f64>)> {
+        let at = |v: f64| -> Result<Model> { model.config().with_toml_value(key, toml::Value::Float(v))?.validate() };
+        let m0 = at(0.0)?;
+        let sys = NonlinearSystem::new(&m0)?;
+        let m1 = at(1.0)?;
+        let k1 = m1.discretization().assemble(m1.structure())?;
+        let phi = &sys.linear().modes().phi;
+        let mut kg = k1.project(Operator::K, phi);
+        let omega = &sys.linear().modes().omega;
+        for (i, w) in omega.iter().enumerate().take(sys.modes()) {
+            kg[(i, i)] -= w * w;
+        }
+        let kg = sys.premultiplied(&kg);
+        Ok((sys, kg))
+    }
+
+    /// Add the premultiplied modal stiffness `k` to Ke (a load, [`Self::load_stiffness`]).
+    pub fn stiffen(&mut self, k: &Mat<f64>) {
+        self.ke = &self.ke + k;
+    }
+
     /// The linear reduced system on the same modes.
     pub fn linear(&self) -> &AeroelasticSystem {
         &self.linear

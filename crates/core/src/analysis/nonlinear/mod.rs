@@ -3,6 +3,7 @@
 //! harmonic balance, the continuation of the limit-cycle branch, Floquet
 //! stability, the limit cycles against Mach, and the nonlinear time response.
 
+pub mod chart;
 pub mod continuation;
 pub mod floquet;
 pub mod harmonic;

@@ -76,19 +76,8 @@ impl Model {
         for &v in values {
             crate::input::checks::finite(key, v)?;
         }
-        let at = |v: f64| -> Result<Model> { self.config().with_toml_value(key, toml::Value::Float(v))?.validate() };
-        let m0 = at(0.0)?;
-        let sys = NonlinearSystem::new(&m0)?;
-        let m1 = at(1.0)?;
-        let k1 = m1.discretization().assemble(m1.structure())?;
-        let phi = &sys.linear().modes().phi;
+        let (sys, kg) = NonlinearSystem::load_stiffness(self, key)?;
         let n = sys.modes();
-        let mut kg = k1.project(crate::discretization::matrices::Operator::K, phi);
-        let omega = &sys.linear().modes().omega;
-        for i in 0..n {
-            kg[(i, i)] -= omega[i] * omega[i];
-        }
-        let kg = sys.premultiplied(&kg);
         let ke = sys.stiffness().clone();
         let h = self.structure().thickness;
         let centre = sys.w_modal_row(0.5 * self.length(), 0.5 * self.structure().width());
