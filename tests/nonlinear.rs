@@ -470,3 +470,20 @@ fn the_regime_chart_finds_flat_buckled_periodic_and_chaotic_motion() {
     println!("runs 1e-9 apart after 0.3 s: chaotic {d_chaos:.3e}, limit cycle {d_cycle:.3e}");
     assert!(d_chaos > 1e-2 && d_cycle < 1e-6, "{d_chaos} {d_cycle}");
 }
+
+#[test]
+fn amplitude_converges_in_the_spline_spans() {
+    // The built-in case (spline, 12 modes) at Ma = 8.7: the amplitude on 16
+    // and 24 base spans within 5e-4 (measured 1.8e-4; docs/nonlinear.md), and
+    // the spans' change far below the retained modes' truncation of the onset.
+    use aeroplate::input::overrides::{apply, Override};
+    let amp = |spans: usize| {
+        let c = apply(&Config::default(), &[Override::parse(&format!("discretization.spans={spans}")).unwrap()]).unwrap();
+        let r = c.validate().unwrap().lco(&[8.7], None).unwrap();
+        (r.points[0].amplitude, r.truncation.unwrap())
+    };
+    let ((a16, t16), (a24, _)) = (amp(16), amp(24));
+    println!("spans 16: {a16:.8} (onset truncation {t16:.6}), 24: {a24:.8}");
+    assert!((a24 / a16 - 1.0).abs() < 5e-4, "{a16} {a24}");
+    assert!(t16 > 0.01 && t16 < 0.1, "{t16}");
+}
