@@ -478,7 +478,8 @@ fn amplitude_converges_in_the_spline_spans() {
     // the spans' change far below the retained modes' truncation of the onset.
     use aeroplate::input::overrides::{apply, Override};
     let amp = |spans: usize| {
-        let c = apply(&Config::default(), &[Override::parse(&format!("discretization.spans={spans}")).unwrap()]).unwrap();
+        let c =
+            apply(&Config::default(), &[Override::parse(&format!("discretization.spans={spans}")).unwrap()]).unwrap();
         let r = c.validate().unwrap().lco(&[8.7], None).unwrap();
         (r.points[0].amplitude, r.truncation.unwrap())
     };
@@ -486,4 +487,42 @@ fn amplitude_converges_in_the_spline_spans() {
     println!("spans 16: {a16:.8} (onset truncation {t16:.6}), 24: {a24:.8}");
     assert!((a24 / a16 - 1.0).abs() < 5e-4, "{a16} {a24}");
     assert!(t16 > 0.01 && t16 < 0.1, "{t16}");
+}
+
+#[test]
+fn laminates_and_yawed_flow_take_the_same_path() {
+    // A [0/90]2s carbon-fibre skin (D16 = D26 = 0, B = 0) and the aluminium
+    // square in flow yawed 30 degrees: each has a limit cycle past its onset,
+    // on which the time integration settles (1e-4), and an unsymmetric stack
+    // is refused naming `layer`.
+    let ply = |angle: f64| format!("[[layer]]\nthickness = 0.25e-3\nangle = {angle}\nmaterial = \"cfrp\"\n");
+    let plies: String = [0.0, 90.0, 0.0, 90.0, 90.0, 0.0, 90.0, 0.0].iter().map(|&a| ply(a)).collect();
+    let cfrp = format!(
+        "[plate]\nlength = 0.3\nwidth = 0.3\n[analysis]\nmach_min = 1.5\nmach_max = 60.0\n[materials.cfrp]\n\
+         kind = \"orthotropic\"\ne1 = 181e9\ne2 = 10.3e9\ng12 = 7.17e9\nnu12 = 0.28\ndensity = 1600.0\n{plies}\
+         [modes]\nx = 12\ny = 4\n[nonlinear]\nmodes = 6\n"
+    );
+    let yawed = aeroplate::input::overrides::apply(
+        &aluminium(0.3, 0.3, 0.002, "[modes]\nx = 12\ny = 12\n[nonlinear]\nmodes = 8\n"),
+        &[aeroplate::input::overrides::Override::parse("flow.angle=30").unwrap()],
+    )
+    .unwrap();
+    for (name, c) in [("[0/90]2s", Config::from_toml_str(&cfrp).unwrap()), ("yawed 30", yawed)] {
+        let m = c.validate().unwrap();
+        let sys = NonlinearSystem::new(&m).unwrap();
+        let hopf = sys.hopf(1.5, 60.0).unwrap();
+        let mach = 1.1 * hopf.mach;
+        let probe = m.probe_or_default(None).unwrap();
+        let hb = sys.lco(&[mach], probe).unwrap().points[0].clone();
+        let ti = sys.response(mach, &InitialState::Mode { p: 1, q: 1, amplitude: 1e-5 }, 1.5, 2000, probe).unwrap();
+        let settled = ti.settled_amplitude(0.05);
+        println!("{name}: onset {:.6}, amplitude {:.8} (balance) {settled:.8} (time)", hopf.mach, hb.amplitude);
+        assert!(hb.stable && (settled / hb.amplitude - 1.0).abs() < 1e-4, "{name}: {settled} vs {}", hb.amplitude);
+    }
+    let plies: String = [0.0, 90.0].iter().map(|&a| ply(a)).collect();
+    let unsym =
+        cfrp.replace(&[0.0, 90.0, 0.0, 90.0, 90.0, 0.0, 90.0, 0.0].iter().map(|&a| ply(a)).collect::<String>(), &plies);
+    let e = Config::from_toml_str(&unsym).unwrap().validate().and_then(|m| NonlinearSystem::new(&m).map(|_| ()));
+    let e = e.unwrap_err().to_string();
+    assert!(e.contains("layer") || e.contains("gpl.pattern") || e.contains("spline"), "{e}");
 }
