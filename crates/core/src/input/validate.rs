@@ -55,8 +55,15 @@ impl Config {
         }
 
         let nl = &self.nonlinear;
-        if nl.modes == Some(0) {
-            return Err(Error::invalid("nonlinear.modes", 0, "the reduced model needs at least one mode"));
+        if let Some(n) = nl.modes.filter(|n| !(1..=crate::system::nonlinear::MAX_NONLINEAR_MODES).contains(n)) {
+            return Err(Error::invalid(
+                "nonlinear.modes",
+                n,
+                format!(
+                    "must be between 1 and {}: the membrane's stiffness grows as the fourth power of the modes",
+                    crate::system::nonlinear::MAX_NONLINEAR_MODES
+                ),
+            ));
         }
         if let Some(h) = nl.harmonics.filter(|h| !(1..=41).contains(h)) {
             return Err(Error::invalid("nonlinear.harmonics", h, "must be between 1 and 41"));

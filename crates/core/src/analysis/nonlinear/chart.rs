@@ -22,6 +22,10 @@ use serde::Serialize;
 /// Periods of the unloaded fundamental each run of a chart lasts.
 pub const CHART_PERIODS: f64 = 400.0;
 
+/// The largest number of points of one chart (each a run of
+/// [`CHART_PERIODS`] periods).
+pub const MAX_CHART_POINTS: usize = 10_000;
+
 /// Output samples per fundamental period.
 const SAMPLES_PER_PERIOD: f64 = 40.0;
 
@@ -82,6 +86,13 @@ impl Model {
                     "the chart varies one in-plane load: one of {}",
                     crate::analysis::nonlinear::postbuckling::LOAD_KEYS.join(", ")
                 ),
+            ));
+        }
+        if values.len().saturating_mul(machs.len()) > MAX_CHART_POINTS {
+            return Err(Error::invalid(
+                "vary",
+                format!("{} x {} points", values.len(), machs.len()),
+                format!("a chart takes at most {MAX_CHART_POINTS} points (each a run of {CHART_PERIODS} periods)"),
             ));
         }
         for &m in machs {

@@ -73,6 +73,13 @@ impl Model {
         if values.is_empty() {
             return Err(Error::invalid(key, "[]", "give at least one value"));
         }
+        if values.len() > crate::studies::axis::MAX_POINTS {
+            return Err(Error::invalid(
+                "vary",
+                format!("{} values", values.len()),
+                format!("at most {} values", crate::studies::axis::MAX_POINTS),
+            ));
+        }
         for &v in values {
             crate::input::checks::finite(key, v)?;
         }

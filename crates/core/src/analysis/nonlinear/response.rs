@@ -15,8 +15,9 @@ use serde::Serialize;
 /// The relative tolerance of the nonlinear time integration.
 pub const RESPONSE_RTOL: f64 = 1e-8;
 
-/// The largest number of integration steps of one response.
-pub const MAX_STEPS: usize = 20_000_000;
+/// The largest number of integration steps of one response (about a
+/// minute of work on 12 modes): a longer run is refused naming `duration`.
+pub const MAX_STEPS: usize = 2_000_000;
 
 /// A nonlinear time response.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -109,6 +110,19 @@ impl NonlinearSystem {
         probe: [f64; 2],
     ) -> Result<NonlinearResponse> {
         let n = self.modes();
+        // Before any work: about 100 steps a period of the fundamental.
+        let periods = duration * self.linear().modes().omega[0] / (2.0 * std::f64::consts::PI);
+        if periods * 100.0 > MAX_STEPS as f64 {
+            return Err(Error::invalid(
+                "duration",
+                crate::error::num(duration),
+                format!(
+                    "is {periods:.0} periods of the fundamental, about {:.1e} integration steps, above the {MAX_STEPS} \
+                     a response may take: shorten it",
+                    periods * 100.0
+                ),
+            ));
+        }
         let (k, c) = self.linear_parts(mach);
         let h = self.linear().model().structure().thickness;
         let row = self.w_modal_row(probe[0], probe[1]);
