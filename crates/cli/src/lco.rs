@@ -292,15 +292,6 @@ fn first_return(branch: &[LcoPoint], top: f64) -> usize {
     back.unwrap_or(branch.len())
 }
 
-/// Whether the path a -> b -> c turns by more than 120 degrees, on axes
-/// scaled by `scale` (the x and y extents).
-fn turns_back(scale: (f64, f64), a: (f64, f64), b: (f64, f64), c: (f64, f64)) -> bool {
-    let (sx, sy) = (scale.0.max(1e-300), scale.1.max(1e-300));
-    let (u, v) = (((b.0 - a.0) / sx, (b.1 - a.1) / sy), ((c.0 - b.0) / sx, (c.1 - b.1) / sy));
-    let (nu, nv) = (u.0.hypot(u.1), v.0.hypot(v.1));
-    nu > 0.0 && nv > 0.0 && (u.0 * v.0 + u.1 * v.1) < -0.5 * nu * nv
-}
-
 /// The amplitude against Mach: the flat plate (stable below the Hopf
 /// point, unstable above), the traced branch up to its first return to the
 /// flat plate ([`first_return`]) in runs of one stability (solid stable,
@@ -309,21 +300,12 @@ fn turns_back(scale: (f64, f64), a: (f64, f64), b: (f64, f64), c: (f64, f64)) ->
 pub fn panel(title: &str, r: &LcoReport) -> (Panel, Vec<Stroke>) {
     let mut curves = Vec::new();
     let mut strokes = Vec::new();
-    // Only the first curve of each kind and stability is in the legend.
-    let legend = |label: &str, stable: bool, seen: &mut [bool; 2]| {
-        let first = !std::mem::replace(&mut seen[usize::from(!stable)], true);
-        if first {
-            format!("{label} ({})", if stable { "stable" } else { "unstable" })
-        } else {
-            String::new()
-        }
-    };
     let xs = r.points.iter().chain(&r.branch).map(|p| p.mach).chain(std::iter::once(r.hopf_mach));
     let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), m| (a.min(m), b.max(m)));
     let mut seen_flat = [false; 2];
     if lo < r.hopf_mach {
         curves.push(Curve {
-            label: legend("flat plate", true, &mut seen_flat),
+            label: plot::legend("flat plate", true, &mut seen_flat),
             points: vec![(lo, 0.0), (r.hopf_mach, 0.0)],
             color: 6,
             dots: false,
@@ -332,45 +314,21 @@ pub fn panel(title: &str, r: &LcoReport) -> (Panel, Vec<Stroke>) {
     }
     if hi > r.hopf_mach {
         curves.push(Curve {
-            label: legend("flat plate", false, &mut seen_flat),
+            label: plot::legend("flat plate", false, &mut seen_flat),
             points: vec![(r.hopf_mach, 0.0), (hi, 0.0)],
             color: 6,
             dots: false,
         });
         strokes.push(Stroke::Dashed);
     }
-    // The branch from the Hopf point, cut where its stability changes (each
-    // run starts at the last point of the one before, so the curve is unbroken).
-    // A run is cut where the branch turns back on itself (a fold, or the
-    // branch through zero amplitude): a wide line would draw a miter spike there.
+    // The branch from the Hopf point, in runs of one stability.
     let scale = (hi - lo, r.branch.iter().map(|p| p.amplitude).fold(0.0, f64::max));
-    let branch = &r.branch[..first_return(&r.branch, scale.1)];
+    let branch: Vec<((f64, f64), bool)> =
+        r.branch[..first_return(&r.branch, scale.1)].iter().map(|p| ((p.mach, p.amplitude), p.stable)).collect();
     let mut seen = [false; 2];
-    let mut prev = (r.hopf_mach, 0.0);
-    let mut k = 0;
-    while k < branch.len() {
-        let stable = branch[k].stable;
-        let mut pts = vec![prev];
-        while k < branch.len() && branch[k].stable == stable {
-            let next = (branch[k].mach, branch[k].amplitude);
-            if let [.., a, b] = pts[..] {
-                if turns_back(scale, a, b, next) {
-                    curves.push(Curve {
-                        label: legend("limit cycles", stable, &mut seen),
-                        points: pts,
-                        color: 0,
-                        dots: false,
-                    });
-                    strokes.push(if stable { Stroke::Solid } else { Stroke::Dashed });
-                    pts = vec![b];
-                }
-            }
-            pts.push(next);
-            k += 1;
-        }
-        prev = *pts.last().unwrap_or(&prev);
-        curves.push(Curve { label: legend("limit cycles", stable, &mut seen), points: pts, color: 0, dots: false });
-        strokes.push(if stable { Stroke::Solid } else { Stroke::Dashed });
+    for (c, s) in plot::stability_runs((r.hopf_mach, 0.0), &branch, scale, "limit cycles", 0, &mut seen) {
+        curves.push(c);
+        strokes.push(s);
     }
     curves.push(Curve {
         label: "requested Mach numbers".into(),
@@ -431,8 +389,8 @@ mod tests {
         let loop_ = [at(1.1, 0.001), at(1.5, 0.5), at(2.0, 1.0), at(2.1, 0.4), at(2.0, 0.005), at(2.1, 0.4)];
         assert_eq!(first_return(&loop_, 1.0), 5);
         assert_eq!(first_return(&loop_[..4], 1.0), 4);
-        assert!(turns_back((1.0, 1.0), (0.0, 0.0), (1.0, 0.0), (0.2, 0.1)));
-        assert!(!turns_back((1.0, 1.0), (0.0, 0.0), (1.0, 0.0), (1.5, 1.0)));
+        assert!(plot::turns_back((1.0, 1.0), (0.0, 0.0), (1.0, 0.0), (0.2, 0.1)));
+        assert!(!plot::turns_back((1.0, 1.0), (0.0, 0.0), (1.0, 0.0), (1.5, 1.0)));
     }
 
     #[test]

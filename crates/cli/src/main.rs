@@ -14,6 +14,7 @@ mod load;
 mod manual;
 mod output;
 mod plot;
+mod postbuckling;
 mod report;
 mod reproduce;
 mod response;
@@ -149,7 +150,8 @@ enum Command {
         /// RAYON_NUM_THREADS when set, where 0 means one per core].
         #[arg(long, env = "RAYON_NUM_THREADS", hide_env_values = true, value_parser = threads_text)]
         threads: Option<Threads>,
-        /// Plot the first varied key against Ma_c (or f1) into FILE.svg or FILE.png.
+        /// Plot the first varied key against Ma_c (f1 with --compute frequencies,
+        /// the limit-cycle amplitude with --compute lco) into FILE.svg or FILE.png.
         #[arg(long, value_name = "FILE")]
         plot: Option<PathBuf>,
         /// Skip each point's convergence report (one search per point on the
@@ -170,6 +172,10 @@ enum Command {
     /// against Mach: the Hopf point, each cycle's amplitude, frequency,
     /// Floquet stability and patch voltages.
     Lco(lco::LcoArgs),
+    /// Static post-buckling of the large-deflection (von Karman) model in
+    /// vacuo against one in-plane load: the buckling value, the centre
+    /// deflection of the flat and buckled equilibria and their stability.
+    Postbuckling(postbuckling::PostbucklingArgs),
     /// The paper's cases built in: list them, or print one as TOML.
     Preset {
         #[command(subcommand)]
@@ -235,15 +241,18 @@ pub enum Format {
 }
 
 /// `--compute`: the core's names of [`Compute`] (its `FromStr`), shown as
-/// `critical-mach`, `frequencies` and `both`, each with what it computes;
+/// `critical-mach`, `frequencies`, `both` and `lco`, each with what it computes;
 /// the core's other spellings (`critical_mach`, `flutter`) are accepted too.
 fn compute_parser() -> impl clap::builder::TypedValueParser<Value = Compute> {
     use clap::builder::{PossibleValue, PossibleValuesParser, TypedValueParser};
     let help = |c: Compute| match c {
         Compute::CriticalMach => "The critical flutter Mach number",
         Compute::Frequencies => "The lowest natural frequencies",
-        Compute::Both => "Both",
-        Compute::Lco => "The limit cycle at nonlinear.mach (amplitude, stability, peak voltages)",
+        Compute::Both => "The critical flutter Mach number and the natural frequencies",
+        Compute::Lco => {
+            "The limit cycle of the von Karman model at nonlinear.mach (default 1.1 x each point's onset): \
+             its amplitude, stability and peak voltages"
+        }
     };
     let values = Compute::ALL.map(|c| {
         // The kebab-case spelling where the core reads one (the CLI's convention).
@@ -297,6 +306,7 @@ fn check_outputs(command: &Command) -> Result<(), load::CliError> {
         }
         Command::Response(args) => args.outputs(),
         Command::Lco(args) => args.outputs(),
+        Command::Postbuckling(args) => args.outputs(),
         Command::Preset { .. } | Command::Reproduce { .. } | Command::Completions { .. } | Command::Man { .. } => {
             (None, None)
         }
@@ -452,6 +462,7 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
                 let axes: Vec<String> = study.axes.iter().map(|a| format!("{} ({})", a.key, a.values.len())).collect();
                 let threads = study.threads.map_or("one per core".to_string(), |n| n.to_string());
                 let what = match (study.compute.flutter(), study.compute.frequencies(), study.convergence) {
+                    _ if study.compute == Compute::Lco => "the limit cycle at nonlinear.mach (default 1.1 x its onset)",
                     (true, false, true) => "Ma_c with a convergence report",
                     (true, false, false) => "Ma_c",
                     (true, true, true) => "Ma_c with a convergence report, and the natural frequencies",
@@ -489,6 +500,7 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
         },
         Command::Response(args) => response::run(args),
         Command::Lco(args) => lco::run(args),
+        Command::Postbuckling(args) => postbuckling::run(args),
         Command::Reproduce { output_dir, threads, quick, set } => {
             let mut plan = if *quick { reproduce::Plan::quick() } else { reproduce::Plan::full() };
             plan.sets = set.clone();
@@ -547,6 +559,7 @@ fn origin_of(command: &Command) -> Option<String> {
         Command::Study { case, vary, .. } => (case, vary),
         Command::Response(args) => (&args.case, &[]),
         Command::Lco(args) => (&args.case, &[]),
+        Command::Postbuckling(args) => (&args.case, args.vary()),
         Command::Reproduce { set, .. } if !set.is_empty() => {
             return Some(format!(
                 "reproduce ({})",

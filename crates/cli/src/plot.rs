@@ -28,6 +28,68 @@ pub enum Stroke {
     Dots,
 }
 
+/// The legend text of a curve of `label` and stability `stable`: named
+/// (`label (stable)`, `label (unstable)`) for the first curve of each
+/// stability, empty (left out of the legend) for the others; `seen`
+/// records which were named.
+pub fn legend(label: &str, stable: bool, seen: &mut [bool; 2]) -> String {
+    let first = !std::mem::replace(&mut seen[usize::from(!stable)], true);
+    if first {
+        format!("{label} ({})", if stable { "stable" } else { "unstable" })
+    } else {
+        String::new()
+    }
+}
+
+/// Whether the path a -> b -> c turns by more than 120 degrees, on axes
+/// scaled by `scale` (the x and y extents).
+pub fn turns_back(scale: (f64, f64), a: (f64, f64), b: (f64, f64), c: (f64, f64)) -> bool {
+    let (sx, sy) = (scale.0.max(1e-300), scale.1.max(1e-300));
+    let (u, v) = (((b.0 - a.0) / sx, (b.1 - a.1) / sy), ((c.0 - b.0) / sx, (c.1 - b.1) / sy));
+    let (nu, nv) = (u.0.hypot(u.1), v.0.hypot(v.1));
+    nu > 0.0 && nv > 0.0 && (u.0 * v.0 + u.1 * v.1) < -0.5 * nu * nv
+}
+
+/// A traced branch drawn from `start` through `branch` ((x, y) and
+/// stability of each point) in runs of one stability, solid where stable
+/// and dashed where not, each run starting at the last point of the one
+/// before (the curve is unbroken). A run is also cut where the branch turns
+/// back on itself ([`turns_back`] on axes of extents `scale`: a fold, or a
+/// branch through zero), where a wide line would draw a miter spike.
+/// Legend texts by [`legend`] of `label`.
+pub fn stability_runs(
+    start: (f64, f64),
+    branch: &[((f64, f64), bool)],
+    scale: (f64, f64),
+    label: &str,
+    color: usize,
+    seen: &mut [bool; 2],
+) -> Vec<(Curve, Stroke)> {
+    let stroke = |stable: bool| if stable { Stroke::Solid } else { Stroke::Dashed };
+    let mut out = Vec::new();
+    let mut prev = start;
+    let mut k = 0;
+    while k < branch.len() {
+        let stable = branch[k].1;
+        let mut pts = vec![prev];
+        while k < branch.len() && branch[k].1 == stable {
+            let next = branch[k].0;
+            if let [.., a, b] = pts[..] {
+                if turns_back(scale, a, b, next) {
+                    let curve = Curve { label: legend(label, stable, seen), points: pts, color, dots: false };
+                    out.push((curve, stroke(stable)));
+                    pts = vec![b];
+                }
+            }
+            pts.push(next);
+            k += 1;
+        }
+        prev = *pts.last().unwrap_or(&prev);
+        out.push((Curve { label: legend(label, stable, seen), points: pts, color, dots: false }, stroke(stable)));
+    }
+    out
+}
+
 /// Pixel size of a figure of `panels` panels.
 pub fn size(panels: usize) -> (u32, u32) {
     (1000, 450 * panels.max(1) as u32)

@@ -3,6 +3,11 @@
 //! on stderr when it is a terminal (not under `--quiet`: see [`crate::ui`]),
 //! and a plot of the first axis.
 //!
+//! With `--compute lco` the CSV and table columns are [`LCO_COLUMNS`] and
+//! each patch's peak voltage (`lco_voltage_peak`, or `lco_voltage_peak_1`,
+//! `lco_voltage_peak_2`, ... with several patches: the CLI's per-patch
+//! naming); the JSON Lines row is the core's, with its `lco` object.
+//!
 //! Rows come in completion order; `index` is the point's place in the
 //! product (first `--vary` slowest). JSON output is one object per line
 //! (JSON Lines), so an interrupted study's output parses line by line.
@@ -11,7 +16,7 @@ use crate::load::CliError;
 use crate::output::Stream;
 use crate::plot::{Curve, Panel};
 use crate::Format;
-use aeroplate::studies::study::{Study, StudyPoint, StudyRow, ROW_FREQUENCIES};
+use aeroplate::studies::study::{Compute, Study, StudyPoint, StudyRow, ROW_FREQUENCIES};
 use aeroplate::studies::tables::csv_record;
 use std::sync::Mutex;
 
@@ -25,6 +30,23 @@ pub const FREQUENCIES: usize = ROW_FREQUENCIES;
 pub const CONVERGENCE_COLUMNS: [&str; 7] =
     ["modes_x", "modes_y", "previous_mach", "extrapolated_mach", "estimated_error", "order", "aligned"];
 
+/// The limit-cycle columns of a `--compute lco` study (CSV and table),
+/// before the patches' peak voltages: the Mach number of the orbit, the
+/// reduced model's onset, max |w| / h at the probe and its Floquet stability.
+pub const LCO_COLUMNS: [&str; 4] = ["lco_mach", "lco_hopf_mach", "lco_amplitude", "lco_stable"];
+
+/// How many peak-voltage columns a `--compute lco` study writes: the most
+/// patches any of its points has (0 for any other study). Counted before
+/// the first row, from each point's case (a cost that is nothing beside a
+/// point's limit cycle).
+pub fn lco_patches(study: &Study) -> usize {
+    if study.compute != Compute::Lco {
+        return 0;
+    }
+    let count = |c: &aeroplate::Config| c.patch.as_ref().map_or(0, |p| p.list().len());
+    (0..study.len()).filter_map(|i| study.config_at(i).ok()).map(|c| count(&c)).fold(count(&study.base), usize::max)
+}
+
 /// A value of an axis as text (strings bare, numbers as TOML writes them).
 pub fn value_text(v: &toml::Value) -> String {
     match v {
@@ -33,8 +55,9 @@ pub fn value_text(v: &toml::Value) -> String {
     }
 }
 
-/// The header line of `format` (none for JSON Lines).
-pub fn header(study: &Study, format: Format) -> String {
+/// The header line of `format` (none for JSON Lines), with `patches`
+/// peak-voltage columns ([`lco_patches`]).
+pub fn header(study: &Study, format: Format, patches: usize) -> String {
     let mut cols: Vec<String> = vec!["index".into()];
     cols.extend(study.axes.iter().map(|a| a.key.clone()));
     cols.push("status".into());
@@ -48,6 +71,10 @@ pub fn header(study: &Study, format: Format) -> String {
         cols.extend((1..=FREQUENCIES).map(|i| format!("f{i}_hz")));
         cols.push("omega_bar1".into());
     }
+    if study.compute == Compute::Lco {
+        cols.extend(LCO_COLUMNS.iter().map(|c| c.to_string()));
+        cols.extend(crate::lco::patch_columns("lco_voltage_peak", patches));
+    }
     cols.push("error".into());
     match format {
         Format::Csv => csv_record(&cols),
@@ -60,8 +87,9 @@ fn status<'a>(study: &'a Study, p: &'a StudyPoint) -> &'static str {
     StudyRow { study, point: p }.status()
 }
 
-/// One row of `format` for a finished point.
-pub fn row(study: &Study, p: &StudyPoint, format: Format) -> String {
+/// One row of `format` for a finished point, with `patches` peak-voltage
+/// columns (those of the header).
+pub fn row(study: &Study, p: &StudyPoint, format: Format, patches: usize) -> String {
     let ok = p.outcome.as_ref().ok();
     let flutter = ok.and_then(|r| r.flutter.as_ref());
     let freqs = ok.and_then(|r| r.frequencies.as_ref());
@@ -95,6 +123,16 @@ pub fn row(study: &Study, p: &StudyPoint, format: Format) -> String {
         }
         cols.push(opt(freqs.and_then(|m| m.first()).map(|m| m.omega_bar)));
     }
+    if study.compute == Compute::Lco {
+        let lco = ok.and_then(|r| r.lco.as_ref());
+        cols.push(opt(lco.map(|l| l.mach)));
+        cols.push(opt(lco.map(|l| l.hopf_mach)));
+        cols.push(opt(lco.map(|l| l.amplitude)));
+        cols.push(lco.map(|l| l.stable.to_string()).unwrap_or_default());
+        for k in 0..patches {
+            cols.push(opt(lco.and_then(|l| l.voltage_peak.get(k).copied())));
+        }
+    }
     cols.push(error.unwrap_or_default());
     match format {
         Format::Csv => csv_record(&cols),
@@ -109,10 +147,11 @@ pub fn row(study: &Study, p: &StudyPoint, format: Format) -> String {
 pub fn run(study: &Study, format: Format, out: Stream) -> Result<Vec<StudyPoint>, CliError> {
     let bar = crate::ui::progress(study.len() as u64, "{bar:40} {pos}/{len} points, {elapsed} elapsed, ETA {eta}");
     let mut out = out;
-    out.write(&header(study, format))?;
+    let patches = lco_patches(study);
+    out.write(&header(study, format, patches))?;
     let state = Mutex::new((out, Vec::new(), None::<CliError>));
     study.run_while(|p| {
-        let text = row(study, &p, format);
+        let text = row(study, &p, format, patches);
         let mut ok = true;
         if let Ok(mut s) = state.lock() {
             // Hide the bar while the row is written, so rows and bar do not interleave on a terminal.
@@ -139,22 +178,25 @@ pub fn run(study: &Study, format: Format, out: Stream) -> Result<Vec<StudyPoint>
 }
 
 /// The y value a study plots for a point: Ma_c (Ma_c <= mach_min shown as
-/// mach_min, as the paper's Fig. 4) or the fundamental frequency.
-pub fn plotted(p: &StudyPoint, critical_mach: bool) -> Option<f64> {
-    aeroplate::studies::chart::plotted(p, critical_mach)
+/// mach_min, as the paper's Fig. 4), the fundamental frequency, or (with
+/// `--compute lco`) the limit cycle's amplitude.
+pub fn plotted(p: &StudyPoint, compute: Compute) -> Option<f64> {
+    match compute {
+        Compute::Lco => p.outcome.as_ref().ok()?.lco.as_ref().map(|l| l.amplitude),
+        c => aeroplate::studies::chart::plotted(p, c.flutter()),
+    }
 }
 
 /// A one-panel plot: the first axis on the abscissa, one curve per
 /// combination of the other axes' values.
 pub fn panel(study: &Study, points: &[StudyPoint], title: &str) -> Panel {
-    let critical = study.compute.flutter();
     let mut curves: Vec<Curve> = Vec::new();
     for p in points {
         let x = p.values.first().and_then(|v| v.as_float().or(v.as_integer().map(|i| i as f64)));
         let label: Vec<String> =
             study.axes.iter().zip(&p.values).skip(1).map(|(a, v)| format!("{} = {}", a.key, value_text(v))).collect();
         let label = if label.is_empty() { title.to_string() } else { label.join(", ") };
-        let (Some(x), Some(y)) = (x.or(Some(p.index as f64)), plotted(p, critical)) else { continue };
+        let (Some(x), Some(y)) = (x.or(Some(p.index as f64)), plotted(p, study.compute)) else { continue };
         match curves.iter_mut().find(|c| c.label == label) {
             Some(c) => c.points.push((x, y)),
             None => {
@@ -164,7 +206,11 @@ pub fn panel(study: &Study, points: &[StudyPoint], title: &str) -> Panel {
         }
     }
     let x_label = study.axes.first().map(|a| axis_label(&a.key)).unwrap_or_else(|| "point".into());
-    let y_label = if critical { "critical Mach number Ma_c [-]" } else { "fundamental frequency f1 [Hz]" };
+    let y_label = match study.compute {
+        Compute::Lco => "limit-cycle amplitude max |w| / h at the probe [-]",
+        c if c.flutter() => "critical Mach number Ma_c [-]",
+        _ => "fundamental frequency f1 [Hz]",
+    };
     Panel { title: title.to_string(), x_label, y_label: y_label.into(), curves, marks: Vec::new(), zero_line: false }
 }
 

@@ -13,7 +13,7 @@ use std::collections::BTreeSet;
 const SMALL: [&str; 6] = ["--set", "modes.x=6", "--set", "modes.y=2", "--set", "modes.retained=12"];
 
 /// The commands, nested ones as `preset list`.
-const COMMANDS: [&str; 13] = [
+const COMMANDS: [&str; 14] = [
     "frequencies",
     "flutter",
     "buckling",
@@ -21,6 +21,7 @@ const COMMANDS: [&str; 13] = [
     "study",
     "response",
     "lco",
+    "postbuckling",
     "preset",
     "preset list",
     "preset show",

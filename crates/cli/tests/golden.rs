@@ -1,6 +1,7 @@
 //! Golden outputs: the JSON that `aeroplate` prints for the cases in
-//! tests/golden/cases.txt (the built-in case and two presets, through
-//! frequencies, flutter, sweep, study and response) equals the stored file
+//! tests/golden/cases.txt (the built-in case and presets, through
+//! frequencies, flutter, sweep, study, response, lco and postbuckling)
+//! equals the stored file
 //! to [`DIGITS`] significant digits (tests/golden/README.md): the same
 //! keys, strings, booleans and integers, and every number within a relative
 //! 10^-DIGITS of the stored one, or of the largest magnitude among the
