@@ -4,7 +4,8 @@
 //! the Hopf point and limit cycles above it, the rows against the core's
 //! `Model::lco` on the same case, `--lambda` against the equivalent
 //! `--mach`, the plot, and bad input (exit 2, one message naming the
-//! flag, no panic) refused before any assembly.
+//! flag, no panic) refused before any assembly; `study --compute lco`: its
+//! columns (a peak voltage per patch), rows, JSON Lines and plot.
 #![allow(clippy::unwrap_used)]
 
 use assert_cmd::Command;
@@ -263,4 +264,84 @@ fn the_nonlinear_response_with_a_patch_and_its_refusals() {
     refused(&["response", f, "--nonlinear", "--mach", "0.5"], "`--mach`");
     refused(&["response", f, "--nonlinear"], "`--mach`");
     refused(&["response", "--nonlinear", "--preset", "fig7", "--mach", "3"], "`--preset`");
+}
+
+/// The study of the brief: two air densities, the limit cycle at Ma 8 on 6 modes.
+const STUDY: [&str; 9] = [
+    "--vary",
+    "flow.air_density=1.3,1.5",
+    "--compute",
+    "lco",
+    "--set",
+    "nonlinear.modes=6",
+    "--set",
+    "nonlinear.mach=8",
+    "--threads=1",
+];
+
+#[test]
+fn study_compute_lco_columns_rows_and_plot() {
+    let (dir, file) = case();
+    let f = p(&file);
+    let (head, rows) = csv(&ok(&[&["study", f][..], &STUDY, &["--format", "csv"]].concat()));
+    // No patch: no voltage column.
+    assert_eq!(head, "index,flow.air_density,status,lco_mach,lco_hopf_mach,lco_amplitude,lco_stable,error");
+    assert_eq!(rows.len(), 2);
+    // Measured in the core (Model::lco at Ma 8 on each density).
+    for (row, (density, amplitude)) in rows.iter().zip([(1.3, 0.484914973), (1.5, 0.661972600)]) {
+        assert_eq!((row[1].as_str(), row[2].as_str(), row[3].as_str()), (&*density.to_string(), "ok", "8"), "{row:?}");
+        assert!((num(&row[5]) - amplitude).abs() < 1e-6, "{row:?}");
+        assert!(num(&row[4]) < 8.0 && row[6] == "true" && row[7].is_empty(), "{row:?}");
+    }
+    // More air: an earlier onset and a larger cycle.
+    assert!(num(&rows[1][5]) > num(&rows[0][5]) && num(&rows[1][4]) < num(&rows[0][4]));
+    // The same cycle as `aeroplate lco` at that Mach number.
+    let (_, lco) = csv(&ok(&["lco", f, "--mach", "8", "--set", "flow.air_density=1.5", "--format", "csv"]));
+    assert_eq!(lco[0][2], rows[1][5]);
+    // JSON Lines: the core's row, its `lco` object.
+    let json = ok(&[&["study", f][..], &STUDY, &["--format", "json"]].concat());
+    let lines: Vec<Value> = json.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert_eq!(lines.len(), 2);
+    for (l, row) in lines.iter().zip(&rows) {
+        assert_eq!(l["status"], "ok");
+        assert_eq!(l["lco"]["amplitude"].as_f64().unwrap(), num(&row[5]));
+        assert_eq!(l["lco"]["voltage_peak"].as_array().unwrap().len(), 0);
+        assert!(l.get("critical_mach").is_none() && l.get("lco_amplitude").is_none());
+    }
+    // The table's header and the plot of the amplitude against the first key.
+    let svg = dir.path().join("study.svg");
+    let table = ok(&[&["study", f][..], &STUDY, &["--plot", p(&svg)]].concat());
+    let first = table.lines().next().unwrap();
+    for c in ["lco_mach", "lco_hopf_mach", "lco_amplitude", "lco_stable"] {
+        assert!(first.contains(c), "{c} not in {first}");
+    }
+    let text = std::fs::read_to_string(&svg).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let texts: String = doc.descendants().filter_map(|n| n.text()).collect::<Vec<_>>().join("|");
+    assert!(texts.contains("limit-cycle amplitude") && texts.contains("air density"), "{texts}");
+}
+
+#[test]
+fn study_compute_lco_names_each_patch_voltage() {
+    let dir = tempfile::tempdir().unwrap();
+    let two = dir.path().join("two.toml");
+    std::fs::write(
+        &two,
+        "[modes]\nx = 8\ny = 4\n[discretization]\nkind = \"sine\"\n[analysis]\nmach_max = 40.0\n\
+         [[patch]]\nx = [0.1, 0.25]\ny = [0.1, 0.3]\nkd = 1e5\n\
+         [[patch]]\nx = [0.35, 0.5]\ny = [0.1, 0.3]\nface = \"bottom\"\nsensor = \"patch\"\nkv = 1e-5\n",
+    )
+    .unwrap();
+    let args = ["study", p(&two), "--vary", "patch.1.kd=0,1e5", "--compute", "lco", "--threads", "1"];
+    let (head, rows) = csv(&ok(&[&args[..], &["--set", "nonlinear.modes=6", "--format", "csv"]].concat()));
+    assert!(head.ends_with("lco_stable,lco_voltage_peak_1,lco_voltage_peak_2,error"), "{head}");
+    // Patch 1's voltage follows its gain.
+    assert_eq!(num(&rows[0][7]), 0.0);
+    assert!(num(&rows[1][7]) > 1.0, "{rows:?}");
+    // One patch: `lco_voltage_peak`, as the lco CSV's `voltage_peak`.
+    let set = ["--set", "discretization.kind=sine", "--set", "modes.x=12", "--set", "modes.y=4"];
+    let one = ["study", "--vary", "control.kd=1e5", "--compute", "lco", "--set", "nonlinear.modes=6"];
+    let (head, rows) = csv(&ok(&[&one[..], &set, &["--format", "csv"]].concat()));
+    assert!(head.ends_with("lco_stable,lco_voltage_peak,error"), "{head}");
+    assert!(num(&rows[0][7]) > 1.0, "{rows:?}");
 }
