@@ -67,13 +67,22 @@ def _text(values: Sequence[Optional[str]]) -> Any:
 class _Column:
     """One output of a study: its values per point (and per mode), units and description."""
 
-    def __init__(self, name: str, values: Any, units: Optional[str], long_name: str, per_mode: bool = False) -> None:
+    def __init__(
+        self,
+        name: str,
+        values: Any,
+        units: Optional[str],
+        long_name: str,
+        per_mode: bool = False,
+        per_patch: bool = False,
+    ) -> None:
         self.name = name
         self.values = np.asarray(values)
         self.attrs: dict[str, Any] = {"long_name": long_name}
         if units is not None:
             self.attrs["units"] = units
         self.per_mode = per_mode
+        self.per_patch = per_patch
 
 
 def _opt(v: Optional[float]) -> float:
@@ -135,8 +144,21 @@ def _study_columns(st: StudyResult) -> list[_Column]:
             _Column("p", grid("p", np.int64, 0), "1", "dominant half-wave number along x (0: none)", per_mode=True),
             _Column("q", grid("q", np.int64, 0), "1", "dominant half-wave number along y (0: none)", per_mode=True),
         ]
+    if any(v is not None for v in st.lco):
+        cols += [
+            _Column("lco_mach", st.lco_mach, "1", "Mach number of the limit cycle"),
+            _Column("lco_hopf_mach", st.lco_hopf_mach, "1", "onset (Hopf) Mach number of the reduced model"),
+            _Column("lco_amplitude", st.lco_amplitude, "1", "limit-cycle amplitude max |w| / h at the probe"),
+            _Column("lco_stable", st.lco_stable, None, "whether the limit cycle is stable (Floquet)"),
+            _Column("lco_voltage_peak", st.lco_voltage_peak, "V", "peak patch voltage over the cycle", per_patch=True),
+        ]
     cols.append(_Column("error", _text(st.errors), None, "error message of a failed point"))
     return cols
+
+
+def _patch_columns(base: str, n: int) -> list[str]:
+    """The per-patch column names of the CLI: ``base`` with one patch, ``base_1``, ``base_2``, ... with several."""
+    return [base] if n == 1 else [f"{base}_{k}" for k in range(1, n + 1)]
 
 
 #: A natural mode's column names in ``to_pandas`` (1-based, as the CLI's ``f1_hz``).
@@ -160,6 +182,9 @@ def study_to_pandas(st: StudyResult) -> Any:
         if c.per_mode:
             for j in range(c.values.shape[1]):
                 data[_MODE_COLUMN[c.name].format(j + 1)] = c.values[:, j]
+        elif c.per_patch:
+            for j, name in enumerate(_patch_columns(c.name, c.values.shape[1])):
+                data[name] = c.values[:, j]
         else:
             data[c.name] = c.values
     return pd.DataFrame(data, index=pd.RangeIndex(len(st), name="point"))
@@ -204,6 +229,10 @@ def study_to_xarray(st: StudyResult) -> Any:
             n_modes = c.values.shape[1]
             coords["mode"] = ("mode", np.arange(1, n_modes + 1, dtype=np.int64))
             data_vars[c.name] = (dims + ("mode",), c.values.reshape(shape + (n_modes,)), c.attrs)
+        elif c.per_patch:
+            n_patches = c.values.shape[1]
+            coords["patch"] = ("patch", np.arange(1, n_patches + 1, dtype=np.int64))
+            data_vars[c.name] = (dims + ("patch",), c.values.reshape(shape + (n_patches,)), c.attrs)
         else:
             data_vars[c.name] = (dims, c.values.reshape(shape), c.attrs)
     attrs: dict[str, Any] = {
@@ -216,6 +245,8 @@ def study_to_xarray(st: StudyResult) -> Any:
     ds = xr.Dataset(data_vars, coords=coords, attrs=attrs)
     if "mode" in ds.coords:
         ds["mode"].attrs["long_name"] = "natural mode number, 1 = lowest"
+    if "patch" in ds.coords:
+        ds["patch"].attrs["long_name"] = "patch number, 1 = first, in the case's order"
     return ds
 
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import csv
 import io
+import pickle
 import subprocess
 from pathlib import Path
 from typing import Any
@@ -153,9 +154,9 @@ def test_lco_errors(plate: aeroplate.Model, machs: list[float], probe: Any, key:
 
 
 def test_lco_errors_of_the_model() -> None:
-    m = aeroplate.Model.from_toml_str(CASE.replace("modes = 6", "modes = 0"))
+    # Refused where the case is read (the core checks `[nonlinear] modes` with the rest of the case).
     with pytest.raises(aeroplate.ConfigError) as e:
-        m.lco([8.0])
+        aeroplate.Model.from_toml_str(CASE.replace("modes = 6", "modes = 0")).lco([8.0])
     assert (e.value.kind, e.value.key) == ("invalid_parameter", "nonlinear.modes")
 
 
@@ -177,3 +178,71 @@ def test_nonlinear_response_errors(plate: aeroplate.Model, kwargs: dict[str, Any
     with pytest.raises(aeroplate.ConfigError) as e:
         plate.response(**args)
     assert (e.value.kind, e.value.key) == ("invalid_parameter", key)
+
+
+def test_study_compute_lco(plate: aeroplate.Model) -> None:
+    m = plate.with_(**{"nonlinear.modes": 6, "nonlinear.mach": 8.0})
+    st = aeroplate.study(m, {"flow.air_density": [1.3, 1.5]}, compute="lco", threads=1)
+    assert st.errors == [None, None] and st.status == [None, None]
+    for k in ("lco_mach", "lco_hopf_mach", "lco_amplitude"):
+        a = getattr(st, k)
+        assert isinstance(a, np.ndarray) and a.dtype == np.float64 and a.shape == (2,), k
+    assert st.lco_stable.dtype == np.bool_ and st.lco_stable.tolist() == [True, True]
+    assert st.lco_voltage_peak.dtype == np.float64 and st.lco_voltage_peak.shape == (2, 0)
+    assert st.lco_mach.tolist() == [8.0, 8.0]
+    # Measured in the core: more air, an earlier onset and a larger cycle.
+    np.testing.assert_allclose(st.lco_amplitude, [0.484914973, 0.661972600], atol=1e-6)
+    assert st.lco_hopf_mach[1] < st.lco_hopf_mach[0] < 8.0
+    # The same cycle as Model.lco at that Mach number.
+    assert st.lco_amplitude[1] == m.with_(**{"flow.air_density": 1.5}).lco([8.0])["amplitude"][0]
+    assert st.lco[0] is not None and st.lco[0]["amplitude"] == st.lco_amplitude[0]
+    assert set(st.lco[0]) == {"mach", "hopf_mach", "amplitude", "stable", "voltage_peak"}
+    # No flutter search: no critical Mach number.
+    assert np.isnan(st.critical_mach).all() and st.results == [None, None]
+    # Pickled and back.
+    back = pickle.loads(pickle.dumps(st))
+    np.testing.assert_array_equal(back.lco_amplitude, st.lco_amplitude)
+    assert back.lco == st.lco
+
+
+def test_study_compute_lco_voltages_and_frames() -> None:
+    m = aeroplate.Model().with_(
+        **{"discretization.kind": "sine", "modes.x": 12, "modes.y": 4, "modes.retained": 16, "nonlinear.modes": 6}
+    )
+    st = aeroplate.study(m, {"control.kd": [0.0, 1e5]}, compute="lco", threads=1)
+    assert st.lco_voltage_peak.shape == (2, 1)
+    assert st.lco_voltage_peak[0, 0] == 0.0 and st.lco_voltage_peak[1, 0] > 1.0
+    # A point without a limit cycle (failed): NaN, False, None.
+    bad = aeroplate.study(m, [{"control.kd": 1e5}, {"analysis.mach_max": 2.0}], compute="lco", threads=1)
+    assert bad.errors[0] is None and bad.errors[1] is not None
+    assert np.isnan(bad.lco_amplitude[1]) and not bad.lco_stable[1] and bad.lco[1] is None
+    assert np.isnan(bad.lco_voltage_peak[1]).all()
+    pd = pytest.importorskip("pandas")
+    df = st.to_pandas()
+    assert isinstance(df, pd.DataFrame)
+    for c in ("lco_mach", "lco_hopf_mach", "lco_amplitude", "lco_stable", "lco_voltage_peak"):
+        assert c in df.columns, c
+    assert "critical_mach" not in df.columns
+    np.testing.assert_array_equal(df["lco_amplitude"], st.lco_amplitude)
+    xr = pytest.importorskip("xarray")
+    ds = st.to_xarray()
+    assert isinstance(ds, xr.Dataset)
+    assert ds["lco_voltage_peak"].dims == ("control.kd", "patch")
+    assert ds["lco_amplitude"].dims == ("control.kd",)
+
+
+def test_study_compute_lco_rows_of_the_cli(plate: aeroplate.Model, cli: Path, tmp_path: Path) -> None:
+    case = tmp_path / "al.toml"
+    case.write_text(CASE)
+    args = ["study", str(case), "--vary", "flow.air_density=1.3,1.5", "--compute", "lco"]
+    args += ["--set", "nonlinear.modes=6", "--set", "nonlinear.mach=8", "--threads", "1", "--format", "csv"]
+    out = subprocess.run([str(cli), *args], capture_output=True, text=True)
+    if out.returncode == 2 and "lco" in out.stderr:
+        pytest.skip("the CLI found is older than `study --compute lco`")
+    assert out.returncode == 0, out.stderr
+    rows = list(csv.DictReader(io.StringIO(out.stdout)))
+    m = plate.with_(**{"nonlinear.mach": 8.0})
+    st = aeroplate.study(m, {"flow.air_density": [1.3, 1.5]}, compute="lco", threads=1)
+    assert [float(r["lco_amplitude"]) for r in rows] == st.lco_amplitude.tolist()
+    assert [float(r["lco_hopf_mach"]) for r in rows] == st.lco_hopf_mach.tolist()
+    assert [r["lco_stable"] == "true" for r in rows] == st.lco_stable.tolist()

@@ -54,6 +54,11 @@ md: str | None = rep.text("report.md")
 t: aeroplate.Response = m.response(None, 0.01, 11, mach_ratio=0.9)
 nl: dict[str, Any] = m.response(8.0, 0.01, 11, nonlinear=True)
 lc: dict[str, Any] = m.lco(np.linspace(8, 9, 3), probe=(0.3, 0.2))
+pb: dict[str, Any] = m.postbuckling("load.delta_t", np.linspace(0, 40, 5))
+sl: aeroplate.StudyResult = aeroplate.study(m, {"control.kd": [0.0]}, compute="lco")
+amp: npt.NDArray[np.float64] = sl.lco_amplitude
+vp: npt.NDArray[np.float64] = sl.lco_voltage_peak
+st_ok: npt.NDArray[np.bool_] = sl.lco_stable
 try:
     aeroplate.preset("fig8")
 except aeroplate.ConfigError as e:

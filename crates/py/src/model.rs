@@ -460,6 +460,42 @@ impl PyModel {
         crate::nonlinear::report(py, &report)
     }
 
+    /// The static equilibria of the large-deflection (von Karman) reduced
+    /// model in vacuo (``[nonlinear] modes`` structural modes) as the
+    /// in-plane load ``key`` (one of ``"load.delta_t"``, ``"load.nx"``,
+    /// ``"load.ny"``, ``"load.nxy"``) takes ``values`` (a sequence or 1-D
+    /// array): the CLI's ``aeroplate postbuckling``. The flat plate is an
+    /// equilibrium at every load, stable up to the reduced model's buckling
+    /// value; from there the buckled branch (w > 0 at the centre) and its
+    /// mirror image are traced by pseudo-arclength continuation, each
+    /// equilibrium's stability from the tangent stiffness.
+    ///
+    /// Returns a dict. The equilibria at the requested values (the flat
+    /// plate at each, then any buckled pair), as numpy arrays of one entry
+    /// per equilibrium: ``value`` (the load), ``centre_deflection`` (w / h at
+    /// the plate centre), ``stable`` (bool) and ``branch`` (int: 0 flat, 1
+    /// buckled, 2 its mirror). The scalars: ``key``, ``critical`` (the
+    /// reduced model's buckling value), ``modes`` and ``stop`` (why the
+    /// continuation stopped). ``branch_curve``: the traced branch 1 point by
+    /// point from the buckling point, a dict of the same arrays. Another key
+    /// raises ``ConfigError`` naming ``key``; a value that is not finite, or
+    /// none, names the load key.
+    fn postbuckling<'py>(&self, py: Python<'py>, key: &str, values: Vec<f64>) -> PyResult<Bound<'py, PyDict>> {
+        let sys = Arc::clone(&self.system);
+        let key_text = key.to_string();
+        let report = py.detach(move || sys.model().postbuckling(&key_text, &values)).map_err(|e| {
+            // The core names the varied key `vary` (the CLI's flag): here it is the argument `key`.
+            let e = match e {
+                Error::InvalidParameter { key: k, value, reason } if k == "vary" => {
+                    Error::InvalidParameter { key: "key".into(), value, reason }
+                }
+                e => e,
+            };
+            self.error(py, e)
+        })?;
+        crate::nonlinear::postbuckling(py, &report)
+    }
+
     /// The Mach number ``ratio`` x Ma_c, with Ma_c from ``critical_mach()``
     /// (e.g. 0.99 for just below the computed flutter point).
     fn mach_at_ratio(&self, py: Python<'_>, ratio: f64) -> PyResult<f64> {

@@ -1,9 +1,10 @@
-//! `Model.lco` and `Model.response(..., nonlinear=True)`: the core's
-//! large-deflection (von Karman) reduced model
-//! ([`aeroplate::system::nonlinear`]) as dicts of numpy arrays.
+//! `Model.lco`, `Model.response(..., nonlinear=True)` and
+//! `Model.postbuckling`: the core's large-deflection (von Karman) reduced
+//! model ([`aeroplate::system::nonlinear`]) as dicts of numpy arrays.
 
 use crate::convert::vec_f64;
 use aeroplate::analysis::nonlinear::lco::{LcoPoint, LcoReport};
+use aeroplate::analysis::nonlinear::postbuckling::{PostbucklingPoint, PostbucklingReport};
 use aeroplate::analysis::nonlinear::response::NonlinearResponse;
 use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyArray1};
@@ -69,5 +70,30 @@ pub fn response<'py>(py: Python<'py>, r: &NonlinearResponse) -> PyResult<Bound<'
     d.set_item("probe", (r.probe[0], r.probe[1]))?;
     d.set_item("steps", (r.steps[0], r.steps[1], r.steps[2]))?;
     d.set_item("method", &r.method)?;
+    Ok(d)
+}
+
+/// The equilibria `points` as columns: float arrays `value` and
+/// `centre_deflection` (w / h at the plate centre), a bool array `stable`
+/// and an int64 array `branch` (0 flat, 1 buckled, 2 its mirror).
+pub fn equilibria<'py>(py: Python<'py>, points: &[PostbucklingPoint]) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("value", PyArray1::from_iter(py, points.iter().map(|p| p.value)))?;
+    d.set_item("centre_deflection", PyArray1::from_iter(py, points.iter().map(|p| p.centre_deflection)))?;
+    d.set_item("stable", PyArray1::from_iter(py, points.iter().map(|p| p.stable)))?;
+    d.set_item("branch", PyArray1::from_iter(py, points.iter().map(|p| p.branch as i64)))?;
+    Ok(d)
+}
+
+/// The post-buckling report: the requested equilibria's columns
+/// ([`equilibria`]), the scalars `key`, `critical`, `modes`, `stop`, and
+/// the traced branch as `branch_curve` (the same columns).
+pub fn postbuckling<'py>(py: Python<'py>, r: &PostbucklingReport) -> PyResult<Bound<'py, PyDict>> {
+    let d = equilibria(py, &r.points)?;
+    d.set_item("key", &r.key)?;
+    d.set_item("critical", r.critical)?;
+    d.set_item("modes", r.modes)?;
+    d.set_item("stop", &r.stop)?;
+    d.set_item("branch_curve", equilibria(py, &r.branch)?)?;
     Ok(d)
 }

@@ -7,9 +7,10 @@ use crate::error::{to_py_err, IntoPyResult};
 use crate::frames::convert;
 use crate::model::{read_overrides, PyModel};
 use crate::results::{PyFlutterResult, PyNaturalModes};
-use aeroplate::studies::study::{Axis, Compute, PointResult, Study, StudyPoint};
+use aeroplate::studies::study::{Axis, Compute, LcoSummary, PointResult, Study, StudyPoint};
 use aeroplate::Error;
-use numpy::PyArray1;
+use numpy::ndarray::Array2;
+use numpy::{IntoPyArray, PyArray1, PyArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList, PyTuple};
 use std::sync::Mutex;
@@ -66,7 +67,10 @@ fn axes_of(d: &Bound<'_, PyDict>) -> PyResult<Vec<Axis>> {
 /// keys, first key slowest; ``StudyResult.shape`` gives its dimensions) or
 /// a list of dicts ``{key: value}`` (exactly those points, e.g. Monte Carlo
 /// draws). Keys are the dotted keys of ``Model.with_``. ``compute`` is
-/// ``"critical_mach"`` (default), ``"frequencies"`` or ``"both"``;
+/// ``"critical_mach"`` (default), ``"frequencies"``, ``"both"`` or
+/// ``"lco"`` (the limit cycle of the large-deflection model at
+/// ``[nonlinear] mach``, default 1.1 times each point's reduced onset:
+/// ``StudyResult.lco_amplitude`` and the other ``lco_`` arrays);
 /// ``threads`` defaults to one per core. With ``convergence=True`` (the
 /// default, as the CLI's ``study``) each critical Mach number carries its
 /// convergence report (``StudyResult.extrapolated_mach``,
@@ -130,7 +134,7 @@ pub fn study(
 /// ``--vary``): the preset's case with ``set`` applied (a dict of dotted
 /// keys, as ``Model.with_``), over the preset's axes, computing what the
 /// preset computes (``compute`` overrides it: ``"critical_mach"``,
-/// ``"frequencies"`` or ``"both"``). ``aeroplate.preset_info(name)["grid"]``
+/// ``"frequencies"``, ``"both"`` or ``"lco"``). ``aeroplate.preset_info(name)["grid"]``
 /// lists the axes. A preset that is not a study raises ``ConfigError``
 /// naming ``preset`` and listing the study presets.
 #[pyfunction]
@@ -162,6 +166,7 @@ pub fn study_preset(
 struct Entry {
     flutter: Option<PyFlutterResult>,
     frequencies: Option<PyNaturalModes>,
+    lco: Option<LcoSummary>,
 }
 
 impl Entry {
@@ -169,8 +174,35 @@ impl Entry {
         Entry {
             flutter: r.flutter.map(|f| PyFlutterResult { r: f, conv: r.convergence }),
             frequencies: r.frequencies.map(PyNaturalModes),
+            lco: r.lco,
         }
     }
+}
+
+/// A point's limit cycle as the dict of ``StudyResult.lco``.
+fn lco_dict<'py>(py: Python<'py>, l: &LcoSummary) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("mach", l.mach)?;
+    d.set_item("hopf_mach", l.hopf_mach)?;
+    d.set_item("amplitude", l.amplitude)?;
+    d.set_item("stable", l.stable)?;
+    d.set_item("voltage_peak", l.voltage_peak.clone())?;
+    Ok(d)
+}
+
+/// A dict of ``StudyResult.lco`` read back (unpickling).
+fn lco_of(d: &Bound<'_, PyDict>) -> PyResult<LcoSummary> {
+    let get = |k: &str| -> PyResult<Bound<'_, PyAny>> {
+        d.get_item(k)?
+            .ok_or_else(|| pyo3::exceptions::PyValueError::new_err(format!("StudyResult: a point's lco lacks `{k}`")))
+    };
+    Ok(LcoSummary {
+        mach: get("mach")?.extract()?,
+        hopf_mach: get("hopf_mach")?.extract()?,
+        amplitude: get("amplitude")?.extract()?,
+        stable: get("stable")?.extract()?,
+        voltage_peak: get("voltage_peak")?.extract()?,
+    })
 }
 
 /// The outcome of ``aeroplate.study``: one entry per point, in order.
@@ -180,7 +212,11 @@ impl Entry {
 /// ``FlutterResult.status`` (``"error"`` for a failed point, ``None`` when
 /// the flutter search was not asked for); ``results`` holds the
 /// ``FlutterResult`` objects and ``frequencies`` the ``NaturalModes``
-/// (``None`` where not computed or failed); ``errors`` the message of each
+/// (``None`` where not computed or failed); with ``compute="lco"``,
+/// ``lco_mach``, ``lco_hopf_mach``, ``lco_amplitude`` (NaN where a point
+/// has none), ``lco_stable`` (bool) and ``lco_voltage_peak`` (points x
+/// patches) hold each point's limit cycle, ``lco`` the same as dicts;
+/// ``errors`` the message of each
 /// failed point; ``points`` the overrides of each point as dicts; ``shape``
 /// the grid's dimensions (``critical_mach.reshape(shape)``); ``case`` the
 /// base model's TOML. ``to_pandas()`` and ``to_xarray()`` give it as a table
@@ -203,15 +239,25 @@ impl PyStudyResult {
             .map(|r| r.as_ref().ok().and_then(|e| e.flutter.as_ref()).and_then(&f).unwrap_or(f64::NAN))
             .collect()
     }
+
+    /// Each point's limit cycle (`None` where not computed or failed).
+    fn lcos(&self) -> impl Iterator<Item = Option<&LcoSummary>> {
+        self.results.iter().map(|r| r.as_ref().ok().and_then(|e| e.lco.as_ref()))
+    }
+
+    fn lco_column(&self, f: impl Fn(&LcoSummary) -> f64) -> Vec<f64> {
+        self.lcos().map(|l| l.map_or(f64::NAN, &f)).collect()
+    }
 }
 
 #[pymethods]
 impl PyStudyResult {
     /// Rebuild from (points, shape, results, frequencies, errors, case,
-    /// grid) (what unpickling calls); ``case`` is the base model's TOML,
-    /// ``grid`` whether the points are the product grid of ``shape``.
+    /// grid, lco) (what unpickling calls); ``case`` is the base model's TOML,
+    /// ``grid`` whether the points are the product grid of ``shape``,
+    /// ``lco`` each point's limit cycle as ``StudyResult.lco`` gives it.
     #[new]
-    #[pyo3(signature = (points, shape, results, frequencies, errors, case=None, grid=false))]
+    #[pyo3(signature = (points, shape, results, frequencies, errors, case=None, grid=false, lco=None))]
     #[allow(clippy::too_many_arguments)]
     fn new(
         py: Python<'_>,
@@ -222,13 +268,18 @@ impl PyStudyResult {
         errors: Vec<Option<String>>,
         case: Option<String>,
         grid: bool,
+        lco: Option<Vec<Option<Bound<'_, PyDict>>>>,
     ) -> PyResult<Self> {
         let mut pts = Vec::with_capacity(points.len());
         for p in points.iter() {
             pts.push(read_overrides(p.cast::<PyDict>()?)?);
         }
         let n = pts.len();
-        if results.len() != n || frequencies.len() != n || errors.len() != n {
+        let lco = match lco {
+            Some(l) => l.iter().map(|d| d.as_ref().map(lco_of).transpose()).collect::<PyResult<Vec<_>>>()?,
+            None => vec![None; n],
+        };
+        if results.len() != n || frequencies.len() != n || errors.len() != n || lco.len() != n {
             return Err(pyo3::exceptions::PyValueError::new_err("StudyResult: the columns differ in length"));
         }
         if grid && shape.iter().product::<usize>() != n {
@@ -240,11 +291,13 @@ impl PyStudyResult {
             .into_iter()
             .zip(frequencies)
             .zip(errors)
-            .map(|((r, f), e)| match e {
+            .zip(lco)
+            .map(|(((r, f), e), l)| match e {
                 Some(e) => Err(e),
                 None => Ok(Entry {
                     flutter: r.map(|r| r.bind(py).get().clone()),
                     frequencies: f.map(|f| f.bind(py).get().clone()),
+                    lco: l,
                 }),
             })
             .collect();
@@ -318,6 +371,53 @@ impl PyStudyResult {
         self.results.iter().map(|r| r.as_ref().ok().and_then(|e| e.frequencies.clone())).collect()
     }
 
+    /// The limit cycle of each point (``compute="lco"``): a dict ``mach``,
+    /// ``hopf_mach``, ``amplitude``, ``stable``, ``voltage_peak`` (a list,
+    /// V per patch), ``None`` where not computed or failed.
+    #[getter]
+    fn lco<'py>(&self, py: Python<'py>) -> PyResult<Vec<Option<Bound<'py, PyDict>>>> {
+        self.lcos().map(|l| l.map(|l| lco_dict(py, l)).transpose()).collect()
+    }
+
+    /// Mach number of each point's limit cycle (``[nonlinear] mach``, or
+    /// 1.1 times its onset; NaN where there is none).
+    #[getter]
+    fn lco_mach<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vec_f64(py, &self.lco_column(|l| l.mach))
+    }
+
+    /// Onset (Hopf) Mach number of each point's reduced model (NaN where there is none).
+    #[getter]
+    fn lco_hopf_mach<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vec_f64(py, &self.lco_column(|l| l.hopf_mach))
+    }
+
+    /// Amplitude max |w| / h of each point's limit cycle at the probe (0 for
+    /// the flat plate below the onset; NaN where there is none).
+    #[getter]
+    fn lco_amplitude<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        vec_f64(py, &self.lco_column(|l| l.amplitude))
+    }
+
+    /// Whether each point's limit cycle is stable (Floquet; False where
+    /// there is none: see ``lco_amplitude``'s NaN).
+    #[getter]
+    fn lco_stable<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<bool>> {
+        PyArray1::from_iter(py, self.lcos().map(|l| l.is_some_and(|l| l.stable)))
+    }
+
+    /// Peak voltage (V) of each patch over each point's limit cycle, shape
+    /// (points, patches) (NaN where a point has no value of that patch).
+    #[getter]
+    fn lco_voltage_peak<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let rows: Vec<Option<&LcoSummary>> = self.lcos().collect();
+        let patches = rows.iter().flatten().map(|l| l.voltage_peak.len()).max().unwrap_or(0);
+        Array2::from_shape_fn((rows.len(), patches), |(i, k)| {
+            rows[i].and_then(|l| l.voltage_peak.get(k).copied()).unwrap_or(f64::NAN)
+        })
+        .into_pyarray(py)
+    }
+
     /// The error message of each failed point (``None`` elsewhere).
     #[getter]
     fn errors(&self) -> Vec<Option<String>> {
@@ -344,7 +444,10 @@ impl PyStudyResult {
     /// ``extrapolated_mach``, ``estimated_error`` (the convergence error
     /// bar), ``previous_mach``, ``order``, ``modes_x``, ``modes_y`` (when the
     /// flutter search ran), ``f1_hz``, ``omega_bar1``, ``p1``, ``q1``, ...
-    /// per natural mode (when computed), and ``error``. NaN, 0 or ``""``
+    /// per natural mode (when computed), ``lco_mach``, ``lco_hopf_mach``,
+    /// ``lco_amplitude``, ``lco_stable`` and ``lco_voltage_peak`` (one patch)
+    /// or ``lco_voltage_peak_1``, ... (several; the CLI's names) when the
+    /// limit cycles were computed, and ``error``. NaN, 0 or ``""``
     /// where a point has no value. Needs pandas (``pip install
     /// 'aeroplate[pandas]'``).
     fn to_pandas<'py>(slf: &Bound<'py, Self>) -> PyResult<Bound<'py, PyAny>> {
@@ -354,7 +457,8 @@ impl PyStudyResult {
     /// The study as an xarray Dataset: a grid's keys are its dimensions and
     /// coordinates (a list's points lie on a ``point`` dimension, each key a
     /// coordinate of it), the outputs of ``to_pandas`` are its variables
-    /// (the natural modes on an extra ``mode`` dimension), with units in
+    /// (the natural modes on an extra ``mode`` dimension, the limit cycles'
+    /// peak voltages as ``lco_voltage_peak`` on a ``patch`` dimension), with units in
     /// their attrs and the base case's TOML in the Dataset's ``case`` attr;
     /// it writes to netCDF (``to_netcdf``). Needs xarray (``pip install
     /// 'aeroplate[xarray]'``).
@@ -375,7 +479,16 @@ impl PyStudyResult {
     fn __reduce__<'py>(slf: &Bound<'py, Self>) -> PyResult<(Bound<'py, PyAny>, Bound<'py, PyTuple>)> {
         let py = slf.py();
         let s = slf.get();
-        let args = (s.points(py)?, s.shape.clone(), s.results(), s.frequencies(), s.errors(), s.case.clone(), s.grid);
+        let args = (
+            s.points(py)?,
+            s.shape.clone(),
+            s.results(),
+            s.frequencies(),
+            s.errors(),
+            s.case.clone(),
+            s.grid,
+            s.lco(py)?,
+        );
         Ok((py.get_type::<PyStudyResult>().into_any(), args.into_pyobject(py)?))
     }
 }
