@@ -57,6 +57,9 @@ def response_data(r: Any) -> Dict[str, Any]:
 
 def study_data(s: Any) -> Any:
     names = [n for n in dir(s) if not n.startswith("_") and not callable(getattr(s, n))]
+    # The limit-cycle arrays of a study that computed none (NaN, False, None throughout) are left out.
+    if all(v is None for v in s.lco):
+        names = [n for n in names if not n.startswith("lco")]
     return {n: plain(getattr(s, n)) for n in sorted(names)}
 
 
