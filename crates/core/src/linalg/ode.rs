@@ -64,6 +64,36 @@ const A: [[f64; 6]; 7] = [
 const E: [f64; 7] =
     [71.0 / 57600.0, 0.0, -71.0 / 16695.0, 71.0 / 1920.0, -17253.0 / 339200.0, 22.0 / 525.0, -1.0 / 40.0];
 
+/// The first step: Hairer's rule of thumb (simplified), 1% of |y| / |y'|
+/// in the tolerances' norm, at most `h_max` and the whole `span`.
+fn initial_step(y: &[f64], f: &[f64], tol: Tolerances, span: f64) -> f64 {
+    let n = y.len() as f64;
+    let scale = |i: usize| tol.atol + tol.rtol * y[i].abs();
+    let d0 = (0..y.len()).map(|i| (y[i] / scale(i)).powi(2)).sum::<f64>().sqrt() / n.sqrt();
+    let d1 = (0..y.len()).map(|i| (f[i] / scale(i)).powi(2)).sum::<f64>().sqrt() / n.sqrt();
+    let h = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
+    h.min(tol.h_max).min(span)
+}
+
+/// The limits every step is held to: at most `max_steps` (an error naming
+/// `duration`) and a step size above 1e-14 |t|.
+fn check_step(stats: &Stats, tol: Tolerances, t: f64, h: f64, span: f64) -> Result<()> {
+    if stats.accepted + stats.rejected >= tol.max_steps {
+        return Err(Error::invalid(
+            "duration",
+            crate::error::num(span),
+            format!(
+                "the integration took more than {} steps by t = {t:.6e} (tolerance {:.1e}): shorten the run",
+                tol.max_steps, tol.rtol
+            ),
+        ));
+    }
+    if h < 1e-14 * t.abs().max(1e-300) {
+        return Err(Error::NonFinite { what: format!("step size of the time integration at t = {t:.6e}") });
+    }
+    Ok(())
+}
+
 /// Integrate y' = f(t, y) from (t0, y0) to t_end. `observe` sees each
 /// accepted step and returns false to stop early. Returns the final time,
 /// state and the cost; a step size driven below 1e-14 |t| or past
@@ -83,28 +113,11 @@ pub fn integrate(
     let mut k: Vec<Vec<f64>> = vec![vec![0.0; n]; 7];
     f(t, &y, &mut k[0]);
     stats.evaluations += 1;
-    // Initial step (Hairer's rule of thumb, simplified).
-    let scale = |y: &[f64], i: usize| tol.atol + tol.rtol * y[i].abs();
-    let d0 = (0..n).map(|i| (y[i] / scale(&y, i)).powi(2)).sum::<f64>().sqrt() / (n as f64).sqrt();
-    let d1 = (0..n).map(|i| (k[0][i] / scale(&y, i)).powi(2)).sum::<f64>().sqrt() / (n as f64).sqrt();
-    let mut h = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
-    h = h.min(tol.h_max).min(t_end - t0);
+    let mut h = initial_step(&y, &k[0], tol, t_end - t0);
     let mut ys = vec![0.0; n];
     let mut y_new = vec![0.0; n];
     while t < t_end {
-        if stats.accepted + stats.rejected >= tol.max_steps {
-            return Err(Error::invalid(
-                "duration",
-                crate::error::num(t_end - t0),
-                format!(
-                    "the integration took more than {} steps by t = {t:.6e} (tolerance {:.1e}): shorten the run",
-                    tol.max_steps, tol.rtol
-                ),
-            ));
-        }
-        if h < 1e-14 * t.abs().max(1e-300) {
-            return Err(Error::NonFinite { what: format!("step size of the time integration at t = {t:.6e}") });
-        }
+        check_step(&stats, tol, t, h, t_end - t0)?;
         let last = t + h >= t_end;
         if last {
             h = t_end - t;
@@ -286,29 +299,13 @@ pub fn integrate853(
     let mut k: Vec<Vec<f64>> = vec![vec![0.0; n]; 12];
     f(t, &y, &mut k[0]);
     stats.evaluations += 1;
-    let scale = |y: &[f64], i: usize| tol.atol + tol.rtol * y[i].abs();
-    let d0 = (0..n).map(|i| (y[i] / scale(&y, i)).powi(2)).sum::<f64>().sqrt() / (n as f64).sqrt();
-    let d1 = (0..n).map(|i| (k[0][i] / scale(&y, i)).powi(2)).sum::<f64>().sqrt() / (n as f64).sqrt();
-    let mut h = if d0 < 1e-5 || d1 < 1e-5 { 1e-6 } else { 0.01 * d0 / d1 };
-    h = h.min(tol.h_max).min(t_end - t0);
+    let mut h = initial_step(&y, &k[0], tol, t_end - t0);
     let mut ys = vec![0.0; n];
     let mut y_new = vec![0.0; n];
     let mut f_new = vec![0.0; n];
     let mut reject = false;
     while t < t_end {
-        if stats.accepted + stats.rejected >= tol.max_steps {
-            return Err(Error::invalid(
-                "duration",
-                crate::error::num(t_end - t0),
-                format!(
-                    "the integration took more than {} steps by t = {t:.6e} (tolerance {:.1e}): shorten the run",
-                    tol.max_steps, tol.rtol
-                ),
-            ));
-        }
-        if h < 1e-14 * t.abs().max(1e-300) {
-            return Err(Error::NonFinite { what: format!("step size of the time integration at t = {t:.6e}") });
-        }
+        check_step(&stats, tol, t, h, t_end - t0)?;
         let last = t + 1.01 * h >= t_end;
         if last {
             h = t_end - t;
