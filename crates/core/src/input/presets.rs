@@ -60,6 +60,8 @@ pub enum Figure {
         vary: Vec<String>,
         /// Critical Mach (`true`) or frequencies (`false`).
         critical_mach: bool,
+        /// The limit cycle at `nonlinear.mach` instead (`study --compute lco`).
+        limit_cycles: bool,
     },
     /// Eigenvalues over a Mach range, one set of curves per series.
     Sweep {
@@ -95,7 +97,7 @@ pub struct Preset {
 }
 
 /// Every preset name, in the paper's order.
-pub const NAMES: [&str; 20] = [
+pub const NAMES: [&str; 21] = [
     "default",
     "table1",
     "fig3",
@@ -116,7 +118,15 @@ pub const NAMES: [&str; 20] = [
     "crossply",
     "angleply",
     "thermal",
+    "lco_control",
 ];
+
+/// The built-in case with its patch under control, the limit cycle asked at Ma = 8.7.
+fn lco_control() -> Config {
+    let mut c = controlled();
+    c.nonlinear.mach = Some(8.7);
+    c
+}
 
 /// Section 4.2's plate: the default plate without patch or control.
 fn section42() -> Config {
@@ -230,6 +240,13 @@ pub fn preset(name: &str) -> Result<Preset> {
             Config::default(),
             Figure::Sweep { mach: SWEEP, series: vec![gains("0", "0")] },
         ),
+        "lco_control" => (
+            "past the flutter point: the built-in case's limit cycle at Ma = 8.7 (1.1 x its converged Ma_c 7.907) \
+             against displacement feedback Kd up to the paper's 3e5 (von Karman model, 12 modes; docs/nonlinear.md); \
+             study: LCO amplitude and peak voltage vs control.kd",
+            lco_control(),
+            Figure::Study { vary: vec!["control.kd=0:3e5:1.5e5".into()], critical_mach: false, limit_cycles: true },
+        ),
         "section42" => (
             "Section 4.2 plate (a = 0.6, b = 0.4, h = 0.006 m, X-GPL, g = 0.6 %), no patch",
             section42(),
@@ -238,7 +255,7 @@ pub fn preset(name: &str) -> Result<Preset> {
         "yawed" => (
             "yawed flow: Section 4.2 plate (no patch) with the flow at 30 degrees from x; study: Ma_c vs flow.angle",
             yawed(),
-            Figure::Study { vary: vec!["flow.angle=0:90:15".into()], critical_mach: true },
+            Figure::Study { vary: vec!["flow.angle=0:90:15".into()], critical_mach: true, limit_cycles: false },
         ),
         "crossply" => (
             "a 3 mm T300/5208 carbon/epoxy skin [0/90]6s on the Section 4.2 plate, sine basis (docs/laminates.md)",
@@ -254,7 +271,7 @@ pub fn preset(name: &str) -> Result<Preset> {
             "a heated panel: the crossply skin 20 K above its stress-free temperature on held edges \
              (buckles at 25.86 K); study: Ma_c vs load.delta_t (docs/loads.md)",
             heated(),
-            Figure::Study { vary: vec!["load.delta_t=0:24:2".into()], critical_mach: true },
+            Figure::Study { vary: vec!["load.delta_t=0:24:2".into()], critical_mach: true, limit_cycles: false },
         ),
         "table1" => (
             "Table 1: dimensionless frequencies of Song et al.'s square plate, epoxy, X and O (g = 1 %)",
@@ -274,6 +291,7 @@ pub fn preset(name: &str) -> Result<Preset> {
             Figure::Study {
                 vary: vec!["gpl.weight_fraction=0:0.01:0.001".into(), "gpl.pattern=X,O".into()],
                 critical_mach: false,
+                limit_cycles: false,
             },
         ),
         "fig4" => (
@@ -282,6 +300,7 @@ pub fn preset(name: &str) -> Result<Preset> {
             Figure::Study {
                 vary: vec!["gpl.weight_fraction=0:0.01:0.001".into(), "gpl.pattern=X,O".into()],
                 critical_mach: true,
+                limit_cycles: false,
             },
         ),
         "fig5" => (

@@ -43,6 +43,8 @@ pub enum FigureInfo {
         grid: Pairs,
         /// Critical Mach (`true`) or frequencies (`false`).
         critical_mach: bool,
+        /// The limit cycle at `nonlinear.mach` instead (`compute = "lco"`).
+        limit_cycles: bool,
     },
     /// Eigenvalues over a Mach range.
     Sweep {
@@ -101,12 +103,12 @@ pub fn preset_info(name: &str) -> Result<PresetInfo> {
     let p = presets::preset(name)?;
     let figure = match p.figure {
         Figure::Frequencies { series: s, modes } => FigureInfo::Frequencies { series: series(&s), modes },
-        Figure::Study { vary, critical_mach } => {
+        Figure::Study { vary, critical_mach, limit_cycles } => {
             let grid = vary
                 .iter()
                 .map(|spec| Axis::parse(spec).map(|a| (a.key, toml::Value::Array(a.values))))
                 .collect::<Result<Vec<_>>>()?;
-            FigureInfo::Study { vary, grid: Pairs(grid), critical_mach }
+            FigureInfo::Study { vary, grid: Pairs(grid), critical_mach, limit_cycles }
         }
         Figure::Sweep { mach, series: s } => FigureInfo::Sweep { series: series(&s), mach },
         Figure::Response { mach, relative_to_critical, series: s } => {

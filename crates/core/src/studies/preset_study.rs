@@ -10,9 +10,14 @@ use crate::studies::study::{Axis, Compute};
 /// or the natural frequencies for a frequency study); `None` when `p` is
 /// not a study preset.
 pub fn preset_axes(p: &Preset) -> Result<Option<(Vec<Axis>, Compute)>> {
-    let Figure::Study { vary, critical_mach } = &p.figure else { return Ok(None) };
+    let Figure::Study { vary, critical_mach, limit_cycles } = &p.figure else { return Ok(None) };
     let axes = vary.iter().map(|v| Axis::parse(v)).collect::<Result<Vec<_>>>()?;
-    Ok(Some((axes, if *critical_mach { Compute::CriticalMach } else { Compute::Frequencies })))
+    let compute = match (*limit_cycles, *critical_mach) {
+        (true, _) => Compute::Lco,
+        (false, true) => Compute::CriticalMach,
+        (false, false) => Compute::Frequencies,
+    };
+    Ok(Some((axes, compute)))
 }
 
 /// The names of the study presets, in the presets' order.
