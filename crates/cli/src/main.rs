@@ -9,6 +9,7 @@
 //! (progress bars, `--verbose` lines) goes through [`ui`]; results go to
 //! stdout or `--output` only.
 
+mod chart;
 mod lco;
 mod load;
 mod manual;
@@ -176,6 +177,10 @@ enum Command {
     /// vacuo against one in-plane load: the buckling value, the centre
     /// deflection of the flat and buckled equilibria and their stability.
     Postbuckling(postbuckling::PostbucklingArgs),
+    /// The thermal-flutter chart of the large-deflection (von Karman) model:
+    /// over one in-plane load and Mach numbers, each point's settled motion
+    /// (flat, buckled, periodic or chaotic) from a run in time.
+    Chart(chart::ChartArgs),
     /// The paper's cases built in: list them, or print one as TOML.
     Preset {
         #[command(subcommand)]
@@ -307,6 +312,7 @@ fn check_outputs(command: &Command) -> Result<(), load::CliError> {
         Command::Response(args) => args.outputs(),
         Command::Lco(args) => args.outputs(),
         Command::Postbuckling(args) => args.outputs(),
+        Command::Chart(args) => args.outputs(),
         Command::Preset { .. } | Command::Reproduce { .. } | Command::Completions { .. } | Command::Man { .. } => {
             (None, None)
         }
@@ -501,6 +507,7 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
         Command::Response(args) => response::run(args),
         Command::Lco(args) => lco::run(args),
         Command::Postbuckling(args) => postbuckling::run(args),
+        Command::Chart(args) => chart::run(args),
         Command::Reproduce { output_dir, threads, quick, set } => {
             let mut plan = if *quick { reproduce::Plan::quick() } else { reproduce::Plan::full() };
             plan.sets = set.clone();
@@ -560,6 +567,7 @@ fn origin_of(command: &Command) -> Option<String> {
         Command::Response(args) => (&args.case, &[]),
         Command::Lco(args) => (&args.case, &[]),
         Command::Postbuckling(args) => (&args.case, args.vary()),
+        Command::Chart(args) => (&args.case, args.vary()),
         Command::Reproduce { set, .. } if !set.is_empty() => {
             return Some(format!(
                 "reproduce ({})",

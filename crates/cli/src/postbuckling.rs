@@ -54,6 +54,11 @@ impl PostbucklingArgs {
 /// The key and the values of the one `--vary`: the axis grammar of a
 /// study, every value a number.
 pub fn axis(vary: &[String]) -> Result<(String, Vec<f64>), CliError> {
+    axis_of(vary, "post-buckling")
+}
+
+/// [`axis`] for the command doing `what` (named when `--vary` is repeated).
+pub fn axis_of(vary: &[String], what: &str) -> Result<(String, Vec<f64>), CliError> {
     let spec = match vary {
         [one] => one,
         [] => {
@@ -70,7 +75,7 @@ pub fn axis(vary: &[String]) -> Result<(String, Vec<f64>), CliError> {
             return Err(CliError::from(Error::invalid(
                 "--vary",
                 more.join(" "),
-                "post-buckling varies one load: give --vary once",
+                format!("{what} varies one load: give --vary once"),
             )))
         }
     };
@@ -178,7 +183,7 @@ pub fn table_text(r: &PostbucklingReport) -> String {
 }
 
 /// An axis title for a `[load]` key, with its unit.
-fn axis_label(key: &str) -> String {
+pub fn axis_label(key: &str) -> String {
     match key {
         "load.delta_t" => "temperature rise delta_t [K]".into(),
         "load.nx" => "in-plane resultant N_x [N/m]".into(),
