@@ -13,7 +13,7 @@ use std::collections::BTreeSet;
 const SMALL: [&str; 6] = ["--set", "modes.x=6", "--set", "modes.y=2", "--set", "modes.retained=12"];
 
 /// The commands, nested ones as `preset list`.
-const COMMANDS: [&str; 14] = [
+const COMMANDS: [&str; 15] = [
     "frequencies",
     "flutter",
     "buckling",
@@ -22,6 +22,7 @@ const COMMANDS: [&str; 14] = [
     "response",
     "lco",
     "postbuckling",
+    "chart",
     "preset",
     "preset list",
     "preset show",
