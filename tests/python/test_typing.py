@@ -55,6 +55,7 @@ t: aeroplate.Response = m.response(None, 0.01, 11, mach_ratio=0.9)
 nl: dict[str, Any] = m.response(8.0, 0.01, 11, nonlinear=True)
 lc: dict[str, Any] = m.lco(np.linspace(8, 9, 3), probe=(0.3, 0.2))
 pb: dict[str, Any] = m.postbuckling("load.delta_t", np.linspace(0, 40, 5))
+rc: dict[str, Any] = m.regime_chart("load.delta_t", np.linspace(0, 10, 3), [2.0, 5.0])
 sl: aeroplate.StudyResult = aeroplate.study(m, {"control.kd": [0.0]}, compute="lco")
 amp: npt.NDArray[np.float64] = sl.lco_amplitude
 vp: npt.NDArray[np.float64] = sl.lco_voltage_peak

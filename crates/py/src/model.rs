@@ -496,6 +496,45 @@ impl PyModel {
         crate::nonlinear::postbuckling(py, &report)
     }
 
+    /// The thermal-flutter regime chart of the large-deflection (von
+    /// Karman) reduced model: over ``values`` (a sequence or 1-D array) of
+    /// the in-plane load ``key`` (one of ``"load.delta_t"``, ``"load.nx"``,
+    /// ``"load.ny"``, ``"load.nxy"``) and the Mach numbers ``machs``, each
+    /// point integrated in time from a small disturbance and its settled
+    /// motion classified (the CLI's ``aeroplate chart``). The points run in
+    /// parallel; a failed point keeps its error and the others their results.
+    ///
+    /// Returns a dict of one entry per point, values slowest: numpy arrays
+    /// ``value``, ``mach``, ``amplitude`` (max abs w / h at the probe over
+    /// the classified window), ``mean`` (the mean of w / h there) and
+    /// ``levels`` (int: the distinct levels of the maxima), and lists of
+    /// str ``regime`` (``"flat"``, ``"buckled"``, ``"periodic"``,
+    /// ``"chaotic"``, ``""`` where the point failed) and ``error`` (``""``
+    /// where none); and the scalars ``key`` and ``modes``. Another key, or
+    /// more than 10000 points, raises ``ConfigError`` naming ``key``; a bad
+    /// Mach number names ``mach``.
+    fn regime_chart<'py>(
+        &self,
+        py: Python<'py>,
+        key: &str,
+        values: Vec<f64>,
+        machs: Vec<f64>,
+    ) -> PyResult<Bound<'py, PyDict>> {
+        let sys = Arc::clone(&self.system);
+        let key_text = key.to_string();
+        let chart = py.detach(move || sys.model().regime_chart(&key_text, &values, &machs)).map_err(|e| {
+            // The core names the varied key `vary` (the CLI's flag): here it is the argument `key`.
+            let e = match e {
+                Error::InvalidParameter { key: k, value, reason } if k == "vary" => {
+                    Error::InvalidParameter { key: "key".into(), value, reason }
+                }
+                e => e,
+            };
+            self.error(py, e)
+        })?;
+        crate::nonlinear::chart(py, &chart)
+    }
+
     /// The Mach number ``ratio`` x Ma_c, with Ma_c from ``critical_mach()``
     /// (e.g. 0.99 for just below the computed flutter point).
     fn mach_at_ratio(&self, py: Python<'_>, ratio: f64) -> PyResult<f64> {

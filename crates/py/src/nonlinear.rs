@@ -1,8 +1,9 @@
-//! `Model.lco`, `Model.response(..., nonlinear=True)` and
-//! `Model.postbuckling`: the core's large-deflection (von Karman) reduced
+//! `Model.lco`, `Model.response(..., nonlinear=True)`, `Model.postbuckling`
+//! and `Model.regime_chart`: the core's large-deflection (von Karman) reduced
 //! model ([`aeroplate::system::nonlinear`]) as dicts of numpy arrays.
 
 use crate::convert::vec_f64;
+use aeroplate::analysis::nonlinear::chart::{Regime, RegimeChart};
 use aeroplate::analysis::nonlinear::lco::{LcoPoint, LcoReport};
 use aeroplate::analysis::nonlinear::postbuckling::{PostbucklingPoint, PostbucklingReport};
 use aeroplate::analysis::nonlinear::response::NonlinearResponse;
@@ -95,5 +96,31 @@ pub fn postbuckling<'py>(py: Python<'py>, r: &PostbucklingReport) -> PyResult<Bo
     d.set_item("modes", r.modes)?;
     d.set_item("stop", &r.stop)?;
     d.set_item("branch_curve", equilibria(py, &r.branch)?)?;
+    Ok(d)
+}
+
+/// The regime chart as columns, one entry per point: float arrays `value`,
+/// `mach`, `amplitude`, `mean`, an int64 array `levels`, lists of str
+/// `regime` (empty where the point failed) and `error` (empty where none),
+/// and the scalars `key` and `modes`.
+pub fn chart<'py>(py: Python<'py>, c: &RegimeChart) -> PyResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    let p = &c.points;
+    d.set_item("value", PyArray1::from_iter(py, p.iter().map(|p| p.value)))?;
+    d.set_item("mach", PyArray1::from_iter(py, p.iter().map(|p| p.mach)))?;
+    let regime = |r: Option<Regime>| match r {
+        Some(Regime::Flat) => "flat",
+        Some(Regime::Buckled) => "buckled",
+        Some(Regime::Periodic) => "periodic",
+        Some(Regime::Chaotic) => "chaotic",
+        None => "",
+    };
+    d.set_item("regime", p.iter().map(|p| regime(p.regime)).collect::<Vec<_>>())?;
+    d.set_item("amplitude", PyArray1::from_iter(py, p.iter().map(|p| p.amplitude)))?;
+    d.set_item("mean", PyArray1::from_iter(py, p.iter().map(|p| p.mean)))?;
+    d.set_item("levels", PyArray1::from_iter(py, p.iter().map(|p| p.levels as i64)))?;
+    d.set_item("error", p.iter().map(|p| p.error.clone().unwrap_or_default()).collect::<Vec<_>>())?;
+    d.set_item("key", &c.key)?;
+    d.set_item("modes", c.modes)?;
     Ok(d)
 }
