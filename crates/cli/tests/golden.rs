@@ -1,6 +1,6 @@
 //! Golden outputs: the JSON that `aeroplate` prints for the cases in
 //! tests/golden/cases.txt (the built-in case and presets, through
-//! frequencies, flutter, sweep, study, response, lco and postbuckling)
+//! frequencies, flutter, sweep, study, response, lco, postbuckling and chart)
 //! equals the stored file
 //! to [`DIGITS`] significant digits (tests/golden/README.md): the same
 //! keys, strings, booleans and integers, and every number within a relative
