@@ -9,7 +9,9 @@
 //! K_uu U_ij = -int B_u^T A e_ij dA. The condensed strain of a pair is
 //! E_ij = e_ij + B_u U_ij, and the membrane energy is the quartic
 //!
-//!     V(q) = 1/8 sum_ijkl G_(ij)(kl) q_i q_j q_k q_l,   G_(ij)(kl) = int E_ij^T A E_kl dA,
+//! ```text
+//! V(q) = 1/8 sum_ijkl G_(ij)(kl) q_i q_j q_k q_l,   G_(ij)(kl) = int E_ij^T A E_kl dA,
+//! ```
 //!
 //! whose gradient is the cubic membrane force f_m(q) = 1/2 sum_jkl G_(mj)(kl) q_j q_k q_l.
 //!

@@ -1,8 +1,10 @@
 //! The large-deflection (von Karman) reduced model on the lowest structural
 //! modes (MODEL.md section 14):
 //!
-//!     (I + Phi^T Mp Phi) q_tt + (mu Phi^T Ad Phi + Phi^T Cp Phi) q_t
-//!         + (Omega^2 + Phi^T Kp Phi + zeta Phi^T Ax Phi) q + f(q) = 0,
+//! ```text
+//! (I + Phi^T Mp Phi) q_tt + (mu Phi^T Ad Phi + Phi^T Cp Phi) q_t
+//!     + (Omega^2 + Phi^T Kp Phi + zeta Phi^T Ax Phi) q + f(q) = 0,
+//! ```
 //!
 //! the linear reduced system of [`AeroelasticSystem`] on its lowest
 //! `nonlinear.modes` modes plus the cubic membrane force f(q) of
@@ -12,7 +14,9 @@
 //! term. In the form the analyses integrate everything is premultiplied by
 //! (I + Phi^T Mp Phi)^-1:
 //!
-//!     q_tt = -(Ke + zeta Ka) q - (mu Kd + Kc) q_t - G^-1 f(q).
+//! ```text
+//! q_tt = -(Ke + zeta Ka) q - (mu Kd + Kc) q_t - G^-1 f(q).
+//! ```
 
 use crate::discretization::matrices::Operator;
 use crate::discretization::von_karman::{condense, CubicStiffness, EdgeHolds, Grid, ModeSlopes};

@@ -8,8 +8,10 @@
 //! theta = omega t, of q_tt + C q_t + K q + F(q) = 0 satisfies, for the
 //! balanced harmonics,
 //!
-//!     cos h:      (K - (h omega)^2) a_h + h omega C b_h + F_ch = 0
-//!     sin h:      (K - (h omega)^2) b_h - h omega C a_h + F_sh = 0
+//! ```text
+//! cos h:      (K - (h omega)^2) a_h + h omega C b_h + F_ch = 0
+//! sin h:      (K - (h omega)^2) b_h - h omega C a_h + F_sh = 0
+//! ```
 //!
 //! with the harmonics F_ch, F_sh of F(q(theta)) taken from N = 4H + 4
 //! samples of one period: exact for the cubic F, whose harmonics end at 3H
