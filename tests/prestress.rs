@@ -313,7 +313,7 @@ fn the_thermal_preset_studies_a_heated_panel_below_buckling() {
     let p = preset("thermal").unwrap();
     let model = p.config.validate().unwrap();
     let dt_cr = p.config.load.as_ref().unwrap().delta_t * model.buckling().unwrap().load_factor;
-    let Figure::Study { vary, critical_mach: true } = &p.figure else { panic!("a study of Ma_c") };
+    let Figure::Study { vary, critical_mach: true, limit_cycles: false } = &p.figure else { panic!("a study of Ma_c") };
     let axes: Vec<Axis> = vary.iter().map(|v| Axis::parse(v).unwrap()).collect();
     assert_eq!(axes[0].key, "load.delta_t");
     let top = axes[0].values.iter().map(|v| v.as_float().unwrap()).fold(f64::MIN, f64::max);

@@ -509,6 +509,41 @@ mod tests {
         assert!(free < 0.2 * sliding, "{free} {sliding}");
     }
 
+    /// The defaults of the reduced model (degree 24, 8 cells of 12 points)
+    /// against a finer in-plane space and grid (degree 32, 12 cells of 16):
+    /// the membrane force of 12 sine modes up to 4 x 3 half-waves, held
+    /// edges, at a mixed state, agrees to 1e-7 of the largest force (measured 6.5e-9).
+    #[test]
+    fn the_default_degree_and_grid_are_converged() {
+        let (a, b) = (0.3, 0.2);
+        let modes: Vec<(usize, usize)> = (1..=4).flat_map(|i| (1..=3).map(move |j| (i, j))).collect();
+        let force = |degree: usize, cells: usize, points: usize| {
+            let grid = Grid::new(a, b, cells, points);
+            let (nx, ny) = (grid.x.len(), grid.y.len());
+            let sl = |(i, j): (usize, usize), dx: bool| {
+                let (al, be) = (i as f64 * PI / a, j as f64 * PI / b);
+                Mat::from_fn(nx, ny, |p, q| {
+                    if dx {
+                        al * (al * grid.x[p]).cos() * (be * grid.y[q]).sin()
+                    } else {
+                        be * (al * grid.x[p]).sin() * (be * grid.y[q]).cos()
+                    }
+                })
+            };
+            let s = ModeSlopes {
+                wx: modes.iter().map(|&m| sl(m, true)).collect(),
+                wy: modes.iter().map(|&m| sl(m, false)).collect(),
+            };
+            let c = condense(&iso(1.0, 0.3), [a, b], EdgeHolds([(true, true); 4]), degree, &grid, &s).unwrap();
+            let q: Vec<f64> = (0..modes.len()).map(|k| 1.0 / (1.0 + k as f64)).collect();
+            c.force(&q)
+        };
+        let (coarse, fine) = (force(24, 8, 12), force(32, 12, 16));
+        let scale = fine.iter().map(|v| v.abs()).fold(0.0, f64::max);
+        let err = coarse.iter().zip(&fine).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max) / scale;
+        assert!(err < 1e-7, "{err}");
+    }
+
     /// The force is the gradient of the energy, the Jacobian that of the
     /// force (central differences), and a change of coordinates commutes.
     #[test]
