@@ -11,9 +11,9 @@
 
 use crate::load::{self, CliError};
 use crate::output;
-use crate::plot::{self, Curve, Panel, Stroke};
+use crate::plot::{Curve, Panel, Stroke};
 use crate::postbuckling::{axis_label, column};
-use crate::{CaseArgs, Format};
+use crate::CaseArgs;
 use aeroplate::analysis::nonlinear::chart::{Regime, RegimeChart, RegimePoint, CHART_PERIODS};
 use aeroplate::studies::tables::csv_table;
 use aeroplate::system::cost::Request;
@@ -88,17 +88,7 @@ pub fn run(args: &ChartArgs) -> Result<(), CliError> {
     // stiffness are built from it); the runs' count is bounded by the core.
     model.check_cost(&Request::System)?;
     let chart = model.regime_chart(&key, &values, &machs).map_err(renamed)?;
-    if let Some(p) = &args.plot {
-        let title = case.preset.as_deref().map(|n| format!("{n}: regimes")).unwrap_or("regimes".into());
-        let (panel, strokes) = panel(&title, &chart);
-        plot::render_styled(p, &[panel], &[strokes])?;
-    }
-    let text = match case.format {
-        Format::Json => format!("{:#}\n", crate::report::to_json(&chart)),
-        Format::Csv => csv_text(&chart),
-        Format::Table => table_text(&chart, machs.len()),
-    };
-    output::write_all(case.output.as_deref(), &text)
+    output::emit(case, &chart, args.plot.as_deref(), "regimes", panel, csv_text, |c: &_| table_text(c, machs.len()))
 }
 
 fn ui_verbose(case: &CaseArgs, model: &Model, key: &str, values: usize, machs: usize) {

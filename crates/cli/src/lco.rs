@@ -11,7 +11,7 @@
 use crate::load::{self, CliError};
 use crate::output;
 use crate::plot::{self, Curve, Panel, Stroke};
-use crate::{CaseArgs, Format};
+use crate::CaseArgs;
 use aeroplate::analysis::flutter::critical_lambda;
 use aeroplate::analysis::nonlinear::lco::{LcoPoint, LcoReport};
 use aeroplate::studies::chart::Mark;
@@ -155,17 +155,7 @@ pub fn run(args: &LcoArgs) -> Result<(), CliError> {
     ui_verbose(case, &model, &machs);
     model.check_cost(&Request::Flutter { convergence: false })?;
     let report = model.lco(&machs, probe).map_err(|e| renamed(e, "mach", "--mach"))?;
-    if let Some(p) = &args.plot {
-        let title = case.preset.as_deref().map(|n| format!("{n}: limit cycles")).unwrap_or("limit cycles".into());
-        let (panel, strokes) = panel(&title, &report);
-        plot::render_styled(p, &[panel], &[strokes])?;
-    }
-    let text = match case.format {
-        Format::Json => format!("{:#}\n", crate::report::to_json(&report)),
-        Format::Csv => csv_text(&report),
-        Format::Table => table_text(&report),
-    };
-    output::write_all(case.output.as_deref(), &text)
+    output::emit(case, &report, args.plot.as_deref(), "limit cycles", panel, csv_text, table_text)
 }
 
 fn ui_verbose(case: &CaseArgs, model: &Model, machs: &[f64]) {

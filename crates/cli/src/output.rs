@@ -168,6 +168,32 @@ pub fn temp_for(path: &Path, key: &str, suffix: &str) -> Result<tempfile::NamedT
     Ok(tmp)
 }
 
+/// The report of a large-deflection command (`lco`, `postbuckling`,
+/// `chart`) in the case's format: pretty JSON of the core's report, or the
+/// command's CSV or table text, written to `--output` or stdout; its plot
+/// first, when `--plot` asks for one (`title` after the preset's name).
+pub fn emit<T: serde::Serialize>(
+    case: &crate::CaseArgs,
+    report: &T,
+    plot: Option<&Path>,
+    title: &str,
+    panel: impl Fn(&str, &T) -> (crate::plot::Panel, Vec<crate::plot::Stroke>),
+    csv: impl Fn(&T) -> String,
+    table: impl Fn(&T) -> String,
+) -> Result<(), CliError> {
+    if let Some(p) = plot {
+        let title = case.preset.as_deref().map(|n| format!("{n}: {title}")).unwrap_or(title.to_string());
+        let (panel, strokes) = panel(&title, report);
+        crate::plot::render_styled(p, &[panel], &[strokes])?;
+    }
+    let text = match case.format {
+        crate::Format::Json => format!("{:#}\n", crate::report::to_json(report)),
+        crate::Format::Csv => csv(report),
+        crate::Format::Table => table(report),
+    };
+    write_all(case.output.as_deref(), &text)
+}
+
 /// Write `text` to `path` atomically, or to stdout when `path` is `None`.
 pub fn write_all(path: Option<&Path>, text: &str) -> Result<(), CliError> {
     match path {

@@ -12,7 +12,7 @@
 use crate::load::{self, CliError};
 use crate::output;
 use crate::plot::{self, Curve, Panel, Stroke};
-use crate::{CaseArgs, Format};
+use crate::CaseArgs;
 use aeroplate::analysis::nonlinear::postbuckling::{PostbucklingPoint, PostbucklingReport, LOAD_KEYS};
 use aeroplate::studies::axis::Axis;
 use aeroplate::studies::chart::Mark;
@@ -106,17 +106,7 @@ pub fn run(args: &PostbucklingArgs) -> Result<(), CliError> {
     model.check_cost(&Request::Buckling)?;
     // The core refuses a key it does not vary (naming `vary`) before any assembly.
     let report = model.postbuckling(&key, &values).map_err(renamed)?;
-    if let Some(p) = &args.plot {
-        let title = case.preset.as_deref().map(|n| format!("{n}: post-buckling")).unwrap_or("post-buckling".into());
-        let (panel, strokes) = panel(&title, &report);
-        plot::render_styled(p, &[panel], &[strokes])?;
-    }
-    let text = match case.format {
-        Format::Json => format!("{:#}\n", crate::report::to_json(&report)),
-        Format::Csv => csv_text(&report),
-        Format::Table => table_text(&report),
-    };
-    output::write_all(case.output.as_deref(), &text)
+    output::emit(case, &report, args.plot.as_deref(), "post-buckling", panel, csv_text, table_text)
 }
 
 fn ui_verbose(case: &CaseArgs, model: &Model, key: &str, n: usize) {

@@ -6,50 +6,22 @@
 //! input (exit 2, one message naming the flag, no panic).
 #![allow(clippy::unwrap_used)]
 
-use assert_cmd::Command;
+mod support;
+
 use serde_json::Value;
-use std::path::{Path, PathBuf};
+use support::{case_file, ok, p, refused_on_one_line as refused};
 
 const CASE: &str = "[plate]\nlength = 0.3\nwidth = 0.3\n[analysis]\nmach_min = 1.5\nmach_max = 60\n\
 [materials.al]\nkind = \"isotropic\"\nyoungs_modulus = 70e9\npoisson_ratio = 0.3\ndensity = 2700\n\
 thermal_expansion = 23e-6\n[[layer]]\nthickness = 0.002\nmaterial = \"al\"\n[modes]\nx = 12\ny = 4\n\
 [nonlinear]\nmodes = 6\n";
 
+fn case() -> (tempfile::TempDir, std::path::PathBuf) {
+    case_file("heat.toml", CASE)
+}
+
 const VARY: &str = "load.delta_t=0,4.89018,9.78036";
 const MACH: &str = "2,5,8";
-
-fn case() -> (tempfile::TempDir, PathBuf) {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("heat.toml");
-    std::fs::write(&path, CASE).unwrap();
-    (dir, path)
-}
-
-fn aeroplate() -> Command {
-    Command::cargo_bin("aeroplate").expect("the aeroplate binary")
-}
-
-fn ok(args: &[&str]) -> String {
-    let out = aeroplate().args(args).output().unwrap();
-    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
-    String::from_utf8(out.stdout).unwrap()
-}
-
-/// A refused run: exit status 2, one line on stderr naming `needle`, no panic.
-fn refused(args: &[&str], needle: &str) -> String {
-    let out = aeroplate().args(args).output().unwrap();
-    let err = String::from_utf8(out.stderr).unwrap();
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-    assert!(out.stdout.is_empty(), "{args:?}: wrote a result");
-    assert!(!err.contains("panicked"), "{args:?}: {err}");
-    assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
-    assert!(err.contains(needle), "{args:?}: `{needle}` not in {err}");
-    err
-}
-
-fn p(path: &Path) -> &str {
-    path.to_str().unwrap()
-}
 
 /// The CSV row at (value, mach), its fields split.
 fn row<'a>(rows: &'a [Vec<&'a str>], value: f64, mach: f64) -> &'a [&'a str] {

@@ -8,50 +8,22 @@
 //! columns (a peak voltage per patch), rows, JSON Lines and plot.
 #![allow(clippy::unwrap_used)]
 
-use assert_cmd::Command;
+mod support;
+
 use serde_json::Value;
-use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use support::{case_file, ok, p, refused};
 
 /// The aluminium plate of tests/nonlinear.rs: 0.3 m square, 2 mm thick.
 const CASE: &str = "[plate]\nlength = 0.3\nwidth = 0.3\n[analysis]\nmach_min = 1.5\nmach_max = 60.0\n\
 [materials.al]\nkind = \"isotropic\"\nyoungs_modulus = 70e9\npoisson_ratio = 0.3\ndensity = 2700.0\n\
 [[layer]]\nthickness = 0.002\nmaterial = \"al\"\n[modes]\nx = 12\ny = 4\n[nonlinear]\nmodes = 6\n";
 
+fn case() -> (tempfile::TempDir, std::path::PathBuf) {
+    case_file("al.toml", CASE)
+}
+
 /// The Mach numbers of most runs: four below the Hopf point (Ma 7.358), three above.
 const MACHS: &str = "5.5:9:0.5";
-
-/// The case file in a fresh temporary folder (kept alive by the guard).
-fn case() -> (tempfile::TempDir, PathBuf) {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("al.toml");
-    std::fs::write(&path, CASE).unwrap();
-    (dir, path)
-}
-
-fn aeroplate() -> Command {
-    Command::cargo_bin("aeroplate").expect("the aeroplate binary")
-}
-
-fn ok(args: &[&str]) -> String {
-    let out = aeroplate().args(args).output().unwrap();
-    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
-    String::from_utf8(out.stdout).unwrap()
-}
-
-/// A refused run: exit status 2, one line on stderr naming `needle`, no panic, within 3 s.
-fn refused(args: &[&str], needle: &str) -> String {
-    let start = Instant::now();
-    let out = aeroplate().args(args).output().unwrap();
-    let took = start.elapsed();
-    let err = String::from_utf8(out.stderr).unwrap();
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-    assert!(out.stdout.is_empty(), "{args:?}: wrote a result");
-    assert!(!err.contains("panicked"), "{args:?}: {err}");
-    assert!(err.contains(needle), "{args:?}: `{needle}` not in {err}");
-    assert!(took < Duration::from_secs(3), "{args:?} took {took:?}: checked after the work");
-    err
-}
 
 /// The header and the rows (fields) of a CSV text.
 fn csv(text: &str) -> (String, Vec<Vec<String>>) {
@@ -62,10 +34,6 @@ fn csv(text: &str) -> (String, Vec<Vec<String>>) {
 
 fn num(s: &str) -> f64 {
     s.parse().unwrap_or_else(|_| panic!("`{s}` is not a number"))
-}
-
-fn p(path: &Path) -> &str {
-    path.to_str().unwrap()
 }
 
 #[test]

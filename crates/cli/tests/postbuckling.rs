@@ -7,14 +7,19 @@
 //! bad input (exit 2, one message naming the flag or key, no panic).
 #![allow(clippy::unwrap_used)]
 
-use assert_cmd::Command;
+mod support;
+
 use serde_json::Value;
-use std::path::{Path, PathBuf};
+use support::{case_file, ok, p, refused_on_one_line as refused};
 
 /// The heated square of tests/nonlinear.rs.
 const CASE: &str = "[plate]\nlength = 0.3\nwidth = 0.3\ninplane = \"SSSS\"\n[materials.al]\nkind = \"isotropic\"\n\
 youngs_modulus = 70e9\npoisson_ratio = 0.3\ndensity = 2700.0\nthermal_expansion = 23e-6\n\
 [[layer]]\nthickness = 0.002\nmaterial = \"al\"\n[modes]\nx = 12\ny = 12\n[nonlinear]\nmodes = 1\n";
+
+fn case() -> (tempfile::TempDir, std::path::PathBuf) {
+    case_file("heat.toml", CASE)
+}
 
 /// pi^2 h^2 (1/a^2 + 1/b^2) / (12 (1 + nu) alpha).
 fn critical() -> f64 {
@@ -24,39 +29,6 @@ fn critical() -> f64 {
 
 /// The one-mode centre deflection at dT = 2 dT_cr: sqrt((dT/dT_cr - 1) / 1.31625).
 const AT_TWICE: f64 = 0.871627;
-
-fn case() -> (tempfile::TempDir, PathBuf) {
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("heat.toml");
-    std::fs::write(&path, CASE).unwrap();
-    (dir, path)
-}
-
-fn aeroplate() -> Command {
-    Command::cargo_bin("aeroplate").expect("the aeroplate binary")
-}
-
-fn ok(args: &[&str]) -> String {
-    let out = aeroplate().args(args).output().unwrap();
-    assert!(out.status.success(), "{args:?}: {}", String::from_utf8_lossy(&out.stderr));
-    String::from_utf8(out.stdout).unwrap()
-}
-
-/// A refused run: exit status 2, one line on stderr naming `needle`, no panic.
-fn refused(args: &[&str], needle: &str) -> String {
-    let out = aeroplate().args(args).output().unwrap();
-    let err = String::from_utf8(out.stderr).unwrap();
-    assert_eq!(out.status.code(), Some(2), "{args:?}: {err}");
-    assert!(out.stdout.is_empty(), "{args:?}: wrote a result");
-    assert!(!err.contains("panicked"), "{args:?}: {err}");
-    assert_eq!(err.trim_end().lines().count(), 1, "{args:?}: {err}");
-    assert!(err.contains(needle), "{args:?}: `{needle}` not in {err}");
-    err
-}
-
-fn p(path: &Path) -> &str {
-    path.to_str().unwrap()
-}
 
 /// The values below, at and above the buckling temperature: 1 K and 2 dT_cr.
 fn vary() -> String {
