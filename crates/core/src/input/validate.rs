@@ -55,13 +55,13 @@ impl Config {
         }
 
         let nl = &self.nonlinear;
-        if let Some(n) = nl.modes.filter(|n| !(1..=crate::system::nonlinear::MAX_NONLINEAR_MODES).contains(n)) {
+        if let Some(n) = nl.modes.filter(|n| !(1..=crate::model::limits::MAX_NONLINEAR_MODES).contains(n)) {
             return Err(Error::invalid(
                 "nonlinear.modes",
                 n,
                 format!(
                     "must be between 1 and {}: the membrane's stiffness grows as the fourth power of the modes",
-                    crate::system::nonlinear::MAX_NONLINEAR_MODES
+                    crate::model::limits::MAX_NONLINEAR_MODES
                 ),
             ));
         }

@@ -16,6 +16,11 @@ pub const DEFAULT_MAX_WORK: f64 = 1e12;
 /// Upper bound on x * y sine modes (the state matrix is 2N x 2N, dense).
 pub const MAX_MODES: usize = 2500;
 
+/// The largest `nonlinear.modes` of the large-deflection model: its
+/// condensed membrane holds (n (n + 1) / 2)^2 numbers and its Floquet
+/// monodromy 4 n^2 states.
+pub const MAX_NONLINEAR_MODES: usize = 40;
+
 /// What one request may take; [`Limits::default`] is the documented default.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Limits {

@@ -32,9 +32,7 @@ use faer::Mat;
 /// number of modes is measured in docs/nonlinear.md).
 pub const DEFAULT_NONLINEAR_MODES: usize = 12;
 
-/// The largest `nonlinear.modes`: the condensed membrane holds (n (n + 1) / 2)^2
-/// numbers and the Floquet monodromy 4 n^2 states.
-pub const MAX_NONLINEAR_MODES: usize = 40;
+pub use crate::model::limits::MAX_NONLINEAR_MODES;
 
 /// Degree of the integrated-Legendre in-plane fields along each side.
 pub const INPLANE_DEGREE: usize = 24;

@@ -56,6 +56,9 @@ pub struct PostbucklingReport {
     pub stop: String,
 }
 
+/// The most load values one post-buckling analysis takes (as many as a study axis).
+pub const MAX_VALUES: usize = 1_000_000;
+
 /// The largest centre deflection (thicknesses) a branch is followed to.
 pub const MAX_DEFLECTION: f64 = 12.0;
 
@@ -73,11 +76,11 @@ impl Model {
         if values.is_empty() {
             return Err(Error::invalid(key, "[]", "give at least one value"));
         }
-        if values.len() > crate::studies::axis::MAX_POINTS {
+        if values.len() > MAX_VALUES {
             return Err(Error::invalid(
                 "vary",
                 format!("{} values", values.len()),
-                format!("at most {} values", crate::studies::axis::MAX_POINTS),
+                format!("at most {MAX_VALUES} values"),
             ));
         }
         for &v in values {
