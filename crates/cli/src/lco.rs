@@ -86,12 +86,7 @@ pub fn point(flag: &str, s: &str) -> Result<[f64; 2], CliError> {
 
 /// The core's error about `key` (`probe`, `mach`, `lambda`) as the CLI's `flag`.
 pub fn renamed(e: Error, key: &str, flag: &str) -> CliError {
-    CliError::from(match e {
-        Error::InvalidParameter { key: k, value, reason } if k == key => {
-            Error::InvalidParameter { key: flag.to_string(), value, reason }
-        }
-        e => e,
-    })
+    CliError::from(e.renamed(key, flag))
 }
 
 /// The probe of `--probe` checked on the plate of `model` (the core's

@@ -228,6 +228,18 @@ pub fn in_context(origin: Option<&str>, e: &Error) -> String {
 pub type Result<T> = std::result::Result<T, Error>;
 
 impl Error {
+    /// This error with the key `from` of an [`Error::InvalidParameter`]
+    /// named `to` (a front-end's name for it: a CLI flag, a Python
+    /// argument); any other error unchanged.
+    pub fn renamed(self, from: &str, to: &str) -> Self {
+        match self {
+            Error::InvalidParameter { key, value, reason } if key == from => {
+                Error::InvalidParameter { key: to.to_string(), value, reason }
+            }
+            e => e,
+        }
+    }
+
     /// Build an [`Error::InvalidParameter`] from anything displayable.
     /// A value that is a number is kept in its shortest form ([`num`]).
     pub fn invalid(key: &str, value: impl std::fmt::Display, reason: impl Into<String>) -> Self {

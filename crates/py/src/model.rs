@@ -483,16 +483,10 @@ impl PyModel {
     fn postbuckling<'py>(&self, py: Python<'py>, key: &str, values: Vec<f64>) -> PyResult<Bound<'py, PyDict>> {
         let sys = Arc::clone(&self.system);
         let key_text = key.to_string();
-        let report = py.detach(move || sys.model().postbuckling(&key_text, &values)).map_err(|e| {
+        let report = py
+            .detach(move || sys.model().postbuckling(&key_text, &values))
             // The core names the varied key `vary` (the CLI's flag): here it is the argument `key`.
-            let e = match e {
-                Error::InvalidParameter { key: k, value, reason } if k == "vary" => {
-                    Error::InvalidParameter { key: "key".into(), value, reason }
-                }
-                e => e,
-            };
-            self.error(py, e)
-        })?;
+            .map_err(|e| self.error(py, e.renamed("vary", "key")))?;
         crate::nonlinear::postbuckling(py, &report)
     }
 
@@ -522,16 +516,10 @@ impl PyModel {
     ) -> PyResult<Bound<'py, PyDict>> {
         let sys = Arc::clone(&self.system);
         let key_text = key.to_string();
-        let chart = py.detach(move || sys.model().regime_chart(&key_text, &values, &machs)).map_err(|e| {
+        let chart = py
+            .detach(move || sys.model().regime_chart(&key_text, &values, &machs))
             // The core names the varied key `vary` (the CLI's flag): here it is the argument `key`.
-            let e = match e {
-                Error::InvalidParameter { key: k, value, reason } if k == "vary" => {
-                    Error::InvalidParameter { key: "key".into(), value, reason }
-                }
-                e => e,
-            };
-            self.error(py, e)
-        })?;
+            .map_err(|e| self.error(py, e.renamed("vary", "key")))?;
         crate::nonlinear::chart(py, &chart)
     }
 

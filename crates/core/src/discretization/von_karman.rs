@@ -99,45 +99,34 @@ impl CubicStiffness {
         self.n
     }
 
-    /// The pair products s_(kl) = (2 - [k = l]) q_k q_l, so that
+    /// The pair products s_(kl) = (2 - [k = l]) q_k q_l into `s`, so that
     /// sum_kl over ordered pairs equals sum over unordered ones of s.
-    fn products(&self, q: &[f64]) -> Vec<f64> {
+    fn products_into(&self, q: &[f64], s: &mut [f64]) {
         let n = self.n;
-        let mut s = vec![0.0; self.g.nrows()];
         for k in 0..n {
             for l in k..n {
                 s[self.pair[k * n + l]] = if k == l { q[k] * q[k] } else { 2.0 * q[k] * q[l] };
             }
         }
-        s
-    }
-
-    /// t_(ij) = sum_(kl) G_(ij)(kl) s_(kl): the condensed membrane
-    /// resultant of each pair at q (times 2).
-    fn contracted(&self, q: &[f64]) -> Vec<f64> {
-        let s = self.products(q);
-        let np = s.len();
-        self.rows.chunks_exact(np).map(|row| row.iter().zip(&s).map(|(g, x)| g * x).sum()).collect()
     }
 
     /// The membrane force f_m(q) = 1/2 sum_jkl G_(mj)(kl) q_j q_k q_l on
     /// each mode (the gradient of [`Self::energy`]).
     pub fn force(&self, q: &[f64]) -> Vec<f64> {
-        let n = self.n;
-        let t = self.contracted(q);
-        (0..n).map(|m| 0.5 * (0..n).map(|j| q[j] * t[self.pair[m * n + j]]).sum::<f64>()).collect()
+        let np = self.pairs();
+        let (mut s, mut t, mut out) = (vec![0.0; np], vec![0.0; np], vec![0.0; self.n]);
+        self.force_into(q, &mut s, &mut t, &mut out);
+        out
     }
 
     /// [`Self::force`] into `out` with the caller's buffers `s`, `t` (pairs
-    /// long): no allocation, for time integration.
+    /// long): no allocation, for time integration. t_(ij) = sum_(kl)
+    /// G_(ij)(kl) s_(kl) is the condensed membrane resultant of each pair
+    /// (times 2).
     pub fn force_into(&self, q: &[f64], s: &mut [f64], t: &mut [f64], out: &mut [f64]) {
         let n = self.n;
         let np = s.len();
-        for k in 0..n {
-            for l in k..n {
-                s[self.pair[k * n + l]] = if k == l { q[k] * q[k] } else { 2.0 * q[k] * q[l] };
-            }
-        }
+        self.products_into(q, s);
         for (tp, row) in t.iter_mut().zip(self.rows.chunks_exact(np)) {
             *tp = dot4(row, s);
         }
@@ -147,16 +136,22 @@ impl CubicStiffness {
         }
     }
 
+    /// The tangent stiffness df_m/dq_r = 1/2 t_(mr) + sum_jl q_j q_l G_(mj)(rl)
+    /// (symmetric), n x n.
+    pub fn jacobian(&self, q: &[f64]) -> Mat<f64> {
+        let (n, np) = (self.n, self.pairs());
+        let (mut s, mut t, mut h, mut out) = (vec![0.0; np], vec![0.0; np], vec![0.0; np * n], vec![0.0; n * n]);
+        self.jacobian_into(q, &mut s, &mut t, &mut h, &mut out);
+        Mat::from_fn(n, n, |m, r| out[m * n + r])
+    }
+
     /// [`Self::jacobian`] into `out` (row-major n x n) with the caller's
-    /// buffers `s`, `t` (pairs long) and `h` (pairs x n): no allocation.
+    /// buffers `s`, `t` (pairs long) and `h` (pairs x n,
+    /// h_(p)r = sum_l G_(p)(rl) q_l): no allocation.
     pub fn jacobian_into(&self, q: &[f64], s: &mut [f64], t: &mut [f64], h: &mut [f64], out: &mut [f64]) {
         let n = self.n;
         let np = s.len();
-        for k in 0..n {
-            for l in k..n {
-                s[self.pair[k * n + l]] = if k == l { q[k] * q[k] } else { 2.0 * q[k] * q[l] };
-            }
-        }
+        self.products_into(q, s);
         for (p, row) in self.rows.chunks_exact(np).enumerate() {
             t[p] = dot4(row, s);
             for r in 0..n {
@@ -178,26 +173,6 @@ impl CubicStiffness {
     /// Number of unordered pairs of modes, n (n + 1) / 2.
     pub fn pairs(&self) -> usize {
         self.g.nrows()
-    }
-
-    /// The tangent stiffness df_m/dq_r = 1/2 t_(mr) + sum_jl q_j q_l G_(mj)(rl)
-    /// (symmetric), row-major n x n.
-    pub fn jacobian(&self, q: &[f64]) -> Mat<f64> {
-        let n = self.n;
-        let t = self.contracted(q);
-        // h[(p, r)] = sum_l G_(p)(rl) q_l
-        let np = t.len();
-        // h[p * n + r] = sum_l G_(p)(rl) q_l
-        let mut h = vec![0.0; np * n];
-        for (p, row) in self.rows.chunks_exact(np).enumerate() {
-            for r in 0..n {
-                let idx = &self.pair[r * n..(r + 1) * n];
-                h[p * n + r] = idx.iter().zip(q).map(|(&c, x)| row[c] * x).sum();
-            }
-        }
-        Mat::from_fn(n, n, |m, r| {
-            0.5 * t[self.pair[m * n + r]] + (0..n).map(|j| q[j] * h[self.pair[m * n + j] * n + r]).sum::<f64>()
-        })
     }
 
     /// The membrane strain energy V(q) = q . f(q) / 4 (a quartic form).

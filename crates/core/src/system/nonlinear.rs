@@ -212,11 +212,6 @@ impl NonlinearSystem {
         &self.ginv * self.cubic.jacobian(q)
     }
 
-    /// The unpremultiplied membrane force f(q) and the modal mass G^-1's inverse, for energy balances.
-    pub fn membrane_force(&self, q: &[f64]) -> Vec<f64> {
-        self.cubic.force(q)
-    }
-
     /// The row of modal coordinates to w(x, y): Phi^T W(x, y).
     pub fn w_modal_row(&self, x: f64, y: f64) -> Vec<f64> {
         let row = self.linear.w_row(x, y);

@@ -7,7 +7,6 @@
 use super::continuation::{trace, Branch};
 use super::floquet::multipliers;
 use super::harmonic::Balance;
-use super::hopf::Hopf;
 use crate::analysis::flutter::critical_lambda;
 use crate::error::{Error, Result};
 use crate::system::nonlinear::NonlinearSystem;
@@ -148,7 +147,7 @@ impl NonlinearSystem {
             if m < hopf.mach {
                 points.push(flat(m, critical_lambda(model, m), rows.sensors.len()));
             }
-            for y in crossings(&bal, &branch, &hopf, m) {
+            for y in crossings(&bal, &branch, m) {
                 let (p, d) = self.orbit_point(&bal, &y, &rows, model)?;
                 defect = defect.max(d);
                 points.push(p);
@@ -308,7 +307,7 @@ fn extreme(f: &dyn Fn(f64) -> f64, largest: bool) -> f64 {
 /// The orbits of `branch` at Mach number `m`: Newton at fixed Ma from each
 /// segment of the branch that crosses it (the first segment, from the
 /// Hopf point, with the amplitude's square-root growth).
-fn crossings(bal: &Balance<'_>, branch: &Branch, hopf: &Hopf, m: f64) -> Vec<Vec<f64>> {
+fn crossings(bal: &Balance<'_>, branch: &Branch, m: f64) -> Vec<Vec<f64>> {
     let nx = bal.nx();
     let ms = m / bal.scale[2];
     let pts = &branch.points;
@@ -337,6 +336,5 @@ fn crossings(bal: &Balance<'_>, branch: &Branch, hopf: &Hopf, m: f64) -> Vec<Vec
             }
         }
     }
-    let _ = hopf;
     out
 }
