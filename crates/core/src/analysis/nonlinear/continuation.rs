@@ -114,3 +114,44 @@ pub fn trace(bal: &Balance<'_>, hopf: &Hopf, lo: f64, hi: f64, max_amplitude: f6
     }
     Ok(Branch { points, stop })
 }
+
+/// The solutions at `target` of the parameter (coordinate `param`) of a
+/// branch traced through `points` (its first point the bifurcation, of zero
+/// amplitude): `solve` at the fixed parameter from each segment that
+/// crosses it. The first segment's guess grows its amplitude coordinates
+/// (`0..amplitudes`) as the square root of the step (the branch leaves the
+/// bifurcation as a parabola); the others interpolate. Solutions of zero
+/// amplitude, and those within `tolerance(amplitude)` (largest coordinate
+/// difference) of one already found, are left out.
+pub fn crossings(
+    points: &[Vec<f64>],
+    amplitudes: usize,
+    param: usize,
+    target: f64,
+    mut solve: impl FnMut(Vec<f64>) -> Option<Vec<f64>>,
+    tolerance: impl Fn(f64) -> f64,
+) -> Vec<Vec<f64>> {
+    let mut out: Vec<Vec<f64>> = Vec::new();
+    for k in 0..points.len().saturating_sub(1) {
+        let (a, b) = (&points[k], &points[k + 1]);
+        let (pa, pb) = (a[param], b[param]);
+        if (pa - target) * (pb - target) > 0.0 || pa == pb {
+            continue;
+        }
+        let t = (target - pa) / (pb - pa);
+        let guess: Vec<f64> = if k == 0 {
+            let s = t.max(0.0).sqrt();
+            (0..b.len()).map(|j| if j < amplitudes { s * b[j] } else { a[j] + t * (b[j] - a[j]) }).collect()
+        } else {
+            (0..a.len()).map(|j| a[j] + t * (b[j] - a[j])).collect()
+        };
+        if let Some(y) = solve(guess) {
+            let amp = (0..amplitudes).map(|j| y[j].abs()).fold(0.0, f64::max);
+            let apart = |o: &Vec<f64>| (0..amplitudes).map(|j| (o[j] - y[j]).abs()).fold(0.0, f64::max);
+            if amp > 1e-9 && !out.iter().any(|o| apart(o) < tolerance(amp)) {
+                out.push(y);
+            }
+        }
+    }
+    out
+}

@@ -305,36 +305,12 @@ fn extreme(f: &dyn Fn(f64) -> f64, largest: bool) -> f64 {
 }
 
 /// The orbits of `branch` at Mach number `m`: Newton at fixed Ma from each
-/// segment of the branch that crosses it (the first segment, from the
-/// Hopf point, with the amplitude's square-root growth).
+/// segment of the branch that crosses it ([`super::continuation::crossings`]).
 fn crossings(bal: &Balance<'_>, branch: &Branch, m: f64) -> Vec<Vec<f64>> {
     let nx = bal.nx();
     let ms = m / bal.scale[2];
-    let pts = &branch.points;
-    let mut out: Vec<Vec<f64>> = Vec::new();
-    for k in 0..pts.len().saturating_sub(1) {
-        let (a, b) = (&pts[k], &pts[k + 1]);
-        let (ma, mb) = (a[nx + 1], b[nx + 1]);
-        if (ma - ms) * (mb - ms) > 0.0 || ma == mb {
-            continue;
-        }
-        let t = (ms - ma) / (mb - ma);
-        let guess: Vec<f64> = if k == 0 {
-            let s = t.max(0.0).sqrt();
-            (0..b.len()).map(|j| if j < nx { s * b[j] } else { a[j] + t * (b[j] - a[j]) }).collect()
-        } else {
-            (0..a.len()).map(|j| a[j] + t * (b[j] - a[j])).collect()
-        };
-        let mut c = vec![0.0; nx + 2];
-        c[nx + 1] = 1.0;
-        if let Ok((y, _)) = bal.solve(guess, &[(c, ms)]) {
-            let amp = (0..nx).map(|j| y[j].abs()).fold(0.0, f64::max);
-            let dup =
-                out.iter().any(|o| (0..nx).map(|j| (o[j] - y[j]).abs()).fold(0.0, f64::max) < 1e-6 * amp.max(1.0));
-            if amp > 1e-9 && !dup {
-                out.push(y);
-            }
-        }
-    }
-    out
+    let mut c = vec![0.0; nx + 2];
+    c[nx + 1] = 1.0;
+    let solve = |guess: Vec<f64>| bal.solve(guess, &[(c.clone(), ms)]).ok().map(|(y, _)| y);
+    super::continuation::crossings(&branch.points, nx, nx + 1, ms, solve, |amp| 1e-6 * amp.max(1.0))
 }

@@ -180,29 +180,10 @@ impl Model {
                 branch: 0,
             });
             let vs = v / scale[1];
-            let mut found: Vec<Vec<f64>> = Vec::new();
-            for k in 0..pts.len() - 1 {
-                let (a, b) = (pts[k][n], pts[k + 1][n]);
-                if (a - vs) * (b - vs) > 0.0 || a == b {
-                    continue;
-                }
-                let t = (vs - a) / (b - a);
-                let g: Vec<f64> = if k == 0 {
-                    let s = t.max(0.0).sqrt();
-                    (0..=n).map(|j| if j < n { s * pts[1][j] } else { vs }).collect()
-                } else {
-                    (0..=n).map(|j| pts[k][j] + t * (pts[k + 1][j] - pts[k][j])).collect()
-                };
-                let mut c = vec![0.0; n + 1];
-                c[n] = 1.0;
-                if let Ok(y) = eq.solve(g, &(c, vs)) {
-                    let amp = y[..n].iter().map(|x| x.abs()).fold(0.0, f64::max);
-                    let dup = found.iter().any(|o| (0..n).map(|j| (o[j] - y[j]).abs()).fold(0.0, f64::max) < 1e-7);
-                    if amp > 1e-9 && !dup {
-                        found.push(y);
-                    }
-                }
-            }
+            let mut c = vec![0.0; n + 1];
+            c[n] = 1.0;
+            let solve = |g: Vec<f64>| eq.solve(g, &(c.clone(), vs)).ok();
+            let found = super::continuation::crossings(&pts, n, n, vs, solve, |_| 1e-7);
             for y in &found {
                 let p = to_point(y, 1)?;
                 let mirror = PostbucklingPoint { centre_deflection: -p.centre_deflection, branch: 2, ..p.clone() };
