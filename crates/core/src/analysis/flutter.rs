@@ -125,6 +125,15 @@ pub struct FlutterResult {
     /// that truncation by doubling the retained modes). Absent otherwise.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub refinement_failure: Option<RefinementFailure>,
+    /// When asked for (`flutter --sensitivities`): dMa_c/dp of every design
+    /// parameter of the control, keyed as the case names it
+    /// ([`crate::analysis::sensitivity`]); `null` where Ma_c is not
+    /// differentiable in it. Absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensitivities: Option<std::collections::BTreeMap<String, Option<f64>>>,
+    /// What the sensitivities leave out, and why. Absent when empty.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sensitivity_notes: Vec<String>,
 }
 
 /// Why a whole-space refinement ([`crate::analysis::refine`]) left a
@@ -248,6 +257,8 @@ impl AeroelasticSystem {
             flow_angle: Some(self.model().structure().flow_angle).filter(|&l| l != 0.0),
             modal_mach: None,
             refinement_failure: None,
+            sensitivities: None,
+            sensitivity_notes: Vec::new(),
         };
         if status == FlutterStatus::NoneInRange {
             return r;

@@ -10,6 +10,7 @@ pub mod nonlinear;
 pub mod refine;
 pub mod response;
 pub mod search;
+pub mod sensitivity;
 pub mod series;
 pub mod spectrum;
 pub mod spillover;

@@ -175,6 +175,53 @@ impl Pencil {
     }
 }
 
+/// The right and left null vectors of T(i omega, Ma) at a critical point
+/// of the whole discretization: T r = 0 and l^H T = 0 ([`Pencil::null_vectors`]).
+#[derive(Debug, Clone)]
+pub struct NullVectors {
+    /// r, unit 2-norm.
+    pub right: Vec<c64>,
+    /// l, unit 2-norm.
+    pub left: Vec<c64>,
+    /// The larger of ||T r|| and ||T^H l|| relative to
+    /// omega^2 ||(M + Mp) v|| + ||(K + Kp) v|| of the same vector: how
+    /// nearly singular T is at the point (about the point's own relative
+    /// error; 1 far from a critical point).
+    pub residual: f64,
+}
+
+impl Pencil {
+    /// The null vectors of T(i `omega`, `mach`) by inverse iteration
+    /// (three solves with T for r, three with T^H for l, from generic
+    /// starts); `None` when T cannot be factored or an iterate is not
+    /// finite.
+    pub fn null_vectors(&mut self, mach: f64, omega: f64) -> Option<NullVectors> {
+        let n = self.s.dof();
+        let lu = self.factor(omega, mach)?;
+        let unit = |z: Mat<c64>| -> Option<Mat<c64>> {
+            let norm = z.norm_l2();
+            (norm > 0.0 && norm.is_finite()).then(|| z * faer::Scale(c64::new(1.0 / norm, 0.0)))
+        };
+        let start = |phase: f64| Mat::from_fn(n, 1, |k, _| c64::new(1.0 + 0.5 * (1.7 * k as f64 + phase).sin(), 0.0));
+        let (mut r, mut l) = (start(0.0), start(0.9));
+        for _ in 0..INVERSE_ITERATIONS {
+            r = unit(lu.solve(&r))?;
+            l = unit(lu.solve_adjoint(&l))?;
+        }
+        let sv2 = omega * omega;
+        let scale = |v: &[c64]| {
+            let norm = |x: Vec<c64>| x.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
+            let (m, mp) = (self.s.m.apply_complex(v), self.s.mp.apply_complex(v));
+            let (k, kp) = (self.s.k.apply_complex(v), self.s.kp.apply_complex(v));
+            sv2 * norm(m.iter().zip(&mp).map(|(a, b)| a + b).collect())
+                + norm(k.iter().zip(&kp).map(|(a, b)| a + b).collect())
+        };
+        let (rv, lv): (Vec<c64>, Vec<c64>) = ((0..n).map(|k| r[(k, 0)]).collect(), (0..n).map(|k| l[(k, 0)]).collect());
+        let residual = (lu.times(&r).norm_l2() / scale(&rv)).max(lu.adjoint_times(&l).norm_l2() / scale(&lv));
+        residual.is_finite().then_some(NullVectors { right: rv, left: lv, residual })
+    }
+}
+
 /// Refine the critical point (`mach0`, `omega0`, mode `r0` in the
 /// discretization's coordinates) of a modal reduction of `s` to the
 /// critical point of the whole discretization, by Newton's method on

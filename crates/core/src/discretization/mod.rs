@@ -66,6 +66,12 @@ pub trait Discretization: Debug + Send + Sync + SameAs {
     fn w_slopes_on_grid(&self, _xs: &[f64], _ys: &[f64], _w: &[f64]) -> Option<[faer::Mat<f64>; 2]> {
         None
     }
+    /// The gradient rows (dW/dx, dW/dy) at (x, y) of its w shape functions,
+    /// in the order of [`Self::w_values`]: how a point sensor's row moves
+    /// with the sensor. `None` when the basis cannot give them.
+    fn w_gradients(&self, _x: f64, _y: f64) -> Option<[Vec<f64>; 2]> {
+        None
+    }
     /// Assemble every Mach-independent matrix of `structure`, dense or
     /// sparse as the discretization stores them ([`crate::linalg::op::Op`]).
     fn assemble(&self, structure: &Structure) -> Result<Matrices>;

@@ -404,6 +404,38 @@ impl Factored {
         }
     }
 
+    /// T^-H b (the adjoint solve, for left null vectors y^H T = 0).
+    pub fn solve_adjoint(&self, b: &Mat<c64>) -> Mat<c64> {
+        match &self.lu {
+            ComplexLu::Dense(lu) => lu.solve_adjoint(b),
+            ComplexLu::Sparse(lu) => lu.solve_adjoint(b),
+        }
+    }
+
+    /// T x (the combined matrix the factors are of).
+    pub fn times(&self, x: &Mat<c64>) -> Mat<c64> {
+        match &self.t {
+            ComplexOp::Sparse(t) => {
+                let mut y = Mat::<c64>::zeros(t.nrows(), x.ncols());
+                sparse_dense_matmul(y.as_mut(), Accum::Add, t.as_ref(), x.as_ref(), c64::new(1.0, 0.0), Par::Seq);
+                y
+            }
+            ComplexOp::Dense(t) => t * x,
+        }
+    }
+
+    /// T^H x.
+    pub fn adjoint_times(&self, x: &Mat<c64>) -> Mat<c64> {
+        match &self.t {
+            ComplexOp::Sparse(t) => {
+                let mut y = Mat::<c64>::zeros(t.ncols(), x.ncols());
+                sparse_dense_matmul(y.as_mut(), Accum::Add, t.adjoint(), x.as_ref(), c64::new(1.0, 0.0), Par::Seq);
+                y
+            }
+            ComplexOp::Dense(t) => t.adjoint() * x,
+        }
+    }
+
     /// T^-1 b with one step of iterative refinement (the residual
     /// b - T x in working precision, solved again): on an ill-conditioned
     /// T (graded spline spans) it keeps Newton's iterates from wandering at

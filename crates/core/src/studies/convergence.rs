@@ -399,6 +399,15 @@ pub fn critical_mach_to_target(model: &Model) -> Result<(FlutterResult, FlutterC
     critical_mach_to_target_with(model, &Fresh)
 }
 
+/// [`critical_mach_to_target`] with the result's sensitivities
+/// ([`FlutterResult::with_sensitivities`]) at its critical point, on the
+/// discretization the result is on (grown to `modes.target` when the
+/// case sets one).
+pub fn critical_mach_to_target_with_sensitivities(model: &Model) -> Result<(FlutterResult, FlutterConvergence)> {
+    let (m, r, conv) = grown_to_target_with(model, &Fresh)?;
+    Ok((r.with_sensitivities(&m)?, conv))
+}
+
 /// [`critical_mach_to_target`] with each level's system from `build`.
 pub(crate) fn critical_mach_to_target_with(model: &Model, build: Build) -> Result<(FlutterResult, FlutterConvergence)> {
     grown_to_target_with(model, build).map(|(_, r, conv)| (r, conv))

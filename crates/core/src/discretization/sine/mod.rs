@@ -51,6 +51,15 @@ impl Discretization for SineBasis {
     /// A laminate with bending-twist coupling (|D16| or |D26| > 1e-12 D11,
     /// MODEL.md section 10) couples the sine modes of unlike parity, so the
     /// series converges slowly (docs/laminates.md).
+    fn w_gradients(&self, x: f64, y: f64) -> Option<[Vec<f64>; 2]> {
+        let grad = |n: usize| {
+            let (i, j) = self.label(n);
+            let (a, b) = (self.alpha(i), self.beta(j));
+            [a * (a * x).cos() * (b * y).sin(), b * (a * x).sin() * (b * y).cos()]
+        };
+        Some([(0..self.len()).map(|n| grad(n)[0]).collect(), (0..self.len()).map(|n| grad(n)[1]).collect()])
+    }
+
     fn notes(&self, structure: &Structure) -> Vec<String> {
         let twist = structure.laminate.bending_twist_measure();
         if twist <= 1e-12 {

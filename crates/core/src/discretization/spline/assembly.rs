@@ -239,7 +239,6 @@ pub fn assemble(model: &Structure, edges: Edges, spec: SplineSpec) -> Result<Mat
     let lam = &model.laminate;
     let d: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| lam.d[(i, j)]));
     let (mut kt, mut mt) = (Vec::new(), Vec::new());
-    let h = model.thickness;
     match model.theory {
         Theory::Kirchhoff => {
             let kappa: Vec<Strain> = vec![vec![w(1.0, 2, 0)], vec![w(1.0, 0, 2)], vec![w(2.0, 1, 1)]];
@@ -250,11 +249,6 @@ pub fn assemble(model: &Structure, edges: Edges, spec: SplineSpec) -> Result<Mat
                 let (kt_m, mt_m) = membrane_terms(lam, &kappa, -1.0, None);
                 kt.extend(kt_m);
                 mt.extend(mt_m);
-            }
-            for (i, p) in model.patches.iter().enumerate() {
-                let c = [[p.c11, p.c12, 0.0], [p.c12, p.c11, 0.0], [0.0, 0.0, p.c66]];
-                kt.extend(quadratic(&kappa, &scaled(&c, p.z3(h)), Region::Patch(i)));
-                mt.extend(quadratic(&[vec![w(1.0, 0, 0)]], &[vec![p.density * p.thickness]], Region::Patch(i)));
             }
         }
         Theory::Mindlin => {
@@ -283,15 +277,12 @@ pub fn assemble(model: &Structure, edges: Edges, spec: SplineSpec) -> Result<Mat
                 kt.extend(kt_m);
                 mt.extend(mt_m);
             }
-            for (i, p) in model.patches.iter().enumerate() {
-                let z3 = p.z3(h);
-                let c = [[p.c11, p.c12, 0.0], [p.c12, p.c11, 0.0], [0.0, 0.0, p.c66]];
-                let r = Region::Patch(i);
-                kt.extend(quadratic(&kappa, &scaled(&c, z3), r));
-                kt.extend(quadratic(&gamma, &diag2(model.shear_correction * p.c66 * p.thickness), r));
-                mt.extend(quadratic(&fields, &diag3(p.density * p.thickness, p.density * z3), r));
-            }
         }
+    }
+    for i in 0..model.patches.len() {
+        let (k_patch, m_patch) = patch_terms(model, i);
+        kt.extend(k_patch);
+        mt.extend(m_patch);
     }
     let ps = &model.prestress;
     let kg = (!ps.is_zero()).then(|| {
@@ -314,38 +305,8 @@ pub fn assemble(model: &Structure, edges: Edges, spec: SplineSpec) -> Result<Mat
     };
     let ad = on_w([0, 0], [0, 0]);
     let n = space.dof();
-    // Vectors: products of 1-D moments, per coordinate.
-    let moment = |region: usize, field: Field, ax: usize, ay: usize| -> Vec<f64> {
-        let mut v = vec![0.0; n];
-        if let Some(fs) = space.field(field) {
-            let (gx, gy) = (&tables.x[region], &tables.y[region]);
-            for i in fs.x.clone() {
-                for j in fs.y.clone() {
-                    v[fs.index(i, j)] = gx.m[ax][i] * gy.m[ay][j];
-                }
-            }
-        }
-        v
-    };
-    let f = moment(0, Field::W, 0, 0);
-    let mut k2 = Vec::new();
-    for (i, p) in model.patches.iter().enumerate() {
-        let r = 1 + i;
-        k2.push(match model.theory {
-            // K2 = e31 / h_p Z2 int_patch (W_xx + W_yy) dA (MODEL.md section 3).
-            Theory::Kirchhoff => {
-                let s = p.e31 / p.thickness * p.z2(h);
-                let (a, b) = (moment(r, Field::W, 2, 0), moment(r, Field::W, 0, 2));
-                a.iter().zip(&b).map(|(a, b)| s * (a + b)).collect()
-            }
-            // K2 = -e31 / h_p Z2 int_patch (phx_x + phy_y) dA (mindlin.rs).
-            Theory::Mindlin => {
-                let s = -p.e31 / p.thickness * p.z2(h);
-                let (a, b) = (moment(r, Field::PhiX, 1, 0), moment(r, Field::PhiY, 0, 1));
-                a.iter().zip(&b).map(|(a, b)| s * (a + b)).collect()
-            }
-        });
-    }
+    let f = moment(&space, &tables, 0, Field::W, 0, 0);
+    let k2: Vec<Vec<f64>> = (0..model.patches.len()).map(|i| coupling(model, &space, &tables, i)).collect();
     let none: Vec<Vec<f64>> = Vec::new();
     let (sensors, kp, mp, cp) = match &model.control {
         Some(c) => {
@@ -380,6 +341,73 @@ pub fn assemble(model: &Structure, edges: Edges, spec: SplineSpec) -> Result<Mat
         is_w,
         mode_labels: Arc::new(HalfWaves { space }),
     })
+}
+
+/// The per-coordinate products of the 1-D moments of `field` over table
+/// region `region`: int_R d^(ax, ay) N_c dA for every coordinate c.
+fn moment(space: &SplineSpace, tables: &Tables, region: usize, field: Field, ax: usize, ay: usize) -> Vec<f64> {
+    let mut v = vec![0.0; space.dof()];
+    if let Some(fs) = space.field(field) {
+        let (gx, gy) = (&tables.x[region], &tables.y[region]);
+        for i in fs.x.clone() {
+            for j in fs.y.clone() {
+                v[fs.index(i, j)] = gx.m[ax][i] * gy.m[ay][j];
+            }
+        }
+    }
+    v
+}
+
+/// The coupling vector K2 of patch `i` over the tables' region of that
+/// patch (MODEL.md section 3).
+fn coupling(model: &Structure, space: &SplineSpace, tables: &Tables, i: usize) -> Vec<f64> {
+    let p = &model.patches[i];
+    let (r, h) = (1 + i, model.thickness);
+    match model.theory {
+        // K2 = e31 / h_p Z2 int_patch (W_xx + W_yy) dA (MODEL.md section 3).
+        Theory::Kirchhoff => {
+            let s = p.e31 / p.thickness * p.z2(h);
+            let (a, b) = (moment(space, tables, r, Field::W, 2, 0), moment(space, tables, r, Field::W, 0, 2));
+            a.iter().zip(&b).map(|(a, b)| s * (a + b)).collect()
+        }
+        // K2 = -e31 / h_p Z2 int_patch (phx_x + phy_y) dA (mindlin.rs).
+        Theory::Mindlin => {
+            let s = -p.e31 / p.thickness * p.z2(h);
+            let (a, b) = (moment(space, tables, r, Field::PhiX, 1, 0), moment(space, tables, r, Field::PhiY, 0, 1));
+            a.iter().zip(&b).map(|(a, b)| s * (a + b)).collect()
+        }
+    }
+}
+
+/// The stiffness and mass terms of patch `i` on its footprint: bending
+/// Z3 c on the theory's curvatures, mass rho_p h_p (and for Mindlin the
+/// shear kappa c66 h_p and the rotary inertia rho_p Z3).
+fn patch_terms(model: &Structure, i: usize) -> (Vec<Term>, Vec<Term>) {
+    let p = &model.patches[i];
+    let r = Region::Patch(i);
+    let c = [[p.c11, p.c12, 0.0], [p.c12, p.c11, 0.0], [0.0, 0.0, p.c66]];
+    let z3 = p.z3(model.thickness);
+    match model.theory {
+        Theory::Kirchhoff => {
+            let kappa: Vec<Strain> = vec![vec![w(1.0, 2, 0)], vec![w(1.0, 0, 2)], vec![w(2.0, 1, 1)]];
+            let kt = quadratic(&kappa, &scaled(&c, z3), r);
+            let mt = quadratic(&[vec![w(1.0, 0, 0)]], &[vec![p.density * p.thickness]], r);
+            (kt, mt)
+        }
+        Theory::Mindlin => {
+            let (px, py) = (Field::PhiX, Field::PhiY);
+            let kappa: Vec<Strain> =
+                vec![vec![(1.0, px, 1, 0)], vec![(1.0, py, 0, 1)], vec![(1.0, px, 0, 1), (1.0, py, 1, 0)]];
+            let gamma: Vec<Strain> = vec![vec![w(1.0, 1, 0), (1.0, px, 0, 0)], vec![w(1.0, 0, 1), (1.0, py, 0, 0)]];
+            let fields: Vec<Strain> = vec![vec![w(1.0, 0, 0)], vec![(1.0, px, 0, 0)], vec![(1.0, py, 0, 0)]];
+            let s = model.shear_correction * p.c66 * p.thickness;
+            let (m0, m2) = (p.density * p.thickness, p.density * z3);
+            let mut kt = quadratic(&kappa, &scaled(&c, z3), r);
+            kt.extend(quadratic(&gamma, &[vec![s, 0.0], vec![0.0, s]], r));
+            let diag = vec![vec![m0, 0.0, 0.0], vec![0.0, m2, 0.0], vec![0.0, 0.0, m2]];
+            (kt, quadratic(&fields, &diag, r))
+        }
+    }
 }
 
 /// Geometric stiffness on the w block of `space` (MODEL.md section 11; N

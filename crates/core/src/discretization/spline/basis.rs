@@ -144,6 +144,22 @@ impl Discretization for SplineBasis {
         Some([&dx * &c * vy.transpose(), &vx * &c * dy.transpose()])
     }
 
+    /// (X_i' Y_j, X_i Y_j') at (x, y) over the w block, in its coordinate order.
+    fn w_gradients(&self, x: f64, y: f64) -> Option<[Vec<f64>; 2]> {
+        let s = &self.space;
+        let w = &s.fields[0];
+        let (vx, dx, vy, dy) = (s.bx.all(x, 0), s.bx.all(x, 1), s.by.all(y, 0), s.by.all(y, 1));
+        let mut out = [vec![0.0; w.len()], vec![0.0; w.len()]];
+        for i in w.x.clone() {
+            for j in w.y.clone() {
+                let c = w.index(i, j);
+                out[0][c] = dx[i] * vy[j];
+                out[1][c] = vx[i] * dy[j];
+            }
+        }
+        Some(out)
+    }
+
     /// [`super::assembly::assemble`]: sparse matrices, coordinate labels the
     /// functions' (i, j) indices (1-based), mode labels from half-wave
     /// counts.
