@@ -68,6 +68,7 @@ nav:
       - The B-spline basis: docs/spline.md
       - Mindlin plate theory: docs/theory-mindlin.md
       - Limit cycles and post-buckling: docs/nonlinear.md
+      - Control design: docs/control.md
   - Validation:
       - Measured results: docs/RESULTS.md
       - The paper reproduced: gallery/reproduce/report.md

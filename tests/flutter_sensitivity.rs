@@ -151,8 +151,7 @@ fn without_a_flutter_point_there_is_nothing_to_differentiate() {
     let r = model.system().unwrap().critical_mach().unwrap();
     assert!(matches!(flutter_sensitivities(&model, &r), Err(Error::NoFlutter(_))));
     // A case without [control] has a flutter point and no design parameters.
-    let mut c = Config::default();
-    c.control = None;
+    let c = Config { control: None, ..Default::default() };
     let model = c.validate().unwrap();
     let r = model.system().unwrap().critical_mach().unwrap();
     let s = flutter_sensitivities(&model, &r).unwrap();

@@ -111,6 +111,11 @@ enum Command {
         /// Skip the convergence report (one search on the basis as given).
         #[arg(long)]
         no_convergence: bool,
+        /// Also give dMa_c/dp for every design parameter of the control
+        /// (gains, patch edges, sensor position) at the critical point
+        /// (JSON key `sensitivities`).
+        #[arg(long)]
+        sensitivities: bool,
     },
     /// Linear buckling under the in-plane [load]: the load factor s at which
     /// the plate buckles, its mode and the critical resultants.
@@ -372,16 +377,23 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
             let conv = aeroplate::studies::frequency_convergence::frequencies_converged(&sys)?;
             output::write_all(c.output.as_deref(), &report::frequencies(&sys, &conv, c.format))
         }
-        Command::Flutter { case: c, no_convergence } => {
+        Command::Flutter { case: c, no_convergence, sensitivities } => {
             let model = load::model(c.config.as_deref(), c.preset.as_deref(), &c.set)?;
             ui::verbose(|| c.describe(&model));
             model.check_cost(&Request::Flutter { convergence: !no_convergence })?;
             if *no_convergence {
-                let r = model.system()?.critical_mach()?;
+                let mut r = model.system()?.critical_mach()?;
+                if *sensitivities {
+                    r = r.with_sensitivities(&model)?;
+                }
                 return output::write_all(c.output.as_deref(), &report::flutter(&model, &r, None, c.format));
             }
             // The report's levels include the requested basis: no separate assembly of it.
-            let (r, conv) = aeroplate::studies::convergence::critical_mach_to_target(&model)?;
+            let (r, conv) = if *sensitivities {
+                aeroplate::studies::convergence::critical_mach_to_target_with_sensitivities(&model)?
+            } else {
+                aeroplate::studies::convergence::critical_mach_to_target(&model)?
+            };
             ui::verbose(|| {
                 let levels: Vec<String> = conv.sequence.iter().map(|((x, y), _)| format!("{x} x {y}")).collect();
                 let (x, y) = r.modes;

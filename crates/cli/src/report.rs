@@ -263,6 +263,17 @@ pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergenc
                     );
                 }
             }
+            if let Some(sens) = &r.sensitivities {
+                let _ =
+                    writeln!(out, "sensitivities          dMa_c/dp at the critical point (implicit function theorem)");
+                for (key, v) in sens {
+                    let v = v.map_or("not differentiable here".to_string(), |v| format!("{v:.6e}"));
+                    let _ = writeln!(out, "  {key:<21} {v}");
+                }
+                for n in &r.sensitivity_notes {
+                    let _ = writeln!(out, "  note: {n}");
+                }
+            }
             if let Some(sp) = &r.spillover {
                 let _ = match (sp.stable, sp.unstable_mode) {
                     (true, _) => match sp.within_rounding {

@@ -287,18 +287,30 @@ impl PyModel {
     /// size (``FlutterResult.convergence``, ``.extrapolated_mach``,
     /// ``.estimated_error``; the basis grown to ``modes.target`` when the
     /// case sets one), at the cost of a search per coarser level;
-    /// ``convergence=False`` runs one search on the basis as given.
-    #[pyo3(signature = (*, convergence=true))]
-    fn critical_mach(&self, py: Python<'_>, convergence: bool) -> PyResult<PyFlutterResult> {
+    /// ``convergence=False`` runs one search on the basis as given. With
+    /// ``sensitivities=True`` the result also carries dMa_c/dp of every
+    /// design parameter of the control (``FlutterResult.sensitivities``;
+    /// the CLI's ``flutter --sensitivities``).
+    #[pyo3(signature = (*, convergence=true, sensitivities=false))]
+    fn critical_mach(&self, py: Python<'_>, convergence: bool, sensitivities: bool) -> PyResult<PyFlutterResult> {
+        use aeroplate::studies::convergence::{critical_mach_to_target, critical_mach_to_target_with_sensitivities};
         if convergence {
             let sys = Arc::clone(&self.system);
-            let (r, c) = py
-                .detach(move || aeroplate::studies::convergence::critical_mach_to_target(sys.model()))
-                .map_err(|e| self.error(py, e))?;
+            let run = if sensitivities { critical_mach_to_target_with_sensitivities } else { critical_mach_to_target };
+            let (r, c) = py.detach(move || run(sys.model())).map_err(|e| self.error(py, e))?;
             return Ok(PyFlutterResult { r, conv: Some(c) });
         }
         let sys = Arc::clone(&self.system);
-        let r = py.detach(move || sys.critical_mach()).map_err(|e| self.error(py, e))?;
+        let r = py
+            .detach(move || {
+                let r = sys.critical_mach()?;
+                if sensitivities {
+                    r.with_sensitivities(sys.model())
+                } else {
+                    Ok(r)
+                }
+            })
+            .map_err(|e| self.error(py, e))?;
         Ok(PyFlutterResult { r, conv: None })
     }
 

@@ -208,6 +208,20 @@ impl PyFlutterResult {
             F::OutsideRange => "outside_range",
         })
     }
+    /// dMa_c/dp of every design parameter of the control (gains, patch
+    /// edges, sensor coordinates), keyed as the case names it
+    /// (``"control.kd"``, ``"patch.x[1]"``, ``"patch.2.kv"``, ...), with
+    /// None where Ma_c is not differentiable in it; None unless asked for
+    /// (``Model.critical_mach(sensitivities=True)``).
+    #[getter]
+    fn sensitivities(&self) -> Option<std::collections::BTreeMap<String, Option<f64>>> {
+        self.r.sensitivities.clone()
+    }
+    /// What the sensitivities leave out, and why (empty when nothing).
+    #[getter]
+    fn sensitivity_notes(&self) -> Vec<String> {
+        self.r.sensitivity_notes.clone()
+    }
     /// True when the search found a crossing in the range.
     #[getter]
     fn is_flutter(&self) -> bool {

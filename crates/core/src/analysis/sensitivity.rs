@@ -24,20 +24,26 @@
 //! through the patch's own mass and stiffness:
 //! - a gain G_kk of patch k: T_p = w K2_k s_k^T with w = 1 (Kd), s (Kv),
 //!   -s^2 (Ka);
-//! - an edge coordinate e of patch k's footprint: T_p = s^2 dM/de + dK/de +
-//!   sum_j W_kj dK2_k/de s_j^T + sum_i W_ik K2_i ds_k/de^T, with the law's
-//!   W = Kd + s Kv - s^2 Ka, dM/de, dK/de, dK2/de from the basis held fixed
-//!   ([`crate::discretization::Discretization::patch_edge_derivative`]),
-//!   and ds_k/de = dK2_k/de for a strain sensor, half the gradient row at
-//!   the centre for a point sensor that defaults to the patch centre (it
-//!   moves with the patch), zero for a point sensor placed by the case;
+//! - an edge coordinate e of patch k's footprint: T_p = dT/de of the whole
+//!   assembly, the mesh moving with the edge as the spline basis grades it
+//!   (and a point sensor that defaults to the patch centre moving with the
+//!   patch). l^H (dT/de) r is formed from entry-wise differences of the
+//!   matrices assembled with e moved by +-h and +-2h (h = 1e-5 of the
+//!   shorter side), Richardson-extrapolated: the implicit function theorem
+//!   is exact, the derivative of the assembly is a difference. Measured
+//!   against differences of whole-space runs: 2e-6 to 2e-5 on the default
+//!   12-span mesh and the sine basis, 1.2e-3 on a 62-span mesh, whose
+//!   finest spans (6e-4 m) make T ill-conditioned enough that rounding
+//!   limits the difference. Where the mesh changes its layout within 2h
+//!   (a span count of a piece flips, so the matrices change size or jump)
+//!   Ma_c is not differentiable in e and no number is given;
 //! - a coordinate of patch j's point sensor: T_p = sum_k W_kj K2_k
 //!   (d s_j/dx)^T, the gradient row of the w functions at the sensor
 //!   ([`crate::discretization::Discretization::w_gradients`]).
 //!
 //! Each is one bilinear form l^H A r: the whole set costs one complex LU of
-//! T at the critical point (the null vectors) and, per patch edge, one
-//! assembly of the patch's edge integrals.
+//! T at the critical point (the null vectors) and, per patch edge, four
+//! assemblies.
 
 use crate::analysis::buckling::assemble_unbuckled;
 use crate::analysis::flutter::{FlutterResult, FlutterStatus};
@@ -102,7 +108,7 @@ pub fn flutter_sensitivities(model: &Model, r: &FlutterResult) -> Result<Flutter
     let nv = pencil
         .null_vectors(mach, omega)
         .ok_or_else(|| Error::NoConvergence { what: "null vectors of T(i omega, Ma)".into(), iterations: None })?;
-    if !(nv.residual <= MAX_RESIDUAL) {
+    if nv.residual.is_nan() || nv.residual > MAX_RESIDUAL {
         return Err(Error::Residual {
             what: format!(
                 "critical point's null vector (the result is not a critical point of the whole discretization{})",
@@ -148,13 +154,15 @@ pub fn flutter_sensitivities(model: &Model, r: &FlutterResult) -> Result<Flutter
         .sensors
         .iter()
         .map(|sensor| match sensor {
-            Sensor::Point(p) => model.discretization().w_gradients(p[0], p[1]).map(|g| g.map(|row| at.reading(&mats.w_row(&row)))),
+            Sensor::Point(p) => {
+                model.discretization().w_gradients(p[0], p[1]).map(|g| g.map(|row| at.reading(&mats.w_row(&row))))
+            }
             Sensor::Strain => None,
         })
         .collect();
-    for j in 0..np {
-        let Sensor::Point(_) = control.sensors[j] else { continue };
-        let Some(g) = &grads[j] else {
+    for (j, (sensor, grad)) in control.sensors.iter().zip(&grads).enumerate() {
+        let Sensor::Point(_) = sensor else { continue };
+        let Some(g) = grad else {
             out.notes.push(format!("{}: the basis gives no gradient of its functions", names.sensor(j, 0)));
             continue;
         };
@@ -163,33 +171,53 @@ pub fn flutter_sensitivities(model: &Model, r: &FlutterResult) -> Result<Flutter
             out.values.insert(names.sensor(j, axis), Some(slope(sum)));
         }
     }
-    let (side, base) = (model.length().min(model.width()), at.form(&at.t(&mats)));
+    let side = model.length().min(model.width());
     for k in 0..np {
         for edge in PatchEdge::ALL {
             let key = names.edge(k, edge);
             let h = EDGE_STEP * side;
-            // l^H T r on the structure with the edge moved by d (None off the plate, or on a mesh of other size).
-            let moved = |d: f64| -> Option<c64> {
+            // The matrices of the structure with the edge moved by d: Err(true)
+            // off the plate, Err(false) on a mesh of another size (its span
+            // count changes: a layout change between the two sides).
+            let moved = |d: f64| -> std::result::Result<Matrices, bool> {
                 let structure = moved_edge(model, k, edge, d, names.centred[k]);
-                let m = model.discretization().assemble(&structure).ok()?;
-                (m.dof() == mats.dof()).then(|| at.form(&at.t(&m)))
+                let m = model.discretization().assemble(&structure).map_err(|_| true)?;
+                if m.dof() == mats.dof() {
+                    Ok(m)
+                } else {
+                    Err(false)
+                }
             };
-            let (hi, lo) = (moved(h).map(|g| (g - base) / h), moved(-h).map(|g| (base - g) / h));
-            let value = match (hi, lo) {
-                (Some(hi), Some(lo)) if (hi - lo).norm() <= SMOOTH * (hi + lo).norm() => Some(0.5 * (hi + lo)),
-                (Some(_), Some(_)) => {
-                    out.notes.push(format!(
-                        "{key}: the mesh changes its layout at this edge position (the one-sided slopes differ), so \
-                         Ma_c is not differentiable there"
-                    ));
+            // Central differences of l^H T r at h and 2h (one-sided where
+            // the edge cannot move outward), over entry-wise differences.
+            let central = |h: f64| match (moved(h), moved(-h)) {
+                (Ok(hi), Ok(lo)) => Ok((at.form_difference(&hi, &lo) / (2.0 * h), true)),
+                (Ok(hi), Err(true)) => Ok((at.form_difference(&hi, &mats) / h, false)),
+                (Err(true), Ok(lo)) => Ok((at.form_difference(&mats, &lo) / h, false)),
+                (Err(off), _) | (_, Err(off)) => Err(off),
+            };
+            let layout = |out: &mut FlutterSensitivities| {
+                out.notes.push(format!(
+                    "{key}: the mesh changes its layout within {:.1e} m of this edge position, so Ma_c is not \
+                     differentiable there",
+                    2.0 * h
+                ))
+            };
+            let value = match (central(h), central(2.0 * h)) {
+                (Ok((g1, true)), Ok((g2, true))) if (g1 - g2).norm() <= SMOOTH * g1.norm() => {
+                    // Richardson: the h^2 terms cancel.
+                    Some((4.0 * g1 - g2) / 3.0)
+                }
+                (Ok((g1, false)), Ok((g2, false))) if (g1 - g2).norm() <= SMOOTH * g1.norm() => {
+                    out.notes.push(format!("{key}: one-sided (the edge is on the plate's edge)"));
+                    Some(2.0 * g1 - g2)
+                }
+                (Err(true), _) | (_, Err(true)) => {
+                    out.notes.push(format!("{key}: the structure cannot be assembled with the edge moved"));
                     None
                 }
-                (Some(one), None) | (None, Some(one)) => {
-                    out.notes.push(format!("{key}: one-sided (the edge cannot move both ways)"));
-                    Some(one)
-                }
-                (None, None) => {
-                    out.notes.push(format!("{key}: the structure cannot be assembled with the edge moved"));
+                _ => {
+                    layout(&mut out);
                     None
                 }
             };
@@ -199,18 +227,22 @@ pub fn flutter_sensitivities(model: &Model, r: &FlutterResult) -> Result<Flutter
     Ok(out)
 }
 
-/// The step of a patch edge, relative to the shorter plate side, in the
-/// central difference of l^H T r over the assembled matrices: the matrices
-/// are smooth in the edge (the spline mesh moves with it), so the
-/// difference's truncation is about 1e-10 and its rounding about 1e-10 of
-/// the slope.
-const EDGE_STEP: f64 = 1e-6;
+/// The step h of a patch edge, relative to the shorter plate side, in the
+/// central differences of l^H T r over the assembled matrices (at h and
+/// 2h, Richardson-extrapolated). The matrices are smooth in the edge (the
+/// spline mesh moves with it, its finest spans a few 1e-4 m), but T is
+/// ill-conditioned on a graded mesh, so l^H T r carries a rounding of
+/// about 1e-16 ||l|| ||T|| ||r||: 1e-6 of the side left the two one-sided
+/// slopes 1 % apart on a 62-span mesh from rounding alone; at 1e-5 the
+/// differences' truncation (h / span)^2 is the larger error, and
+/// Richardson removes it.
+const EDGE_STEP: f64 = 1e-5;
 
-/// Largest relative difference of the two one-sided slopes of l^H T r in
-/// a patch edge at which the edge is a smooth parameter: they differ by
-/// h T'' (about 1e-6 here); a change of the mesh layout between the two
-/// sides makes them differ by order one.
-const SMOOTH: f64 = 1e-3;
+/// Largest relative difference of the central differences at h and 2h of
+/// l^H T r in a patch edge at which the edge is a smooth parameter: they
+/// differ by 3 C h^2 (below 1e-3 here); a change of the mesh layout within
+/// 2h makes them differ by order one.
+const SMOOTH: f64 = 1e-2;
 
 /// `model`'s structure with edge `edge` of patch `k` moved by `d`, and
 /// the patch's sensor with it when it sits at the patch centre by default.
@@ -306,6 +338,15 @@ impl<'a> Point<'a> {
         ];
         t.extend(m.cp.as_ref().map(|cp| (s, cp)));
         t
+    }
+
+    /// l^H (T(a) - T(b)) r of two sets of matrices of one size, the
+    /// operators subtracted entry by entry ([`Op::minus`]).
+    fn form_difference(&self, a: &Matrices, b: &Matrices) -> c64 {
+        let diffs: Vec<(c64, Op)> =
+            self.t(a).into_iter().zip(self.t(b)).map(|((w, x), (_, y))| (w, x.minus(y))).collect();
+        let terms: Vec<(c64, &Op)> = diffs.iter().map(|(w, d)| (*w, d)).collect();
+        self.form(&terms)
     }
 
     /// T_s = 2 s (M + Mp) + mu Ad + Cp.

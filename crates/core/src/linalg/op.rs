@@ -173,6 +173,17 @@ impl Op {
         }
     }
 
+    /// self - other, entry by entry (one rounding per entry: the difference
+    /// of two nearly equal operators keeps its relative accuracy, where
+    /// the difference of their products with a vector would not); sparse
+    /// when either is.
+    pub fn minus(&self, other: &Op) -> Op {
+        match (self, other) {
+            (Op::Dense(a), Op::Dense(b)) => Op::Dense(a - b),
+            _ => Op::Sparse(shifted_sum(&self.sparse_view(), &other.sparse_view(), -1.0)),
+        }
+    }
+
     /// The largest |A_ij|.
     pub fn max_abs(&self) -> f64 {
         match self {
