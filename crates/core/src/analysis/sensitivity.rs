@@ -28,13 +28,13 @@
 //!   assembly, the mesh moving with the edge as the spline basis grades it
 //!   (and a point sensor that defaults to the patch centre moving with the
 //!   patch). l^H (dT/de) r is formed from entry-wise differences of the
-//!   matrices assembled with e moved by +-h and +-2h (h = 1e-5 of the
+//!   matrices assembled with e moved by +-h and +-2h (h = 2e-4 of the
 //!   shorter side), Richardson-extrapolated: the implicit function theorem
 //!   is exact, the derivative of the assembly is a difference. Measured
-//!   against differences of whole-space runs: 2e-6 to 2e-5 on the default
-//!   12-span mesh and the sine basis, 1.2e-3 on a 62-span mesh, whose
-//!   finest spans (6e-4 m) make T ill-conditioned enough that rounding
-//!   limits the difference. Where the mesh changes its layout within 2h
+//!   against differences of whole-space runs: 1e-6 to 2e-5 on the default
+//!   12-span mesh and the sine basis, 9e-5 on a 62-span mesh, whose finest
+//!   spans (6e-4 m) make T ill-conditioned enough that the rounding of
+//!   the assemblies limits the difference. Where the mesh changes its layout within 2h
 //!   (a span count of a piece flips, so the matrices change size or jump)
 //!   Ma_c is not differentiable in e and no number is given;
 //! - a coordinate of patch j's point sensor: T_p = sum_k W_kj K2_k
@@ -230,13 +230,13 @@ pub fn flutter_sensitivities(model: &Model, r: &FlutterResult) -> Result<Flutter
 /// The step h of a patch edge, relative to the shorter plate side, in the
 /// central differences of l^H T r over the assembled matrices (at h and
 /// 2h, Richardson-extrapolated). The matrices are smooth in the edge (the
-/// spline mesh moves with it, its finest spans a few 1e-4 m), but T is
-/// ill-conditioned on a graded mesh, so l^H T r carries a rounding of
-/// about 1e-16 ||l|| ||T|| ||r||: 1e-6 of the side left the two one-sided
-/// slopes 1 % apart on a 62-span mesh from rounding alone; at 1e-5 the
-/// differences' truncation (h / span)^2 is the larger error, and
-/// Richardson removes it.
-const EDGE_STEP: f64 = 1e-5;
+/// spline mesh moves with it), but T is ill-conditioned on a graded mesh
+/// and the rounding of two assemblies does not cancel: on a 62-span mesh
+/// (finest spans 6e-4 m) against differences of whole-space runs, steps of
+/// 1e-6, 1e-5, 1e-4 and 2e-4 of the side were 2e-3, 1.2e-3, 1.1e-4 and
+/// 9e-5 off (rounding falls as 1/h; Richardson removes the h^2
+/// truncation); on the default 12-span mesh every one of them within 1e-6.
+const EDGE_STEP: f64 = 2e-4;
 
 /// Largest relative difference of the central differences at h and 2h of
 /// l^H T r in a patch edge at which the edge is a smooth parameter: they
