@@ -23,6 +23,7 @@ __all__ = [
     "preset",
     "preset_info",
     "preset_names",
+    "design",
     "study",
     "study_preset",
     "response_preset",
@@ -357,6 +358,12 @@ class Model:
     def __hash__(self) -> int: ...
     def __reduce__(self) -> tuple[Any, tuple[Any, ...]]: ...
 
+def design(
+    model: Model,
+    free: Mapping[str, tuple[float, float]],
+    constraints: Optional[Mapping[str, float]] = None,
+    max_iterations: int = 30,
+) -> dict[str, Any]: ...
 def study(
     model: Model,
     grid: Union[Mapping[str, Any], list[dict[str, Any]]],

@@ -10,6 +10,7 @@
 //! stdout or `--output` only.
 
 mod chart;
+mod design;
 mod lco;
 mod load;
 mod manual;
@@ -182,6 +183,10 @@ enum Command {
     /// vacuo against one in-plane load: the buckling value, the centre
     /// deflection of the flat and buckled equilibria and their stability.
     Postbuckling(postbuckling::PostbucklingArgs),
+    /// Control design: the gains and patch placement (the `[design]` free
+    /// parameters, or --free KEY=LOWER:UPPER) that maximise Ma_c, the
+    /// closed loop without flow kept stable; the optimum checked converged.
+    Design(design::DesignArgs),
     /// The thermal-flutter chart of the large-deflection (von Karman) model:
     /// over one in-plane load and Mach numbers, each point's settled motion
     /// (flat, buckled, periodic or chaotic) from a run in time.
@@ -317,6 +322,7 @@ fn check_outputs(command: &Command) -> Result<(), load::CliError> {
         Command::Response(args) => args.outputs(),
         Command::Lco(args) => args.outputs(),
         Command::Postbuckling(args) => args.outputs(),
+        Command::Design(args) => args.outputs(),
         Command::Chart(args) => args.outputs(),
         Command::Preset { .. } | Command::Reproduce { .. } | Command::Completions { .. } | Command::Man { .. } => {
             (None, None)
@@ -519,6 +525,7 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
         Command::Response(args) => response::run(args),
         Command::Lco(args) => lco::run(args),
         Command::Postbuckling(args) => postbuckling::run(args),
+        Command::Design(args) => design::run(args),
         Command::Chart(args) => chart::run(args),
         Command::Reproduce { output_dir, threads, quick, set } => {
             let mut plan = if *quick { reproduce::Plan::quick() } else { reproduce::Plan::full() };
@@ -579,6 +586,7 @@ fn origin_of(command: &Command) -> Option<String> {
         Command::Response(args) => (&args.case, &[]),
         Command::Lco(args) => (&args.case, &[]),
         Command::Postbuckling(args) => (&args.case, args.vary()),
+        Command::Design(args) => (&args.case, &[]),
         Command::Chart(args) => (&args.case, args.vary()),
         Command::Reproduce { set, .. } if !set.is_empty() => {
             return Some(format!(

@@ -4,6 +4,7 @@
 //! `aeroplate` (python/aeroplate) re-exports everything here.
 
 mod convert;
+mod design;
 mod error;
 mod frames;
 mod limits;
@@ -21,6 +22,8 @@ use pyo3::prelude::*;
 /// (the compiled core of the ``aeroplate`` package).
 #[pymodule]
 mod _aeroplate {
+    #[pymodule_export]
+    use super::design::design;
     #[pymodule_export]
     use super::error::ConfigError;
     #[pymodule_export]

@@ -518,6 +518,36 @@ pub struct Config {
     /// shorthand of `plate.layers` equal layers over `plate.thickness`).
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub layer: Vec<LayerConfig>,
+    /// `[design]`, optional: what `aeroplate design` may change (the other
+    /// analyses ignore it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub design: Option<DesignConfig>,
+}
+
+/// `[design]`: the free parameters of `aeroplate design` and its
+/// constraints (docs/control.md).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields)]
+pub struct DesignConfig {
+    /// Free parameter -> [lower, upper]: a patch's gain (`control.kd`,
+    /// `control.kv`, `control.ka`; `patch.N.kd`, ...), one edge of its
+    /// footprint (`patch.x[0]`, `patch.N.y[1]`, ...), or its position
+    /// (`patch.x`, `patch.N.y`: the centre, the size kept).
+    pub free: BTreeMap<String, [f64; 2]>,
+    /// Largest growth rate max Re(lambda) (1/s) allowed to the closed loop
+    /// without flow: no structural mode may be destabilised by the
+    /// feedback (spillover). Default 0: stable, a growth rate within the
+    /// eigenvalues' rounding counting as 0; a negative value asks for that
+    /// much decay of every mode (only velocity feedback damps).
+    #[serde(default)]
+    pub max_growth_rate: f64,
+    /// Largest number of optimiser iterations. Default 30.
+    #[serde(default = "default_design_iterations")]
+    pub max_iterations: usize,
+}
+
+fn default_design_iterations() -> usize {
+    30
 }
 
 /// Exactly two numbers (serde's fixed-size arrays let extra elements pass).
@@ -664,6 +694,7 @@ impl Default for Config {
             nonlinear: NonlinearConfig::default(),
             materials: BTreeMap::new(),
             layer: Vec::new(),
+            design: None,
         }
     }
 }

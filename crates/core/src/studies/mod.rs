@@ -7,6 +7,7 @@ pub mod axis;
 pub mod chart;
 pub mod compute;
 pub mod convergence;
+pub mod design;
 pub mod extrapolation;
 pub mod frequency_convergence;
 pub mod preset_info;

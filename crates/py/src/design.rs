@@ -1,0 +1,60 @@
+//! `aeroplate.design`: control design on a model (the core's
+//! [`aeroplate::studies::design::design`], the CLI's `aeroplate design`),
+//! its report as a dict.
+
+use crate::model::PyModel;
+use aeroplate::input::config::DesignConfig;
+use aeroplate::Error;
+use pyo3::prelude::*;
+use pythonize::pythonize;
+use std::collections::BTreeMap;
+
+/// Maximise the critical Mach number of ``model`` over ``free`` (key ->
+/// ``(lower, upper)``: a gain ``"control.kd"``, ``"patch.2.kv"``, an edge
+/// ``"patch.x[0]"`` or a position ``"patch.x"``), subject to
+/// ``constraints`` (``{"max_growth_rate": rate}``: the largest growth rate
+/// in 1/s of the closed loop without flow, default 0), by projected
+/// coordinate ascent on the exact sensitivities (docs/control.md). Returns
+/// the report as a dict: ``status`` (``"optimal"``, ``"max_iterations"``,
+/// ``"infeasible"``), ``start_mach``, ``critical_mach``, ``free`` (each
+/// ``key``, ``lower``, ``upper``, ``start``, ``value``, ``gradient``,
+/// ``active``), ``growth_rate``, ``iterations``, ``evaluations``,
+/// ``check`` (a converged flutter run of the optimum), ``check_extrapolated``,
+/// ``check_feasible``, ``case`` (the optimum as a case dict) and ``notes``;
+/// the same keys as ``aeroplate design --format json``.
+#[pyfunction]
+#[pyo3(signature = (model, free, constraints=None, max_iterations=30))]
+pub fn design<'py>(
+    py: Python<'py>,
+    model: &PyModel,
+    free: BTreeMap<String, (f64, f64)>,
+    constraints: Option<BTreeMap<String, f64>>,
+    max_iterations: usize,
+) -> PyResult<Bound<'py, PyAny>> {
+    let mut cfg = model.config().clone();
+    let mut spec = DesignConfig {
+        free: free.into_iter().map(|(k, (lo, hi))| (k, [lo, hi])).collect(),
+        max_growth_rate: 0.0,
+        max_iterations,
+    };
+    for (key, value) in constraints.unwrap_or_default() {
+        match key.as_str() {
+            "max_growth_rate" => spec.max_growth_rate = value,
+            _ => {
+                return Err(model.error(
+                    py,
+                    Error::invalid(
+                        &format!("constraints.{key}"),
+                        value,
+                        "not a constraint of the design: the constraints are max_growth_rate",
+                    ),
+                ))
+            }
+        }
+    }
+    cfg.design = Some(spec);
+    let limits = model.system().model().limits();
+    let m = cfg.validate().map(|m| m.with_limits(limits)).map_err(|e| model.error(py, e))?;
+    let report = py.detach(move || aeroplate::studies::design::design(&m)).map_err(|e| model.error(py, e))?;
+    Ok(pythonize(py, &report)?)
+}

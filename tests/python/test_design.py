@@ -1,0 +1,55 @@
+"""Control design from Python: ``aeroplate.design`` gives the CLI's report
+(``aeroplate design --format json``), its optimum is the gain's bound where
+Ma_c rises with the gain (checked against the runs at the bounds), and bad
+inputs are named."""
+
+import json
+import subprocess
+
+import pytest
+
+import aeroplate
+
+_CASE = {"modes.x": 8, "modes.y": 4, "modes.retained": 16, "analysis.mach_max": 20.0}
+
+
+def _coarse() -> aeroplate.Model:
+    return aeroplate.Model().with_(_CASE)
+
+
+def test_the_gain_goes_to_its_bound_where_ma_c_rises_with_it():
+    m = _coarse()
+    r = aeroplate.design(m, {"control.kd": (0.0, 3e5)})
+    assert r["status"] == "optimal"
+    (kd,) = r["free"]
+    assert kd["key"] == "control.kd" and kd["value"] == 3e5 and kd["active"] == "upper"
+    assert kd["gradient"] > 0
+    at_bound = m.with_({"control.kd": 3e5}).critical_mach(convergence=False).critical_mach
+    assert r["critical_mach"] == pytest.approx(at_bound, rel=1e-9)
+    assert r["start_mach"] < r["critical_mach"]
+    assert r["check_feasible"] is True
+
+
+def test_the_cli_gives_the_same_report(cli):
+    args = [f"--set={k}={v}" for k, v in _CASE.items()]
+    out = subprocess.run(
+        [str(cli), "design", "--free", "control.kd=0:3e5", "--format", "json", *args],
+        check=True,
+        capture_output=True,
+        text=True,
+    ).stdout
+    theirs = json.loads(out)
+    ours = aeroplate.design(_coarse(), {"control.kd": (0.0, 3e5)})
+    assert theirs["critical_mach"] == ours["critical_mach"]
+    assert theirs["free"] == ours["free"]
+    assert theirs["status"] == ours["status"]
+
+
+def test_bad_inputs_are_named():
+    m = _coarse()
+    with pytest.raises(aeroplate.ConfigError, match="design.free.control.kx"):
+        aeroplate.design(m, {"control.kx": (0.0, 1.0)})
+    with pytest.raises(aeroplate.ConfigError, match="constraints.voltage"):
+        aeroplate.design(m, {"control.kd": (0.0, 1.0)}, {"voltage": 100.0})
+    with pytest.raises(aeroplate.ConfigError, match="design.free.control.kd"):
+        aeroplate.design(m, {"control.kd": (1.0, 2.0)})
