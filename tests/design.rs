@@ -17,7 +17,7 @@ fn coarse() -> Config {
 
 fn with_design(c: Config, free: &[(&str, [f64; 2])]) -> Config {
     let free = free.iter().map(|(k, b)| (k.to_string(), *b)).collect();
-    Config { design: Some(DesignConfig { free, max_growth_rate: 0.0, max_iterations: 30 }), ..c }
+    Config { design: Some(DesignConfig::new(free)), ..c }
 }
 
 fn mach(c: &Config, kd: f64, xc: f64) -> f64 {
@@ -97,4 +97,35 @@ fn an_infeasible_start_is_reported_as_infeasible() {
     assert_eq!(r.status, "infeasible");
     assert!(r.growth_rate.value > 0.0, "{:?}", r.growth_rate);
     assert!(r.check.is_none());
+}
+
+#[test]
+fn a_voltage_limit_binds_the_gain_where_the_disturbance_reaches_it() {
+    // Ma_c rises with Kd; the peak voltage of the disturbance (1 mm of the
+    // first mode at Mach 7.7) rises with it too, so the optimum is the gain
+    // at which the peak is the limit. The independent figure: that gain by
+    // bisection on direct response runs.
+    let mut c = with_design(coarse(), &[("control.kd", [0.0, 3e5])]);
+    let d = c.design.as_mut().unwrap();
+    (d.max_voltage, d.voltage_mach) = (Some(200.0), Some(7.7));
+    let r = design(&c.validate().unwrap()).unwrap();
+    assert_eq!(r.status, "optimal");
+    let v = r.voltage.unwrap();
+    assert!(v.active && v.value <= 200.0 && v.value > 199.0, "{v:?}");
+    let peak = |kd: f64| {
+        let c = coarse().with_value("control.kd", &kd.to_string()).unwrap();
+        let spec = aeroplate::ResponseSpec::new(7.7, 0.05, 2001);
+        c.validate().unwrap().system().unwrap().response(&spec).unwrap().peak_voltage.unwrap()
+    };
+    let (mut lo, mut hi) = (0.0, 3e5);
+    for _ in 0..40 {
+        let mid = 0.5 * (lo + hi);
+        if peak(mid) <= 200.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    let kd = r.free[0].value;
+    assert!((kd - lo).abs() <= 5e-3 * lo, "optimiser Kd {kd}, bisection {lo}");
 }

@@ -36,6 +36,14 @@ pub struct DesignArgs {
     /// design.max_iterations (default 30).
     #[arg(long, value_name = "N")]
     max_iterations: Option<usize>,
+    /// design.max_voltage: the largest peak voltage (V) of any patch for the
+    /// disturbance (1 mm of the first mode at rest, at --voltage-mach).
+    #[arg(long, value_name = "VOLTS", allow_hyphen_values = true)]
+    max_voltage: Option<f64>,
+    /// design.voltage_mach: the disturbance's Mach number (default 0.9
+    /// times the case's Ma_c).
+    #[arg(long, value_name = "MACH", allow_hyphen_values = true)]
+    voltage_mach: Option<f64>,
     /// Write the optimum as a case file (TOML) to FILE.
     #[arg(long, value_name = "FILE")]
     write_case: Option<PathBuf>,
@@ -65,11 +73,7 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
         output::check_target(p, "--write-case")?;
     }
     let mut cfg = load::config(case.config.as_deref(), case.preset.as_deref(), &case.set)?;
-    let mut spec = cfg.design.take().unwrap_or(DesignConfig {
-        free: Default::default(),
-        max_growth_rate: 0.0,
-        max_iterations: 30,
-    });
+    let mut spec = cfg.design.take().unwrap_or_else(|| DesignConfig::new(Default::default()));
     for f in &args.free {
         let (key, bounds) = free_spec(f)?;
         spec.free.insert(key, bounds);
@@ -79,6 +83,12 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
     }
     if let Some(n) = args.max_iterations {
         spec.max_iterations = n;
+    }
+    if let Some(v) = args.max_voltage {
+        spec.max_voltage = Some(v);
+    }
+    if let Some(m) = args.voltage_mach {
+        spec.voltage_mach = Some(m);
     }
     cfg.design = Some(spec);
     let file = case.config.as_deref().map(|p| p.display().to_string());
@@ -131,6 +141,17 @@ fn table_text(r: &DesignReport) -> String {
             out,
             "  {:<20} {:.6e}  in [{}, {}], start {}, dMa_c/dp {:.3e}{active}",
             f.key, f.value, f.lower, f.upper, f.start, f.gradient
+        );
+    }
+    if let Some(v) = &r.voltage {
+        let _ = writeln!(
+            out,
+            "peak voltage           {:.2} V, limit {} V (1 mm of the first mode at Mach {:.4}, {} s){}",
+            v.value,
+            v.limit,
+            v.mach,
+            v.duration,
+            if v.active { " (active: it stopped the last steps)" } else { "" }
         );
     }
     let g = &r.growth_rate;

@@ -12,13 +12,16 @@ use std::collections::BTreeMap;
 /// Maximise the critical Mach number of ``model`` over ``free`` (key ->
 /// ``(lower, upper)``: a gain ``"control.kd"``, ``"patch.2.kv"``, an edge
 /// ``"patch.x[0]"`` or a position ``"patch.x"``), subject to
-/// ``constraints`` (``{"max_growth_rate": rate}``: the largest growth rate
-/// in 1/s of the closed loop without flow, default 0), by projected
+/// ``constraints`` (``"max_growth_rate"``: the largest growth rate in 1/s
+/// of the closed loop without flow, default 0; ``"max_voltage"``: the
+/// largest peak voltage of any patch for 1 mm of the first mode at rest at
+/// Mach ``"voltage_mach"`` (default 0.9 Ma_c of the model) over
+/// ``"voltage_duration"`` s (default 0.05)), by projected
 /// coordinate ascent on the exact sensitivities (docs/control.md). Returns
 /// the report as a dict: ``status`` (``"optimal"``, ``"max_iterations"``,
 /// ``"infeasible"``), ``start_mach``, ``critical_mach``, ``free`` (each
 /// ``key``, ``lower``, ``upper``, ``start``, ``value``, ``gradient``,
-/// ``active``), ``growth_rate``, ``iterations``, ``evaluations``,
+/// ``active``), ``growth_rate``, ``voltage``, ``iterations``, ``evaluations``,
 /// ``check`` (a converged flutter run of the optimum), ``check_extrapolated``,
 /// ``check_feasible``, ``case`` (the optimum as a case dict) and ``notes``;
 /// the same keys as ``aeroplate design --format json``.
@@ -32,21 +35,22 @@ pub fn design<'py>(
     max_iterations: usize,
 ) -> PyResult<Bound<'py, PyAny>> {
     let mut cfg = model.config().clone();
-    let mut spec = DesignConfig {
-        free: free.into_iter().map(|(k, (lo, hi))| (k, [lo, hi])).collect(),
-        max_growth_rate: 0.0,
-        max_iterations,
-    };
+    let mut spec = DesignConfig::new(free.into_iter().map(|(k, (lo, hi))| (k, [lo, hi])).collect());
+    spec.max_iterations = max_iterations;
     for (key, value) in constraints.unwrap_or_default() {
         match key.as_str() {
             "max_growth_rate" => spec.max_growth_rate = value,
+            "max_voltage" => spec.max_voltage = Some(value),
+            "voltage_mach" => spec.voltage_mach = Some(value),
+            "voltage_duration" => spec.voltage_duration = Some(value),
             _ => {
                 return Err(model.error(
                     py,
                     Error::invalid(
                         &format!("constraints.{key}"),
                         value,
-                        "not a constraint of the design: the constraints are max_growth_rate",
+                        "not a constraint of the design: the constraints are max_growth_rate, max_voltage (with \
+                         voltage_mach, voltage_duration)",
                     ),
                 ))
             }

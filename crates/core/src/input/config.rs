@@ -544,10 +544,36 @@ pub struct DesignConfig {
     /// Largest number of optimiser iterations. Default 30.
     #[serde(default = "default_design_iterations")]
     pub max_iterations: usize,
+    /// Largest peak voltage (V) of any patch for the stated disturbance: the
+    /// response from `response`'s default initial state (1 mm of the first
+    /// mode, at rest) at Mach `voltage_mach` over `voltage_duration`.
+    /// Absent: no voltage limit.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_voltage: Option<f64>,
+    /// The disturbance's Mach number. Default 0.9 times the case's Ma_c as given.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub voltage_mach: Option<f64>,
+    /// The disturbance's duration (s), sampled at 2001 points. Default 0.05.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub voltage_duration: Option<f64>,
 }
 
 fn default_design_iterations() -> usize {
     30
+}
+
+impl DesignConfig {
+    /// The free parameters `free` with every other setting at its default.
+    pub fn new(free: BTreeMap<String, [f64; 2]>) -> Self {
+        DesignConfig {
+            free,
+            max_growth_rate: 0.0,
+            max_iterations: default_design_iterations(),
+            max_voltage: None,
+            voltage_mach: None,
+            voltage_duration: None,
+        }
+    }
 }
 
 /// Exactly two numbers (serde's fixed-size arrays let extra elements pass).

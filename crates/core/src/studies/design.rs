@@ -29,12 +29,16 @@
 //! is written here: a dozen lines on top of the sensitivities.
 
 use crate::analysis::flutter::{FlutterResult, FlutterStatus};
+use crate::analysis::response::ResponseSpec;
 use crate::analysis::spillover::Spillover;
 use crate::error::{Error, Result};
 use crate::input::config::{Config, DesignConfig, PatchConfig, Patches};
 use crate::model::Model;
 use crate::studies::convergence::critical_mach_to_target;
 use serde::{Deserialize, Serialize};
+
+/// The disturbance's duration (s) when `design.voltage_duration` is absent.
+const DEFAULT_VOLTAGE_DURATION: f64 = 0.05;
 
 /// Smallest accepted step (largest |du| in the scaled coordinates) below
 /// which the optimiser stops.
@@ -86,6 +90,22 @@ pub struct GrowthConstraint {
     pub active: bool,
 }
 
+/// The peak-voltage limit at the returned design.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct VoltageConstraint {
+    /// The largest peak |V_k(t)| over the patches for the disturbance (V).
+    pub value: f64,
+    /// `design.max_voltage`.
+    pub limit: f64,
+    /// The disturbance's Mach number.
+    pub mach: f64,
+    /// The disturbance's duration (s).
+    pub duration: f64,
+    /// Whether it stopped the optimiser: the last cycle's trial steps were
+    /// refused for it.
+    pub active: bool,
+}
+
 /// One accepted iterate.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DesignIterate {
@@ -112,6 +132,8 @@ pub struct DesignReport {
     pub free: Vec<DesignVariable>,
     /// The stability constraint without flow.
     pub growth_rate: GrowthConstraint,
+    /// The peak-voltage constraint, when `design.max_voltage` sets one.
+    pub voltage: Option<VoltageConstraint>,
     /// Accepted iterates, the start first.
     pub iterations: Vec<DesignIterate>,
     /// Flutter runs spent (each with its sensitivities when feasible).
@@ -157,7 +179,19 @@ struct Point {
     mach: Option<f64>,
     gradient: Vec<f64>,
     growth: f64,
+    /// The largest peak voltage of the disturbance (when limited and computed).
+    voltage: Option<f64>,
+    /// Whether it meets the growth limit without flow.
+    stable: bool,
     feasible: bool,
+}
+
+/// The voltage limit of a design: the limit, the disturbance's Mach and duration.
+#[derive(Debug, Clone, Copy)]
+struct VoltageLimit {
+    limit: f64,
+    mach: f64,
+    duration: f64,
 }
 
 /// Maximise Ma_c of `model`'s case over its `[design]` (module docs).
@@ -185,11 +219,36 @@ pub fn design(model: &Model) -> Result<DesignReport> {
         }
     }
     let limit = spec.max_growth_rate;
-    let mut evaluations = 0;
     let mut notes = Vec::new();
+    let volts = match spec.max_voltage {
+        None => None,
+        Some(v) if !(v.is_finite() && v > 0.0) => {
+            return Err(Error::invalid("design.max_voltage", v, "the voltage limit must be a positive number (V)"))
+        }
+        Some(v) => {
+            let duration = spec.voltage_duration.unwrap_or(DEFAULT_VOLTAGE_DURATION);
+            if !(duration.is_finite() && duration > 0.0) {
+                return Err(Error::invalid("design.voltage_duration", duration, "the duration must be positive (s)"));
+            }
+            let mach = match spec.voltage_mach {
+                Some(m) => m,
+                None => {
+                    let r = model.system()?.critical_mach()?;
+                    0.9 * r.critical_mach.ok_or_else(|| {
+                        Error::NoFlutter(
+                            "the case as given has no Ma_c to set design.voltage_mach from: give it".into(),
+                        )
+                    })?
+                }
+            };
+            crate::model::piston::check_mach("design.voltage_mach", mach)?;
+            Some(VoltageLimit { limit: v, mach, duration })
+        }
+    };
+    let mut evaluations = 0;
     let mut eval = |values: &[f64], gradient: bool, notes: &mut Vec<String>| -> Result<Point> {
         evaluations += 1;
-        evaluate(&cfg, &free, values, limit, gradient, notes)
+        evaluate(&cfg, &free, values, limit, volts, gradient, notes)
     };
     let mut at = eval(&start, true, &mut notes)?;
     let start_mach = at.mach;
@@ -202,6 +261,7 @@ pub fn design(model: &Model) -> Result<DesignReport> {
         |u: &[f64]| -> Vec<f64> { u.iter().zip(&free).map(|(u, f)| f.lower + u * (f.upper - f.lower)).collect() };
     let mut status = "max_iterations";
     let mut growth_active = false;
+    let mut voltage_active = false;
     if !at.feasible {
         status = "infeasible";
         notes.push(match at.mach {
@@ -228,6 +288,7 @@ pub fn design(model: &Model) -> Result<DesignReport> {
                 break;
             }
             growth_active = false;
+            voltage_active = false;
             let mut moved = false;
             // One cycle: each parameter along its projected gradient, in the order of |g_i|.
             let mut order: Vec<usize> = (0..g.len()).collect();
@@ -255,7 +316,8 @@ pub fn design(model: &Model) -> Result<DesignReport> {
                             break;
                         }
                         _ => {
-                            growth_active |= p.mach.is_some() && !p.feasible;
+                            growth_active |= p.mach.is_some() && !p.stable;
+                            voltage_active |= p.mach.is_some() && p.stable && !p.feasible;
                             du *= 0.5;
                         }
                     }
@@ -322,6 +384,13 @@ pub fn design(model: &Model) -> Result<DesignReport> {
         critical_mach: at.mach,
         free: variables,
         growth_rate: GrowthConstraint { value: at.growth, limit, active: growth_active && status == "optimal" },
+        voltage: volts.map(|v| VoltageConstraint {
+            value: at.voltage.unwrap_or(f64::NAN),
+            limit: v.limit,
+            mach: v.mach,
+            duration: v.duration,
+            active: voltage_active && status == "optimal",
+        }),
         iterations,
         evaluations,
         check,
@@ -357,6 +426,7 @@ fn evaluate(
     free: &[Free],
     values: &[f64],
     limit: f64,
+    volts: Option<VoltageLimit>,
     with_gradient: bool,
     notes: &mut Vec<String>,
 ) -> Result<Point> {
@@ -370,15 +440,24 @@ fn evaluate(
         mach: None,
         gradient: vec![0.0; free.len()],
         growth: f64::INFINITY,
+        voltage: None,
+        stable: false,
         feasible: false,
     };
     let Ok(model) = c.validate() else { return Ok(refused(c)) };
-    let r = model.system()?.critical_mach()?;
+    let sys = model.system()?;
+    let r = sys.critical_mach()?;
     let growth = r.spillover.as_ref().map_or(f64::NEG_INFINITY, |s| s.max_growth_rate);
     if r.status != FlutterStatus::Flutter {
         return Ok(Point { growth, ..refused(c) });
     }
-    let feasible = r.spillover.as_ref().is_none_or(|s| meets(s, limit));
+    let stable = r.spillover.as_ref().is_none_or(|s| meets(s, limit));
+    // The disturbance's peak voltage, on a loop stable without flow.
+    let voltage = match volts {
+        Some(v) if stable => Some(peak_voltage(&sys, v)?),
+        _ => None,
+    };
+    let feasible = stable && volts.is_none_or(|v| voltage.is_some_and(|p| p <= v.limit));
     let gradient = if feasible && with_gradient {
         let r = r.clone().with_sensitivities(&model)?;
         let s = r.sensitivities.unwrap_or_default();
@@ -395,7 +474,15 @@ fn evaluate(
     } else {
         vec![0.0; free.len()]
     };
-    Ok(Point { config: c, values: values.to_vec(), mach: r.critical_mach, gradient, growth, feasible })
+    Ok(Point { config: c, values: values.to_vec(), mach: r.critical_mach, gradient, growth, voltage, stable, feasible })
+}
+
+/// The largest peak |V_k(t)| over the patches of the response from the
+/// default initial state at `v.mach` over `v.duration` (2001 samples).
+fn peak_voltage(sys: &crate::AeroelasticSystem, v: VoltageLimit) -> Result<f64> {
+    let spec = ResponseSpec { coordinates: false, ..ResponseSpec::new(v.mach, v.duration, 2001) };
+    let r = sys.response(&spec)?;
+    Ok(r.peak_voltage.into_iter().chain(r.peak_voltages.into_iter().flatten()).fold(0.0, f64::max))
 }
 
 /// The sensitivity keys whose sum is dMa_c/dp of `f`.
