@@ -53,3 +53,13 @@ def test_bad_inputs_are_named():
         aeroplate.design(m, {"control.kd": (0.0, 1.0)}, {"voltage": 100.0})
     with pytest.raises(aeroplate.ConfigError, match="design.free.control.kd"):
         aeroplate.design(m, {"control.kd": (1.0, 2.0)})
+
+
+def test_a_voltage_limit_binds_the_gain():
+    m = _coarse()
+    limits = {"max_voltage": 200.0, "voltage_mach": 7.7}
+    r = aeroplate.design(m, {"control.kd": (0.0, 3e5)}, limits)
+    assert r["status"] == "optimal"
+    v = r["voltage"]
+    assert v["active"] and 199.0 < v["value"] <= 200.0 and v["mach"] == 7.7
+    assert r["free"][0]["value"] < 3e5 and r["free"][0]["active"] is None

@@ -76,7 +76,7 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
     let mut spec = cfg.design.take().unwrap_or_else(|| DesignConfig::new(Default::default()));
     for f in &args.free {
         let (key, bounds) = free_spec(f)?;
-        spec.free.insert(key, bounds);
+        spec.free.insert(key, aeroplate::input::config::Bounds(bounds));
     }
     if let Some(r) = args.max_growth_rate {
         spec.max_growth_rate = r;

@@ -13,9 +13,10 @@ use std::collections::BTreeSet;
 const SMALL: [&str; 6] = ["--set", "modes.x=6", "--set", "modes.y=2", "--set", "modes.retained=12"];
 
 /// The commands, nested ones as `preset list`.
-const COMMANDS: [&str; 15] = [
+const COMMANDS: [&str; 16] = [
     "frequencies",
     "flutter",
+    "design",
     "buckling",
     "sweep",
     "study",

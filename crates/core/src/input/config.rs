@@ -533,7 +533,7 @@ pub struct DesignConfig {
     /// `control.kv`, `control.ka`; `patch.N.kd`, ...), one edge of its
     /// footprint (`patch.x[0]`, `patch.N.y[1]`, ...), or its position
     /// (`patch.x`, `patch.N.y`: the centre, the size kept).
-    pub free: BTreeMap<String, [f64; 2]>,
+    pub free: BTreeMap<String, Bounds>,
     /// Largest growth rate max Re(lambda) (1/s) allowed to the closed loop
     /// without flow: no structural mode may be destabilised by the
     /// feedback (spillover). Default 0: stable, a growth rate within the
@@ -558,6 +558,12 @@ pub struct DesignConfig {
     pub voltage_duration: Option<f64>,
 }
 
+/// [lower, upper] of one free design parameter, in its own units (V/m for
+/// Kd of a point sensor, m for an edge or a centre).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(transparent)]
+pub struct Bounds(pub [f64; 2]);
+
 fn default_design_iterations() -> usize {
     30
 }
@@ -565,6 +571,7 @@ fn default_design_iterations() -> usize {
 impl DesignConfig {
     /// The free parameters `free` with every other setting at its default.
     pub fn new(free: BTreeMap<String, [f64; 2]>) -> Self {
+        let free = free.into_iter().map(|(k, b)| (k, Bounds(b))).collect();
         DesignConfig {
             free,
             max_growth_rate: 0.0,

@@ -32,7 +32,7 @@ use crate::analysis::flutter::{FlutterResult, FlutterStatus};
 use crate::analysis::response::ResponseSpec;
 use crate::analysis::spillover::Spillover;
 use crate::error::{Error, Result};
-use crate::input::config::{Config, DesignConfig, PatchConfig, Patches};
+use crate::input::config::{Bounds, Config, DesignConfig, PatchConfig, Patches};
 use crate::model::Model;
 use crate::studies::convergence::critical_mach_to_target;
 use serde::{Deserialize, Serialize};
@@ -572,7 +572,7 @@ fn parse(cfg: &Config, spec: &DesignConfig) -> Result<Vec<Free>> {
     };
     let plate = [cfg.plate.length, cfg.plate.width];
     let mut out = Vec::new();
-    for (key, &[lower, upper]) in &spec.free {
+    for (key, &Bounds([lower, upper])) in &spec.free {
         let name = format!("design.free.{key}");
         let unknown = || {
             Error::invalid(
