@@ -24,6 +24,7 @@ __all__ = [
     "preset_info",
     "preset_names",
     "design",
+    "design_study",
     "study",
     "study_preset",
     "response_preset",
@@ -364,6 +365,7 @@ def design(
     constraints: Optional[Mapping[str, float]] = None,
     max_iterations: int = 30,
 ) -> dict[str, Any]: ...
+def design_study(quick: bool = False) -> dict[str, Any]: ...
 def study(
     model: Model,
     grid: Union[Mapping[str, Any], list[dict[str, Any]]],

@@ -347,7 +347,18 @@ def render_table(s: Schema, path: str, node: dict[str, Any], out: list[str]) -> 
 def render_map(s: Schema, path: str, node: dict[str, Any], out: list[str]) -> int:
     """A table of named entries ([materials.NAME]): one section for an entry."""
     entry = next(b["additionalProperties"] for b in s.branches(node) if isinstance(b.get("additionalProperties"), dict))
-    out.append(f"## `[{path}]` {{#{path}}}")
+    anchor = path.replace(".", "-")
+    if not any("properties" in b for b in s.branches(s.resolve(entry))):
+        # Named values, not tables ([design] free = { "control.kd" = [0, 3e5] }).
+        out.append(f"## `{path} = {{ NAME = ... }}` {{#{anchor}}}")
+        out.append("")
+        described = prose(s.resolve(entry).get("description"))
+        out.append(
+            prose(node.get("description")) + f" Each entry is `NAME = {s.type_name(entry)}` (NAME: a key): {described}"
+        )
+        out.append("")
+        return 1
+    out.append(f"## `[{path}]` {{#{anchor}}}")
     out.append("")
     out.append(prose(node.get("description")) + f" Each entry is a `[{path}.NAME]` table (NAME: any name).")
     out.append("")

@@ -63,3 +63,11 @@ def test_a_voltage_limit_binds_the_gain():
     v = r["voltage"]
     assert v["active"] and 199.0 < v["value"] <= 200.0 and v["mach"] == 7.7
     assert r["free"][0]["value"] < 3e5 and r["free"][0]["active"] is None
+
+
+def test_the_quick_design_study():
+    s = aeroplate.design_study(quick=True)
+    assert [d["name"].split(",")[0] for d in s["designs"]] == ["Kd alone", "Kv alone"]
+    assert s["designs"][0]["gained"] >= 0.0
+    assert all(d["report"]["voltage"]["value"] <= s["paper_voltage"] * (1 + 1e-12) for d in s["designs"])
+    assert "| design |" in s["table"] and len(s["scan"]) == 13

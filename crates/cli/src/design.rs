@@ -139,8 +139,13 @@ fn table_text(r: &DesignReport) -> String {
         let active = f.active.as_deref().map_or(String::new(), |a| format!("  (active: {a} bound)"));
         let _ = writeln!(
             out,
-            "  {:<20} {:.6e}  in [{}, {}], start {}, dMa_c/dp {:.3e}{active}",
-            f.key, f.value, f.lower, f.upper, f.start, f.gradient
+            "  {:<20} {:.6e}  in [{}, {}], start {}, dMa_c/dp {}{active}",
+            f.key,
+            f.value,
+            f.lower,
+            f.upper,
+            f.start,
+            f.gradient.map_or("not differentiable here".to_string(), |g| format!("{g:.3e}"))
         );
     }
     if let Some(v) = &r.voltage {
@@ -175,4 +180,21 @@ fn table_text(r: &DesignReport) -> String {
         let _ = writeln!(out, "note                   {n}");
     }
     out
+}
+
+/// Run `aeroplate design-study`: the study's table, JSON report and figure
+/// into `dir`, every target checked before any work.
+pub fn run_study(dir: &std::path::Path, quick: bool) -> Result<(), CliError> {
+    use aeroplate::studies::design_study::{design_study, DESIGN_STUDY_FILES};
+    output::check_targets(dir, &DESIGN_STUDY_FILES, "--output-dir")?;
+    std::fs::create_dir_all(dir)
+        .map_err(|e| CliError::from(Error::invalid("--output-dir", dir.display(), format!("cannot create: {e}"))))?;
+    let s = design_study(quick)?;
+    output::check_targets(dir, &DESIGN_STUDY_FILES, "--output-dir")?;
+    let [table, json, figure] = DESIGN_STUDY_FILES.map(|n| dir.join(n));
+    output::write_file(&table, s.table().as_bytes(), "--output-dir")?;
+    output::write_file(&json, format!("{:#}\n", crate::report::to_json(&s)).as_bytes(), "--output-dir")?;
+    crate::plot::render(&figure, &[s.panel()])?;
+    let said: String = [table, json, figure].iter().map(|p| format!("wrote {}\n", p.display())).collect();
+    output::write_all(None, &said)
 }

@@ -187,6 +187,18 @@ enum Command {
     /// parameters, or --free KEY=LOWER:UPPER) that maximise Ma_c, the
     /// closed loop without flow kept stable; the optimum checked converged.
     Design(design::DesignArgs),
+    /// The design study of the paper's plate: the best patch position for
+    /// Kd alone and for Kv alone (strain sensor) within the paper design's
+    /// peak voltage, Ma_c over the patch position; a table, the JSON report
+    /// and a figure written into a folder.
+    DesignStudy {
+        /// Folder for design_study.md, design_study.json, design_study.svg (created if absent).
+        #[arg(long, value_name = "DIR")]
+        output_dir: PathBuf,
+        /// The 8 x 4 sine basis (seconds; the default basis takes minutes).
+        #[arg(long)]
+        quick: bool,
+    },
     /// The thermal-flutter chart of the large-deflection (von Karman) model:
     /// over one in-plane load and Mach numbers, each point's settled motion
     /// (flat, buckled, periodic or chaotic) from a run in time.
@@ -323,6 +335,7 @@ fn check_outputs(command: &Command) -> Result<(), load::CliError> {
         Command::Lco(args) => args.outputs(),
         Command::Postbuckling(args) => args.outputs(),
         Command::Design(args) => args.outputs(),
+        Command::DesignStudy { .. } => (None, None),
         Command::Chart(args) => args.outputs(),
         Command::Preset { .. } | Command::Reproduce { .. } | Command::Completions { .. } | Command::Man { .. } => {
             (None, None)
@@ -526,6 +539,7 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
         Command::Lco(args) => lco::run(args),
         Command::Postbuckling(args) => postbuckling::run(args),
         Command::Design(args) => design::run(args),
+        Command::DesignStudy { output_dir, quick } => design::run_study(Path::new(output_dir), *quick),
         Command::Chart(args) => chart::run(args),
         Command::Reproduce { output_dir, threads, quick, set } => {
             let mut plan = if *quick { reproduce::Plan::quick() } else { reproduce::Plan::full() };
@@ -587,6 +601,7 @@ fn origin_of(command: &Command) -> Option<String> {
         Command::Lco(args) => (&args.case, &[]),
         Command::Postbuckling(args) => (&args.case, args.vary()),
         Command::Design(args) => (&args.case, &[]),
+        Command::DesignStudy { .. } => return None,
         Command::Chart(args) => (&args.case, args.vary()),
         Command::Reproduce { set, .. } if !set.is_empty() => {
             return Some(format!(

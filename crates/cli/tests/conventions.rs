@@ -13,10 +13,11 @@ use std::collections::BTreeSet;
 const SMALL: [&str; 6] = ["--set", "modes.x=6", "--set", "modes.y=2", "--set", "modes.retained=12"];
 
 /// The commands, nested ones as `preset list`.
-const COMMANDS: [&str; 16] = [
+const COMMANDS: [&str; 17] = [
     "frequencies",
     "flutter",
     "design",
+    "design-study",
     "buckling",
     "sweep",
     "study",
@@ -134,7 +135,9 @@ fn the_man_page_is_roff_naming_every_command_and_exit_status() {
     let (page, _) = ok(&["man"]);
     check_roff(&page, "aeroplate");
     for c in COMMANDS.iter().filter(|c| !c.contains(' ')) {
-        assert!(page.contains(&format!("aeroplate\\-{c}(1)")), "aeroplate(1) does not name {c}");
+        // roff escapes every hyphen of a name.
+        let name = c.replace('-', "\\-");
+        assert!(page.contains(&format!("aeroplate\\-{name}(1)")), "aeroplate(1) does not name {c}");
     }
     assert!(page.contains(".SH ENVIRONMENT\n"));
     for v in ["NO_COLOR", "RAYON_NUM_THREADS", "AEROPLATE_STUDY_REUSE"] {

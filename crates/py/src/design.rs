@@ -62,3 +62,20 @@ pub fn design<'py>(
     let report = py.detach(move || aeroplate::studies::design::design(&m)).map_err(|e| model.error(py, e))?;
     Ok(pythonize(py, &report)?)
 }
+
+/// The design study of the paper's plate (``aeroplate design-study``):
+/// the best patch position for Kd alone and for Kv alone (strain sensor)
+/// within the paper design's peak voltage, and Ma_c over the patch
+/// position, as a dict (``basis``, ``paper_mach``, ``paper_voltage``,
+/// ``voltage_mach``, ``designs`` (each ``name``, ``report``, ``gained``,
+/// ``binding``), ``scan`` (each ``x``, ``critical_mach``), ``notes``) and
+/// its Markdown table under ``"table"``. ``quick=True``: the 8 x 4 sine basis.
+#[pyfunction]
+#[pyo3(signature = (quick=false))]
+pub fn design_study(py: Python<'_>, quick: bool) -> PyResult<Bound<'_, PyAny>> {
+    use crate::error::IntoPyResult;
+    let s = py.detach(move || aeroplate::studies::design_study::design_study(quick)).py_err(py)?;
+    let d = pythonize(py, &s)?;
+    d.set_item("table", s.table())?;
+    Ok(d)
+}

@@ -25,6 +25,8 @@ mod _aeroplate {
     #[pymodule_export]
     use super::design::design;
     #[pymodule_export]
+    use super::design::design_study;
+    #[pymodule_export]
     use super::error::ConfigError;
     #[pymodule_export]
     use super::error::SolverError;

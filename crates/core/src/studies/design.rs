@@ -37,6 +37,12 @@ use crate::model::Model;
 use crate::studies::convergence::critical_mach_to_target;
 use serde::{Deserialize, Serialize};
 
+/// The relative margin of the voltage limit: a design whose peak voltage
+/// is the limit computed on another run of the same case (a budget taken
+/// from it) differs from it in the tenth digit (measured 8e-11 on the
+/// default spline basis), which is not a violation.
+const VOLTAGE_ROUNDING: f64 = 1e-9;
+
 /// The disturbance's duration (s) when `design.voltage_duration` is absent.
 const DEFAULT_VOLTAGE_DURATION: f64 = 0.05;
 
@@ -48,6 +54,10 @@ const MIN_STEP: f64 = 1e-6;
 /// a cycle that moves no parameter by more ends the optimisation (1e-5 of
 /// the bound range: finer than any design needs).
 const CONVERGED_STEP: f64 = 1e-5;
+
+/// The rise (relative to Ma_c) a step of a parameter without a derivative
+/// at the point must give to be taken (its search has no slope for Armijo).
+const SIMPLE_RISE: f64 = 1e-9;
 
 /// The first trust step in the scaled coordinates.
 const FIRST_STEP: f64 = 0.25;
@@ -71,8 +81,9 @@ pub struct DesignVariable {
     pub start: f64,
     /// Its value at the returned design.
     pub value: f64,
-    /// dMa_c/dp at the returned design.
-    pub gradient: f64,
+    /// dMa_c/dp at the returned design (`None` where Ma_c is not
+    /// differentiable in it there: a patch edge where the mesh changes).
+    pub gradient: Option<f64>,
     /// `"lower"` or `"upper"` when the design sits on that bound with the
     /// gradient pointing out of the box (an active bound), else `None`.
     pub active: Option<String>,
@@ -177,7 +188,9 @@ struct Point {
     config: Config,
     values: Vec<f64>,
     mach: Option<f64>,
-    gradient: Vec<f64>,
+    /// dMa_c/dp of each free parameter; `None` where Ma_c is not
+    /// differentiable in it there.
+    gradient: Vec<Option<f64>>,
     growth: f64,
     /// The largest peak voltage of the disturbance (when limited and computed).
     voltage: Option<f64>,
@@ -270,56 +283,71 @@ pub fn design(model: &Model) -> Result<DesignReport> {
                  Ma_c to raise: widen [analysis] mach_min/mach_max",
                 cfg.analysis.mach_min, cfg.analysis.mach_max
             ),
-            Some(_) => format!(
+            Some(_) if !at.stable => format!(
                 "the case as given is unstable without flow (max Re lambda {:.3e} 1/s above design.max_growth_rate \
                  {limit}): lower the gains that spill over",
                 at.growth
+            ),
+            Some(_) => format!(
+                "the case as given exceeds design.max_voltage: its peak voltage is {:.6e} V",
+                at.voltage.unwrap_or(f64::NAN)
             ),
         });
     } else {
         // Each parameter's own trust step (largest |du| tried first).
         let mut trust = vec![FIRST_STEP; free.len()];
         for _ in 0..spec.max_iterations {
-            let g: Vec<f64> = at.gradient.iter().zip(&scale).map(|(g, s)| g * s).collect();
+            let g: Vec<Option<f64>> = at.gradient.iter().zip(&scale).map(|(g, s)| g.map(|g| g * s)).collect();
             let u = to_u(&at.values);
             let mach = at.mach.unwrap_or(f64::NAN);
-            if projected_gradient(&u, &g) <= 1e-6 * mach.abs() {
+            let known: Vec<f64> = g.iter().map(|g| g.unwrap_or(0.0)).collect();
+            if g.iter().all(Option::is_some) && projected_gradient(&u, &known) <= 1e-6 * mach.abs() {
                 status = "optimal";
                 break;
             }
             growth_active = false;
             voltage_active = false;
             let mut moved = false;
-            // One cycle: each parameter along its projected gradient, in the order of |g_i|.
+            // One cycle: each parameter along its projected gradient, in the order of |g_i|
+            // (a parameter without a derivative there last, tried both ways).
             let mut order: Vec<usize> = (0..g.len()).collect();
-            order.sort_by(|&a, &b| g[b].abs().total_cmp(&g[a].abs()));
+            order.sort_by(|&a, &b| known[b].abs().total_cmp(&known[a].abs()));
             for i in order {
-                let g: Vec<f64> = at.gradient.iter().zip(&scale).map(|(g, s)| g * s).collect();
                 let u = to_u(&at.values);
                 let mach = at.mach.unwrap_or(f64::NAN);
-                if g[i] == 0.0 || (u[i] <= 0.0 && g[i] < 0.0) || (u[i] >= 1.0 && g[i] > 0.0) {
-                    continue;
-                }
-                let mut du = trust[i];
+                let gi = at.gradient[i].map(|g| g * scale[i]);
+                let signs: Vec<f64> = match gi {
+                    Some(g) if g == 0.0 || (u[i] <= 0.0 && g < 0.0) || (u[i] >= 1.0 && g > 0.0) => continue,
+                    Some(g) => vec![g.signum()],
+                    None => vec![1.0, -1.0],
+                };
                 let mut accepted = None;
-                for _ in 0..HALVINGS {
-                    let mut trial = u.clone();
-                    trial[i] = (u[i] + du * g[i].signum()).clamp(0.0, 1.0);
-                    let step = (trial[i] - u[i]).abs();
-                    if step < MIN_STEP {
-                        break;
-                    }
-                    let p = eval(&to_x(&trial), false, &mut notes)?;
-                    match p.mach {
-                        Some(m) if p.feasible && m >= mach + ARMIJO * g[i].abs() * step => {
-                            accepted = Some((p, step));
+                for sign in signs {
+                    let mut du = trust[i];
+                    for _ in 0..HALVINGS {
+                        let mut trial = u.clone();
+                        trial[i] = (u[i] + du * sign).clamp(0.0, 1.0);
+                        let step = (trial[i] - u[i]).abs();
+                        if step < MIN_STEP {
                             break;
                         }
-                        _ => {
-                            growth_active |= p.mach.is_some() && !p.stable;
-                            voltage_active |= p.mach.is_some() && p.stable && !p.feasible;
-                            du *= 0.5;
+                        let p = eval(&to_x(&trial), false, &mut notes)?;
+                        // Armijo on the slope where there is one; a strict rise without.
+                        let needed = gi.map_or(SIMPLE_RISE * mach.abs(), |g| ARMIJO * g.abs() * step);
+                        match p.mach {
+                            Some(m) if p.feasible && m >= mach + needed => {
+                                accepted = Some((p, step));
+                                break;
+                            }
+                            _ => {
+                                growth_active |= p.mach.is_some() && !p.stable;
+                                voltage_active |= p.mach.is_some() && p.stable && !p.feasible;
+                                du *= 0.5;
+                            }
                         }
+                    }
+                    if accepted.is_some() {
+                        break;
                     }
                 }
                 match accepted {
@@ -333,7 +361,7 @@ pub fn design(model: &Model) -> Result<DesignReport> {
                         });
                         moved |= step >= CONVERGED_STEP;
                     }
-                    None => trust[i] = MIN_STEP.max(du),
+                    None => trust[i] = MIN_STEP.max(0.5 * trust[i]),
                 }
             }
             if !moved {
@@ -347,10 +375,10 @@ pub fn design(model: &Model) -> Result<DesignReport> {
         .iter()
         .enumerate()
         .map(|(i, f)| {
-            let g = at.gradient.get(i).copied().unwrap_or(0.0);
-            let active = if u[i] <= 1e-9 && g < 0.0 {
+            let g = at.gradient.get(i).copied().flatten();
+            let active = if u[i] <= 1e-9 && g.is_some_and(|g| g < 0.0) {
                 Some("lower".to_string())
-            } else if u[i] >= 1.0 - 1e-9 && g > 0.0 {
+            } else if u[i] >= 1.0 - 1e-9 && g.is_some_and(|g| g > 0.0) {
                 Some("upper".to_string())
             } else {
                 None
@@ -438,7 +466,7 @@ fn evaluate(
         config: c,
         values: values.to_vec(),
         mach: None,
-        gradient: vec![0.0; free.len()],
+        gradient: vec![Some(0.0); free.len()],
         growth: f64::INFINITY,
         voltage: None,
         stable: false,
@@ -457,7 +485,7 @@ fn evaluate(
         Some(v) if stable => Some(peak_voltage(&sys, v)?),
         _ => None,
     };
-    let feasible = stable && volts.is_none_or(|v| voltage.is_some_and(|p| p <= v.limit));
+    let feasible = stable && volts.is_none_or(|v| voltage.is_some_and(|p| p <= v.limit * (1.0 + VOLTAGE_ROUNDING)));
     let gradient = if feasible && with_gradient {
         let r = r.clone().with_sensitivities(&model)?;
         let s = r.sensitivities.unwrap_or_default();
@@ -465,14 +493,18 @@ fn evaluate(
         free.iter()
             .map(|f| {
                 let keys = sensitivity_keys(cfg, f);
-                keys.iter().map(|k| s.get(k).copied().flatten()).sum::<Option<f64>>().unwrap_or_else(|| {
-                    notes.push(format!("{}: its derivative was not available at some iterate (taken as 0)", f.key));
-                    0.0
-                })
+                let g = keys.iter().map(|k| s.get(k).copied().flatten()).sum::<Option<f64>>();
+                if g.is_none() {
+                    notes.push(format!(
+                        "{}: its derivative was not available at some iterate (there it was searched both ways)",
+                        f.key
+                    ));
+                }
+                g
             })
             .collect()
     } else {
-        vec![0.0; free.len()]
+        vec![Some(0.0); free.len()]
     };
     Ok(Point { config: c, values: values.to_vec(), mach: r.critical_mach, gradient, growth, voltage, stable, feasible })
 }
@@ -575,13 +607,17 @@ fn parse(cfg: &Config, spec: &DesignConfig) -> Result<Vec<Free>> {
     for (key, &Bounds([lower, upper])) in &spec.free {
         let name = format!("design.free.{key}");
         let unknown = || {
-            Error::invalid(
-                &name,
-                format!("[{lower}, {upper}]"),
-                "not a design parameter of this case: the free keys are a patch's gains (control.kd, control.kv, \
-                 control.ka; patch.N.kd, ...), its edges (patch.x[0], patch.N.y[1], ...) or its position \
-                 (patch.x, patch.N.y)",
-            )
+            let why = match (count, &cfg.control) {
+                (0, _) => "the case has no patch ([patch] or [[patch]]), so it has no design parameters".to_string(),
+                (1, None) if key.starts_with("control.") => {
+                    "the case has no [control] table: give one (its gains may be 0) to design them".to_string()
+                }
+                _ => "not a design parameter of this case: the free keys are a patch's gains (control.kd, \
+                      control.kv, control.ka; patch.N.kd, ...), its edges (patch.x[0], patch.N.y[1], ...) or its \
+                      position (patch.x, patch.N.y)"
+                    .to_string(),
+            };
+            Error::invalid(&name, format!("[{lower}, {upper}]"), why)
         };
         let (patch_index, rest): (usize, &str) = match (count, key.split_once('.')) {
             (1, Some(("control", g))) if cfg.control.is_some() => (0, g),

@@ -8,6 +8,7 @@ pub mod chart;
 pub mod compute;
 pub mod convergence;
 pub mod design;
+pub mod design_study;
 pub mod extrapolation;
 pub mod frequency_convergence;
 pub mod preset_info;
