@@ -3,9 +3,10 @@
 //! the whole-space critical point) against an independent figure: central
 //! differences, Richardson-extrapolated, of whole-space flutter runs of the
 //! case with the parameter moved (a new validation and assembly each, the
-//! spline mesh regraded to the moved patch). Measured agreement: 1e-7 to
-//! 4e-7 on gains and sensor coordinates, 2e-6 to 2e-5 on patch edges (the
-//! differences' own error at their step); the bar is 1e-4.
+//! spline mesh regraded to the moved patch). Measured agreement on the
+//! built-in case: 3e-8 to 4.4e-7 on gains, 1.1e-7 and 2.5e-7 on the sensor
+//! coordinates, 7e-8 to 2.4e-7 on the patch edges; 3e-10 to 3.5e-8 on the
+//! two-patch sine case. The bar is 1e-4.
 #![allow(clippy::unwrap_used)]
 
 use aeroplate::analysis::sensitivity::flutter_sensitivities;
@@ -73,6 +74,7 @@ fn check(c: &Config, step: impl Fn(&str) -> f64, keys: &[&str], differenced: &[&
         let fd = (4.0 * d(h) - d(2.0 * h)) / 3.0;
         let rel = (v - fd).abs() / fd.abs();
         assert!(rel < 1e-4, "{key}: exact {v:e}, differences {fd:e} (relative {rel:e})");
+        eprintln!("{key}: relative difference {rel:.1e}");
         worst = worst.max(rel);
     }
     worst
@@ -104,6 +106,7 @@ fn the_built_in_case_on_the_spline_basis_matches_central_differences() {
         _ => 2e-3,
     };
     let worst = check(&c, step, &keys, &[]);
+    eprintln!("worst relative difference {worst:e}");
     assert!(worst < 1e-4, "{worst:e}");
 }
 
@@ -140,6 +143,7 @@ fn two_patches_on_the_sine_basis_with_a_centred_and_a_strain_sensor() {
     // Differenced: one parameter of each kind (every one is checked on the built-in case).
     let differenced = ["patch.1.kd", "patch.1.x[0]", "patch.1.y[1]", "patch.1.sensor[0]", "patch.2.kv", "patch.2.x[1]"];
     let worst = check(&c, step, &keys, &differenced);
+    eprintln!("worst relative difference {worst:e}");
     assert!(worst < 1e-4, "{worst:e}");
 }
 

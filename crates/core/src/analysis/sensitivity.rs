@@ -31,8 +31,8 @@
 //!   matrices assembled with e moved by +-h and +-2h (h = 2e-4 of the
 //!   shorter side), Richardson-extrapolated: the implicit function theorem
 //!   is exact, the derivative of the assembly is a difference. Measured
-//!   against differences of whole-space runs: 1e-6 to 2e-5 on the default
-//!   12-span mesh and the sine basis, 9e-5 on a 62-span mesh, whose finest
+//!   against differences of whole-space runs: 7e-8 to 2.4e-7 on the default
+//!   12-span mesh, 3e-10 to 3.5e-8 on the sine basis, 9e-5 on a 62-span mesh, whose finest
 //!   spans (6e-4 m) make T ill-conditioned enough that the rounding of
 //!   the assemblies limits the difference. Where the mesh changes its layout within 2h
 //!   (a span count of a piece flips, so the matrices change size or jump)

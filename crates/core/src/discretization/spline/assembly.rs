@@ -241,7 +241,7 @@ pub fn assemble(model: &Structure, edges: Edges, spec: SplineSpec) -> Result<Mat
     let (mut kt, mut mt) = (Vec::new(), Vec::new());
     match model.theory {
         Theory::Kirchhoff => {
-            let kappa: Vec<Strain> = vec![vec![w(1.0, 2, 0)], vec![w(1.0, 0, 2)], vec![w(2.0, 1, 1)]];
+            let kappa = kirchhoff_curvatures();
             kt.extend(quadratic(&kappa, &scaled(&d, 1.0), Region::Plate));
             mt.extend(quadratic(&[vec![w(1.0, 0, 0)]], &[vec![lam.i0]], Region::Plate));
             if membrane {
@@ -253,10 +253,7 @@ pub fn assemble(model: &Structure, edges: Edges, spec: SplineSpec) -> Result<Mat
         }
         Theory::Mindlin => {
             let (px, py) = (Field::PhiX, Field::PhiY);
-            let kappa: Vec<Strain> =
-                vec![vec![(1.0, px, 1, 0)], vec![(1.0, py, 0, 1)], vec![(1.0, px, 0, 1), (1.0, py, 1, 0)]];
-            let gamma: Vec<Strain> = vec![vec![w(1.0, 1, 0), (1.0, px, 0, 0)], vec![w(1.0, 0, 1), (1.0, py, 0, 0)]];
-            let fields: Vec<Strain> = vec![vec![w(1.0, 0, 0)], vec![(1.0, px, 0, 0)], vec![(1.0, py, 0, 0)]];
+            let [kappa, gamma, fields] = mindlin_strains();
             let diag3 = |a: f64, b: f64| vec![vec![a, 0.0, 0.0], vec![0.0, b, 0.0], vec![0.0, 0.0, b]];
             let diag2 = |s: f64| vec![vec![s, 0.0], vec![0.0, s]];
             let k = model.shear_correction;
@@ -379,6 +376,22 @@ fn coupling(model: &Structure, space: &SplineSpace, tables: &Tables, i: usize) -
     }
 }
 
+/// Kirchhoff's curvatures (w_xx, w_yy, 2 w_xy).
+fn kirchhoff_curvatures() -> Vec<Strain> {
+    vec![vec![w(1.0, 2, 0)], vec![w(1.0, 0, 2)], vec![w(2.0, 1, 1)]]
+}
+
+/// Mindlin's curvatures (phx_x, phy_y, phx_y + phy_x), shear strains
+/// (w_x + phx, w_y + phy) and the fields of the kinetic energy (w, phx, phy).
+fn mindlin_strains() -> [Vec<Strain>; 3] {
+    let (px, py) = (Field::PhiX, Field::PhiY);
+    [
+        vec![vec![(1.0, px, 1, 0)], vec![(1.0, py, 0, 1)], vec![(1.0, px, 0, 1), (1.0, py, 1, 0)]],
+        vec![vec![w(1.0, 1, 0), (1.0, px, 0, 0)], vec![w(1.0, 0, 1), (1.0, py, 0, 0)]],
+        vec![vec![w(1.0, 0, 0)], vec![(1.0, px, 0, 0)], vec![(1.0, py, 0, 0)]],
+    ]
+}
+
 /// The stiffness and mass terms of patch `i` on its footprint: bending
 /// Z3 c on the theory's curvatures, mass rho_p h_p (and for Mindlin the
 /// shear kappa c66 h_p and the rotary inertia rho_p Z3).
@@ -389,17 +402,13 @@ fn patch_terms(model: &Structure, i: usize) -> (Vec<Term>, Vec<Term>) {
     let z3 = p.z3(model.thickness);
     match model.theory {
         Theory::Kirchhoff => {
-            let kappa: Vec<Strain> = vec![vec![w(1.0, 2, 0)], vec![w(1.0, 0, 2)], vec![w(2.0, 1, 1)]];
+            let kappa = kirchhoff_curvatures();
             let kt = quadratic(&kappa, &scaled(&c, z3), r);
             let mt = quadratic(&[vec![w(1.0, 0, 0)]], &[vec![p.density * p.thickness]], r);
             (kt, mt)
         }
         Theory::Mindlin => {
-            let (px, py) = (Field::PhiX, Field::PhiY);
-            let kappa: Vec<Strain> =
-                vec![vec![(1.0, px, 1, 0)], vec![(1.0, py, 0, 1)], vec![(1.0, px, 0, 1), (1.0, py, 1, 0)]];
-            let gamma: Vec<Strain> = vec![vec![w(1.0, 1, 0), (1.0, px, 0, 0)], vec![w(1.0, 0, 1), (1.0, py, 0, 0)]];
-            let fields: Vec<Strain> = vec![vec![w(1.0, 0, 0)], vec![(1.0, px, 0, 0)], vec![(1.0, py, 0, 0)]];
+            let [kappa, gamma, fields] = mindlin_strains();
             let s = model.shear_correction * p.c66 * p.thickness;
             let (m0, m2) = (p.density * p.thickness, p.density * z3);
             let mut kt = quadratic(&kappa, &scaled(&c, z3), r);
