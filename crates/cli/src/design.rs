@@ -93,7 +93,8 @@ pub fn run(args: &DesignArgs) -> Result<(), CliError> {
     cfg.design = Some(spec);
     let file = case.config.as_deref().map(|p| p.display().to_string());
     let model = cfg.validate().map(load::limited).map_err(|e| CliError::in_file(file.clone(), e))?;
-    crate::ui::verbose(|| format!("{}; design over {} parameters", case.describe(&model), args.free.len()));
+    let count = model.config().design.as_ref().map_or(0, |d| d.free.len());
+    crate::ui::verbose(|| format!("{}; design over {count} parameters", case.describe(&model)));
     let report = design(&model).map_err(|e| CliError::in_file(file, e))?;
     if let Some(p) = &args.write_case {
         output::write_file(p, report.case.to_toml_string()?.as_bytes(), "--write-case")?;

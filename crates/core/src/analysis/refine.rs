@@ -82,6 +82,29 @@ pub fn is_damped(flow: &Flow, mats: &Matrices) -> bool {
     flow.aerodynamic_damping || mats.cp.is_some()
 }
 
+/// The terms of T(i omega, Ma) of the matrices `s` in the flow `flow`,
+/// each operator with its weight, in one fixed order (Cp last, when
+/// present):
+///
+/// ```text
+/// T(i omega, Ma) = -omega^2 (M + Mp) + i omega (mu Ad + Cp) + K + Kp + zeta Ax
+/// ```
+pub fn terms<'m>(s: &'m Matrices, flow: &Flow, omega: f64, mach: f64) -> Vec<(c64, &'m Op)> {
+    let p = Piston::new(flow, mach);
+    let sv = c64::new(0.0, omega);
+    let one = c64::new(1.0, 0.0);
+    let mut t = vec![
+        (sv * sv, &s.m),
+        (sv * sv, &s.mp),
+        (sv * p.mu, &s.ad),
+        (one, &s.k),
+        (one, &s.kp),
+        (c64::new(p.zeta, 0.0), &s.ax),
+    ];
+    t.extend(s.cp.as_ref().map(|cp| (sv, cp)));
+    t
+}
+
 /// A critical point of the whole discretization.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CriticalPoint {
@@ -108,28 +131,19 @@ pub struct Pencil {
 impl Pencil {
     /// The pencil of the matrices `s` (dense or sparse) in the flow `flow`.
     pub fn new(s: Arc<Matrices>, flow: Flow) -> Self {
-        let t = LinearCombination::new(&Self::matrices(&s));
+        let t = LinearCombination::new(&Self::matrices(&s, &flow));
         Pencil { s, flow, t }
     }
 
-    /// The matrices of T in the order of [`Pencil::weights`].
-    fn matrices(s: &Matrices) -> Vec<&Op> {
-        let mut a = vec![&s.m, &s.mp, &s.ad, &s.k, &s.kp, &s.ax];
-        a.extend(s.cp.as_ref());
-        a
+    /// The matrices of T in the order of [`terms`].
+    fn matrices<'m>(s: &'m Matrices, flow: &Flow) -> Vec<&'m Op> {
+        // The order does not depend on the point: any (omega, Ma > 1).
+        terms(s, flow, 0.0, 2.0).into_iter().map(|(_, a)| a).collect()
     }
 
-    /// T = -omega^2 (M + Mp) + i omega (mu Ad + Cp) + K + Kp + zeta Ax: the
-    /// weight of each of [`Pencil::matrices`].
+    /// The weight of each of [`Pencil::matrices`] at (`omega`, `mach`) ([`terms`]).
     fn weights(&self, omega: f64, mach: f64) -> Vec<c64> {
-        let p = Piston::new(&self.flow, mach);
-        let sv = c64::new(0.0, omega);
-        let one = c64::new(1.0, 0.0);
-        let mut w = vec![sv * sv, sv * sv, sv * p.mu, one, one, c64::new(p.zeta, 0.0)];
-        if self.s.cp.is_some() {
-            w.push(sv);
-        }
-        w
+        terms(&self.s, &self.flow, omega, mach).into_iter().map(|(w, _)| w).collect()
     }
 
     /// The union pattern of T and its symbolic LU analysis (sparse

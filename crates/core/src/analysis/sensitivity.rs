@@ -47,7 +47,7 @@
 
 use crate::analysis::buckling::assemble_unbuckled;
 use crate::analysis::flutter::{FlutterResult, FlutterStatus};
-use crate::analysis::refine::{NullVectors, Pencil};
+use crate::analysis::refine::{terms, NullVectors, Pencil};
 use crate::discretization::Matrices;
 use crate::error::{Error, Result};
 use crate::input::config::{ControlConfig, Patches};
@@ -55,7 +55,7 @@ use crate::linalg::op::Op;
 use crate::model::control::Sensor;
 use crate::model::piston::Piston;
 use crate::model::structure::Structure;
-use crate::model::Model;
+use crate::model::{Flow, Model};
 use crate::system::blocks::piston_rates;
 use faer::c64;
 use serde::{Deserialize, Serialize};
@@ -96,13 +96,18 @@ pub struct FlutterSensitivities {
 /// discretization (a reduction's point whose refinement failed), or its
 /// eigenvalue is defective (coalesced: the derivative is infinite).
 pub fn flutter_sensitivities(model: &Model, r: &FlutterResult) -> Result<FlutterSensitivities> {
+    if r.status != FlutterStatus::Flutter {
+        return Err(no_flutter(r));
+    }
+    flutter_sensitivities_on(model, Arc::new(assemble_unbuckled(model)?), r)
+}
+
+/// [`flutter_sensitivities`] on `mats`, the matrices of `model` already
+/// assembled (an [`crate::AeroelasticSystem`]'s, say): no assembly of its own.
+pub fn flutter_sensitivities_on(model: &Model, mats: Arc<Matrices>, r: &FlutterResult) -> Result<FlutterSensitivities> {
     let (Some(mach), Some(lam), FlutterStatus::Flutter) = (r.critical_mach, r.critical_eigenvalue, r.status) else {
-        return Err(Error::NoFlutter(format!(
-            "the search found {} in the range, so there is no flutter point to differentiate",
-            r.status.as_str()
-        )));
+        return Err(no_flutter(r));
     };
-    let mats = Arc::new(assemble_unbuckled(model)?);
     let omega = lam.im;
     let mut pencil = Pencil::new(mats.clone(), *model.flow());
     let nv = pencil
@@ -288,6 +293,14 @@ impl PatchEdge {
     }
 }
 
+/// The refusal of a result that is not a flutter point.
+fn no_flutter(r: &FlutterResult) -> Error {
+    Error::NoFlutter(format!(
+        "the search found {} in the range, so there is no flutter point to differentiate",
+        r.status.as_str()
+    ))
+}
+
 /// |l^H T_s r| relative to [`Point::scale`] below which the eigenvalue is
 /// taken as defective (at a coalescence l^H T_s r = 0).
 const DEFECTIVE: f64 = 1e-10;
@@ -298,6 +311,8 @@ struct Point<'a> {
     right: Vec<c64>,
     left: Vec<c64>,
     s: c64,
+    mach: f64,
+    flow: Flow,
     piston: Piston,
     rates: (f64, f64),
 }
@@ -309,6 +324,8 @@ impl<'a> Point<'a> {
             right: nv.right.clone(),
             left: nv.left.clone(),
             s: c64::new(0.0, omega),
+            mach,
+            flow: *model.flow(),
             piston: Piston::new(model.flow(), mach),
             rates: piston_rates(model.flow(), mach),
         }
@@ -327,17 +344,7 @@ impl<'a> Point<'a> {
 
     /// T = s^2 (M + Mp) + s (mu Ad + Cp) + K + Kp + zeta Ax of the matrices `m`.
     fn t<'m>(&self, m: &'m Matrices) -> Vec<(c64, &'m Op)> {
-        let (s, one) = (self.s, c64::new(1.0, 0.0));
-        let mut t = vec![
-            (s * s, &m.m),
-            (s * s, &m.mp),
-            (s * self.piston.mu, &m.ad),
-            (one, &m.k),
-            (one, &m.kp),
-            (c64::new(self.piston.zeta, 0.0), &m.ax),
-        ];
-        t.extend(m.cp.as_ref().map(|cp| (s, cp)));
-        t
+        terms(m, &self.flow, self.s.im, self.mach)
     }
 
     /// l^H (T(a) - T(b)) r of two sets of matrices of one size, the

@@ -30,6 +30,7 @@
 
 use crate::analysis::flutter::{FlutterResult, FlutterStatus};
 use crate::analysis::response::ResponseSpec;
+use crate::analysis::sensitivity::flutter_sensitivities_on;
 use crate::analysis::spillover::Spillover;
 use crate::error::{Error, Result};
 use crate::input::config::{Bounds, Config, DesignConfig, PatchConfig, Patches};
@@ -44,7 +45,7 @@ use serde::{Deserialize, Serialize};
 const VOLTAGE_ROUNDING: f64 = 1e-9;
 
 /// The disturbance's duration (s) when `design.voltage_duration` is absent.
-const DEFAULT_VOLTAGE_DURATION: f64 = 0.05;
+pub(crate) const DEFAULT_VOLTAGE_DURATION: f64 = 0.05;
 
 /// Smallest accepted step (largest |du| in the scaled coordinates) below
 /// which the optimiser stops.
@@ -482,14 +483,15 @@ fn evaluate(
     let stable = r.spillover.as_ref().is_none_or(|s| meets(s, limit));
     // The disturbance's peak voltage, on a loop stable without flow.
     let voltage = match volts {
-        Some(v) if stable => Some(peak_voltage(&sys, v)?),
+        Some(v) if stable => Some(peak_voltage(&sys, v.mach, v.duration)?),
         _ => None,
     };
     let feasible = stable && volts.is_none_or(|v| voltage.is_some_and(|p| p <= v.limit * (1.0 + VOLTAGE_ROUNDING)));
     let gradient = if feasible && with_gradient {
-        let r = r.clone().with_sensitivities(&model)?;
-        let s = r.sensitivities.unwrap_or_default();
-        notes.extend(r.sensitivity_notes);
+        // On the system's own matrices: no second assembly.
+        let sens = flutter_sensitivities_on(&model, sys.assembled_arc(), &r)?;
+        let s = sens.values;
+        notes.extend(sens.notes);
         free.iter()
             .map(|f| {
                 let keys = sensitivity_keys(cfg, f);
@@ -510,9 +512,10 @@ fn evaluate(
 }
 
 /// The largest peak |V_k(t)| over the patches of the response from the
-/// default initial state at `v.mach` over `v.duration` (2001 samples).
-fn peak_voltage(sys: &crate::AeroelasticSystem, v: VoltageLimit) -> Result<f64> {
-    let spec = ResponseSpec { coordinates: false, ..ResponseSpec::new(v.mach, v.duration, 2001) };
+/// default initial state at `mach` over `duration` (2001 samples): the
+/// disturbance of the voltage limit.
+pub(crate) fn peak_voltage(sys: &crate::AeroelasticSystem, mach: f64, duration: f64) -> Result<f64> {
+    let spec = ResponseSpec { coordinates: false, ..ResponseSpec::new(mach, duration, 2001) };
     let r = sys.response(&spec)?;
     Ok(r.peak_voltage.into_iter().chain(r.peak_voltages.into_iter().flatten()).fold(0.0, f64::max))
 }

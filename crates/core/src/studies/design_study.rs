@@ -17,7 +17,7 @@
 use crate::error::Result;
 use crate::input::config::{Config, DesignConfig, SensorConfig};
 use crate::studies::chart::{Curve, Mark, Panel};
-use crate::studies::design::{design, DesignReport};
+use crate::studies::design::{design, peak_voltage, DesignReport, DEFAULT_VOLTAGE_DURATION};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write;
 
@@ -94,14 +94,11 @@ pub fn design_study(quick: bool) -> Result<DesignStudy> {
         .critical_mach
         .ok_or_else(|| crate::error::Error::NoFlutter("the paper's design does not flutter below Mach 20".into()))?;
     let voltage_mach = 0.9 * paper_mach;
-    let spec = crate::analysis::response::ResponseSpec {
-        coordinates: false,
-        ..crate::analysis::response::ResponseSpec::new(voltage_mach, 0.05, 2001)
-    };
-    let paper_voltage = sys.response(&spec)?.peak_voltage.unwrap_or(0.0);
+    let paper_voltage = peak_voltage(&sys, voltage_mach, DEFAULT_VOLTAGE_DURATION)?;
     let budget = |free: &[(&str, [f64; 2])]| {
         let mut d = DesignConfig::new(free.iter().map(|(k, b)| (k.to_string(), *b)).collect());
-        (d.max_voltage, d.voltage_mach, d.voltage_duration) = (Some(paper_voltage), Some(voltage_mach), Some(0.05));
+        (d.max_voltage, d.voltage_mach, d.voltage_duration) =
+            (Some(paper_voltage), Some(voltage_mach), Some(DEFAULT_VOLTAGE_DURATION));
         d
     };
     let position = [("patch.x", [0.15, 0.45]), ("patch.y", [0.1, 0.3])];
