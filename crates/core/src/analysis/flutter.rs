@@ -134,6 +134,22 @@ pub struct FlutterResult {
     /// What the sensitivities leave out, and why. Absent when empty.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub sensitivity_notes: Vec<String>,
+    /// With `control.kind = "lqg"`: the compensator joined to the system.
+    /// Absent for the static law.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub controller: Option<ControllerSummary>,
+}
+
+/// The LQG compensator a flutter result was computed with
+/// ([`crate::system::lqg`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ControllerSummary {
+    /// Its order n_c (states joined to the aeroelastic system).
+    pub order: usize,
+    /// The structural modes of its design model.
+    pub design_modes: usize,
+    /// The Mach number it was designed at.
+    pub design_mach: f64,
 }
 
 /// Why a whole-space refinement ([`crate::analysis::refine`]) left a
@@ -211,6 +227,9 @@ impl AeroelasticSystem {
             threshold: INSTABILITY_THRESHOLD * self.time_scale(),
             tuning: Default::default(),
         };
+        if let Some(comp) = self.model().compensator() {
+            return self.joined_search(comp, &settings, &s);
+        }
         let blocks = Blocks::find(self);
         let report = match how {
             Sensitivities::Perturbation => {
@@ -259,6 +278,7 @@ impl AeroelasticSystem {
             refinement_failure: None,
             sensitivities: None,
             sensitivity_notes: Vec::new(),
+            controller: None,
         };
         if status == FlutterStatus::NoneInRange {
             return r;
@@ -287,6 +307,96 @@ impl AeroelasticSystem {
             }
         }
         r
+    }
+
+    /// The search of the system joined with the LQG compensator `comp`
+    /// ([`crate::system::lqg`]): neighbour slopes on its 2N + n_c
+    /// eigenvalues (one dense eigen-solve per sample; the joined state
+    /// matrix has no independent blocks and no quadratic modal pencil), the
+    /// critical mode's modal part for the coalescing pair, and on a
+    /// discretization refined in the whole space the critical point of the
+    /// joined whole-space operators ([`crate::system::lqg::joined_matrices`])
+    /// continued from the reduction's.
+    fn joined_search(
+        &self,
+        comp: &crate::model::compensator::Compensator,
+        settings: &SearchSettings,
+        s: &Search,
+    ) -> Result<FlutterResult> {
+        let spectrum = |m: f64| {
+            let p = self.piston(m);
+            self.joined_modes(comp, p.zeta, p.mu, false).map(|(v, _)| v)
+        };
+        let report = first_crossing(spectrum, settings)?;
+        let (status, mach, at) = match report.outcome {
+            Outcome::BelowRange => (FlutterStatus::BelowRange, None, s.mach_min),
+            Outcome::NoneInRange => (FlutterStatus::NoneInRange, None, s.mach_max),
+            Outcome::Crossing { lo, hi } => (FlutterStatus::Flutter, Some(0.5 * (lo + hi)), hi),
+        };
+        let mut r = FlutterResult {
+            status,
+            critical_mach: mach,
+            flutter_frequency_hz: None,
+            critical_lambda: mach.map(|m| critical_lambda(self.model(), m)),
+            critical_eigenvalue: None,
+            coalescing_modes: None,
+            coalescing_mode_numbers: None,
+            modes: self.model().discretization().size(),
+            eigen_solves: report.evaluations,
+            spillover: None,
+            flow_angle: Some(self.model().structure().flow_angle).filter(|&l| l != 0.0),
+            modal_mach: None,
+            refinement_failure: None,
+            sensitivities: None,
+            sensitivity_notes: Vec::new(),
+            controller: Some(ControllerSummary {
+                order: comp.order(),
+                design_modes: comp.design_modes,
+                design_mach: comp.design_mach,
+            }),
+        };
+        if status == FlutterStatus::NoneInRange {
+            return Ok(r);
+        }
+        let p = self.piston(at);
+        let (values, q) = self.joined_modes(comp, p.zeta, p.mu, true)?;
+        let q = q.unwrap_or_default();
+        let Some(k) =
+            (0..values.len()).filter(|&k| values[k].im >= 0.0).max_by(|&i, &j| values[i].re.total_cmp(&values[j].re))
+        else {
+            return Ok(r);
+        };
+        let lam = values[k];
+        r.critical_eigenvalue = Some(lam);
+        r.flutter_frequency_hz = Some(lam.im / (2.0 * PI));
+        if status == FlutterStatus::Flutter && lam.im.abs() <= DIVERGENCE_FREQUENCY * self.time_scale() {
+            r.status = FlutterStatus::Divergence;
+            r.flutter_frequency_hz = Some(0.0);
+            return Ok(r);
+        }
+        if let Some([i, j, ..]) = q.get(k).map(|v| self.by_energy(v, lam)).as_deref() {
+            let (i, j) = ((*i).min(*j), (*i).max(*j));
+            let (a, b) = (self.modes().labels[i], self.modes().labels[j]);
+            r.coalescing_modes = Some([a, b]);
+            r.coalescing_mode_numbers = (a == b).then_some([i + 1, j + 1]);
+        }
+        let whole = self.assembled_arc();
+        if let (Some(m), FlutterStatus::Flutter, true) =
+            (mach, status, whole.refines_in_whole_space() && self.dof() < whole.dof())
+        {
+            let joined = std::sync::Arc::new(crate::system::lqg::joined_matrices(&whole, comp));
+            match crate::analysis::refine::Pencil::new(joined, *self.model().flow()).continue_from(m, lam.im) {
+                Some(p) => match rejection(&p, m, lam.im, s) {
+                    None => {
+                        r.modal_mach = Some(m);
+                        r.move_to(&p, self.model());
+                    }
+                    failure => r.refinement_failure = failure,
+                },
+                None => r.refinement_failure = Some(RefinementFailure::NoConvergence),
+            }
+        }
+        Ok(r)
     }
 
     /// On a discretization refined in the whole space

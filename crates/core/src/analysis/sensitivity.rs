@@ -457,6 +457,14 @@ impl FlutterResult {
     /// `model`, the model whose discretization it was computed on) in
     /// [`FlutterResult::sensitivities`] and their notes.
     pub fn with_sensitivities(mut self, model: &Model) -> Result<Self> {
+        if model.lqg().is_some() {
+            self.sensitivities = Some(Default::default());
+            self.sensitivity_notes =
+                vec!["control.kind = \"lqg\": the compensator is designed from weights, not given by gains; its \
+                 sensitivities are not computed"
+                    .to_string()];
+            return Ok(self);
+        }
         let s = flutter_sensitivities(model, &self)?;
         self.sensitivities = Some(s.values);
         self.sensitivity_notes = s.notes;

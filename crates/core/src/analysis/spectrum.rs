@@ -54,11 +54,12 @@ impl AeroelasticSystem {
             .collect()
     }
 
-    /// The 2N complex eigenvalues lambda (1/s) at `mach`, sorted by
+    /// The 2N complex eigenvalues lambda (1/s) at `mach` (2N + n_c with an
+    /// LQG compensator: the closed loop's, [`Self::closed_loop_matrix`]), sorted by
     /// imaginary part then real part.
     pub fn eigenvalues(&self, mach: f64) -> Result<Vec<c64>> {
         Self::check_mach(mach)?;
-        let (mut v, _) = real_eigen(self.state_matrix(mach).as_ref(), false)?;
+        let (mut v, _) = real_eigen(self.closed_loop_matrix(mach).as_ref(), false)?;
         let s = self.time_scale();
         v.iter_mut().for_each(|z| *z *= s);
         v.sort_by(|a, b| a.im.total_cmp(&b.im).then(a.re.total_cmp(&b.re)));
@@ -68,7 +69,7 @@ impl AeroelasticSystem {
     /// Eigenvalues and state eigenvectors at `mach`, in the solver's order.
     pub fn spectrum(&self, mach: f64, vectors: bool) -> Result<Spectrum> {
         Self::check_mach(mach)?;
-        let (mut values, vectors) = real_eigen(self.state_matrix(mach).as_ref(), vectors)?;
+        let (mut values, vectors) = real_eigen(self.closed_loop_matrix(mach).as_ref(), vectors)?;
         let s = self.time_scale();
         values.iter_mut().for_each(|z| *z *= s);
         Ok(Spectrum { mach, values, vectors })
@@ -77,7 +78,7 @@ impl AeroelasticSystem {
     /// Largest real part max Re(lambda) (1/s) at `mach`: negative when stable.
     pub fn max_real_part(&self, mach: f64) -> Result<f64> {
         Self::check_mach(mach)?;
-        let (v, _) = real_eigen(self.state_matrix(mach).as_ref(), false)?;
+        let (v, _) = real_eigen(self.closed_loop_matrix(mach).as_ref(), false)?;
         Ok(v.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max) * self.time_scale())
     }
 }

@@ -53,6 +53,9 @@ impl AeroelasticSystem {
         if !self.model().control().is_some_and(|c| c.is_active()) {
             return Ok(None);
         }
+        if let Some(comp) = self.model().compensator() {
+            return self.joined_spillover(comp).map(Some);
+        }
         let blocks = Blocks::find(self);
         let Some((top, _)) = blocks.least_stable_mode(self, 0.0, 0.0)? else { return Ok(None) };
         let threshold = INSTABILITY_THRESHOLD * self.time_scale();
@@ -72,5 +75,29 @@ impl AeroelasticSystem {
             unstable_frequency_hz = Some(lam.im / (2.0 * PI));
         }
         Ok(Some(Spillover { stable, max_growth_rate: top.re, unstable_mode, unstable_frequency_hz, within_rounding }))
+    }
+
+    /// The spillover check of the system joined with the LQG compensator
+    /// `comp` (its 2N + n_c eigenvalues without flow, the same rules).
+    fn joined_spillover(&self, comp: &crate::model::compensator::Compensator) -> Result<Spillover> {
+        let (values, q) = self.joined_modes(comp, 0.0, 0.0, true)?;
+        let q = q.unwrap_or_default();
+        let ts = self.time_scale();
+        let accuracy = eigenvalue_accuracy(&[self.joined_state(comp, 0.0, 0.0)]) * ts;
+        let threshold = INSTABILITY_THRESHOLD * ts;
+        let top = values.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
+        let within_rounding = (top > threshold && top <= accuracy).then_some(accuracy);
+        let t = threshold.max(accuracy);
+        let stable = top <= t;
+        let first = (0..values.len())
+            .filter(|&k| values[k].re > t && values[k].im >= 0.0)
+            .min_by(|&i, &j| values[i].im.total_cmp(&values[j].im));
+        let (mut unstable_mode, mut unstable_frequency_hz) = (None, None);
+        if let (false, Some(k)) = (stable, first) {
+            unstable_mode =
+                q.get(k).and_then(|v| self.by_energy(v, values[k]).first().map(|&m| self.modes().labels[m]));
+            unstable_frequency_hz = Some(values[k].im / (2.0 * PI));
+        }
+        Ok(Spillover { stable, max_growth_rate: top, unstable_mode, unstable_frequency_hz, within_rounding })
     }
 }

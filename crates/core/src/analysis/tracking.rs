@@ -144,6 +144,14 @@ impl AeroelasticSystem {
     /// Every Mach number must pass [`AeroelasticSystem::check_mach`];
     /// otherwise an input error naming `mach`.
     pub fn track_branches(&self, machs: &[f64]) -> Result<BranchSweep> {
+        if self.model().compensator().is_some() {
+            return Err(Error::invalid(
+                "control.kind",
+                "\"lqg\"",
+                "branch tracking follows the N structural branches, and an LQG compensator adds its own: sweep the \
+                 closed loop's eigenvalues at each Mach number instead (Python Model.eigenvalues, or `flutter`)",
+            ));
+        }
         if machs.is_empty() {
             return Err(Error::invalid("mach", "[]", "no Mach numbers to sweep"));
         }

@@ -356,6 +356,73 @@ pub struct ControlConfig {
     /// Cross-feedback acceleration gains, as `kd_matrix`.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub ka_matrix: Option<Vec<Vec<f64>>>,
+    /// The feedback law: `"static"` (default; the gains above) or `"lqg"`
+    /// (a compensator designed by `[control.lqg]`; no static gain may be
+    /// given). Not printed when static.
+    #[serde(skip_serializing_if = "ControlKind::is_static")]
+    pub kind: ControlKind,
+    /// The LQG design's weights, with `kind = "lqg"` (defaults when absent).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub lqg: Option<LqgConfig>,
+}
+
+/// `control.kind`: which feedback law the patches follow.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum ControlKind {
+    /// Static output feedback through the gains kd, kv, ka (MODEL.md
+    /// sections 5 and 13).
+    #[default]
+    Static,
+    /// A model-based controller: LQR state feedback with a Kalman
+    /// estimator from the patches' sensors, designed on the lowest
+    /// `control.lqg.modes` structural modes at `control.lqg.mach`; its
+    /// states join the aeroelastic system (docs/control.md).
+    Lqg,
+}
+
+impl ControlKind {
+    /// Whether this is the static law (the default).
+    pub fn is_static(&self) -> bool {
+        *self == ControlKind::Static
+    }
+}
+
+/// `[control.lqg]`: the LQG design (docs/control.md). The LQR weighs the
+/// scaled modal state z = [Omega q; q_t] of the design modes (z^T z is
+/// twice their energy per unit modal mass) against the patch voltages; the
+/// Kalman estimator takes modal-force disturbances and sensor noise.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, JsonSchema)]
+#[serde(deny_unknown_fields, default)]
+pub struct LqgConfig {
+    /// Structural modes of the design model (1 to 20); the compensator has
+    /// twice as many states. Default 8.
+    pub modes: usize,
+    /// Design Mach number (> 1). Default: the design model's own
+    /// open-loop critical Mach number.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mach: Option<f64>,
+    /// q of the state weight Q = q I (> 0). Default 1.
+    pub state_weight: f64,
+    /// r of the control weight R = r I on the voltages (per V^2, > 0). Default 1e-10.
+    pub control_weight: f64,
+    /// w of the process-noise intensity W = w I on the modal forces (> 0). Default 1.
+    pub process_noise: f64,
+    /// v of the sensor-noise intensity V = v I (per squared sensor unit, > 0). Default 1e-2.
+    pub sensor_noise: f64,
+}
+
+impl Default for LqgConfig {
+    fn default() -> Self {
+        LqgConfig {
+            modes: 8,
+            mach: None,
+            state_weight: 1.0,
+            control_weight: 1e-10,
+            process_noise: 1.0,
+            sensor_noise: 1e-2,
+        }
+    }
 }
 
 fn is_zero(v: &f64) -> bool {
@@ -644,7 +711,17 @@ impl Default for PatchConfig {
 }
 impl Default for ControlConfig {
     fn default() -> Self {
-        ControlConfig { kd: 0.0, ka: 0.0, kv: 0.0, sensor: None, kd_matrix: None, kv_matrix: None, ka_matrix: None }
+        ControlConfig {
+            kd: 0.0,
+            ka: 0.0,
+            kv: 0.0,
+            sensor: None,
+            kd_matrix: None,
+            kv_matrix: None,
+            ka_matrix: None,
+            kind: ControlKind::Static,
+            lqg: None,
+        }
     }
 }
 impl Default for FlowConfig {

@@ -73,7 +73,8 @@ pub fn parse_value(value: &str) -> toml::Value {
 /// table creates it with zero resultants. Three-part keys set a field of
 /// an entry or a named table: `patch.N.field` and `layer.N.field` (the
 /// N-th `[[patch]]` entry or `[[layer]]` ply, from 1) and
-/// `materials.NAME.field`. A key that is not `table.field` of the case (or
+/// `materials.NAME.field`, and `control.lqg.field` sets a field of the LQG
+/// design's `[control.lqg]` (created with its defaults). A key that is not `table.field` of the case (or
 /// names a ply or material the case does not have) is
 /// [`Error::UnknownKey`]; a value of the wrong type or out of the key's
 /// domain is [`Error::InvalidParameter`] naming the key.
@@ -103,6 +104,10 @@ fn set(mut cfg: Config, key: &str, value: &toml::Value) -> Result<Config> {
             Err(_) => return Err(unknown("a ply's key is layer.N.field, N = 1, 2, ... from the bottom".into())),
         },
         ["materials", name, _] => Some(Inner::Named(name.to_string())),
+        ["control", "lqg", _] => Some(Inner::Named("lqg".to_string())),
+        ["control", _, _] => {
+            return Err(unknown("the one sub-table of [control] is [control.lqg]: control.lqg.field".into()))
+        }
         _ => None,
     };
     if path.iter().any(|s| s.is_empty()) || (path.len() != 2 && inner.is_none()) {
@@ -162,6 +167,12 @@ fn set(mut cfg: Config, key: &str, value: &toml::Value) -> Result<Config> {
     if path[0] == "nonlinear" {
         if let Some(t) = tree.as_table_mut() {
             t.entry("nonlinear").or_insert_with(|| toml::Value::Table(toml::map::Map::new()));
+        }
+    }
+    // [control.lqg] is not printed when absent: give it back empty.
+    if let ("control", Some(Inner::Named(name))) = (path[0], &inner) {
+        if let Some(t) = tree.get_mut("control").and_then(|t| t.as_table_mut()) {
+            t.entry(name.as_str()).or_insert_with(|| toml::Value::Table(toml::map::Map::new()));
         }
     }
     let top = tree.get_mut(path[0]);

@@ -6,8 +6,8 @@
 
 use crate::error::{num, Error, Result};
 use crate::input::checks::{finite, interval, positive};
-use crate::input::config::{Config, ControlConfig, PatchConfig, Patches, SensorConfig};
-use crate::model::control::{Control, Sensor};
+use crate::input::config::{Config, ControlConfig, ControlKind, LqgConfig, PatchConfig, Patches, SensorConfig};
+use crate::model::control::{Control, Lqg, Sensor};
 use crate::model::geometry::Rect;
 use crate::model::patch::Patch;
 
@@ -196,7 +196,8 @@ pub(crate) fn control(cfg: &Config, patches: &[Patch], a: f64, b: f64) -> Result
             }
         }
     }
-    Ok(Some(Control { sensors, kd, kv, ka }))
+    let lqg = lqg(c, &kd, &kv, &ka, np)?;
+    Ok(Some(Control { sensors, kd, kv, ka, lqg }))
 }
 
 /// A sensor point, finite and on the plate.
@@ -209,4 +210,63 @@ fn point(key: &str, pt: [f64; 2], a: f64, b: f64) -> Result<[f64; 2]> {
         return Err(Error::invalid(key, shown, format!("must lie inside the plate [0, {a}] x [0, {b}]")));
     }
     Ok(pt)
+}
+
+/// The largest `control.lqg.modes`: the design's Riccati equations have
+/// 4 modes^2 unknowns each.
+pub const MAX_LQG_MODES: usize = 20;
+
+/// The LQG settings of `c` (`control.kind = "lqg"`), checked: no static
+/// gain beside them, a design of 1 to [`MAX_LQG_MODES`] modes, positive
+/// weights, a design Mach number above 1; `None` for the static law
+/// (which refuses a `[control.lqg]` table).
+fn lqg(c: &ControlConfig, kd: &[Vec<f64>], kv: &[Vec<f64>], ka: &[Vec<f64>], np: usize) -> Result<Option<Lqg>> {
+    if c.kind == ControlKind::Static {
+        if c.lqg.is_some() {
+            return Err(Error::invalid(
+                "control.lqg",
+                "set",
+                "is given but control.kind is \"static\"; set control.kind = \"lqg\" to design an LQG controller",
+            ));
+        }
+        return Ok(None);
+    }
+    for (name, g) in [("kd", kd), ("kv", kv), ("ka", ka)] {
+        let given = (0..np).flat_map(|k| (0..np).map(move |j| (k, j))).find(|&(k, j)| g[k][j] != 0.0);
+        if let Some((k, j)) = given {
+            let key = match (np, k == j) {
+                (1, _) => format!("control.{name}"),
+                (_, true) => format!("patch.{}.{name}", k + 1),
+                (_, false) => format!("control.{name}_matrix"),
+            };
+            return Err(Error::invalid(
+                &key,
+                g[k][j],
+                "is a static gain, but control.kind = \"lqg\": the LQG compensator drives the patches; give no static gain",
+            ));
+        }
+    }
+    let dflt = LqgConfig::default();
+    let l = c.lqg.as_ref().unwrap_or(&dflt);
+    if l.modes == 0 || l.modes > MAX_LQG_MODES {
+        return Err(Error::invalid(
+            "control.lqg.modes",
+            l.modes,
+            format!("must be 1 to {MAX_LQG_MODES} structural modes of the design model"),
+        ));
+    }
+    let mach = match l.mach {
+        Some(m) if !(m.is_finite() && m > 1.0) => {
+            return Err(Error::invalid("control.lqg.mach", m, "must be a Mach number above 1 (piston theory)"))
+        }
+        m => m,
+    };
+    Ok(Some(Lqg {
+        modes: l.modes,
+        mach,
+        state_weight: positive("control.lqg.state_weight", l.state_weight)?,
+        control_weight: positive("control.lqg.control_weight", l.control_weight)?,
+        process_noise: positive("control.lqg.process_noise", l.process_noise)?,
+        sensor_noise: positive("control.lqg.sensor_noise", l.sensor_noise)?,
+    }))
 }

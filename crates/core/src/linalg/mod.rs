@@ -12,4 +12,5 @@ pub mod lanczos;
 pub mod ode;
 pub mod op;
 pub mod partition;
+pub mod riccati;
 pub mod sensitivity;

@@ -219,6 +219,36 @@ impl Op {
     }
 }
 
+impl Op {
+    /// The (N + `extra`)-square operator with this one as its leading N x N
+    /// block and the entries `border` (indices of the larger matrix,
+    /// duplicates summed) added, in this operator's storage.
+    pub fn bordered(&self, extra: usize, border: &[Triplet<usize, usize, f64>]) -> Op {
+        let n = self.dim() + extra;
+        match self {
+            Op::Dense(a) => {
+                let mut out = Mat::<f64>::zeros(n, n);
+                out.as_mut().submatrix_mut(0, 0, a.nrows(), a.ncols()).copy_from(a);
+                for t in border {
+                    out[(t.row, t.col)] += t.val;
+                }
+                Op::Dense(out)
+            }
+            Op::Sparse(a) => {
+                let (cp, ri, val) = (a.symbolic().col_ptr(), a.symbolic().row_idx(), a.val());
+                let mut trip: Vec<Triplet<usize, usize, f64>> = Vec::with_capacity(val.len() + border.len());
+                for j in 0..a.ncols() {
+                    for t in cp[j]..cp[j + 1] {
+                        trip.push(Triplet::new(ri[t], j, val[t]));
+                    }
+                }
+                trip.extend_from_slice(border);
+                Op::Sparse(sparse_from(n, &trip))
+            }
+        }
+    }
+}
+
 /// An N x N sparse matrix from triplets (duplicates summed).
 pub fn sparse_from(n: usize, trip: &[Triplet<usize, usize, f64>]) -> SparseColMat<usize, f64> {
     SparseColMat::try_new_from_triplets(n, n, trip).expect("triplet indices below n")

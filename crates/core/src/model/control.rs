@@ -48,12 +48,49 @@ pub struct Control {
     pub kv: Vec<Vec<f64>>,
     /// Acceleration gains Ka_kj (V s^2/m for a point sensor).
     pub ka: Vec<Vec<f64>>,
+    /// With `control.kind = "lqg"`: the LQG design's settings. The static
+    /// gains are then all zero, and every patch's voltage comes from the
+    /// designed compensator ([`crate::model::compensator::Compensator`]).
+    pub lqg: Option<Lqg>,
+}
+
+/// The settings of an LQG controller (docs/control.md): LQR state feedback
+/// and a Kalman estimator, both designed on the scaled modal state
+/// z = [Omega q; q_t] of the lowest `modes` structural modes at the Mach
+/// number `mach`,
+///
+/// ```text
+/// LQR:    J = int (z^T Q z + V^T R V) dt,   Q = state_weight I,  R = control_weight I
+/// Kalman: z_t = A z + B V + G w,  y = C z + v,   E[w w^T] = process_noise I,  E[v v^T] = sensor_noise I
+/// ```
+///
+/// with G = [0; I] (the disturbance enters as modal forces).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Lqg {
+    /// Structural modes of the design model (the compensator's order is twice this).
+    pub modes: usize,
+    /// Design Mach number; `None`: the design model's own open-loop critical Mach number.
+    pub mach: Option<f64>,
+    /// q of Q = q I.
+    pub state_weight: f64,
+    /// r of R = r I (per V^2).
+    pub control_weight: f64,
+    /// w of W = w I.
+    pub process_noise: f64,
+    /// v of V = v I (per squared sensor unit).
+    pub sensor_noise: f64,
 }
 
 impl Control {
     /// The paper's law on one patch: V0 = kd w(x0, y0) - ka w_tt(x0, y0).
     pub fn single(kd: f64, ka: f64, sensor: [f64; 2]) -> Self {
-        Control { sensors: vec![Sensor::Point(sensor)], kd: vec![vec![kd]], kv: vec![vec![0.0]], ka: vec![vec![ka]] }
+        Control {
+            sensors: vec![Sensor::Point(sensor)],
+            kd: vec![vec![kd]],
+            kv: vec![vec![0.0]],
+            ka: vec![vec![ka]],
+            lqg: None,
+        }
     }
 
     /// Number of patches the law drives.
@@ -61,9 +98,9 @@ impl Control {
         self.sensors.len()
     }
 
-    /// Whether any gain is nonzero (a closed loop).
+    /// Whether any gain is nonzero or an LQG controller acts (a closed loop).
     pub fn is_active(&self) -> bool {
-        [&self.kd, &self.kv, &self.ka].iter().any(|g| nonzero(g))
+        self.lqg.is_some() || [&self.kd, &self.kv, &self.ka].iter().any(|g| nonzero(g))
     }
 
     /// Whether any velocity gain is nonzero (an active damping matrix).
@@ -76,10 +113,10 @@ impl Control {
         nonzero(&self.ka)
     }
 
-    /// Whether sensor `j` is read by any nonzero gain (it then enters the
-    /// equations of motion).
+    /// Whether sensor `j` is read by any nonzero gain or by an LQG
+    /// controller's estimator (it then enters the equations of motion).
     pub fn sensor_used(&self, j: usize) -> bool {
-        [&self.kd, &self.kv, &self.ka].iter().any(|g| g.iter().any(|row| row[j] != 0.0))
+        self.lqg.is_some() || [&self.kd, &self.kv, &self.ka].iter().any(|g| g.iter().any(|row| row[j] != 0.0))
     }
 }
 
@@ -201,6 +238,7 @@ mod tests {
             kd: vec![vec![0.0, 5.0], vec![0.0, 0.0]],
             kv: vec![vec![0.0; 2]; 2],
             ka: vec![vec![0.0; 2]; 2],
+            lqg: None,
         };
         // Only G_12: 5 K2_1 s_2^T = 5 [1, 0]^T [3, 0].
         let kp = active_stiffness(&c, &k2, &s);

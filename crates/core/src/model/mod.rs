@@ -2,6 +2,7 @@
 //! analysis takes. Holding a `Model` means every input passed its checks;
 //! its fields are private, so it cannot be changed into one that did not.
 
+pub mod compensator;
 pub mod control;
 pub mod flow;
 pub mod geometry;
@@ -18,6 +19,7 @@ pub mod theory;
 
 use crate::discretization::Discretization;
 use crate::input::config::Config;
+use crate::model::compensator::Compensator;
 use crate::model::control::Control;
 use crate::model::geometry::Rect;
 use crate::model::laminate::Laminate;
@@ -41,6 +43,7 @@ pub struct Model {
     retained: Option<usize>,
     target: Option<ConvergenceTarget>,
     limits: Limits,
+    compensator: Option<Arc<Compensator>>,
 }
 
 impl PartialEq for Model {
@@ -65,7 +68,17 @@ impl Model {
         retained: Option<usize>,
         target: Option<ConvergenceTarget>,
     ) -> Self {
-        Model { config, structure, flow, discretization, search, retained, target, limits: Limits::default() }
+        Model {
+            config,
+            structure,
+            flow,
+            discretization,
+            search,
+            retained,
+            target,
+            limits: Limits::default(),
+            compensator: None,
+        }
     }
 
     /// This model with the memory and work limits `limits`
@@ -73,6 +86,28 @@ impl Model {
     /// any assembly; [`Limits::default`] when not given).
     pub fn with_limits(&self, limits: Limits) -> Model {
         Model { limits, ..self.clone() }
+    }
+
+    /// This model with its LQG controller designed: `compensator` joins
+    /// every analysis of it (and of its copies on other discretizations).
+    pub fn with_compensator(&self, compensator: Arc<Compensator>) -> Model {
+        Model { compensator: Some(compensator), ..self.clone() }
+    }
+
+    /// This model without a designed compensator (the open loop of an LQG case).
+    pub(crate) fn without_compensator(&self) -> Model {
+        Model { compensator: None, ..self.clone() }
+    }
+
+    /// The designed LQG compensator, once [`crate::system::lqg`] has
+    /// designed it (`None` for the static law, and before the design).
+    pub fn compensator(&self) -> Option<&Arc<Compensator>> {
+        self.compensator.as_ref()
+    }
+
+    /// The LQG settings of the case's `control.kind = "lqg"`, if any.
+    pub fn lqg(&self) -> Option<&crate::model::control::Lqg> {
+        self.control().and_then(|c| c.lqg.as_ref())
     }
 
     /// The memory and work limits of its requests.

@@ -261,7 +261,10 @@ fn continued_levels(model: &Model, refinement: &Refinement, build: Build) -> Opt
                 .par_iter()
                 .map(|level| {
                     let lm = at_level(model, level);
-                    let mats = build.matrices(&lm).ok()?;
+                    let mut mats = build.matrices(&lm).ok()?;
+                    if let Some(comp) = lm.compensator() {
+                        mats = Arc::new(crate::system::lqg::joined_matrices(&mats, comp));
+                    }
                     let mut pencil = Pencil::new(mats.clone(), *lm.flow());
                     pencil.analyse()?;
                     Some(pencil)
@@ -300,6 +303,8 @@ fn continued_levels(model: &Model, refinement: &Refinement, build: Build) -> Opt
 
 /// [`critical_mach_converged`] with each level's parts from `build`.
 pub(crate) fn critical_mach_converged_with(model: &Model, build: Build) -> Result<(FlutterResult, FlutterConvergence)> {
+    let designed = designed(model, build)?;
+    let model = &designed;
     let disc = model.discretization();
     let structure = model.structure();
     // Every level's cost, checked before the first is assembled.
@@ -416,6 +421,8 @@ pub(crate) fn critical_mach_to_target_with(model: &Model, build: Build) -> Resul
 /// [`critical_mach_to_target_with`] with the model of the last attempt
 /// (the discretization its result is on).
 pub(crate) fn grown_to_target_with(model: &Model, build: Build) -> Result<(Model, FlutterResult, FlutterConvergence)> {
+    let designed = designed(model, build)?;
+    let model = &designed;
     let Some(target) = model.target() else {
         return critical_mach_converged_with(model, build).map(|(r, conv)| (model.clone(), r, conv));
     };
@@ -446,5 +453,16 @@ pub(crate) fn grown_to_target_with(model: &Model, build: Build) -> Result<(Model
             }
             _ => return Ok((m, r, conv)),
         }
+    }
+}
+
+/// `model` with its LQG compensator designed on its own discretization
+/// ([`crate::system::lqg`]) when the case asks for one: every level and
+/// every growth of a report then joins that one controller. `model` itself
+/// otherwise.
+fn designed(model: &Model, build: Build) -> Result<Model> {
+    match (model.lqg(), model.compensator()) {
+        (Some(_), None) => Ok(build.system(model)?.model().clone()),
+        _ => Ok(model.clone()),
     }
 }

@@ -218,6 +218,14 @@ pub fn design(model: &Model) -> Result<DesignReport> {
         .design
         .clone()
         .ok_or_else(|| Error::invalid("design", "absent", "the case has no [design] table: give `free` parameters"))?;
+    if model.lqg().is_some() {
+        return Err(Error::invalid(
+            "control.kind",
+            "lqg",
+            "design optimises a static law's gains, sensor and patch; an LQG controller is designed by its \
+             weights ([control.lqg])",
+        ));
+    }
     let free = parse(&cfg, &spec)?;
     if free.is_empty() {
         return Err(Error::invalid("design.free", "{}", "no free parameter: give at least one key with its bounds"));

@@ -58,7 +58,7 @@ impl AeroelasticSystem {
     pub fn new(model: &Model) -> Result<Self> {
         let matrices = assemble_unbuckled(model)?;
         let modes = StructuralModes::compute(&matrices, model.retained())?;
-        Self::from_parts(model.clone(), Arc::new(matrices), modes, None)
+        Self::from_parts(model.clone(), Arc::new(matrices), modes, None)?.with_designed_compensator()
     }
 
     /// The system of `model` from the parts it shares with other models of
@@ -73,7 +73,13 @@ impl AeroelasticSystem {
         shared.check_fits(model)?;
         let matrices = shared.matrices_for(model.control());
         let sm = shared.modes(&matrices)?;
-        Self::from_parts(model.clone(), matrices, sm.modes.clone(), Some(sm))
+        Self::from_parts(model.clone(), matrices, sm.modes.clone(), Some(sm))?.with_designed_compensator()
+    }
+
+    /// This system with its model replaced by `model` (the same structure
+    /// and discretization: the model with its designed compensator).
+    pub(crate) fn with_model(self, model: Model) -> Self {
+        AeroelasticSystem { model, ..self }
     }
 
     /// The validated model.

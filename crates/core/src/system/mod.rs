@@ -7,6 +7,7 @@ pub mod aeroelastic;
 pub mod blocks;
 pub mod buckling;
 pub mod cost;
+pub mod lqg;
 pub mod nonlinear;
 pub mod shared;
 pub mod structural;

@@ -66,6 +66,14 @@ impl NonlinearSystem {
     pub fn from_linear(system: &AeroelasticSystem) -> Result<Self> {
         let model = system.model();
         let n = model.config().nonlinear.modes.unwrap_or(DEFAULT_NONLINEAR_MODES);
+        if model.lqg().is_some() {
+            return Err(Error::invalid(
+                "control.kind",
+                "\"lqg\"",
+                "the large-deflection model joins the static feedback law only; an LQG compensator's limit cycles \
+                 are not computed (use control.kind = \"static\")",
+            ));
+        }
         if model.structure().theory != Theory::Kirchhoff {
             return Err(Error::invalid(
                 "analysis.theory",

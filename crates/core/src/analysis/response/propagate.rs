@@ -106,20 +106,26 @@ impl AeroelasticSystem {
             Some(LoadShape::Harmonic { .. }) => 2,
             Some(_) => 1,
         };
-        let d = 2 * n + ne;
-        let all: Vec<usize> = (0..self.dof()).collect();
-        let a_state = self.scaled_state(&all, zeta, mu);
+        // With an LQG compensator its states (starting at zero) follow the
+        // plate's: z = [y; x; e].
+        let comp = self.model().compensator();
+        let m = 2 * n + comp.map_or(0, |c| c.order());
+        let d = m + ne;
+        let a_state = match comp {
+            Some(c) => self.joined_state(c, zeta, mu),
+            None => self.scaled_state(&(0..n).collect::<Vec<_>>(), zeta, mu),
+        };
         let mut aug = Mat::<f64>::zeros(d, d);
-        aug.submatrix_mut(0, 0, 2 * n, 2 * n).copy_from(&a_state);
+        aug.submatrix_mut(0, 0, m, m).copy_from(&a_state);
         if let Some(l) = &spec.load {
             // q_tt += G Phi^T F P e_0, i.e. d(q_t)/dtau += (P / omega_1) gf e_0.
             for i in 0..n {
-                aug[(n + i, 2 * n)] = l.pressure * gf[i] / w1;
+                aug[(n + i, m)] = l.pressure * gf[i] / w1;
             }
             if let LoadShape::Harmonic { frequency_hz, .. } = l.shape {
                 let nu = 2.0 * PI * frequency_hz / w1;
-                aug[(2 * n, 2 * n + 1)] = nu;
-                aug[(2 * n + 1, 2 * n)] = -nu;
+                aug[(m, m + 1)] = nu;
+                aug[(m + 1, m)] = -nu;
             }
         }
         let time: Vec<f64> = (0..ns).map(|k| duration * k as f64 / (ns - 1) as f64).collect();
@@ -145,6 +151,13 @@ impl AeroelasticSystem {
         let patches = self.model().structure().patches.len();
         let voltage_rows: Vec<Vec<f64>> = match self.model().control() {
             None => vec![vec![0.0; d]; patches],
+            // V = C_c x.
+            Some(_) if comp.is_some() => {
+                let c = comp.map(|c| &c.c).expect("a compensator");
+                (0..patches)
+                    .map(|k| (0..d).map(|j| if (2 * n..m).contains(&j) { c[(k, j - 2 * n)] } else { 0.0 }).collect())
+                    .collect()
+            }
             Some(c) => {
                 let sensors: Vec<Col<f64>> =
                     self.assembled().sensors.iter().map(|sr| phi.transpose() * Col::from_fn(nb, |i| sr[i])).collect();
@@ -183,19 +196,19 @@ impl AeroelasticSystem {
         };
         let propagator = |dt: f64| -> Result<Mat<f64>> {
             let mut e = expm((&aug * (dt * w1)).as_ref())?;
-            for i in 2 * n..d {
+            for i in m..d {
                 for j in 0..d {
                     e[(i, j)] = 0.0;
                 }
             }
             match ne {
-                1 => e[(2 * n, 2 * n)] = 1.0,
+                1 => e[(m, m)] = 1.0,
                 2 => {
                     let (sn, cs) = (nu * dt).sin_cos();
-                    e[(2 * n, 2 * n)] = cs;
-                    e[(2 * n, 2 * n + 1)] = sn;
-                    e[(2 * n + 1, 2 * n)] = -sn;
-                    e[(2 * n + 1, 2 * n + 1)] = cs;
+                    e[(m, m)] = cs;
+                    e[(m, m + 1)] = sn;
+                    e[(m + 1, m)] = -sn;
+                    e[(m + 1, m + 1)] = cs;
                 }
                 _ => {}
             }
@@ -218,7 +231,7 @@ impl AeroelasticSystem {
                     split = true;
                 }
                 for (i, v) in e.iter().enumerate() {
-                    z[2 * n + i] = *v;
+                    z[m + i] = *v;
                 }
             }
             if k > 0 {
@@ -237,7 +250,7 @@ impl AeroelasticSystem {
             for (o, row) in out_v.iter_mut().zip(&voltage_rows) {
                 o.push(dot(row, &z));
             }
-            out_p.push(spec.load.map_or(0.0, |l| l.pressure * z[2 * n]));
+            out_p.push(spec.load.map_or(0.0, |l| l.pressure * z[m]));
             if let (Some(r), Some(rt)) = (out_r.as_mut(), out_rt.as_mut()) {
                 for c in 0..nb {
                     r[c].push((0..n).map(|i| phi_over_w[(c, i)] * z[i]).sum());

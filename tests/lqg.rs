@@ -1,0 +1,146 @@
+//! LQG control (`control.kind = "lqg"`, `aeroplate::system::lqg`) against
+//! independent figures:
+//! - the separation principle: the design model joined with its compensator
+//!   at the design Mach number has the eigenvalues of A - B K and of
+//!   A - L C (computed here from the design's parts);
+//! - both Riccati equations' residuals, formed here;
+//! - the joined whole-space operators: the critical point refined on them
+//!   equals the search on every structural mode joined with the same
+//!   compensator (an exact change of basis);
+//! - the compensator's order, its design model and Mach number in the result;
+//! - the inputs refused, each naming its key.
+#![allow(clippy::unwrap_used)]
+
+use aeroplate::linalg::eigen::real_eigen;
+use aeroplate::system::lqg::design;
+use aeroplate::{Config, Error};
+use faer::{c64, Mat};
+
+/// The built-in case with an LQG controller on `modes` design modes, on the
+/// sine basis of 8 x 4 terms (all 32 modes kept unless `retained`).
+fn sine_case(modes: usize, retained: Option<usize>) -> Config {
+    let mut c = Config::default()
+        .with_value("discretization.kind", "\"sine\"")
+        .unwrap()
+        .with_value("modes.x", "8")
+        .unwrap()
+        .with_value("modes.y", "4")
+        .unwrap()
+        .with_value("control.kd", "0")
+        .unwrap()
+        .with_value("control.ka", "0")
+        .unwrap()
+        .with_value("control.kind", "\"lqg\"")
+        .unwrap()
+        .with_value("control.lqg.modes", &modes.to_string())
+        .unwrap();
+    c = c.with_value("modes.retained", &retained.unwrap_or(32).to_string()).unwrap();
+    c
+}
+
+/// Each of `a` matched to its nearest in `b` (both the same length): the
+/// largest distance relative to the largest modulus.
+fn spectral_distance(mut a: Vec<c64>, mut b: Vec<c64>) -> f64 {
+    assert_eq!(a.len(), b.len());
+    let scale = a.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    let mut worst = 0.0f64;
+    while let Some(z) = a.pop() {
+        let (k, d) = b.iter().enumerate().map(|(k, w)| (k, (z - w).norm())).min_by(|x, y| x.1.total_cmp(&y.1)).unwrap();
+        worst = worst.max(d / scale);
+        b.swap_remove(k);
+    }
+    worst
+}
+
+fn eig(a: &Mat<f64>) -> Vec<c64> {
+    real_eigen(a.as_ref(), false).unwrap().0
+}
+
+#[test]
+fn the_closed_design_model_has_the_regulator_and_estimator_eigenvalues() {
+    let model = sine_case(4, None).validate().unwrap();
+    let sys = model.system().unwrap();
+    let lqg = *model.lqg().unwrap();
+    let d = design(&sys, &lqg).unwrap();
+    // The design model itself, joined with its compensator at the design Mach number.
+    let small = sys.truncated(4).unwrap();
+    let small = aeroplate::Model::clone(small.model()).with_compensator(std::sync::Arc::new(d.compensator.clone()));
+    let small = small.system().unwrap().truncated(4).unwrap();
+    let joined = small.closed_loop_matrix(d.compensator.design_mach);
+    assert_eq!(joined.nrows(), 16);
+    let mut parts = eig(&(&d.a - &d.b * &d.regulator.gain));
+    parts.extend(eig(&(&d.a - &d.estimator_gain * &d.c)));
+    let dist = spectral_distance(eig(&joined), parts);
+    eprintln!("separation principle: {dist:e}");
+    assert!(dist < 1e-8, "separation principle: {dist:e}");
+}
+
+#[test]
+fn both_riccati_equations_hold() {
+    let model = sine_case(4, None).validate().unwrap();
+    let sys = model.system().unwrap();
+    let d = design(&sys, model.lqg().unwrap()).unwrap();
+    let rinv = Mat::from_fn(1, 1, |_, _| 1.0 / d.r[(0, 0)]);
+    let x = &d.regulator.x;
+    let res = d.a.transpose() * x + x * &d.a - x * &d.b * &rinv * d.b.transpose() * x + &d.q;
+    let scale = (d.a.transpose() * x).norm_l2() + d.q.norm_l2();
+    eprintln!("regulator residual {:e}", res.norm_l2() / scale);
+    assert!(res.norm_l2() / scale < 1e-10, "regulator residual {:e}", res.norm_l2() / scale);
+    let vinv = Mat::from_fn(1, 1, |_, _| 1.0 / d.v[(0, 0)]);
+    let p = &d.estimator.x;
+    let res = &d.a * p + p * d.a.transpose() - p * d.c.transpose() * &vinv * &d.c * p + &d.w;
+    let scale = (&d.a * p).norm_l2() + d.w.norm_l2();
+    eprintln!("estimator residual {:e}", res.norm_l2() / scale);
+    assert!(res.norm_l2() / scale < 1e-10, "estimator residual {:e}", res.norm_l2() / scale);
+    // The regulator and the estimator are stable.
+    assert!(eig(&(&d.a - &d.b * &d.regulator.gain)).iter().all(|z| z.re < 0.0));
+    assert!(eig(&(&d.a - &d.estimator_gain * &d.c)).iter().all(|z| z.re < 0.0));
+}
+
+#[test]
+fn the_joined_whole_space_point_is_the_search_on_every_mode() {
+    // One compensator (designed on the full system's 4 lowest modes), joined
+    // to the 12-mode reduction refined in the whole space and to all 32 modes.
+    let all = sine_case(4, None).validate().unwrap();
+    let sys = all.system().unwrap();
+    let comp = sys.model().compensator().unwrap().clone();
+    let full = sys.critical_mach().unwrap();
+    assert!(full.modal_mach.is_none(), "every mode kept: nothing to refine");
+    let reduced = sine_case(4, Some(12)).validate().unwrap().with_compensator(comp.clone());
+    let r = reduced.system().unwrap().critical_mach().unwrap();
+    let (m_full, m_ref) = (full.critical_mach.unwrap(), r.critical_mach.unwrap());
+    eprintln!(
+        "all modes {m_full}, 12 refined {m_ref} (from {:?}): {:e}",
+        r.modal_mach,
+        (m_full - m_ref).abs() / m_full
+    );
+    assert!(r.modal_mach.is_some(), "the 12-mode reduction is refined in the whole space: {r:?}");
+    assert!((m_full - m_ref).abs() < 2e-6 * m_full, "all modes {m_full} vs refined {m_ref}");
+    let c = full.controller.unwrap();
+    assert_eq!((c.order, c.design_modes), (8, 4));
+    assert_eq!(c.design_mach, comp.design_mach);
+}
+
+#[test]
+fn bad_lqg_inputs_are_named() {
+    let key = |c: Config| match c.validate().and_then(|m| m.system()) {
+        Err(e) => e.key().unwrap_or_default().to_string(),
+        Ok(_) => "accepted".to_string(),
+    };
+    let base = sine_case(4, None);
+    assert_eq!(key(base.with_value("control.kd", "1e5").unwrap()), "control.kd");
+    assert_eq!(key(base.with_value("control.lqg.modes", "0").unwrap()), "control.lqg.modes");
+    assert_eq!(key(base.with_value("control.lqg.modes", "40").unwrap()), "control.lqg.modes");
+    assert_eq!(key(base.with_value("control.lqg.mach", "0.8").unwrap()), "control.lqg.mach");
+    assert_eq!(key(base.with_value("control.lqg.control_weight", "0").unwrap()), "control.lqg.control_weight");
+    assert_eq!(key(base.with_value("control.lqg.sensor_noise", "-1").unwrap()), "control.lqg.sensor_noise");
+    let stat = Config::default().with_value("control.lqg.modes", "4").unwrap();
+    assert_eq!(key(stat), "control.lqg");
+    let e: Error = sine_case(4, None)
+        .with_value("control.lqg.modes", "33")
+        .unwrap()
+        .validate()
+        .and_then(|m| m.system())
+        .unwrap_err();
+    assert!(e.to_string().contains("modes"), "{e}");
+}
