@@ -34,4 +34,23 @@ fn the_quick_study_improves_on_the_paper_within_its_voltage() {
     // (x = 0.15 + 6 x 0.025 rounds to 0.3 + 4e-17: the same to 1e-12.)
     assert!((p.critical_mach.unwrap() - alone.unwrap()).abs() < 1e-12 * s.paper_mach);
     assert_eq!(alone, Some(s.paper_mach));
+    // LQG: the centred default design is a single run of it; the best
+    // position of the scan is at least as good; the 4-mode design with a
+    // fast estimator spills over on the 32 modes it is checked on.
+    assert_eq!(s.lqg.len(), 3);
+    let lqg = c
+        .with_value("control.kd", "0")
+        .unwrap()
+        .with_value("control.ka", "0")
+        .unwrap()
+        .with_value("control.kind", "\"lqg\"")
+        .unwrap();
+    let alone = lqg.validate().unwrap().system().unwrap().critical_mach().unwrap();
+    // (The moved patch's edges, 0.3 -+ 0.1, round to 0.2 - 3e-17: the same to 1e-12.)
+    let close = |a: Option<f64>, b: Option<f64>| (a.unwrap() - b.unwrap()).abs() < 1e-12 * a.unwrap();
+    assert!(close(alone.critical_mach, s.lqg[0].critical_mach), "{:?} {:?}", alone.critical_mach, s.lqg[0]);
+    assert!(close(alone.controller.map(|c| c.design_mach), s.lqg[0].design_mach));
+    assert!(s.lqg[1].critical_mach.unwrap() >= s.lqg[0].critical_mach.unwrap());
+    assert_eq!((s.lqg[2].modes, s.lqg[2].status.as_str()), (4, "below_range"));
+    assert_eq!(s.lqg[2].spillover_stable, Some(false));
 }

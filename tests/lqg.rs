@@ -14,6 +14,7 @@
 use aeroplate::linalg::eigen::real_eigen;
 use aeroplate::system::lqg::design;
 use aeroplate::{Config, Error};
+use faer::prelude::*;
 use faer::{c64, Mat};
 
 /// The built-in case with an LQG controller on `modes` design modes, on the
@@ -143,4 +144,58 @@ fn bad_lqg_inputs_are_named() {
         .and_then(|m| m.system())
         .unwrap_err();
     assert!(e.to_string().contains("modes"), "{e}");
+}
+
+#[test]
+fn the_closed_loop_response_matches_a_second_integrator() {
+    // The exact propagator of the joined system against DOP853 on the
+    // physical equations M r_tt + C r_t + K r + K2 V = 0, V = C_c x,
+    // x_t = A_c x + B_c S^T r, built here from the matrices and the
+    // compensator, from r_(1,1)(0) = 1 mm at rest, Mach 8 (below Ma_c).
+    use aeroplate::linalg::ode::{integrate853, Tolerances};
+    use aeroplate::{InitialState, ResponseSpec};
+    let model = sine_case(8, None).validate().unwrap();
+    let sys = model.system().unwrap();
+    let comp = sys.model().compensator().unwrap().clone();
+    let (mach, duration) = (8.0, 0.02);
+    let mut spec = ResponseSpec::new(mach, duration, 3);
+    spec.initial = InitialState::Mode { p: 1, q: 1, amplitude: 1e-3 };
+    let resp = sys.response(&spec).unwrap();
+    let (m, c, k) = sys.matrices(mach).unwrap();
+    let mats = sys.assembled();
+    let n = m.nrows();
+    let nc = comp.order();
+    let minv = m.partial_piv_lu().solve(Mat::<f64>::identity(m.nrows(), m.nrows()));
+    let (k2, s) = (&mats.k2[0], &mats.sensors[0]);
+    let rhs = |_t: f64, y: &[f64], dy: &mut [f64]| {
+        let (r, rt, x) = (&y[..n], &y[n..2 * n], &y[2 * n..]);
+        let v: f64 = (0..nc).map(|j| comp.c[(0, j)] * x[j]).sum();
+        let reading: f64 = (0..n).map(|i| s[i] * r[i]).sum();
+        let force: Vec<f64> =
+            (0..n).map(|i| -(0..n).map(|j| c[(i, j)] * rt[j] + k[(i, j)] * r[j]).sum::<f64>() - k2[i] * v).collect();
+        for i in 0..n {
+            dy[i] = rt[i];
+            dy[n + i] = (0..n).map(|j| minv[(i, j)] * force[j]).sum();
+        }
+        for i in 0..nc {
+            dy[2 * n + i] = (0..nc).map(|j| comp.a[(i, j)] * x[j]).sum::<f64>() + comp.b[(i, 0)] * reading;
+        }
+    };
+    let mut y0 = vec![0.0; 2 * n + nc];
+    y0[mats.w_coordinate(1, 1).unwrap()] = 1e-3;
+    let tol = Tolerances { rtol: 1e-11, atol: 1e-16, h_max: 1e-5, max_steps: 10_000_000 };
+    let w_row = sys.w_row(0.3, 0.2);
+    let peak = resp.probes[0].w.iter().fold(0.0f64, |a, w| a.max(w.abs()));
+    let vpeak = resp.peak_voltage.unwrap();
+    let mut worst = (0.0f64, 0.0f64);
+    for (sample, &t) in resp.time.iter().enumerate().skip(1) {
+        let (_, y, _) = integrate853(rhs, 0.0, &y0, t, tol, |_| true).unwrap();
+        let w: f64 = (0..n).map(|i| w_row[i] * y[i]).sum();
+        let v: f64 = (0..nc).map(|j| comp.c[(0, j)] * y[2 * n + j]).sum();
+        worst.0 = worst.0.max((w - resp.probes[0].w[sample]).abs() / peak);
+        worst.1 = worst.1.max((v - resp.voltage.as_ref().unwrap()[sample]).abs() / vpeak);
+    }
+    eprintln!("closed-loop response against DOP853: w {:e}, voltage {:e}", worst.0, worst.1);
+    assert!(worst.0 < 1e-7 && worst.1 < 1e-7, "{worst:?}");
+    assert!(vpeak > 0.0);
 }

@@ -30,6 +30,7 @@ __all__ = [
     "response_preset",
     "set_limits",
     "limits",
+    "lqg_design",
     "StudyResult",
     "__version__",
     "_reproduce",
@@ -366,6 +367,7 @@ def design(
     max_iterations: int = 30,
 ) -> dict[str, Any]: ...
 def design_study(quick: bool = False) -> dict[str, Any]: ...
+def lqg_design(model: Model) -> dict[str, Any]: ...
 def study(
     model: Model,
     grid: Union[Mapping[str, Any], list[dict[str, Any]]],

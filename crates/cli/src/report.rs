@@ -274,6 +274,13 @@ pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergenc
                     let _ = writeln!(out, "  note: {n}");
                 }
             }
+            if let Some(c) = &r.controller {
+                let _ = writeln!(
+                    out,
+                    "controller             LQG, {} states, designed on {} modes at Mach {:.6}",
+                    c.order, c.design_modes, c.design_mach
+                );
+            }
             if let Some(sp) = &r.spillover {
                 let _ = match (sp.stable, sp.unstable_mode) {
                     (true, _) => match sp.within_rounding {

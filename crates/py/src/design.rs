@@ -65,10 +65,14 @@ pub fn design<'py>(
 
 /// The design study of the paper's plate (``aeroplate design-study``):
 /// the best patch position for Kd alone and for Kv alone (strain sensor)
-/// within the paper design's peak voltage, and Ma_c over the patch
+/// within the paper design's peak voltage, LQG controllers, and Ma_c over the patch
 /// position, as a dict (``basis``, ``paper_mach``, ``paper_voltage``,
 /// ``voltage_mach``, ``designs`` (each ``name``, ``report``, ``gained``,
-/// ``binding``), ``scan`` (each ``x``, ``critical_mach``), ``notes``) and
+/// ``binding``), ``lqg`` (the LQG controllers: each ``name``, ``modes``,
+/// ``sensor_noise``, ``x``, ``design_mach``, ``critical_mach``, ``status``,
+/// ``gained``, ``peak_voltage``, ``spillover_stable``,
+/// ``spillover_growth_rate``, ``spillover_frequency_hz``), ``scan`` (each
+/// ``x``, ``critical_mach``), ``notes``) and
 /// its Markdown table under ``"table"``. ``quick=True``: the 8 x 4 sine basis.
 #[pyfunction]
 #[pyo3(signature = (quick=false))]

@@ -8,6 +8,7 @@ mod design;
 mod error;
 mod frames;
 mod limits;
+mod lqg;
 mod model;
 mod nonlinear;
 mod presets;
@@ -32,6 +33,8 @@ mod _aeroplate {
     use super::error::SolverError;
     #[pymodule_export]
     use super::limits::{limits, set_limits};
+    #[pymodule_export]
+    use super::lqg::lqg_design;
     #[pymodule_export]
     use super::model::PyModel;
     #[pymodule_export]

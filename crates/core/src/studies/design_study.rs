@@ -47,6 +47,38 @@ pub struct ScanPoint {
     pub critical_mach: Option<f64>,
 }
 
+/// One LQG controller of the study (`control.kind = "lqg"`): designed
+/// by its weights, not optimised, and checked on the study's basis.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LqgDesignRow {
+    /// What is designed, in words.
+    pub name: String,
+    /// `control.lqg.modes`: the structural modes of the design model.
+    pub modes: usize,
+    /// `control.lqg.sensor_noise`.
+    pub sensor_noise: f64,
+    /// The patch centre's x (m).
+    pub x: f64,
+    /// The design Mach number (the design model's open-loop Ma_c).
+    pub design_mach: Option<f64>,
+    /// Ma_c with the compensator joined to the study's basis (none when
+    /// unstable from the range's start or stable to its end).
+    pub critical_mach: Option<f64>,
+    /// The search's status (`flutter`, `below_range`, ...).
+    pub status: String,
+    /// Ma_c minus the paper design's.
+    pub gained: Option<f64>,
+    /// The peak voltage for the study's disturbance (V); none when the
+    /// closed loop is unstable at the disturbance's Mach number.
+    pub peak_voltage: Option<f64>,
+    /// Whether the closed loop without flow is stable on the study's basis.
+    pub spillover_stable: Option<bool>,
+    /// Its largest growth rate without flow (1/s).
+    pub spillover_growth_rate: Option<f64>,
+    /// The lowest unstable closed-loop frequency without flow (Hz).
+    pub spillover_frequency_hz: Option<f64>,
+}
+
 /// The design study's result.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct DesignStudy {
@@ -60,6 +92,10 @@ pub struct DesignStudy {
     pub voltage_mach: f64,
     /// The designs, in the order above.
     pub designs: Vec<StudyDesign>,
+    /// LQG controllers on the centred patch's point sensor: the default
+    /// design, the best patch position of the scan's, and the reduced
+    /// design with a fast estimator that spills over.
+    pub lqg: Vec<LqgDesignRow>,
     /// Ma_c over the patch centre's x at Kd = 3e5 (point sensor at the centre).
     pub scan: Vec<ScanPoint>,
     /// What the study leaves out.
@@ -129,31 +165,92 @@ pub fn design_study(quick: bool) -> Result<DesignStudy> {
         out.push(StudyDesign { name: name.into(), report, gained, binding });
     }
     // Ma_c over the patch centre's x at the paper's gain.
-    let scan = (0..13)
+    let scan: Vec<ScanPoint> = (0..13)
         .map(|i| {
             let x = 0.15 + 0.025 * i as f64;
-            let mut c = paper.clone();
-            if let Some(crate::input::config::Patches::One(p)) = c.patch.as_mut() {
-                let half = 0.5 * (p.x[1] - p.x[0]);
-                p.x = [x - half, x + half];
-            }
+            let c = moved(&paper, x);
             let critical_mach =
                 c.validate().and_then(|m| m.system()?.critical_mach()).ok().and_then(|r| r.critical_mach);
             ScanPoint { x, critical_mach }
         })
         .collect();
+    // LQG: the default design at every scan position, the best kept; and
+    // the classic lesson, few design modes with a fast estimator.
+    let lqg_at = |x: f64, modes: usize, sensor_noise: f64, name: &str| -> Result<LqgDesignRow> {
+        let mut c = moved(&base, x);
+        let ctl = c.control.get_or_insert_with(Default::default);
+        (ctl.kd, ctl.ka, ctl.kind) = (0.0, 0.0, crate::input::config::ControlKind::Lqg);
+        let l = ctl.lqg.get_or_insert_with(Default::default);
+        (l.modes, l.sensor_noise) = (modes, sensor_noise);
+        let sys = c.validate()?.system()?;
+        let r = sys.critical_mach()?;
+        let sp = r.spillover.as_ref();
+        Ok(LqgDesignRow {
+            name: name.to_string(),
+            modes,
+            sensor_noise,
+            x,
+            design_mach: r.controller.map(|c| c.design_mach),
+            critical_mach: r.critical_mach,
+            status: r.status.as_str().to_string(),
+            gained: r.critical_mach.map(|m| m - paper_mach),
+            peak_voltage: r
+                .critical_mach
+                .filter(|&m| m > voltage_mach)
+                .and_then(|_| peak_voltage(&sys, voltage_mach, DEFAULT_VOLTAGE_DURATION).ok()),
+            spillover_stable: sp.map(|s| s.stable),
+            spillover_growth_rate: sp.map(|s| s.max_growth_rate),
+            spillover_frequency_hz: sp.and_then(|s| s.unstable_frequency_hz),
+        })
+    };
+    let dflt = crate::input::config::LqgConfig::default();
+    let centred = lqg_at(0.3, dflt.modes, dflt.sensor_noise, "LQG (defaults), centred patch")?;
+    let mut best: Option<LqgDesignRow> = None;
+    for p in &scan {
+        // A position whose design fails (no open-loop flutter point of the
+        // design model in range) is left out of the best.
+        let Ok(row) = lqg_at(p.x, dflt.modes, dflt.sensor_noise, "LQG (defaults), best patch position of the scan")
+        else {
+            continue;
+        };
+        if row.critical_mach.is_some_and(|m| best.as_ref().is_none_or(|b| b.critical_mach.is_none_or(|bm| m > bm))) {
+            best = Some(row);
+        }
+    }
+    let mut lqg = vec![centred];
+    lqg.extend(best);
+    lqg.push(lqg_at(
+        0.3,
+        4,
+        1e-9,
+        "LQG on 4 design modes, fast estimator (sensor_noise 1e-9), checked on the study's basis",
+    )?);
     Ok(DesignStudy {
         basis,
         paper_mach,
         paper_voltage,
         voltage_mach,
         designs: out,
+        lqg,
         scan,
         notes: vec![
-            "LQG (a model-based controller) is not built: the study has the two static output-feedback designs".into(),
             "the patch's size is kept (0.2 x 0.2 m); its centre and one gain are free".into(),
+            "an LQG controller is designed by its weights, not optimised: its rows are the default weights at the \
+             centred patch and at the best of the scan's positions, and a 4-mode design with a fast estimator; its \
+             voltage is not held to the budget"
+                .into(),
         ],
     })
+}
+
+/// `c` with its one patch's centre moved to `x` (its size kept).
+fn moved(c: &Config, x: f64) -> Config {
+    let mut c = c.clone();
+    if let Some(crate::input::config::Patches::One(p)) = c.patch.as_mut() {
+        let half = 0.5 * (p.x[1] - p.x[0]);
+        p.x = [x - half, x + half];
+    }
+    c
 }
 
 /// The file names of the study's outputs: the table, the report, the figure.
@@ -192,6 +289,32 @@ impl DesignStudy {
                 r.voltage.map_or(f64::NAN, |v| v.value),
                 if d.binding.is_empty() { "none (a kink of Ma_c)".to_string() } else { d.binding.join(", ") },
                 r.check.as_ref().and_then(|c| c.critical_mach).map_or("none".into(), |m| format!("{m:.6}")),
+            );
+        }
+        let _ = write!(
+            out,
+            "\n| LQG controller | design modes | patch centre x (m) | design Mach | Ma_c | gained | peak voltage (V) | \
+             closed loop without flow |\n|---|---|---|---|---|---|---|---|\n"
+        );
+        for l in &self.lqg {
+            let m = |v: Option<f64>| v.map_or("none".to_string(), |v| format!("{v:.6}"));
+            let spill = match (l.spillover_stable, l.spillover_growth_rate, l.spillover_frequency_hz) {
+                (Some(true), _, _) => "stable".to_string(),
+                (Some(false), Some(g), Some(f)) => format!("UNSTABLE: {g:.3e} 1/s at {f:.1} Hz"),
+                (Some(false), Some(g), None) => format!("UNSTABLE: {g:.3e} 1/s"),
+                _ => "not checked".to_string(),
+            };
+            let _ = writeln!(
+                out,
+                "| {} | {} | {:.4} | {} | {} ({}) | {} | {} | {spill} |",
+                l.name,
+                l.modes,
+                l.x,
+                m(l.design_mach),
+                m(l.critical_mach),
+                l.status,
+                l.gained.map_or("none".into(), |g| format!("{g:+.4}")),
+                l.peak_voltage.map_or("none".into(), |v| format!("{v:.1}")),
             );
         }
         for n in &self.notes {

@@ -125,7 +125,7 @@ impl AeroelasticSystem {
     }
 
     /// The closed loop's scaled state matrix at `mach` with the model's
-    /// compensator ([`Self::joined_state`]); the open loop's
+    /// compensator (module docs: 2N + n_c states); the open loop's
     /// [`Self::state_matrix`] without one.
     pub fn closed_loop_matrix(&self, mach: f64) -> Mat<f64> {
         let p = self.piston(mach);
@@ -296,13 +296,7 @@ impl AeroelasticSystem {
     /// `comp` at piston coefficients zeta and mu, and, with `vectors`, the
     /// modal part q of each eigenvector (q_i = z_i / Omega_i, i < N;
     /// column k for eigenvalue k).
-    pub(crate) fn joined_modes(
-        &self,
-        comp: &Compensator,
-        zeta: f64,
-        mu: f64,
-        vectors: bool,
-    ) -> Result<JoinedModes> {
+    pub(crate) fn joined_modes(&self, comp: &Compensator, zeta: f64, mu: f64, vectors: bool) -> Result<JoinedModes> {
         let a = self.joined_state(comp, zeta, mu);
         let (values, vecs) = crate::linalg::eigen::real_eigen(a.as_ref(), vectors)?;
         let ts = self.time_scale();
