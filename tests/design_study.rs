@@ -37,7 +37,7 @@ fn the_quick_study_improves_on_the_paper_within_its_voltage() {
     // LQG: the centred default design is a single run of it; the best
     // position of the scan is at least as good; the 4-mode design with a
     // fast estimator spills over on the 32 modes it is checked on.
-    assert_eq!(s.lqg.len(), 3);
+    assert_eq!(s.lqg.len(), 5);
     let lqg = c
         .with_value("control.kd", "0")
         .unwrap()
@@ -51,6 +51,11 @@ fn the_quick_study_improves_on_the_paper_within_its_voltage() {
     assert!(close(alone.critical_mach, s.lqg[0].critical_mach), "{:?} {:?}", alone.critical_mach, s.lqg[0]);
     assert!(close(alone.controller.map(|c| c.design_mach), s.lqg[0].design_mach));
     assert!(s.lqg[1].critical_mach.unwrap() >= s.lqg[0].critical_mach.unwrap());
-    assert_eq!((s.lqg[2].modes, s.lqg[2].status.as_str()), (4, "below_range"));
-    assert_eq!(s.lqg[2].spillover_stable, Some(false));
+    // Within the paper's voltage: a larger control weight, the same positions.
+    for (k, row) in [(2, 0), (3, 1)] {
+        assert!(s.lqg[k].peak_voltage.unwrap() <= s.paper_voltage, "{:?}", s.lqg[k]);
+        assert!(s.lqg[k].control_weight > s.lqg[row].control_weight && s.lqg[k].x == s.lqg[row].x);
+    }
+    assert_eq!((s.lqg[4].modes, s.lqg[4].status.as_str()), (4, "below_range"));
+    assert_eq!(s.lqg[4].spillover_stable, Some(false));
 }

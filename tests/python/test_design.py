@@ -71,5 +71,6 @@ def test_the_quick_design_study():
     assert s["designs"][0]["gained"] >= 0.0
     assert all(d["report"]["voltage"]["value"] <= s["paper_voltage"] * (1 + 1e-12) for d in s["designs"])
     assert "| design |" in s["table"] and len(s["scan"]) == 13
-    assert [row["modes"] for row in s["lqg"]] == [8, 8, 4]
-    assert s["lqg"][2]["status"] == "below_range" and "| LQG controller |" in s["table"]
+    assert [row["modes"] for row in s["lqg"]] == [8, 8, 8, 8, 4]
+    assert s["lqg"][4]["status"] == "below_range" and "| LQG controller |" in s["table"]
+    assert all(row["peak_voltage"] <= s["paper_voltage"] for row in s["lqg"][2:4])

@@ -170,9 +170,10 @@ fn table_text(r: &DesignReport) -> String {
     );
     if let (Some(c), Some(ok)) = (&r.check, r.check_feasible) {
         let ext = r.check_extrapolated.map_or(String::new(), |e| format!(", extrapolated {e:.6}"));
+        let volts = r.check_voltage.map_or(String::new(), |v| format!(", peak voltage {v:.2} V"));
         let _ = writeln!(
             out,
-            "check (converged)      Ma_c {}{ext}; constraint {}",
+            "check (converged)      Ma_c {}{ext}{volts}; constraints {}",
             m(c.critical_mach),
             if ok { "met" } else { "NOT met" }
         );

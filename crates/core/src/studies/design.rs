@@ -35,7 +35,7 @@ use crate::analysis::spillover::Spillover;
 use crate::error::{Error, Result};
 use crate::input::config::{Bounds, Config, DesignConfig, PatchConfig, Patches};
 use crate::model::Model;
-use crate::studies::convergence::critical_mach_to_target;
+use crate::studies::convergence::{grown_to_target_with, Fresh};
 use serde::{Deserialize, Serialize};
 
 /// The relative margin of the voltage limit: a design whose peak voltage
@@ -155,7 +155,15 @@ pub struct DesignReport {
     pub check: Option<FlutterResult>,
     /// The check's extrapolated Ma_c, when its convergence report has one.
     pub check_extrapolated: Option<f64>,
-    /// Whether the check meets the stability constraint.
+    /// With a voltage limit: the returned design's peak voltage for the
+    /// same disturbance on the basis the converged check ended on (its
+    /// finest level), the re-check of the voltage constraint on a finer
+    /// basis than the design's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub check_voltage: Option<f64>,
+    /// Whether the check meets the constraints: it flutters, its closed
+    /// loop without flow meets the growth limit and, with a voltage limit,
+    /// `check_voltage` is within it.
     pub check_feasible: Option<bool>,
     /// The returned design as a case (`[design]` removed), for `flutter`.
     pub case: Config,
@@ -212,7 +220,34 @@ struct VoltageLimit {
 /// Errors name the `[design]` key at fault: a free parameter that does not
 /// exist, bounds that are not ordered or exclude the start, bounds that
 /// push a patch off the plate.
+///
+/// A design whose peak voltage binds on the case's basis can exceed the
+/// limit on the finer basis of its converged check (the voltage's own
+/// discretization error: 8e-4 on the design study's Kv design). The design
+/// is then run once more against the limit tightened by twice that
+/// measured excess, (v_design / v_check)^2, so that the check meets it;
+/// a note says so.
 pub fn design(model: &Model) -> Result<DesignReport> {
+    let first = design_within(model, 1.0)?;
+    let excess = match (&first.voltage, first.check_voltage) {
+        (Some(v), Some(check)) if check > v.limit * (1.0 + VOLTAGE_ROUNDING) && v.value > 0.0 => check / v.value,
+        _ => return Ok(first),
+    };
+    let factor = (1.0 / excess).powi(2);
+    let mut second = design_within(model, factor)?;
+    second.evaluations += first.evaluations;
+    second.notes.push(format!(
+        "the peak voltage bound on the case's basis and was {:.4e} higher on the converged check's finer basis: \
+         the design was run again against the limit times {factor:.6} ({:.6} V)",
+        excess - 1.0,
+        first.voltage.as_ref().map_or(f64::NAN, |v| v.limit * factor)
+    ));
+    Ok(second)
+}
+
+/// [`design`] with the voltage limit the optimiser holds to multiplied by
+/// `tighten` (the report and the check keep the case's limit).
+fn design_within(model: &Model, tighten: f64) -> Result<DesignReport> {
     let cfg = model.config().clone();
     let spec = cfg
         .design
@@ -264,7 +299,7 @@ pub fn design(model: &Model) -> Result<DesignReport> {
                 }
             };
             crate::model::piston::check_mach("design.voltage_mach", mach)?;
-            Some(VoltageLimit { limit: v, mach, duration })
+            Some(VoltageLimit { limit: v * tighten, mach, duration })
         }
     };
     let mut evaluations = 0;
@@ -405,13 +440,19 @@ pub fn design(model: &Model) -> Result<DesignReport> {
         .collect();
     let mut case = at.config.clone();
     case.design = None;
-    let (check, check_extrapolated, check_feasible) = if at.feasible {
+    let (check, check_extrapolated, check_voltage, check_feasible) = if at.feasible {
         let m = case.validate()?;
-        let (r, conv) = critical_mach_to_target(&m)?;
-        let ok = r.status == FlutterStatus::Flutter && r.spillover.as_ref().is_none_or(|s| meets(s, limit));
-        (Some(r), conv.extrapolation.map(|e| e.limit), Some(ok))
+        let (fine, r, conv) = grown_to_target_with(&m, &Fresh)?;
+        let check_voltage = match volts {
+            Some(v) => Some(peak_voltage(&fine.system()?, v.mach, v.duration)?),
+            None => None,
+        };
+        let ok = r.status == FlutterStatus::Flutter
+            && r.spillover.as_ref().is_none_or(|s| meets(s, limit))
+            && volts.is_none_or(|v| check_voltage.is_some_and(|p| p <= v.limit / tighten * (1.0 + VOLTAGE_ROUNDING)));
+        (Some(r), conv.extrapolation.map(|e| e.limit), check_voltage, Some(ok))
     } else {
-        (None, None, None)
+        (None, None, None, None)
     };
     notes.sort();
     notes.dedup();
@@ -423,7 +464,7 @@ pub fn design(model: &Model) -> Result<DesignReport> {
         growth_rate: GrowthConstraint { value: at.growth, limit, active: growth_active && status == "optimal" },
         voltage: volts.map(|v| VoltageConstraint {
             value: at.voltage.unwrap_or(f64::NAN),
-            limit: v.limit,
+            limit: v.limit / tighten,
             mach: v.mach,
             duration: v.duration,
             active: voltage_active && status == "optimal",
@@ -432,6 +473,7 @@ pub fn design(model: &Model) -> Result<DesignReport> {
         evaluations,
         check,
         check_extrapolated,
+        check_voltage,
         check_feasible,
         case,
         notes,

@@ -24,6 +24,14 @@ use std::fmt::Write;
 /// The paper's displacement gain (V/m).
 const PAPER_KD: f64 = 3e5;
 
+/// Decades above the default `control.lqg.control_weight` an LQG row
+/// within the voltage budget may go.
+const DECADES: usize = 12;
+
+/// Halvings of the last decade of the control weight's search for the
+/// voltage budget: the weight to 2^-8 of a decade (0.9 %).
+const BUDGET_BISECTIONS: usize = 8;
+
 /// One design of the study.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StudyDesign {
@@ -57,6 +65,8 @@ pub struct LqgDesignRow {
     pub modes: usize,
     /// `control.lqg.sensor_noise`.
     pub sensor_noise: f64,
+    /// `control.lqg.control_weight`.
+    pub control_weight: f64,
     /// The patch centre's x (m).
     pub x: f64,
     /// The design Mach number (the design model's open-loop Ma_c).
@@ -176,12 +186,12 @@ pub fn design_study(quick: bool) -> Result<DesignStudy> {
         .collect();
     // LQG: the default design at every scan position, the best kept; and
     // the classic lesson, few design modes with a fast estimator.
-    let lqg_at = |x: f64, modes: usize, sensor_noise: f64, name: &str| -> Result<LqgDesignRow> {
+    let lqg_at = |x: f64, modes: usize, sensor_noise: f64, control_weight: f64, name: &str| -> Result<LqgDesignRow> {
         let mut c = moved(&base, x);
         let ctl = c.control.get_or_insert_with(Default::default);
         (ctl.kd, ctl.ka, ctl.kind) = (0.0, 0.0, crate::input::config::ControlKind::Lqg);
         let l = ctl.lqg.get_or_insert_with(Default::default);
-        (l.modes, l.sensor_noise) = (modes, sensor_noise);
+        (l.modes, l.sensor_noise, l.control_weight) = (modes, sensor_noise, control_weight);
         let sys = c.validate()?.system()?;
         let r = sys.critical_mach()?;
         let sp = r.spillover.as_ref();
@@ -189,6 +199,7 @@ pub fn design_study(quick: bool) -> Result<DesignStudy> {
             name: name.to_string(),
             modes,
             sensor_noise,
+            control_weight,
             x,
             design_mach: r.controller.map(|c| c.design_mach),
             critical_mach: r.critical_mach,
@@ -204,25 +215,66 @@ pub fn design_study(quick: bool) -> Result<DesignStudy> {
         })
     };
     let dflt = crate::input::config::LqgConfig::default();
-    let centred = lqg_at(0.3, dflt.modes, dflt.sensor_noise, "LQG (defaults), centred patch")?;
+    let (modes, noise, weight) = (dflt.modes, dflt.sensor_noise, dflt.control_weight);
+    let centred = lqg_at(0.3, modes, noise, weight, "LQG (defaults), centred patch")?;
     let mut best: Option<LqgDesignRow> = None;
     for p in &scan {
         // A position whose design fails (no open-loop flutter point of the
         // design model in range) is left out of the best.
-        let Ok(row) = lqg_at(p.x, dflt.modes, dflt.sensor_noise, "LQG (defaults), best patch position of the scan")
-        else {
+        let Ok(row) = lqg_at(p.x, modes, noise, weight, "LQG (defaults), best patch position of the scan") else {
             continue;
         };
         if row.critical_mach.is_some_and(|m| best.as_ref().is_none_or(|b| b.critical_mach.is_none_or(|bm| m > bm))) {
             best = Some(row);
         }
     }
+    // The control weight raised until the peak voltage is within the
+    // budget: decades up from the default, then bisection on log10 r
+    // (BUDGET_BISECTIONS halvings of a decade). `None` when no weight up to
+    // DECADES decades above the default keeps the loop stable at the
+    // disturbance's Mach number within the budget.
+    let within = |row: &LqgDesignRow| row.peak_voltage.is_some_and(|v| v <= paper_voltage);
+    let within_budget = |x: f64, name: &str| -> Result<Option<LqgDesignRow>> {
+        let at = |log_r: f64| lqg_at(x, modes, noise, 10f64.powf(log_r), name);
+        let (mut lo, mut hi) = (weight.log10(), weight.log10());
+        let first = at(lo)?;
+        if within(&first) {
+            return Ok(Some(first));
+        }
+        let mut found = None;
+        for _ in 0..DECADES {
+            hi += 1.0;
+            let r = at(hi)?;
+            if within(&r) {
+                found = Some(r);
+                break;
+            }
+            lo = hi;
+        }
+        let Some(mut best) = found else { return Ok(None) };
+        for _ in 0..BUDGET_BISECTIONS {
+            let mid = 0.5 * (lo + hi);
+            let r = at(mid)?;
+            if within(&r) {
+                (hi, best) = (mid, r);
+            } else {
+                lo = mid;
+            }
+        }
+        Ok(Some(best))
+    };
+    let best_x = best.as_ref().map(|b| b.x);
     let mut lqg = vec![centred];
     lqg.extend(best);
+    lqg.extend(within_budget(0.3, "LQG, control_weight raised to the paper's voltage, centred patch")?);
+    if let Some(x) = best_x {
+        lqg.extend(within_budget(x, "LQG, control_weight raised to the paper's voltage, best scan position")?);
+    }
     lqg.push(lqg_at(
         0.3,
         4,
         1e-9,
+        weight,
         "LQG on 4 design modes, fast estimator (sensor_noise 1e-9), checked on the study's basis",
     )?);
     Ok(DesignStudy {
@@ -236,8 +288,8 @@ pub fn design_study(quick: bool) -> Result<DesignStudy> {
         notes: vec![
             "the patch's size is kept (0.2 x 0.2 m); its centre and one gain are free".into(),
             "an LQG controller is designed by its weights, not optimised: its rows are the default weights at the \
-             centred patch and at the best of the scan's positions, and a 4-mode design with a fast estimator; its \
-             voltage is not held to the budget"
+             centred patch and at the best of the scan's positions, the same two with the control weight raised \
+             until the peak voltage is within the paper's, and a 4-mode design with a fast estimator"
                 .into(),
         ],
     })
@@ -293,8 +345,8 @@ impl DesignStudy {
         }
         let _ = write!(
             out,
-            "\n| LQG controller | design modes | patch centre x (m) | design Mach | Ma_c | gained | peak voltage (V) | \
-             closed loop without flow |\n|---|---|---|---|---|---|---|---|\n"
+            "\n| LQG controller | design modes | control weight | patch centre x (m) | design Mach | Ma_c | gained | \
+             peak voltage (V) | closed loop without flow |\n|---|---|---|---|---|---|---|---|---|\n"
         );
         for l in &self.lqg {
             let m = |v: Option<f64>| v.map_or("none".to_string(), |v| format!("{v:.6}"));
@@ -306,9 +358,10 @@ impl DesignStudy {
             };
             let _ = writeln!(
                 out,
-                "| {} | {} | {:.4} | {} | {} ({}) | {} | {} | {spill} |",
+                "| {} | {} | {:.3e} | {:.4} | {} | {} ({}) | {} | {} | {spill} |",
                 l.name,
                 l.modes,
+                l.control_weight,
                 l.x,
                 m(l.design_mach),
                 m(l.critical_mach),
