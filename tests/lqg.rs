@@ -137,6 +137,19 @@ fn bad_lqg_inputs_are_named() {
     assert_eq!(key(base.with_value("control.lqg.sensor_noise", "-1").unwrap()), "control.lqg.sensor_noise");
     let stat = Config::default().with_value("control.lqg.modes", "4").unwrap();
     assert_eq!(key(stat), "control.lqg");
+    // The analyses that do not take an LQG compensator say so, naming control.kind.
+    let model = base.validate().unwrap();
+    let sys = model.system().unwrap();
+    assert_eq!(sys.track_branches(&[2.0, 3.0]).unwrap_err().key(), Some("control.kind"));
+    assert_eq!(aeroplate::system::nonlinear::NonlinearSystem::new(&model).unwrap_err().key(), Some("control.kind"));
+    let r = sys.critical_mach().unwrap().with_sensitivities(&model).unwrap();
+    assert!(r.sensitivities.unwrap().is_empty() && r.sensitivity_notes[0].contains("lqg"));
+    let mut design = base.clone();
+    design.design = Some(aeroplate::input::config::DesignConfig::new(
+        [("patch.x".to_string(), [0.15, 0.45])].into_iter().collect(),
+    ));
+    let e = aeroplate::studies::design::design(&design.validate().unwrap()).unwrap_err();
+    assert_eq!(e.key(), Some("control.kind"));
     let e: Error = sine_case(4, None)
         .with_value("control.lqg.modes", "33")
         .unwrap()

@@ -261,16 +261,34 @@ impl AeroelasticSystem {
         solves: usize,
         range: &Search,
     ) -> FlutterResult {
-        let modes = self.model().discretization().size();
-        let mut r = FlutterResult {
+        let mut r = self.undescribed(status, mach, solves);
+        if status == FlutterStatus::NoneInRange {
+            return r;
+        }
+        if let Ok(Some((lam, q))) = blocks.critical_mode(self, at) {
+            if self.describe_mode(&mut r, lam, &q) {
+                if let (Some(m), FlutterStatus::Flutter) = (mach, status) {
+                    self.refine_in_whole_space(&mut r, m, lam, &q, range);
+                }
+            }
+        }
+        r
+    }
+
+    /// The result of a search that found `status` at `mach` in `solves`
+    /// spectrum evaluations, its critical mode not described yet.
+    fn undescribed(&self, status: FlutterStatus, mach: Option<f64>, solves: usize) -> FlutterResult {
+        FlutterResult {
             status,
             critical_mach: mach,
             flutter_frequency_hz: None,
-            critical_lambda: None,
+            critical_lambda: mach
+                .filter(|_| status != FlutterStatus::NoneInRange)
+                .map(|m| critical_lambda(self.model(), m)),
             critical_eigenvalue: None,
             coalescing_modes: None,
             coalescing_mode_numbers: None,
-            modes,
+            modes: self.model().discretization().size(),
             eigen_solves: solves,
             spillover: None,
             flow_angle: Some(self.model().structure().flow_angle).filter(|&l| l != 0.0),
@@ -279,34 +297,31 @@ impl AeroelasticSystem {
             sensitivities: None,
             sensitivity_notes: Vec::new(),
             controller: None,
-        };
-        if status == FlutterStatus::NoneInRange {
-            return r;
         }
-        if let Some(m) = mach {
-            r.critical_lambda = Some(critical_lambda(self.model(), m));
+    }
+
+    /// `r` with its critical eigenvalue `lam` (1/s) and the modal part `q`
+    /// of its mode: the flutter frequency and the coalescing pair (the two
+    /// structural modes of most energy), or static divergence for a real
+    /// eigenvalue through zero. Whether `r` is a flutter point still (not
+    /// divergence), to be refined.
+    fn describe_mode(&self, r: &mut FlutterResult, lam: c64, q: &[c64]) -> bool {
+        r.critical_eigenvalue = Some(lam);
+        r.flutter_frequency_hz = Some(lam.im / (2.0 * PI));
+        // A real eigenvalue through zero: static divergence, no coalescence.
+        if r.status == FlutterStatus::Flutter && lam.im.abs() <= DIVERGENCE_FREQUENCY * self.time_scale() {
+            r.status = FlutterStatus::Divergence;
+            r.flutter_frequency_hz = Some(0.0);
+            return false;
         }
-        if let Ok(Some((lam, q))) = blocks.critical_mode(self, at) {
-            r.critical_eigenvalue = Some(lam);
-            r.flutter_frequency_hz = Some(lam.im / (2.0 * PI));
-            // A real eigenvalue through zero: static divergence, no coalescence.
-            if status == FlutterStatus::Flutter && lam.im.abs() <= DIVERGENCE_FREQUENCY * self.time_scale() {
-                r.status = FlutterStatus::Divergence;
-                r.flutter_frequency_hz = Some(0.0);
-                return r;
-            }
-            if let [i, j, ..] = self.by_energy(&q, lam)[..] {
-                // Lower-frequency mode first (the modes are sorted by frequency).
-                let (i, j) = (i.min(j), i.max(j));
-                let (a, b) = (self.modes().labels[i], self.modes().labels[j]);
-                r.coalescing_modes = Some([a, b]);
-                r.coalescing_mode_numbers = (a == b).then_some([i + 1, j + 1]);
-            }
-            if let (Some(m), FlutterStatus::Flutter) = (mach, status) {
-                self.refine_in_whole_space(&mut r, m, lam, &q, range);
-            }
+        if let [i, j, ..] = self.by_energy(q, lam)[..] {
+            // Lower-frequency mode first (the modes are sorted by frequency).
+            let (i, j) = (i.min(j), i.max(j));
+            let (a, b) = (self.modes().labels[i], self.modes().labels[j]);
+            r.coalescing_modes = Some([a, b]);
+            r.coalescing_mode_numbers = (a == b).then_some([i + 1, j + 1]);
         }
-        r
+        true
     }
 
     /// The search of the system joined with the LQG compensator `comp`
@@ -333,28 +348,12 @@ impl AeroelasticSystem {
             Outcome::NoneInRange => (FlutterStatus::NoneInRange, None, s.mach_max),
             Outcome::Crossing { lo, hi } => (FlutterStatus::Flutter, Some(0.5 * (lo + hi)), hi),
         };
-        let mut r = FlutterResult {
-            status,
-            critical_mach: mach,
-            flutter_frequency_hz: None,
-            critical_lambda: mach.map(|m| critical_lambda(self.model(), m)),
-            critical_eigenvalue: None,
-            coalescing_modes: None,
-            coalescing_mode_numbers: None,
-            modes: self.model().discretization().size(),
-            eigen_solves: report.evaluations,
-            spillover: None,
-            flow_angle: Some(self.model().structure().flow_angle).filter(|&l| l != 0.0),
-            modal_mach: None,
-            refinement_failure: None,
-            sensitivities: None,
-            sensitivity_notes: Vec::new(),
-            controller: Some(ControllerSummary {
-                order: comp.order(),
-                design_modes: comp.design_modes,
-                design_mach: comp.design_mach,
-            }),
-        };
+        let mut r = self.undescribed(status, mach, report.evaluations);
+        r.controller = Some(ControllerSummary {
+            order: comp.order(),
+            design_modes: comp.design_modes,
+            design_mach: comp.design_mach,
+        });
         if status == FlutterStatus::NoneInRange {
             return Ok(r);
         }
@@ -367,34 +366,17 @@ impl AeroelasticSystem {
             return Ok(r);
         };
         let lam = values[k];
-        r.critical_eigenvalue = Some(lam);
-        r.flutter_frequency_hz = Some(lam.im / (2.0 * PI));
-        if status == FlutterStatus::Flutter && lam.im.abs() <= DIVERGENCE_FREQUENCY * self.time_scale() {
-            r.status = FlutterStatus::Divergence;
-            r.flutter_frequency_hz = Some(0.0);
+        let Some(qk) = q.get(k) else { return Ok(r) };
+        if !self.describe_mode(&mut r, lam, qk) {
             return Ok(r);
-        }
-        if let Some([i, j, ..]) = q.get(k).map(|v| self.by_energy(v, lam)).as_deref() {
-            let (i, j) = ((*i).min(*j), (*i).max(*j));
-            let (a, b) = (self.modes().labels[i], self.modes().labels[j]);
-            r.coalescing_modes = Some([a, b]);
-            r.coalescing_mode_numbers = (a == b).then_some([i + 1, j + 1]);
         }
         let whole = self.assembled_arc();
         if let (Some(m), FlutterStatus::Flutter, true) =
             (mach, status, whole.refines_in_whole_space() && self.dof() < whole.dof())
         {
             let joined = std::sync::Arc::new(crate::system::lqg::joined_matrices(&whole, comp));
-            match crate::analysis::refine::Pencil::new(joined, *self.model().flow()).continue_from(m, lam.im) {
-                Some(p) => match rejection(&p, m, lam.im, s) {
-                    None => {
-                        r.modal_mach = Some(m);
-                        r.move_to(&p, self.model());
-                    }
-                    failure => r.refinement_failure = failure,
-                },
-                None => r.refinement_failure = Some(RefinementFailure::NoConvergence),
-            }
+            let p = crate::analysis::refine::Pencil::new(joined, *self.model().flow()).continue_from(m, lam.im);
+            self.take_refined(&mut r, p, m, lam.im, s);
         }
         Ok(r)
     }
@@ -413,11 +395,19 @@ impl AeroelasticSystem {
         }
         let phi = &self.modes().phi;
         let r0: Vec<c64> = (0..s.dof()).map(|row| (0..q.len()).map(|k| q[k] * phi[(row, k)]).sum()).collect();
-        let Some(p) = refine_critical_point(&s, self.model().flow(), mach, lam.im, &r0) else {
+        let p = refine_critical_point(&s, self.model().flow(), mach, lam.im, &r0);
+        self.take_refined(r, p, mach, lam.im, range);
+    }
+
+    /// `r` moved to the whole-space critical point `p` refined or continued
+    /// from its reduction's (`mach`, `omega`) when [`accepts`] takes it
+    /// (the reduced Ma_c kept in `modal_mach`); otherwise why not.
+    fn take_refined(&self, r: &mut FlutterResult, p: Option<CriticalPoint>, mach: f64, omega: f64, range: &Search) {
+        let Some(p) = p else {
             r.refinement_failure = Some(RefinementFailure::NoConvergence);
             return;
         };
-        match rejection(&p, mach, lam.im, range) {
+        match rejection(&p, mach, omega, range) {
             None => {
                 r.modal_mach = Some(mach);
                 r.move_to(&p, self.model());

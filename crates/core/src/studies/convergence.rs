@@ -462,7 +462,12 @@ pub(crate) fn grown_to_target_with(model: &Model, build: Build) -> Result<(Model
 /// otherwise.
 fn designed(model: &Model, build: Build) -> Result<Model> {
     match (model.lqg(), model.compensator()) {
-        (Some(_), None) => Ok(build.system(model)?.model().clone()),
+        (Some(_), None) => {
+            // The report's cost, checked before the design assembles anything.
+            let request = Request::Flutter { convergence: true };
+            check_against(model, &request, &flutter_cost(model, model.discretization(), true), &model.limits())?;
+            Ok(build.system(model)?.model().clone())
+        }
         _ => Ok(model.clone()),
     }
 }
