@@ -140,7 +140,6 @@ fn bad_lqg_inputs_are_named() {
     // The analyses that do not take an LQG compensator say so, naming control.kind.
     let model = base.validate().unwrap();
     let sys = model.system().unwrap();
-    assert_eq!(sys.track_branches(&[2.0, 3.0]).unwrap_err().key(), Some("control.kind"));
     assert_eq!(aeroplate::system::nonlinear::NonlinearSystem::new(&model).unwrap_err().key(), Some("control.kind"));
     let r = sys.critical_mach().unwrap().with_sensitivities(&model).unwrap();
     assert!(r.sensitivities.unwrap().is_empty() && r.sensitivity_notes[0].contains("lqg"));
@@ -211,4 +210,36 @@ fn the_closed_loop_response_matches_a_second_integrator() {
     eprintln!("closed-loop response against DOP853: w {:e}, voltage {:e}", worst.0, worst.1);
     assert!(worst.0 < 1e-7 && worst.1 < 1e-7, "{worst:?}");
     assert!(vpeak > 0.0);
+}
+
+#[test]
+fn a_closed_loop_sweep_tracks_its_structural_branches_through_the_flutter_point() {
+    let model = sine_case(8, None).validate().unwrap();
+    let sys = model.system().unwrap();
+    let mc = sys.critical_mach().unwrap().critical_mach.unwrap();
+    let machs: Vec<f64> = (0..=40).map(|k| 6.0 + 0.1 * k as f64).collect();
+    let sweep = sys.track_branches(&machs).unwrap();
+    assert_eq!(sweep.branches.len(), 32);
+    // Every tracked value is an eigenvalue of the closed loop at its Mach number.
+    for (k, &m) in machs.iter().enumerate() {
+        let all = sys.eigenvalues(m).unwrap();
+        assert_eq!(all.len(), 64 + 16);
+        for b in &sweep.branches {
+            let z = b.values[k];
+            let d = all.iter().map(|w| (z - w).norm()).fold(f64::INFINITY, f64::min);
+            assert!(d <= 1e-12 * z.norm().max(1.0), "branch {} at Ma {m}: {d:e}", b.start_mode);
+        }
+    }
+    // One branch turns unstable between the samples around Ma_c and stays so.
+    let k = machs.iter().position(|&m| m > mc).unwrap();
+    let growth = |b: &aeroplate::analysis::tracking::Branch, i: usize| b.values[i].re;
+    let unstable: Vec<_> = sweep.branches.iter().filter(|b| growth(b, k) > 0.0).collect();
+    assert_eq!(unstable.len(), 1, "Ma_c {mc}");
+    assert!(growth(unstable[0], k - 1) < 0.0 && growth(unstable[0], machs.len() - 1) > 0.0);
+    eprintln!(
+        "LQG sweep: branch {:?} crosses between Ma {} and {} (Ma_c {mc})",
+        unstable[0].label,
+        machs[k - 1],
+        machs[k]
+    );
 }

@@ -78,3 +78,15 @@ def test_static_gain_beside_lqg_is_named():
         aeroplate.Model.default().with_({**SINE, "control.kd": 1e5})
     with pytest.raises(aeroplate.ConfigError, match="control.kind"):
         aeroplate.lqg_design(aeroplate.Model.default())
+
+
+def test_a_sweep_tracks_the_closed_loops_structural_branches(model):
+    machs = np.linspace(6.0, 7.0, 5)
+    s = model.sweep(list(machs))
+    # One row per Mach number, one column per structural branch (8 kept).
+    assert s.values.shape == (len(machs), 8)
+    for k, m in enumerate(machs):
+        closed = model.eigenvalues(m)
+        assert len(closed) == 32
+        for z in s.values[k]:
+            assert np.min(np.abs(closed - z)) <= 1e-12 * max(abs(z), 1.0)

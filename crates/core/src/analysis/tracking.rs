@@ -26,6 +26,13 @@
 //! of nearly the same shape (at a coalescence, where the two eigenvectors
 //! merge).
 //!
+//! With an LQG compensator of order n_c the closed loop has N + n_c / 2
+//! eigenvalues of Im >= 0 to choose from (the compensator's own among
+//! them): the N structural branches are tracked by the same rule over all
+//! of them (the assignment is rectangular; the candidates no branch takes
+//! are left out), so a sweep follows the structural modes of the closed
+//! loop.
+//!
 //! The assignment is computed cheaply when it is unambiguous: since
 //! 1 - MAC >= 0, the eigenvalue term bounds cost_ij from below, so each
 //! branch's least-cost eigenvalue is found by correlating only the candidates
@@ -102,11 +109,14 @@ impl BranchSweep {
 }
 
 /// One Mach number's eigenvalues (Im >= 0 member of each pair) and their
-/// normalised modal coordinates.
+/// normalised modal coordinates: the N of largest imaginary part, or with
+/// an LQG compensator of order n_c (the closed loop's 2N + n_c
+/// eigenvalues) the N + n_c / 2 of largest imaginary part, each with the
+/// modal part of its eigenvector.
 fn upper_half(sys: &AeroelasticSystem, mach: f64) -> Result<(Vec<c64>, Vec<Vec<c64>>)> {
     let sp = sys.spectrum(mach, true)?;
     let vecs = sp.vectors.ok_or_else(|| Error::Internal("the eigen-solver returned no eigenvectors".into()))?;
-    let n = sys.dof();
+    let n = sys.dof() + sys.model().compensator().map_or(0, |c| c.order() / 2);
     let mut idx: Vec<usize> = (0..sp.values.len()).collect();
     idx.sort_by(|&a, &b| sp.values[b].im.total_cmp(&sp.values[a].im).then(sp.values[b].re.total_cmp(&sp.values[a].re)));
     idx.truncate(n);
@@ -144,14 +154,6 @@ impl AeroelasticSystem {
     /// Every Mach number must pass [`AeroelasticSystem::check_mach`];
     /// otherwise an input error naming `mach`.
     pub fn track_branches(&self, machs: &[f64]) -> Result<BranchSweep> {
-        if self.model().compensator().is_some() {
-            return Err(Error::invalid(
-                "control.kind",
-                "\"lqg\"",
-                "branch tracking follows the N structural branches, and an LQG compensator adds its own: sweep the \
-                 closed loop's eigenvalues at each Mach number instead (Python Model.eigenvalues, or `flutter`)",
-            ));
-        }
         if machs.is_empty() {
             return Err(Error::invalid("mach", "[]", "no Mach numbers to sweep"));
         }
@@ -168,7 +170,11 @@ impl AeroelasticSystem {
         let mut shapes: Vec<Vec<c64>> =
             (0..n).map(|k| (0..n).map(|i| c64::new(if i == k { 1.0 } else { 0.0 }, 0.0)).collect()).collect();
         for (step, &mach) in machs.iter().enumerate() {
+            // With an LQG compensator there are more candidates than
+            // branches (the compensator's own eigenvalues): the N structural
+            // branches take their best N of them.
             let (values, modal) = upper_half(self, mach)?;
+            let m = values.len();
             // The eigenvalue term of every pair (cheap) bounds its cost from below.
             let near: Vec<Vec<f64>> = (0..n)
                 .map(|i| {
@@ -179,13 +185,21 @@ impl AeroelasticSystem {
                         _ => b[step - 1] * 2.0 - b[step - 2],
                     };
                     let scale = pred.norm() + omega_1;
-                    (0..n).map(|j| (pred - values[j]).norm() / scale).collect()
+                    (0..m).map(|j| (pred - values[j]).norm() / scale).collect()
                 })
                 .collect();
             let cost_of = |i: usize, j: usize| (1.0 - mac(&shapes[i], &modal[j])) + near[i][j];
             let assign = match row_minima(&near, cost_of) {
                 Some(a) => a,
-                None => hungarian(&(0..n).map(|i| (0..n).map(|j| cost_of(i, j)).collect()).collect::<Vec<_>>()),
+                // Rows past N (the candidates no branch takes) cost nothing.
+                None => hungarian(
+                    &(0..m)
+                        .map(|i| (0..m).map(|j| if i < n { cost_of(i, j) } else { 0.0 }).collect())
+                        .collect::<Vec<_>>(),
+                )
+                .into_iter()
+                .take(n)
+                .collect(),
             };
             for (i, &j) in assign.iter().enumerate() {
                 branches[i].values.push(values[j]);
@@ -204,12 +218,12 @@ impl AeroelasticSystem {
 /// eigenvalue term, since 1 - MAC >= 0) is below the row's best cost so far.
 /// `None` when two rows want the same column or a row has a tie.
 fn row_minima(bound: &[Vec<f64>], cost: impl Fn(usize, usize) -> f64) -> Option<Vec<usize>> {
-    let n = bound.len();
-    let mut taken = vec![false; n];
-    let mut out = Vec::with_capacity(n);
+    let columns = bound.first().map_or(0, Vec::len);
+    let mut taken = vec![false; columns];
+    let mut out = Vec::with_capacity(bound.len());
     for row in bound {
         let i = out.len();
-        let mut order: Vec<usize> = (0..n).collect();
+        let mut order: Vec<usize> = (0..columns).collect();
         order.sort_by(|&a, &b| row[a].total_cmp(&row[b]));
         let (mut best, mut best_j, mut second) = (f64::INFINITY, usize::MAX, f64::INFINITY);
         for &j in &order {
