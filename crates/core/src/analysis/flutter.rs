@@ -338,9 +338,10 @@ impl AeroelasticSystem {
         settings: &SearchSettings,
         s: &Search,
     ) -> Result<FlutterResult> {
+        let joined = self.joined(comp);
         let spectrum = |m: f64| {
             let p = self.piston(m);
-            self.joined_modes(comp, p.zeta, p.mu, false).map(|(v, _)| v)
+            joined.modes(p.zeta, p.mu, false).map(|((v, _), _)| v)
         };
         let report = first_crossing(spectrum, settings)?;
         let (status, mach, at) = match report.outcome {
@@ -358,7 +359,7 @@ impl AeroelasticSystem {
             return Ok(r);
         }
         let p = self.piston(at);
-        let (values, q) = self.joined_modes(comp, p.zeta, p.mu, true)?;
+        let ((values, q), _) = joined.modes(p.zeta, p.mu, true)?;
         let q = q.unwrap_or_default();
         let Some(k) =
             (0..values.len()).filter(|&k| values[k].im >= 0.0).max_by(|&i, &j| values[i].re.total_cmp(&values[j].re))

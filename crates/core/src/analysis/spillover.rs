@@ -58,12 +58,9 @@ impl AeroelasticSystem {
         }
         let blocks = Blocks::find(self);
         let Some((top, _)) = blocks.least_stable_mode(self, 0.0, 0.0)? else { return Ok(None) };
-        let threshold = INSTABILITY_THRESHOLD * self.time_scale();
-        // A growth rate within the eigenvalues' own accuracy is rounding.
         let states: Vec<_> = blocks.members.iter().map(|idx| self.scaled_state(idx, 0.0, 0.0)).collect();
         let accuracy = eigenvalue_accuracy(&states) * self.time_scale();
-        let within_rounding = (top.re > threshold && top.re <= accuracy).then_some(accuracy);
-        let stable = top.re <= threshold.max(accuracy);
+        let (stable, within_rounding) = judged(top.re, accuracy, self.time_scale());
         let (mut unstable_mode, mut unstable_frequency_hz) = (None, None);
         // The first (lowest-frequency) unstable mode, in the solver's scaled
         // eigenvalues (lambda / omega_1).
@@ -80,15 +77,13 @@ impl AeroelasticSystem {
     /// The spillover check of the system joined with the LQG compensator
     /// `comp` (its 2N + n_c eigenvalues without flow, the same rules).
     fn joined_spillover(&self, comp: &crate::model::compensator::Compensator) -> Result<Spillover> {
-        let (values, q) = self.joined_modes(comp, 0.0, 0.0, true)?;
+        let ((values, q), state) = self.joined(comp).modes(0.0, 0.0, true)?;
         let q = q.unwrap_or_default();
         let ts = self.time_scale();
-        let accuracy = eigenvalue_accuracy(&[self.joined_state(comp, 0.0, 0.0)]) * ts;
-        let threshold = INSTABILITY_THRESHOLD * ts;
+        let accuracy = eigenvalue_accuracy(&[state]) * ts;
         let top = values.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
-        let within_rounding = (top > threshold && top <= accuracy).then_some(accuracy);
-        let t = threshold.max(accuracy);
-        let stable = top <= t;
+        let (stable, within_rounding) = judged(top, accuracy, ts);
+        let t = (INSTABILITY_THRESHOLD * ts).max(accuracy);
         let first = (0..values.len())
             .filter(|&k| values[k].re > t && values[k].im >= 0.0)
             .min_by(|&i, &j| values[i].im.total_cmp(&values[j].im));
@@ -100,4 +95,15 @@ impl AeroelasticSystem {
         }
         Ok(Spillover { stable, max_growth_rate: top, unstable_mode, unstable_frequency_hz, within_rounding })
     }
+}
+
+/// The verdict of the check on a closed loop whose largest growth rate
+/// is `top` (1/s), its eigenvalues known to `accuracy` (1/s), omega_1 =
+/// `ts`: stable when `top` is at most the flutter search's threshold or
+/// within that accuracy (a growth rate within the eigenvalues' own
+/// accuracy is rounding), and the accuracy when it decided.
+fn judged(top: f64, accuracy: f64, ts: f64) -> (bool, Option<f64>) {
+    let threshold = INSTABILITY_THRESHOLD * ts;
+    let within_rounding = (top > threshold && top <= accuracy).then_some(accuracy);
+    (top <= threshold.max(accuracy), within_rounding)
 }

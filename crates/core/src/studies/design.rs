@@ -208,10 +208,13 @@ struct Point {
     feasible: bool,
 }
 
-/// The voltage limit of a design: the limit, the disturbance's Mach and duration.
+/// The voltage limit of a design: the case's limit, the limit the
+/// optimiser holds to (the case's, or tightened after a converged check
+/// found it exceeded), the disturbance's Mach and duration.
 #[derive(Debug, Clone, Copy)]
 struct VoltageLimit {
     limit: f64,
+    held: f64,
     mach: f64,
     duration: f64,
 }
@@ -228,13 +231,40 @@ struct VoltageLimit {
 /// measured excess, (v_design / v_check)^2, so that the check meets it;
 /// a note says so.
 pub fn design(model: &Model) -> Result<DesignReport> {
-    let first = design_within(model, 1.0)?;
+    let spec =
+        model.config().design.as_ref().ok_or_else(|| {
+            Error::invalid("design", "absent", "the case has no [design] table: give `free` parameters")
+        })?;
+    if model.lqg().is_some() {
+        return Err(Error::invalid(
+            "control.kind",
+            "lqg",
+            "design optimises a static law's gains, sensor and patch; an LQG controller is designed by its \
+             weights ([control.lqg])",
+        ));
+    }
+    let free = parse(model.config(), spec)?;
+    if free.is_empty() {
+        return Err(Error::invalid("design.free", "{}", "no free parameter: give at least one key with its bounds"));
+    }
+    for f in &free {
+        let v = value(model.config(), f);
+        if v < f.lower || v > f.upper {
+            return Err(Error::invalid(
+                &format!("design.free.{}", f.key),
+                format!("[{}, {}]", f.lower, f.upper),
+                format!("the bounds exclude the start value {v}"),
+            ));
+        }
+    }
+    let volts = voltage_limit(model, spec)?;
+    let first = design_within(model, spec, &free, volts)?;
     let excess = match (&first.voltage, first.check_voltage) {
         (Some(v), Some(check)) if check > v.limit * (1.0 + VOLTAGE_ROUNDING) && v.value > 0.0 => check / v.value,
         _ => return Ok(first),
     };
     let factor = (1.0 / excess).powi(2);
-    let mut second = design_within(model, factor)?;
+    let mut second = design_within(model, spec, &free, volts.map(|v| VoltageLimit { held: v.limit * factor, ..v }))?;
     second.evaluations += first.evaluations;
     second.notes.push(format!(
         "the peak voltage bound on the case's basis and was {:.4e} higher on the converged check's finer basis: \
@@ -245,67 +275,48 @@ pub fn design(model: &Model) -> Result<DesignReport> {
     Ok(second)
 }
 
-/// [`design`] with the voltage limit the optimiser holds to multiplied by
-/// `tighten` (the report and the check keep the case's limit).
-fn design_within(model: &Model, tighten: f64) -> Result<DesignReport> {
-    let cfg = model.config().clone();
-    let spec = cfg
-        .design
-        .clone()
-        .ok_or_else(|| Error::invalid("design", "absent", "the case has no [design] table: give `free` parameters"))?;
-    if model.lqg().is_some() {
-        return Err(Error::invalid(
-            "control.kind",
-            "lqg",
-            "design optimises a static law's gains, sensor and patch; an LQG controller is designed by its \
-             weights ([control.lqg])",
-        ));
+/// The voltage limit of `spec`, checked, its disturbance's Mach number
+/// 0.9 Ma_c of `model` when `design.voltage_mach` is absent; `None`
+/// without `design.max_voltage`.
+fn voltage_limit(model: &Model, spec: &DesignConfig) -> Result<Option<VoltageLimit>> {
+    let Some(v) = spec.max_voltage else { return Ok(None) };
+    if !(v.is_finite() && v > 0.0) {
+        return Err(Error::invalid("design.max_voltage", v, "the voltage limit must be a positive number (V)"));
     }
-    let free = parse(&cfg, &spec)?;
-    if free.is_empty() {
-        return Err(Error::invalid("design.free", "{}", "no free parameter: give at least one key with its bounds"));
+    let duration = spec.voltage_duration.unwrap_or(DEFAULT_VOLTAGE_DURATION);
+    if !(duration.is_finite() && duration > 0.0) {
+        return Err(Error::invalid("design.voltage_duration", duration, "the duration must be positive (s)"));
     }
-    let start: Vec<f64> = free.iter().map(|f| value(&cfg, f)).collect();
-    for (f, &v) in free.iter().zip(&start) {
-        if v < f.lower || v > f.upper {
-            return Err(Error::invalid(
-                &format!("design.free.{}", f.key),
-                format!("[{}, {}]", f.lower, f.upper),
-                format!("the bounds exclude the start value {v}"),
-            ));
-        }
-    }
-    let limit = spec.max_growth_rate;
-    let mut notes = Vec::new();
-    let volts = match spec.max_voltage {
-        None => None,
-        Some(v) if !(v.is_finite() && v > 0.0) => {
-            return Err(Error::invalid("design.max_voltage", v, "the voltage limit must be a positive number (V)"))
-        }
-        Some(v) => {
-            let duration = spec.voltage_duration.unwrap_or(DEFAULT_VOLTAGE_DURATION);
-            if !(duration.is_finite() && duration > 0.0) {
-                return Err(Error::invalid("design.voltage_duration", duration, "the duration must be positive (s)"));
-            }
-            let mach = match spec.voltage_mach {
-                Some(m) => m,
-                None => {
-                    let r = model.system()?.critical_mach()?;
-                    0.9 * r.critical_mach.ok_or_else(|| {
-                        Error::NoFlutter(
-                            "the case as given has no Ma_c to set design.voltage_mach from: give it".into(),
-                        )
-                    })?
-                }
-            };
-            crate::model::piston::check_mach("design.voltage_mach", mach)?;
-            Some(VoltageLimit { limit: v * tighten, mach, duration })
+    let mach = match spec.voltage_mach {
+        Some(m) => m,
+        None => {
+            let r = model.system()?.critical_mach()?;
+            0.9 * r.critical_mach.ok_or_else(|| {
+                Error::NoFlutter("the case as given has no Ma_c to set design.voltage_mach from: give it".into())
+            })?
         }
     };
+    crate::model::piston::check_mach("design.voltage_mach", mach)?;
+    Ok(Some(VoltageLimit { limit: v, held: v, mach, duration }))
+}
+
+/// [`design`] of `spec` over its parsed `free` parameters with the voltage limit
+/// `volts` (the optimiser holds to its `held` value; the report and the
+/// check keep the case's `limit`).
+fn design_within(
+    model: &Model,
+    spec: &DesignConfig,
+    free: &[Free],
+    volts: Option<VoltageLimit>,
+) -> Result<DesignReport> {
+    let cfg = model.config().clone();
+    let start: Vec<f64> = free.iter().map(|f| value(&cfg, f)).collect();
+    let limit = spec.max_growth_rate;
+    let mut notes = Vec::new();
     let mut evaluations = 0;
     let mut eval = |values: &[f64], gradient: bool, notes: &mut Vec<String>| -> Result<Point> {
         evaluations += 1;
-        evaluate(&cfg, &free, values, limit, volts, gradient, notes)
+        evaluate(&cfg, free, values, limit, volts, gradient, notes)
     };
     let mut at = eval(&start, true, &mut notes)?;
     let start_mach = at.mach;
@@ -313,9 +324,8 @@ fn design_within(model: &Model, tighten: f64) -> Result<DesignReport> {
         vec![DesignIterate { critical_mach: at.mach.unwrap_or(f64::NAN), values: at.values.clone(), step: 0.0 }];
     let scale: Vec<f64> = free.iter().map(|f| f.upper - f.lower).collect();
     let to_u =
-        |x: &[f64]| -> Vec<f64> { x.iter().zip(&free).map(|(x, f)| (x - f.lower) / (f.upper - f.lower)).collect() };
-    let to_x =
-        |u: &[f64]| -> Vec<f64> { u.iter().zip(&free).map(|(u, f)| f.lower + u * (f.upper - f.lower)).collect() };
+        |x: &[f64]| -> Vec<f64> { x.iter().zip(free).map(|(x, f)| (x - f.lower) / (f.upper - f.lower)).collect() };
+    let to_x = |u: &[f64]| -> Vec<f64> { u.iter().zip(free).map(|(u, f)| f.lower + u * (f.upper - f.lower)).collect() };
     let mut status = "max_iterations";
     let mut growth_active = false;
     let mut voltage_active = false;
@@ -449,7 +459,7 @@ fn design_within(model: &Model, tighten: f64) -> Result<DesignReport> {
         };
         let ok = r.status == FlutterStatus::Flutter
             && r.spillover.as_ref().is_none_or(|s| meets(s, limit))
-            && volts.is_none_or(|v| check_voltage.is_some_and(|p| p <= v.limit / tighten * (1.0 + VOLTAGE_ROUNDING)));
+            && volts.is_none_or(|v| check_voltage.is_some_and(|p| p <= v.limit * (1.0 + VOLTAGE_ROUNDING)));
         (Some(r), conv.extrapolation.map(|e| e.limit), check_voltage, Some(ok))
     } else {
         (None, None, None, None)
@@ -464,7 +474,7 @@ fn design_within(model: &Model, tighten: f64) -> Result<DesignReport> {
         growth_rate: GrowthConstraint { value: at.growth, limit, active: growth_active && status == "optimal" },
         voltage: volts.map(|v| VoltageConstraint {
             value: at.voltage.unwrap_or(f64::NAN),
-            limit: v.limit / tighten,
+            limit: v.limit,
             mach: v.mach,
             duration: v.duration,
             active: voltage_active && status == "optimal",
@@ -536,7 +546,7 @@ fn evaluate(
         Some(v) if stable => Some(peak_voltage(&sys, v.mach, v.duration)?),
         _ => None,
     };
-    let feasible = stable && volts.is_none_or(|v| voltage.is_some_and(|p| p <= v.limit * (1.0 + VOLTAGE_ROUNDING)));
+    let feasible = stable && volts.is_none_or(|v| voltage.is_some_and(|p| p <= v.held * (1.0 + VOLTAGE_ROUNDING)));
     let gradient = if feasible && with_gradient {
         // On the system's own matrices: no second assembly.
         let sens = flutter_sensitivities_on(&model, sys.assembled_arc(), &r)?;

@@ -208,7 +208,8 @@ pub fn design_study(quick: bool) -> Result<DesignStudy> {
             peak_voltage: r
                 .critical_mach
                 .filter(|&m| m > voltage_mach)
-                .and_then(|_| peak_voltage(&sys, voltage_mach, DEFAULT_VOLTAGE_DURATION).ok()),
+                .map(|_| peak_voltage(&sys, voltage_mach, DEFAULT_VOLTAGE_DURATION))
+                .transpose()?,
             spillover_stable: sp.map(|s| s.stable),
             spillover_growth_rate: sp.map(|s| s.max_growth_rate),
             spillover_frequency_hz: sp.and_then(|s| s.unstable_frequency_hz),
@@ -228,18 +229,17 @@ pub fn design_study(quick: bool) -> Result<DesignStudy> {
             best = Some(row);
         }
     }
-    // The control weight raised until the peak voltage is within the
-    // budget: decades up from the default, then bisection on log10 r
-    // (BUDGET_BISECTIONS halvings of a decade). `None` when no weight up to
-    // DECADES decades above the default keeps the loop stable at the
-    // disturbance's Mach number within the budget.
+    // The control weight of the default design `start` raised until the
+    // peak voltage is within the budget: decades up from the default, then
+    // bisection on log10 r (BUDGET_BISECTIONS halvings of a decade). `None`
+    // when no weight up to DECADES decades above the default keeps the loop
+    // stable at the disturbance's Mach number within the budget.
     let within = |row: &LqgDesignRow| row.peak_voltage.is_some_and(|v| v <= paper_voltage);
-    let within_budget = |x: f64, name: &str| -> Result<Option<LqgDesignRow>> {
-        let at = |log_r: f64| lqg_at(x, modes, noise, 10f64.powf(log_r), name);
+    let within_budget = |start: &LqgDesignRow, name: &str| -> Result<Option<LqgDesignRow>> {
+        let at = |log_r: f64| lqg_at(start.x, modes, noise, 10f64.powf(log_r), name);
         let (mut lo, mut hi) = (weight.log10(), weight.log10());
-        let first = at(lo)?;
-        if within(&first) {
-            return Ok(Some(first));
+        if within(start) {
+            return Ok(Some(LqgDesignRow { name: name.to_string(), ..start.clone() }));
         }
         let mut found = None;
         for _ in 0..DECADES {
@@ -263,13 +263,15 @@ pub fn design_study(quick: bool) -> Result<DesignStudy> {
         }
         Ok(Some(best))
     };
-    let best_x = best.as_ref().map(|b| b.x);
+    let budget_centred = within_budget(&centred, "LQG, control_weight raised to the paper's voltage, centred patch")?;
+    let budget_best = match &best {
+        Some(b) => within_budget(b, "LQG, control_weight raised to the paper's voltage, best scan position")?,
+        None => None,
+    };
     let mut lqg = vec![centred];
     lqg.extend(best);
-    lqg.extend(within_budget(0.3, "LQG, control_weight raised to the paper's voltage, centred patch")?);
-    if let Some(x) = best_x {
-        lqg.extend(within_budget(x, "LQG, control_weight raised to the paper's voltage, best scan position")?);
-    }
+    lqg.extend(budget_centred);
+    lqg.extend(budget_best);
     lqg.push(lqg_at(
         0.3,
         4,

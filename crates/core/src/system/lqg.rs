@@ -77,16 +77,9 @@ impl AeroelasticSystem {
     pub fn input_matrix(&self) -> Mat<f64> {
         let n = self.dof();
         let k2 = &self.assembled().k2;
-        let phi = &self.modes().phi;
-        let s = 1.0 / self.time_scale();
-        Mat::from_fn(2 * n, k2.len(), |row, k| {
-            if row < n {
-                0.0
-            } else {
-                let i = row - n;
-                -(0..phi.nrows()).map(|c| phi[(c, i)] * k2[k][c]).sum::<f64>() * s
-            }
-        })
+        let columns = Mat::from_fn(self.assembled().dof(), k2.len(), |c, k| k2[k][c]);
+        let modal = self.modes().phi.transpose() * columns * faer::Scale(-1.0 / self.time_scale());
+        Mat::from_fn(2 * n, k2.len(), |row, k| if row < n { 0.0 } else { modal[(row - n, k)] })
     }
 
     /// C of the scaled state (p x 2N, module docs): sensor j's reading
@@ -94,34 +87,22 @@ impl AeroelasticSystem {
     pub fn output_matrix(&self) -> Mat<f64> {
         let n = self.dof();
         let sensors = &self.assembled().sensors;
-        let phi = &self.modes().phi;
+        let rows = Mat::from_fn(sensors.len(), self.assembled().dof(), |j, c| sensors[j][c]);
+        let modal = rows * &self.modes().phi;
         let w = &self.modes().omega;
-        Mat::from_fn(sensors.len(), 2 * n, |j, col| {
-            if col >= n {
-                0.0
-            } else {
-                (0..phi.nrows()).map(|c| sensors[j][c] * phi[(c, col)]).sum::<f64>() / w[col]
-            }
-        })
+        Mat::from_fn(sensors.len(), 2 * n, |j, col| if col < n { modal[(j, col)] / w[col] } else { 0.0 })
     }
 
-    /// The scaled state matrix of this system joined with `comp` at piston
-    /// coefficients zeta (Pa) and mu (Pa s/m): (2N + n_c) square (module
-    /// docs), eigenvalues lambda / omega_1.
-    pub(crate) fn joined_state(&self, comp: &Compensator, zeta: f64, mu: f64) -> Mat<f64> {
-        let n = self.dof();
-        let all: Vec<usize> = (0..n).collect();
-        let a = self.scaled_state(&all, zeta, mu);
-        let bc = self.input_matrix() * &comp.c;
+    /// This system joined with `comp` ([`Joined`]): its Mach-independent
+    /// couplings formed once for every Mach number a search asks.
+    pub(crate) fn joined<'a>(&'a self, comp: &Compensator) -> Joined<'a> {
         let s = 1.0 / self.time_scale();
-        let lc = &comp.b * self.output_matrix() * faer::Scale(s);
-        let nc = comp.order();
-        Mat::from_fn(2 * n + nc, 2 * n + nc, |r, c| match (r < 2 * n, c < 2 * n) {
-            (true, true) => a[(r, c)],
-            (true, false) => bc[(r, c - 2 * n)],
-            (false, true) => lc[(r - 2 * n, c)],
-            (false, false) => comp.a[(r - 2 * n, c - 2 * n)] * s,
-        })
+        Joined {
+            sys: self,
+            bc: self.input_matrix() * &comp.c,
+            lc: &comp.b * self.output_matrix() * faer::Scale(s),
+            ac: &comp.a * faer::Scale(s),
+        }
     }
 
     /// The closed loop's scaled state matrix at `mach` with the model's
@@ -130,7 +111,7 @@ impl AeroelasticSystem {
     pub fn closed_loop_matrix(&self, mach: f64) -> Mat<f64> {
         let p = self.piston(mach);
         match self.model().compensator() {
-            Some(comp) => self.joined_state(comp, p.zeta, p.mu),
+            Some(comp) => self.joined(comp).state(p.zeta, p.mu),
             None => self.state_matrix(mach),
         }
     }
@@ -291,19 +272,44 @@ pub fn joined_matrices(m: &Matrices, comp: &Compensator) -> Matrices {
 /// part of each eigenvector.
 pub(crate) type JoinedModes = (Vec<faer::c64>, Option<Vec<Vec<faer::c64>>>);
 
-impl AeroelasticSystem {
-    /// The eigenvalues lambda (1/s, all of them) of the system joined with
-    /// `comp` at piston coefficients zeta and mu, and, with `vectors`, the
-    /// modal part q of each eigenvector (q_i = z_i / Omega_i, i < N;
-    /// column k for eigenvalue k).
-    pub(crate) fn joined_modes(&self, comp: &Compensator, zeta: f64, mu: f64, vectors: bool) -> Result<JoinedModes> {
-        let a = self.joined_state(comp, zeta, mu);
+/// A system joined with a compensator (module docs), its couplings formed
+/// once: B C_c, L C / omega_1 and A_c / omega_1 in the scaled time.
+pub(crate) struct Joined<'a> {
+    sys: &'a AeroelasticSystem,
+    bc: Mat<f64>,
+    lc: Mat<f64>,
+    ac: Mat<f64>,
+}
+
+impl Joined<'_> {
+    /// The joined scaled state matrix at piston coefficients zeta (Pa) and
+    /// mu (Pa s/m): (2N + n_c) square, eigenvalues lambda / omega_1.
+    pub(crate) fn state(&self, zeta: f64, mu: f64) -> Mat<f64> {
+        let n2 = 2 * self.sys.dof();
+        let a = self.sys.scaled_state(&(0..self.sys.dof()).collect::<Vec<_>>(), zeta, mu);
+        let nc = self.ac.nrows();
+        Mat::from_fn(n2 + nc, n2 + nc, |r, c| match (r < n2, c < n2) {
+            (true, true) => a[(r, c)],
+            (true, false) => self.bc[(r, c - n2)],
+            (false, true) => self.lc[(r - n2, c)],
+            (false, false) => self.ac[(r - n2, c - n2)],
+        })
+    }
+
+    /// The eigenvalues lambda (1/s, all of them) of [`Self::state`] and,
+    /// with `vectors`, the modal part q of each eigenvector (q_i = z_i /
+    /// Omega_i, i < N; entry k for eigenvalue k), with the state matrix
+    /// they are of.
+    pub(crate) fn modes(&self, zeta: f64, mu: f64, vectors: bool) -> Result<(JoinedModes, Mat<f64>)> {
+        let a = self.state(zeta, mu);
         let (values, vecs) = crate::linalg::eigen::real_eigen(a.as_ref(), vectors)?;
-        let ts = self.time_scale();
-        let w = &self.modes().omega;
+        let ts = self.sys.time_scale();
+        let w = &self.sys.modes().omega;
         let q = vecs.map(|v| {
-            (0..v.ncols()).map(|k| (0..self.dof()).map(|i| v[(i, k)] / w[i]).collect::<Vec<_>>()).collect::<Vec<_>>()
+            (0..v.ncols())
+                .map(|k| (0..self.sys.dof()).map(|i| v[(i, k)] / w[i]).collect::<Vec<_>>())
+                .collect::<Vec<_>>()
         });
-        Ok((values.into_iter().map(|z| z * ts).collect(), q))
+        Ok(((values.into_iter().map(|z| z * ts).collect(), q), a))
     }
 }

@@ -112,7 +112,7 @@ impl AeroelasticSystem {
         let m = 2 * n + comp.map_or(0, |c| c.order());
         let d = m + ne;
         let a_state = match comp {
-            Some(c) => self.joined_state(c, zeta, mu),
+            Some(c) => self.joined(c).state(zeta, mu),
             None => self.scaled_state(&(0..n).collect::<Vec<_>>(), zeta, mu),
         };
         let mut aug = Mat::<f64>::zeros(d, d);
@@ -149,16 +149,13 @@ impl AeroelasticSystem {
         // One row per patch over z: V_k = sum_j [Kd_kj s_j^T Phi q + Kv_kj
         // s_j^T Phi q_t - Ka_kj s_j^T Phi q_tt], q_tt = omega_1 (aug z)[n..2n].
         let patches = self.model().structure().patches.len();
-        let voltage_rows: Vec<Vec<f64>> = match self.model().control() {
-            None => vec![vec![0.0; d]; patches],
+        let voltage_rows: Vec<Vec<f64>> = match (comp, self.model().control()) {
             // V = C_c x.
-            Some(_) if comp.is_some() => {
-                let c = comp.map(|c| &c.c).expect("a compensator");
-                (0..patches)
-                    .map(|k| (0..d).map(|j| if (2 * n..m).contains(&j) { c[(k, j - 2 * n)] } else { 0.0 }).collect())
-                    .collect()
-            }
-            Some(c) => {
+            (Some(comp), _) => (0..patches)
+                .map(|k| (0..d).map(|j| if (2 * n..m).contains(&j) { comp.c[(k, j - 2 * n)] } else { 0.0 }).collect())
+                .collect(),
+            (None, None) => vec![vec![0.0; d]; patches],
+            (None, Some(c)) => {
                 let sensors: Vec<Col<f64>> =
                     self.assembled().sensors.iter().map(|sr| phi.transpose() * Col::from_fn(nb, |i| sr[i])).collect();
                 (0..patches)
