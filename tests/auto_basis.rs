@@ -243,3 +243,37 @@ fn natural_frequencies_report_an_error_that_covers_the_converged_value() {
     assert_eq!(m.discretization().name(), "spline");
     covers(cccc, 35.9852, scale, 1e-4);
 }
+
+#[test]
+fn a_pair_the_spline_basis_does_not_resolve_is_passed_over_not_taken_as_flutter() {
+    // The yawed 2:1 aluminium plate (peer lambda_cr 1231.696066): its modes
+    // (6,4) and (8,3) are exactly degenerate ((p/2)^2 + q^2 = 25) and piston
+    // theory does not couple them (p differs by 2, q by 1). On the spline
+    // basis the discretization splits and couples them by its own error, and
+    // the split pair coalesces with a growth rate below that error: at Mach
+    // 24.24 on 24 spans and 2.91 on 48 spans, where the search used to stop.
+    let peer = 1231.696066;
+    let mut c = aluminium(0.6, 0.3, 0.005, 30.0);
+    c.discretization.kind = Kind::Spline;
+    for spans in [24, 48] {
+        c.discretization.spans = Some(spans);
+        let m = c.validate().unwrap();
+        // One level, no report: the search passes over the pair itself.
+        let r = m.system().unwrap().critical_mach().unwrap();
+        let l = r.critical_lambda.unwrap();
+        assert_eq!(r.status, FlutterStatus::Flutter);
+        assert!((l / peer - 1.0).abs() < 1e-5, "{spans} spans: {l} vs {peer}");
+        assert_eq!(r.coalescing_modes, Some([(1, 1), (2, 1)]));
+        let u = r.unresolved_pairs.first().unwrap_or_else(|| panic!("{spans} spans: no pair passed over"));
+        assert_eq!(u.modes, [(6, 4), (8, 3)], "{spans} spans");
+        assert!(u.split_hz < u.accuracy_hz && u.mach < r.critical_mach.unwrap(), "{u:?}");
+        // The split is the discretization's alone: it shrinks with the mesh.
+        println!("{spans} spans: passed over {u:?}, lambda {l}");
+        // The default report agrees, on every level.
+        let (r, conv) = critical_mach_to_target(&m).unwrap();
+        assert!((r.critical_lambda.unwrap() / peer - 1.0).abs() < 1e-5);
+        let e = conv.extrapolation.unwrap();
+        let lambda = |mach: f64| aeroplate::Piston::new(m.flow(), mach).zeta * m.length().powi(3) / m.d11();
+        assert!(lambda(e.limit - e.error) <= peer && peer <= lambda(e.limit + e.error), "{e:?}");
+    }
+}

@@ -162,3 +162,28 @@ def test_auto_runs_a_patch_case_converged_and_a_plain_plate_on_sine() -> None:
     # A case file without [patch]: the plain plate, on the sine basis.
     plain = aeroplate.Model.from_dict({"discretization": {"kind": "auto"}})
     assert plain.critical_mach(convergence=False).modes == (48, 16), "the sine basis' default size"
+
+
+def test_a_pair_the_basis_does_not_resolve_is_passed_over() -> None:
+    # The yawed 2:1 aluminium plate: (6,4) and (8,3) are degenerate and not
+    # coupled by the flow; the spline basis splits them by its own error.
+    # The converged lambda_cr is 1231.696066 (a peer code, Bardell functions).
+    model = aeroplate.Model.from_dict(
+        {
+            "plate": {"length": 0.6, "width": 0.3},
+            "flow": {"aerodynamic_damping": False, "angle": 30.0},
+            "analysis": {"mach_max": 60.0},
+            "discretization": {"kind": "spline", "spans": 24},
+            "materials": {
+                "al": {"kind": "isotropic", "youngs_modulus": E, "poisson_ratio": NU, "density": RHO},
+            },
+            "layer": [{"thickness": 0.005, "material": "al"}],
+        }
+    )
+    r = model.critical_mach(convergence=False)
+    assert r.critical_lambda == pytest.approx(1231.696066, rel=1e-5)
+    [pair] = r.unresolved_pairs
+    assert [tuple(m) for m in pair["modes"]] == [(6, 4), (8, 3)]
+    assert pair["split_hz"] < pair["accuracy_hz"]
+    assert pair["mach"] < r.critical_mach
+    assert r.to_dict()["unresolved_pairs"] == r.unresolved_pairs

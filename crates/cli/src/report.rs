@@ -190,6 +190,14 @@ pub fn flutter(model: &Model, r: &FlutterResult, conv: Option<&FlutterConvergenc
                     if let Some(l) = r.flow_angle {
                         let _ = writeln!(out, "flow angle             {l} deg from x");
                     }
+                    for u in &r.unresolved_pairs {
+                        let [a, b] = u.modes;
+                        let _ = writeln!(
+                            out,
+                            "passed over            ({},{}) and ({},{}) at Mach {:.6}: split {:.3e} Hz in vacuo, within their estimated error {:.3e} Hz, and growing by less than it",
+                            a.0, a.1, b.0, b.1, u.mach, u.split_hz, u.accuracy_hz
+                        );
+                    }
                     if let Some(c) = conv {
                         // Enough decimals to show the estimated error (4 at least).
                         let decimals = c

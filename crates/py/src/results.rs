@@ -222,6 +222,15 @@ impl PyFlutterResult {
     fn sensitivity_notes(&self) -> Vec<String> {
         self.r.sensitivity_notes.clone()
     }
+    /// Crossings the search passed over because the basis does not resolve
+    /// their coalescing pair (its in-vacuo split is below the two
+    /// frequencies' estimated errors, and its growth rate stayed below
+    /// them): one dict each, with ``mach``, ``modes``, ``split_hz`` and
+    /// ``accuracy_hz``; empty when none.
+    #[getter]
+    fn unresolved_pairs<'py>(&self, py: Python<'py>) -> PyResult<Vec<Bound<'py, PyAny>>> {
+        self.r.unresolved_pairs.iter().map(|u| json_form(py, u)).collect()
+    }
     /// True when the search found a crossing in the range.
     #[getter]
     fn is_flutter(&self) -> bool {

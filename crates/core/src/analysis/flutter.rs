@@ -14,6 +14,7 @@
 //! flutter.
 
 use crate::analysis::refine::{refine_critical_point, CriticalPoint};
+use crate::analysis::resolution::{Margins, UnresolvedPair, MAX_UNRESOLVED};
 use crate::analysis::search::{
     first_crossing, first_crossing_newton, first_crossing_with_slopes, Outcome, SearchSettings,
 };
@@ -138,6 +139,12 @@ pub struct FlutterResult {
     /// Absent for the static law.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub controller: Option<ControllerSummary>,
+    /// Crossings the search passed over because the basis does not resolve
+    /// their coalescing pair ([`crate::analysis::resolution`]): the growth
+    /// rate stayed below what the eigenvalues' accuracy can tell from zero.
+    /// Absent when empty.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub unresolved_pairs: Vec<UnresolvedPair>,
 }
 
 /// The LQG compensator a flutter result was computed with
@@ -231,30 +238,61 @@ impl AeroelasticSystem {
             return self.joined_search(comp, &settings, &s);
         }
         let blocks = Blocks::find(self);
-        let report = match how {
-            Sensitivities::Perturbation => {
-                first_crossing_with_slopes(|m| blocks.eigenvalues_with_slopes(self, m), &settings)?
+        // A crossing of a pair the basis does not resolve is passed over
+        // and the search goes on from its last stable point
+        // ([`crate::analysis::resolution`]).
+        let mut margins = Margins::default();
+        let mut unresolved = Vec::new();
+        let mut settings = settings;
+        let mut solves = 0;
+        let outcome = loop {
+            let m = &margins;
+            let adjust = |v: Vec<c64>| v.into_iter().map(|z| m.adjusted(z)).collect::<Vec<_>>();
+            let report = match how {
+                Sensitivities::Perturbation => first_crossing_with_slopes(
+                    |x| {
+                        let v = blocks.eigenvalues_with_slopes(self, x)?;
+                        Ok(v.into_iter().map(|(z, d)| (m.adjusted(z), d)).collect())
+                    },
+                    &settings,
+                )?,
+                Sensitivities::Neighbours => first_crossing(|x| blocks.eigenvalues(self, x).map(adjust), &settings)?,
+                Sensitivities::Refinement => first_crossing_newton(
+                    |x| blocks.eigenvalues(self, x).map(adjust),
+                    |x, z| blocks.eigenvalue_slope(self, x, m.restored(z)),
+                    &settings,
+                )?,
+            };
+            solves += report.evaluations;
+            if let (Outcome::Crossing { lo, hi }, true) = (report.outcome, unresolved.len() < MAX_UNRESOLVED) {
+                if let Some(pair) = self.unresolved_crossing(&blocks, 0.5 * (lo + hi), hi, &mut margins)? {
+                    unresolved.push(pair);
+                    settings.mach_min = lo;
+                    continue;
+                }
             }
-            Sensitivities::Neighbours => first_crossing(|m| blocks.eigenvalues(self, m), &settings)?,
-            Sensitivities::Refinement => first_crossing_newton(
-                |m| blocks.eigenvalues(self, m),
-                |m, z| blocks.eigenvalue_slope(self, m, z),
-                &settings,
-            )?,
+            break report.outcome;
         };
-        let n = report.evaluations;
-        Ok(match report.outcome {
-            Outcome::BelowRange => self.describe(&blocks, FlutterStatus::BelowRange, None, s.mach_min, n, &s),
-            Outcome::NoneInRange => self.describe(&blocks, FlutterStatus::NoneInRange, None, s.mach_max, n, &s),
-            Outcome::Crossing { lo, hi } => {
-                self.describe(&blocks, FlutterStatus::Flutter, Some(0.5 * (lo + hi)), hi, n, &s)
+        let mut r = match outcome {
+            Outcome::BelowRange => {
+                self.describe(&blocks, &margins, FlutterStatus::BelowRange, None, s.mach_min, solves, &s)
             }
-        })
+            Outcome::NoneInRange => {
+                self.describe(&blocks, &margins, FlutterStatus::NoneInRange, None, s.mach_max, solves, &s)
+            }
+            Outcome::Crossing { lo, hi } => {
+                self.describe(&blocks, &margins, FlutterStatus::Flutter, Some(0.5 * (lo + hi)), hi, solves, &s)
+            }
+        };
+        r.unresolved_pairs = unresolved;
+        Ok(r)
     }
 
+    #[allow(clippy::too_many_arguments)]
     fn describe(
         &self,
         blocks: &Blocks,
+        margins: &Margins,
         status: FlutterStatus,
         mach: Option<f64>,
         at: f64,
@@ -265,7 +303,10 @@ impl AeroelasticSystem {
         if status == FlutterStatus::NoneInRange {
             return r;
         }
-        if let Ok(Some((lam, q))) = blocks.critical_mode(self, at) {
+        let p = self.piston(at);
+        let scale = self.time_scale();
+        let least_stable = |z: c64, best: c64| margins.adjusted(z * scale).re > margins.adjusted(best * scale).re;
+        if let Ok(Some((lam, q))) = blocks.select_mode(self, p.zeta, p.mu, least_stable) {
             if self.describe_mode(&mut r, lam, &q) {
                 if let (Some(m), FlutterStatus::Flutter) = (mach, status) {
                     self.refine_in_whole_space(&mut r, m, lam, &q, range);
@@ -297,6 +338,7 @@ impl AeroelasticSystem {
             sensitivities: None,
             sensitivity_notes: Vec::new(),
             controller: None,
+            unresolved_pairs: Vec::new(),
         }
     }
 

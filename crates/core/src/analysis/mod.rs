@@ -8,6 +8,7 @@ pub mod excitation;
 pub mod flutter;
 pub mod nonlinear;
 pub mod refine;
+pub mod resolution;
 pub mod response;
 pub mod search;
 pub mod sensitivity;
