@@ -277,3 +277,34 @@ fn a_pair_the_spline_basis_does_not_resolve_is_passed_over_not_taken_as_flutter(
         assert!(lambda(e.limit - e.error) <= peer && peer <= lambda(e.limit + e.error), "{e:?}");
     }
 }
+
+#[test]
+fn undamped_results_land_on_the_coalescence_itself() {
+    // Without damping Newton lands on a neutral curve near the coalescence;
+    // the fold condition then moves it to the coalescence, so the flutter
+    // frequency is as exact as lambda. Independent figures: the whole
+    // basis' eigenvalues (every one of the 768 sine functions retained, a
+    // dense eigen-decomposition) just below Ma_c, where the pair is two
+    // real frequencies about to meet; and the peer code's 511.372 Hz for
+    // the clamped [0/90]2s skin (the spline default gave 511.298 before).
+    let m = aluminium(0.3, 0.3, 0.002, 0.0).validate().unwrap();
+    let r = m.system().unwrap().critical_mach().unwrap();
+    let (mach, f) = (r.critical_mach.unwrap(), r.flutter_frequency_hz.unwrap());
+    let all = m.with_discretization(m.discretization_arc(), Some(m.discretization().dof(m.structure())));
+    let below = all.system().unwrap().eigenvalues(mach * (1.0 - 1e-8)).unwrap();
+    let pair: Vec<f64> = below
+        .iter()
+        .filter(|z| z.im > 0.0 && (z.im / (2.0 * std::f64::consts::PI) - f).abs() < 1.0)
+        .map(|z| z.im / (2.0 * std::f64::consts::PI))
+        .collect();
+    assert_eq!(pair.len(), 2, "{pair:?}");
+    let mean = 0.5 * (pair[0] + pair[1]);
+    println!("fold {mach} {f} Hz; whole basis below it: {pair:?}");
+    assert!((mean / f - 1.0).abs() < 1e-7, "{mean} vs {f}");
+    let q = [0.0, 90.0, 0.0, 90.0, 90.0, 0.0, 90.0, 0.0];
+    let mut c = skin(0.3, 0.3, &q, 0.0);
+    c.plate.edges = "CCCC".into();
+    let (r, _) = critical_mach_to_target(&c.validate().unwrap()).unwrap();
+    let f = r.flutter_frequency_hz.unwrap();
+    assert!((f - 511.372).abs() < 1e-3, "{f} Hz vs the peer's 511.372");
+}

@@ -32,7 +32,10 @@
 //! a start 1e-4 off, so one LU and 2-3 chord steps replace 2-4 LUs. A chord
 //! step that contracts less than `CHORD_CONTRACTION` (0.1) factors T anew.
 //! Without damping the solution set is not isolated (below), and every step
-//! is a full Newton step, quadratic from the reduced point (2-4 steps).
+//! is a full Newton step, quadratic from the reduced point (2-4 steps); the
+//! point it lands on, on a neutral curve near the coalescence, is then moved
+//! along that curve to the coalescence itself (`fold`), so that the flutter
+//! frequency is as exact as Ma_c.
 //! What it converges to does not depend on k: the retained-mode truncation is
 //! gone from the result (tests/whole_space.rs: against the search on every
 //! structural mode, an exact change of basis, and the smallest singular
@@ -365,7 +368,10 @@ fn newton(
         let contracted = current || size <= CHORD_CONTRACTION * last;
         if !damped {
             if size <= STEP_TOLERANCE {
-                return Some(CriticalPoint { mach, omega, steps: step });
+                // On a neutral curve near the coalescence: move along it to
+                // the coalescence itself (the fold), or keep this point.
+                let near = CriticalPoint { mach, omega, steps: step };
+                return Some(fold(pencil, near, r).unwrap_or(near));
             }
             lu = None;
         } else if size <= STEP_TOLERANCE && (size <= CHORD_FLOOR || !contracted) {
@@ -391,3 +397,112 @@ const CHORD_CONTRACTION: f64 = 0.1;
 /// The relative step below which chord steps stop even while they
 /// contract: the point is then at the rounding of its equations.
 const CHORD_FLOOR: f64 = 1e-13;
+
+/// Rounds of [`fold`]'s vertex estimate.
+const FOLD_ROUNDS: usize = 8;
+
+/// The first half-spacing in omega^2, relative, of [`fold`]'s three points.
+const FOLD_SPACING: f64 = 3e-4;
+
+/// The narrowest half-spacing of [`fold`]: there the parabola's height C
+/// h^2 (about 1e-10 of Ma) stands far above the rounding of Ma.
+const FOLD_NARROWEST: f64 = 1e-5;
+
+/// The relative move of omega^2 below which [`fold`] stops, and the last
+/// move it must have reached to be taken.
+const FOLD_ACCEPT: f64 = 1e-8;
+
+/// The coalescence of an undamped system from a point `near` (mode `r`)
+/// on one of its neutral curves. Without damping T(i omega, Ma) =
+/// K + Kp + zeta Ax - omega^2 (M + Mp) is real, and its singular points
+/// form curves Ma(mu), mu = omega^2; the two real eigenvalues meet where
+/// the curve turns (the fold, dMa/dmu = 0: the double eigenvalue of the
+/// extended system), and about it Ma(mu) = Ma_c - C (mu - mu_c)^2. Each
+/// round solves T(i omega, Ma) r = 0 for Ma at three fixed mu = mu_0 (1 -
+/// h), mu_0, mu_0 (1 + h) (Newton in Ma and r, which stays regular through
+/// the fold), and moves mu_0 to the vertex of their parabola: first with
+/// h = 3e-4 (kept while the vertex lies outside the three points), then
+/// with h = 1e-5, where the parabola's cubic remainder no longer moves the
+/// vertex (measured on the aluminium square: the 3e-4 round's vertex is
+/// 6e-8 off in mu, and a second 1e-5 round moves it by less than 1e-9).
+/// About 18 LUs of T. `None` when a
+/// solve fails or the last move is above [`FOLD_ACCEPT`]: the caller keeps
+/// `near`.
+fn fold(pencil: &mut Pencil, near: CriticalPoint, r: Vec<c64>) -> Option<CriticalPoint> {
+    let mut solves = 0;
+    let mut at = |pencil: &mut Pencil, mu: f64, mach: f64, r: &[c64]| {
+        solves += 1;
+        on_neutral_curve(pencil, mu.sqrt(), mach, r.to_vec())
+    };
+    // The first centre is `near` itself, on the curve already.
+    let (mut mu, mut mach, mut r) = (near.omega * near.omega, near.mach, r);
+    let mut h = FOLD_SPACING;
+    let mut last = f64::INFINITY;
+    for round in 0..FOLD_ROUNDS {
+        let (m0, r0) = if round == 0 { (mach, r.clone()) } else { at(pencil, mu, mach, &r)? };
+        let (ml, _) = at(pencil, mu * (1.0 - h), m0, &r0)?;
+        let (mr, _) = at(pencil, mu * (1.0 + h), m0, &r0)?;
+        let curvature = ml - 2.0 * m0 + mr;
+        if curvature.is_nan() || curvature >= 0.0 {
+            return None;
+        }
+        // The vertex of the parabola through the three points, kept
+        // within them.
+        let shift = (0.5 * h * (ml - mr) / curvature).clamp(-h, h);
+        last = shift.abs();
+        (mu, mach, r) = (mu * (1.0 + shift), m0, r0);
+        if h <= FOLD_NARROWEST && last <= FOLD_ACCEPT {
+            break;
+        }
+        // Narrower about the new vertex (a clamped move keeps h).
+        h = if last < h { FOLD_NARROWEST } else { h };
+    }
+    let (m, _) = at(pencil, mu, mach, &r)?;
+    (last <= FOLD_ACCEPT && m > 1.0).then_some(CriticalPoint { mach: m, omega: mu.sqrt(), steps: near.steps + solves })
+}
+
+/// The Ma and mode r of a neutral curve at the fixed frequency `omega`, from
+/// (`mach0`, `r0`): chord steps on the factorization `lu` of a nearby
+/// point, r_new = r - lu^-1 (T r + T_Ma r d_Ma) with c^H r_new = 1,
+/// refactored at the current point when a step contracts by less than
+/// [`CHORD_CONTRACTION`]. `None` when it does not converge.
+fn on_neutral_curve(pencil: &mut Pencil, omega: f64, mach0: f64, r0: Vec<c64>) -> Option<(f64, Vec<c64>)> {
+    let s = pencil.s.clone();
+    let n = s.dof();
+    let norm2: f64 = r0.iter().map(|z| z.norm_sqr()).sum();
+    if !(norm2 > 0.0 && norm2.is_finite()) {
+        return None;
+    }
+    let c: Vec<c64> = r0.iter().map(|z| z / norm2).collect();
+    let dot = |u: &[c64]| -> c64 { c.iter().zip(u).map(|(a, b)| a.conj() * b).sum() };
+    let (mut r, mut mach) = (r0, mach0);
+    let sv = c64::new(0.0, omega);
+    for _ in 0..MAX_STEPS {
+        let (dzeta, dmu) = piston_rates(&pencil.flow, mach);
+        let lu = pencil.factor(omega, mach)?;
+        let (adr, axr) = (s.ad.apply_complex(&r), s.ax.apply_complex(&r));
+        let z = lu.solve(&Mat::from_fn(n, 1, |row, _| sv * dmu * adr[row] + dzeta * axr[row]));
+        let z: Vec<c64> = (0..n).map(|k| z[(k, 0)]).collect();
+        // T r_new = -T_Ma r d_Ma, so r_new = -z d_Ma, with c^H r_new = 1
+        // (least squares in the real d_Ma).
+        let beta = dot(&z);
+        let d_mach = -beta.re / beta.norm_sqr();
+        if !d_mach.is_finite() {
+            return None;
+        }
+        r = z.iter().map(|v| -v * d_mach).collect();
+        mach += d_mach;
+        let size = d_mach.abs() / mach;
+        if mach.is_nan() || mach <= 1.0 {
+            return None;
+        }
+        if size <= NEUTRAL_STEP {
+            return Some((mach, r));
+        }
+    }
+    None
+}
+
+/// The relative Newton step in Ma at which [`on_neutral_curve`] stops
+/// (the step after it would be at the rounding: convergence is quadratic).
+const NEUTRAL_STEP: f64 = 1e-9;
