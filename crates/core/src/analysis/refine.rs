@@ -410,7 +410,7 @@ const FOLD_NARROWEST: f64 = 1e-5;
 
 /// The relative move of omega^2 below which [`fold`] stops, and the last
 /// move it must have reached to be taken.
-const FOLD_ACCEPT: f64 = 1e-8;
+const FOLD_ACCEPT: f64 = 1e-7;
 
 /// The coalescence of an undamped system from a point `near` (mode `r`)
 /// on one of its neutral curves. Without damping T(i omega, Ma) =
@@ -425,7 +425,7 @@ const FOLD_ACCEPT: f64 = 1e-8;
 /// with h = 1e-5, where the parabola's cubic remainder no longer moves the
 /// vertex (measured on the aluminium square: the 3e-4 round's vertex is
 /// 6e-8 off in mu, and a second 1e-5 round moves it by less than 1e-9).
-/// About 18 LUs of T. `None` when a
+/// Ma_c is the parabola's top. Five solves of about two LUs each. `None` when a
 /// solve fails or the last move is above [`FOLD_ACCEPT`]: the caller keeps
 /// `near`.
 fn fold(pencil: &mut Pencil, near: CriticalPoint, r: Vec<c64>) -> Option<CriticalPoint> {
@@ -447,17 +447,19 @@ fn fold(pencil: &mut Pencil, near: CriticalPoint, r: Vec<c64>) -> Option<Critica
             return None;
         }
         // The vertex of the parabola through the three points, kept
-        // within them.
+        // within them, and the parabola's Ma there.
         let shift = (0.5 * h * (ml - mr) / curvature).clamp(-h, h);
         last = shift.abs();
-        (mu, mach, r) = (mu * (1.0 + shift), m0, r0);
+        let x = shift / h;
+        let top = m0 + 0.5 * (mr - ml) * x + 0.5 * curvature * x * x;
+        (mu, mach, r) = (mu * (1.0 + shift), top, r0);
         if h <= FOLD_NARROWEST && last <= FOLD_ACCEPT {
             break;
         }
         // Narrower about the new vertex (a clamped move keeps h).
         h = if last < h { FOLD_NARROWEST } else { h };
     }
-    let (m, _) = at(pencil, mu, mach, &r)?;
+    let m = mach;
     (last <= FOLD_ACCEPT && m > 1.0).then_some(CriticalPoint { mach: m, omega: mu.sqrt(), steps: near.steps + solves })
 }
 
