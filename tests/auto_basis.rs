@@ -308,3 +308,45 @@ fn undamped_results_land_on_the_coalescence_itself() {
     let f = r.flutter_frequency_hz.unwrap();
     assert!((f - 511.372).abs() < 1e-3, "{f} Hz vs the peer's 511.372");
 }
+
+#[test]
+fn frequencies_on_clamped_edges_grow_to_1e6_under_auto() {
+    use aeroplate::studies::frequency_convergence::{frequencies_to_target, FREQUENCY_TARGET, FREQUENCY_TARGET_MODES};
+    // A clamped aluminium square on the auto basis (the spline): grown
+    // until its lowest 8 frequencies each report 1e-6, and each report
+    // covers the frequency of a far finer basis (48 spans, a second run).
+    let mut c = aluminium(0.3, 0.3, 0.002, 0.0);
+    c.plate.edges = "CCCC".into();
+    let m = c.validate().unwrap();
+    let (sys, conv) = frequencies_to_target(&m).unwrap();
+    let modes = sys.natural_modes();
+    let omega: Vec<f64> = modes.iter().map(|n| n.omega).collect();
+    assert!(sys.dof() >= m.system().unwrap().dof());
+    assert!(
+        sys.model().discretization().size().0 > m.discretization().size().0,
+        "grown: {:?}",
+        sys.model().discretization().size()
+    );
+    assert!(conv.meets(&omega, FREQUENCY_TARGET_MODES, FREQUENCY_TARGET));
+    let mut fine = c.clone();
+    fine.discretization.kind = Kind::Spline;
+    fine.discretization.spans = Some(48);
+    let fine = fine.validate().unwrap().system().unwrap().natural_modes();
+    // Matched by index: the labels of (3,1) and (1,3), 0.5 % apart, differ
+    // between the two bases.
+    for (i, (n, f)) in modes.iter().zip(&fine).take(FREQUENCY_TARGET_MODES).enumerate() {
+        let (rel, off) = (conv.relative_error(i, n.omega).unwrap(), (n.omega / f.omega - 1.0).abs());
+        println!(
+            "mode {} ({},{}): {} rad/s, reported {rel:.1e}, off the finer basis by {off:.1e}",
+            i + 1,
+            n.p,
+            n.q,
+            n.omega
+        );
+        assert!(off <= rel && rel <= FREQUENCY_TARGET, "mode {}: {off} vs {rel}", i + 1);
+    }
+    // A patch case keeps its basis (module docs of frequency_convergence).
+    let b = Config::default().validate().unwrap();
+    let (sys, _) = frequencies_to_target(&b).unwrap();
+    assert_eq!(sys.model().discretization().size(), b.discretization().size());
+}

@@ -245,6 +245,7 @@ def test_frequencies_report_their_error() -> None:
     c = m.frequencies_converged()
     omega = m.frequencies().omega
     assert len(c["relative_error"]) == len(omega) and len(c["levels"]) >= 3
+    assert (c["omega"] == omega).all(), "a patch case keeps its basis"
     rel = c["relative_error"][0]
     assert abs(omega[0] / 597.5049 - 1) <= rel < 1e-4
     assert c["extrapolated"][0] == pytest.approx(597.5049, rel=rel)

@@ -4,7 +4,7 @@
 
 use aeroplate::input::overrides::Override;
 use aeroplate::model::limits::Limits;
-use aeroplate::{AeroelasticSystem, Config, Error, Model};
+use aeroplate::{Config, Error, Model};
 use std::fmt;
 use std::io::Read;
 use std::path::{Path, PathBuf};
@@ -204,9 +204,4 @@ pub fn model(path: Option<&Path>, preset: Option<&str>, sets: &[String]) -> Resu
     let cfg = config(path, preset, sets)?;
     let file = path.map(|p| p.display().to_string());
     cfg.validate().map(limited).map_err(|error| CliError::in_file(file, error))
-}
-
-/// Read, override, validate and assemble.
-pub fn system(path: Option<&Path>, preset: Option<&str>, sets: &[String]) -> Result<AeroelasticSystem, CliError> {
-    Ok(model(path, preset, sets)?.system()?)
 }

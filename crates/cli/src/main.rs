@@ -297,10 +297,6 @@ fn fail(e: &load::CliError) -> ExitCode {
     ExitCode::from(if e.is_input() { 2 } else { 1 })
 }
 
-fn case_system(c: &CaseArgs) -> Result<aeroplate::AeroelasticSystem, load::CliError> {
-    load::system(c.config.as_deref(), c.preset.as_deref(), &c.set)
-}
-
 impl CaseArgs {
     /// The case and basis in words, for `--verbose`.
     fn describe(&self, model: &aeroplate::Model) -> String {
@@ -391,9 +387,9 @@ fn run(cli: &Cli) -> Result<(), load::CliError> {
     check_outputs(&cli.command)?;
     match &cli.command {
         Command::Frequencies(c) => {
-            let sys = case_system(c)?;
+            let model = load::model(c.config.as_deref(), c.preset.as_deref(), &c.set)?;
+            let (sys, conv) = aeroplate::studies::frequency_convergence::frequencies_to_target(&model)?;
             ui::verbose(|| c.describe(sys.model()));
-            let conv = aeroplate::studies::frequency_convergence::frequencies_converged(&sys)?;
             output::write_all(c.output.as_deref(), &report::frequencies(&sys, &conv, c.format))
         }
         Command::Flutter { case: c, no_convergence, sensitivities } => {

@@ -223,22 +223,27 @@ impl PyModel {
     /// The estimated error of each natural frequency, from the
     /// discretization's refinement levels (those of the flutter report):
     /// a dict with ``levels`` (the (x, y) size of each level, coarsest
-    /// first, this basis last), ``extrapolated`` and ``estimated_error``
-    /// (rad/s, one per mode of ``frequencies()``, NaN where the mode is
-    /// not found on three levels) and ``relative_error``
-    /// ((|omega - extrapolated| + estimated_error) / extrapolated), as numpy
-    /// arrays. The CLI's ``frequencies`` reports the same.
+    /// first, the basis measured last), ``omega`` (rad/s, its natural
+    /// frequencies), ``extrapolated`` and ``estimated_error`` (rad/s, one
+    /// per mode, NaN where the mode is not found on three levels) and
+    /// ``relative_error`` ((|omega - extrapolated| + estimated_error) /
+    /// extrapolated), as numpy arrays. Under ``kind = "auto"`` a plate
+    /// without patches on the spline basis is first grown until its lowest
+    /// 8 frequencies meet 1e-6 (the last level is then larger than this
+    /// model's basis, and ``omega`` is that basis' frequencies). The CLI's
+    /// ``frequencies`` reports the same.
     fn frequencies_converged<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let sys = Arc::clone(&self.system);
-        let conv = py
-            .detach(move || aeroplate::studies::frequency_convergence::frequencies_converged(&sys))
+        let sys = (*self.system).clone();
+        let (sys, conv) = py
+            .detach(move || aeroplate::studies::frequency_convergence::frequencies_to_target_from(sys))
             .map_err(|e| self.error(py, e))?;
-        let modes = self.system.natural_modes();
+        let modes = sys.natural_modes();
         let pick = |f: &dyn Fn(usize) -> Option<f64>| -> Vec<f64> {
             (0..modes.len()).map(|i| f(i).unwrap_or(f64::NAN)).collect()
         };
         let d = PyDict::new(py);
         d.set_item("levels", conv.levels.clone())?;
+        d.set_item("omega", vec_f64(py, &modes.iter().map(|m| m.omega).collect::<Vec<_>>()))?;
         d.set_item("extrapolated", vec_f64(py, &pick(&|i| conv.modes[i].map(|e| e.limit))))?;
         d.set_item("estimated_error", vec_f64(py, &pick(&|i| conv.modes[i].map(|e| e.error))))?;
         d.set_item("relative_error", vec_f64(py, &pick(&|i| conv.relative_error(i, modes[i].omega))))?;
