@@ -72,6 +72,22 @@ fn a_displacement_gain_study_with_convergence_is_bit_identical_and_shares_its_le
     let three = structures(&study(&base, &["control.kd=1e5,1.5e5,3e5"], Compute::Both, true, 1));
     assert_eq!(one, three);
     assert!(one >= 3, "{one} structures: the levels and the retained check");
+    // On the spline basis, the finer levels' symbolic LU analyses too: one
+    // per level for three nonzero gains as for one; a zero gain drops its
+    // term from the pattern, and gets its own.
+    let spline = Config::default().with_value("discretization.kind", "\"spline\"").unwrap();
+    let spline = spline.with_value("discretization.spans", "8").unwrap();
+    let analyses = |axis: &str| {
+        let s = study(&spline, &[axis], Compute::CriticalMach, true, 1);
+        let cache = StructureCache::default();
+        for i in 0..s.len() {
+            assert!(s.point_in(i, &cache).outcome.is_ok(), "point {i}");
+        }
+        cache.analyses()
+    };
+    let (one, three, with_zero) =
+        (analyses("control.kd=1.5e5"), analyses("control.kd=1e5,1.5e5,3e5"), analyses("control.kd=0,1e5,3e5"));
+    assert!(one >= 1 && three == one && with_zero == 2 * one, "{one}, {three}, {with_zero}");
 }
 
 #[test]

@@ -42,7 +42,7 @@
 //! value of the dense T).
 
 use crate::discretization::Matrices;
-use crate::linalg::op::{Factored, LinearCombination, Op};
+use crate::linalg::op::{Analysis, Factored, LinearCombination, Op};
 use crate::model::piston::Piston;
 use crate::model::Flow;
 use crate::system::blocks::piston_rates;
@@ -153,6 +153,23 @@ impl Pencil {
     /// storage; nothing for dense); `None` when the analysis fails.
     pub fn analyse(&mut self) -> Option<()> {
         self.t.analyse()
+    }
+
+    /// The symbolic analysis made by [`Pencil::analyse`], to share.
+    pub fn analysis(&self) -> Option<Arc<Analysis>> {
+        self.t.analysis()
+    }
+
+    /// [`Pencil::analyse`], taking `other` when its pattern is this
+    /// pencil's ([`LinearCombination::analyse_like`]).
+    pub fn analyse_like(&mut self, other: &Analysis) -> Option<()> {
+        self.t.analyse_like(other)
+    }
+
+    /// Take `other` when its pattern is this pencil's
+    /// ([`LinearCombination::adopt`]); whether it was taken.
+    pub fn adopt(&mut self, other: &Analysis) -> bool {
+        self.t.adopt(other)
     }
 
     /// The LU of T(i omega, Ma).

@@ -15,6 +15,7 @@ use faer::sparse::linalg::matmul::sparse_dense_matmul;
 use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
 use faer::sparse::{SparseColMat, SymbolicSparseColMat, Triplet};
 use faer::{c64, Accum, Mat, Par};
+use std::sync::Arc;
 
 /// A real N x N operator, dense or sparse.
 #[derive(Debug, Clone)]
@@ -335,8 +336,19 @@ impl Union {
 #[derive(Debug)]
 pub struct LinearCombination {
     storage: Storage,
-    union: Option<Union>,
-    symbolic: Option<SymbolicLu<usize>>,
+    analysis: Option<Arc<Analysis>>,
+}
+
+/// The union pattern of a [`LinearCombination`]'s sparse operators and its
+/// symbolic LU analysis (faer's COLAMD fill-reducing ordering and
+/// supernodal structure): made by [`LinearCombination::analyse`], and
+/// taken over by another combination of the same pattern
+/// ([`LinearCombination::analyse_like`]), as the points of a study that
+/// share a structure do.
+#[derive(Debug)]
+pub struct Analysis {
+    union: Union,
+    symbolic: SymbolicLu<usize>,
 }
 
 #[derive(Debug)]
@@ -375,7 +387,7 @@ impl LinearCombination {
         } else {
             Storage::Dense(ops.iter().map(|o| o.to_dense()).collect())
         };
-        LinearCombination { storage, union: None, symbolic: None }
+        LinearCombination { storage, analysis: None }
     }
 
     /// N.
@@ -396,13 +408,46 @@ impl LinearCombination {
     /// The symbolic analysis of the sparse union pattern (nothing to do
     /// for dense operators); `None` when it fails.
     pub fn analyse(&mut self) -> Option<()> {
-        if let (Storage::Sparse(ops), None) = (&self.storage, &self.symbolic) {
+        if let (Storage::Sparse(ops), None) = (&self.storage, &self.analysis) {
             let refs: Vec<&SparseColMat<usize, f64>> = ops.iter().collect();
             let union = Union::of(self.dim(), &refs);
-            self.symbolic = Some(SymbolicLu::try_new(union.symbolic.as_ref()).ok()?);
-            self.union = Some(union);
+            let symbolic = SymbolicLu::try_new(union.symbolic.as_ref()).ok()?;
+            self.analysis = Some(Arc::new(Analysis { union, symbolic }));
         }
         Some(())
+    }
+
+    /// The analysis made by [`Self::analyse`] (`None` before it, and for
+    /// dense operators).
+    pub fn analysis(&self) -> Option<Arc<Analysis>> {
+        self.analysis.clone()
+    }
+
+    /// [`Self::analyse`], taking `other`'s symbolic LU when this
+    /// combination's union pattern is the same as `other`'s
+    /// ([`Self::adopt`]); otherwise its own analysis.
+    pub fn analyse_like(&mut self, other: &Analysis) -> Option<()> {
+        if self.adopt(other) {
+            return Some(());
+        }
+        self.analyse()
+    }
+
+    /// Take `other`'s symbolic LU when this combination's union pattern is
+    /// the same as `other`'s, entry for entry: the factors are then the
+    /// same as with its own analysis, to the bit (the analysis depends on
+    /// the pattern alone). Whether it was taken; `false` also for dense
+    /// operators and for a combination already analysed.
+    pub fn adopt(&mut self, other: &Analysis) -> bool {
+        let (Storage::Sparse(ops), None) = (&self.storage, &self.analysis) else { return false };
+        let refs: Vec<&SparseColMat<usize, f64>> = ops.iter().collect();
+        let union = Union::of(self.dim(), &refs);
+        let (mine, theirs) = (union.symbolic.as_ref(), other.union.symbolic.as_ref());
+        let same = mine.col_ptr() == theirs.col_ptr() && mine.row_idx() == theirs.row_idx();
+        if same {
+            self.analysis = Some(Arc::new(Analysis { union, symbolic: other.symbolic.clone() }));
+        }
+        same
     }
 
     /// T(w) = sum_k w_k A_k and its LU factors; `None` when the
@@ -415,8 +460,9 @@ impl LinearCombination {
         match &self.storage {
             Storage::Sparse(ops) => {
                 let terms: Vec<(&SparseColMat<usize, f64>, c64)> = ops.iter().zip(weights.iter().copied()).collect();
-                let t = self.union.as_ref()?.combine(&terms);
-                let lu = Lu::try_new_with_symbolic(self.symbolic.clone()?, t.as_ref()).ok()?;
+                let a = self.analysis.as_ref()?;
+                let t = a.union.combine(&terms);
+                let lu = Lu::try_new_with_symbolic(a.symbolic.clone(), t.as_ref()).ok()?;
                 Some(Factored { t: ComplexOp::Sparse(t), lu: ComplexLu::Sparse(lu) })
             }
             Storage::Dense(ops) => {

@@ -173,6 +173,13 @@ pub(crate) trait Parts: Sync {
     /// The assembled matrices of `model`, checked not buckled, without its
     /// structural modes.
     fn matrices(&self, model: &Model) -> Result<Arc<Matrices>>;
+    /// The whole-space pencil of `model`'s matrices `mats`, its symbolic
+    /// analysis made (`None` when that fails).
+    fn pencil(&self, model: &Model, mats: Arc<Matrices>) -> Option<Pencil> {
+        let mut pencil = Pencil::new(mats, *model.flow());
+        pencil.analyse()?;
+        Some(pencil)
+    }
 }
 
 /// Every level assembled from scratch.
@@ -265,9 +272,7 @@ fn continued_levels(model: &Model, refinement: &Refinement, build: Build) -> Opt
                     if let Some(comp) = lm.compensator() {
                         mats = Arc::new(crate::system::lqg::joined_matrices(&mats, comp));
                     }
-                    let mut pencil = Pencil::new(mats.clone(), *lm.flow());
-                    pencil.analyse()?;
-                    Some(pencil)
+                    build.pencil(&lm, mats)
                 })
                 .collect::<Vec<_>>()
         },

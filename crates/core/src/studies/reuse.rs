@@ -1,6 +1,7 @@
 //! What the points of a study share: the structures (assembled matrices,
 //! buckling check, structural modes, gain-free projections;
-//! [`SharedStructure`]) of points that differ only in keys the structure
+//! [`SharedStructure`]), and the symbolic LU analyses of their levels'
+//! whole-space pencils, of points that differ only in keys the structure
 //! does not depend on, and the order that runs such points together.
 //!
 //! Correctness rests on the key ([`StructureKey`]: the validated structure
@@ -15,8 +16,10 @@
 //! held (a Monte Carlo over a structural key holds a few structures, not
 //! thousands).
 
+use crate::analysis::refine::Pencil;
 use crate::discretization::Matrices;
 use crate::error::Result;
+use crate::linalg::op::Analysis;
 use crate::model::Model;
 use crate::studies::convergence::Parts;
 use crate::system::aeroelastic::AeroelasticSystem;
@@ -51,6 +54,12 @@ pub fn enters_structure(key: &str) -> bool {
 #[derive(Debug, Default)]
 pub struct StructureCache {
     entries: Cells<StructureKey, Result<Arc<SharedStructure>>>,
+    /// The symbolic LU analyses of the levels' whole-space pencils, by
+    /// structure: the pattern is the structure's (one more where a gain is
+    /// zero and its term drops out), so the points of a group take the
+    /// analysis of the first point of their pattern ([`Pencil::adopt`]
+    /// checks the pattern entry for entry).
+    analyses: Mutex<Vec<(StructureKey, Arc<Analysis>)>>,
 }
 
 impl StructureCache {
@@ -70,6 +79,12 @@ impl StructureCache {
     /// Number of structures built or being built.
     pub fn len(&self) -> usize {
         self.entries.lock().unwrap_or_else(PoisonError::into_inner).len()
+    }
+
+    /// Number of whole-space symbolic LU analyses made for the levels'
+    /// pencils (one per level and pattern, shared by the group's points).
+    pub fn analyses(&self) -> usize {
+        self.analyses.lock().unwrap_or_else(PoisonError::into_inner).len()
     }
 
     /// Whether no structure has been built.
@@ -229,6 +244,27 @@ impl Parts for StructureCache {
     /// assembling `model` gives, to the bit; [`SharedStructure::matrices_for`]).
     fn matrices(&self, model: &Model) -> Result<Arc<Matrices>> {
         Ok(self.shared(model)?.matrices_for(model.control()))
+    }
+    /// The pencil of `mats` with the group's symbolic analysis for
+    /// `model`'s key: the first point's, made once (the COLAMD ordering is
+    /// a quarter to a third of a point's time on the default spline
+    /// levels; benches/compare/RESULTS.md), taken by the others when their
+    /// pattern is the same (else their own).
+    fn pencil(&self, model: &Model, mats: Arc<Matrices>) -> Option<Pencil> {
+        let mut pencil = Pencil::new(mats, *model.flow());
+        let key = StructureKey::of(model);
+        let candidates: Vec<Arc<Analysis>> = {
+            let list = self.analyses.lock().unwrap_or_else(PoisonError::into_inner);
+            list.iter().filter(|(k, _)| *k == key).map(|(_, a)| a.clone()).collect()
+        };
+        if candidates.iter().any(|a| pencil.adopt(a)) {
+            return Some(pencil);
+        }
+        pencil.analyse()?;
+        if let Some(a) = pencil.analysis() {
+            self.analyses.lock().unwrap_or_else(PoisonError::into_inner).push((key, a));
+        }
+        Some(pencil)
     }
 }
 
