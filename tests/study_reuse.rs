@@ -5,7 +5,7 @@
 //! `eigen_solves` included where a row carries it) must be identical, and
 //! the sharing must actually happen (fewer structures than points x levels).
 
-use aeroplate::studies::reuse::StructureCache;
+use aeroplate::studies::reuse::{Analyses, StructureCache};
 use aeroplate::studies::study::{Axis, Compute, PointOverrides, Study, StudyPoint, StudyRow};
 use aeroplate::Config;
 use std::sync::Mutex;
@@ -188,4 +188,23 @@ fn a_list_of_points_gives_the_grid_s_rows_and_shares_its_structures() {
     // And the list builds no more structures than the grid does.
     assert_eq!(structures(&list), structures(&grid));
     assert_eq!(rows(&list.clone().with_reuse(false)), rows(&list));
+}
+
+#[test]
+fn a_structural_axis_shares_the_levels_symbolic_analyses_across_its_groups() {
+    // Two weight fractions: two structures, one pattern. The second
+    // group's points take the first group's analyses, and the rows are the
+    // ones computed without any reuse, to the bit.
+    let spline = Config::default().with_value("discretization.kind", "\"spline\"").unwrap();
+    let spline = spline.with_value("discretization.spans", "8").unwrap();
+    same_bits(&spline, &["gpl.weight_fraction=0.004,0.006"], Compute::CriticalMach, true);
+    let s = study(&spline, &["gpl.weight_fraction=0.004,0.006"], Compute::CriticalMach, true, 1);
+    let shared = std::sync::Arc::new(Analyses::default());
+    let mut kept = Vec::new();
+    for i in 0..s.len() {
+        let cache = StructureCache::sharing(shared.clone());
+        assert!(s.point_in(i, &cache).outcome.is_ok(), "point {i}");
+        kept.push(shared.len());
+    }
+    assert!(kept[0] >= 1 && kept[1] == kept[0], "{kept:?}");
 }

@@ -17,6 +17,7 @@
 //! thousands).
 
 use crate::analysis::refine::Pencil;
+use crate::discretization::same;
 use crate::discretization::Matrices;
 use crate::error::Result;
 use crate::linalg::op::Analysis;
@@ -54,12 +55,60 @@ pub fn enters_structure(key: &str) -> bool {
 #[derive(Debug, Default)]
 pub struct StructureCache {
     entries: Cells<StructureKey, Result<Arc<SharedStructure>>>,
-    /// The symbolic LU analyses of the levels' whole-space pencils, by
-    /// structure: the pattern is the structure's (one more where a gain is
-    /// zero and its term drops out), so the points of a group take the
-    /// analysis of the first point of their pattern ([`Pencil::adopt`]
-    /// checks the pattern entry for entry).
-    analyses: Mutex<Vec<(StructureKey, Arc<Analysis>)>>,
+    /// The symbolic LU analyses of the levels' whole-space pencils
+    /// ([`Analyses`]), shared with the other groups of a study.
+    analyses: Arc<Analyses>,
+}
+
+/// The symbolic LU analyses of whole-space pencils, by discretization: the
+/// pattern is the discretization's and the structure's terms' (one more
+/// where a gain is zero and its term drops out; another for another patch
+/// position), so points take the analysis of the first point of their
+/// pattern ([`Pencil::adopt`] checks the pattern entry for entry), across
+/// the groups of a study too (a weight fraction changes the values, not
+/// the pattern). At most [`MAX_ANALYSES`] are kept, the oldest dropped.
+#[derive(Debug, Default)]
+pub struct Analyses {
+    list: Mutex<Vec<(Arc<dyn crate::Discretization>, Arc<Analysis>)>>,
+}
+
+/// The most analyses an [`Analyses`] keeps.
+pub const MAX_ANALYSES: usize = 32;
+
+impl Analyses {
+    /// The pencil of `mats` (of `model`) analysed: by a kept analysis of
+    /// the same pattern, else by its own, then kept. `None` when the
+    /// analysis fails.
+    fn pencil(&self, model: &Model, mats: Arc<Matrices>) -> Option<Pencil> {
+        let mut pencil = Pencil::new(mats, *model.flow());
+        let d = model.discretization();
+        let candidates: Vec<Arc<Analysis>> = {
+            let list = self.list.lock().unwrap_or_else(PoisonError::into_inner);
+            list.iter().filter(|(k, _)| same(k.as_ref(), d)).map(|(_, a)| a.clone()).collect()
+        };
+        if candidates.iter().any(|a| pencil.adopt(a)) {
+            return Some(pencil);
+        }
+        pencil.analyse()?;
+        if let Some(a) = pencil.analysis() {
+            let mut list = self.list.lock().unwrap_or_else(PoisonError::into_inner);
+            if list.len() >= MAX_ANALYSES {
+                list.remove(0);
+            }
+            list.push((model.discretization_arc(), a));
+        }
+        Some(pencil)
+    }
+
+    /// Number of analyses kept.
+    pub fn len(&self) -> usize {
+        self.list.lock().unwrap_or_else(PoisonError::into_inner).len()
+    }
+
+    /// Whether none is kept.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
 }
 
 impl StructureCache {
@@ -81,10 +130,16 @@ impl StructureCache {
         self.entries.lock().unwrap_or_else(PoisonError::into_inner).len()
     }
 
-    /// Number of whole-space symbolic LU analyses made for the levels'
-    /// pencils (one per level and pattern, shared by the group's points).
+    /// Number of whole-space symbolic LU analyses kept for the levels'
+    /// pencils (one per level and pattern, shared by the points).
     pub fn analyses(&self) -> usize {
-        self.analyses.lock().unwrap_or_else(PoisonError::into_inner).len()
+        self.analyses.len()
+    }
+
+    /// An empty cache whose pencils' analyses are kept in `analyses`
+    /// (shared with other caches).
+    pub fn sharing(analyses: Arc<Analyses>) -> StructureCache {
+        StructureCache { entries: Default::default(), analyses }
     }
 
     /// Whether no structure has been built.
@@ -210,13 +265,16 @@ impl Schedule {
 #[derive(Debug, Default)]
 pub struct GroupCaches {
     open: Mutex<HashMap<usize, (Arc<StructureCache>, usize)>>,
+    /// The pencils' analyses, kept across groups.
+    analyses: Arc<Analyses>,
 }
 
 impl GroupCaches {
     /// The cache of `group` (of `size` points), for one of its points.
     pub fn acquire(&self, group: usize, size: usize) -> Arc<StructureCache> {
         let mut open = self.open.lock().unwrap_or_else(PoisonError::into_inner);
-        open.entry(group).or_insert_with(|| (Arc::default(), size)).0.clone()
+        let analyses = &self.analyses;
+        open.entry(group).or_insert_with(|| (Arc::new(StructureCache::sharing(analyses.clone())), size)).0.clone()
     }
 
     /// One point of `group` is done; its cache is dropped after its last.
@@ -251,20 +309,7 @@ impl Parts for StructureCache {
     /// levels; benches/compare/RESULTS.md), taken by the others when their
     /// pattern is the same (else their own).
     fn pencil(&self, model: &Model, mats: Arc<Matrices>) -> Option<Pencil> {
-        let mut pencil = Pencil::new(mats, *model.flow());
-        let key = StructureKey::of(model);
-        let candidates: Vec<Arc<Analysis>> = {
-            let list = self.analyses.lock().unwrap_or_else(PoisonError::into_inner);
-            list.iter().filter(|(k, _)| *k == key).map(|(_, a)| a.clone()).collect()
-        };
-        if candidates.iter().any(|a| pencil.adopt(a)) {
-            return Some(pencil);
-        }
-        pencil.analyse()?;
-        if let Some(a) = pencil.analysis() {
-            self.analyses.lock().unwrap_or_else(PoisonError::into_inner).push((key, a));
-        }
-        Some(pencil)
+        self.analyses.pencil(model, mats)
     }
 }
 
