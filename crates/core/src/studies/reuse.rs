@@ -69,8 +69,11 @@ pub struct StructureCache {
 /// the pattern). At most [`MAX_ANALYSES`] are kept, the oldest dropped.
 #[derive(Debug, Default)]
 pub struct Analyses {
-    list: Mutex<Vec<(Arc<dyn crate::Discretization>, Arc<Analysis>)>>,
+    list: Mutex<Vec<KeptAnalysis>>,
 }
+
+/// An analysis kept, with the discretization it was made on.
+type KeptAnalysis = (Arc<dyn crate::Discretization>, Arc<Analysis>);
 
 /// The most analyses an [`Analyses`] keeps.
 pub const MAX_ANALYSES: usize = 32;
