@@ -282,6 +282,13 @@ pub fn refine_critical_point(
 /// point within 1e-3 of the target's).
 const INVERSE_ITERATIONS: usize = 3;
 
+/// The vector c of the normalisation c^H r = 1 that holds at `r0`:
+/// r0 / |r0|^2; `None` for a zero or non-finite `r0`.
+fn normalisation(r0: &[c64]) -> Option<Vec<c64>> {
+    let norm2: f64 = r0.iter().map(|z| z.norm_sqr()).sum();
+    (norm2 > 0.0 && norm2.is_finite()).then(|| r0.iter().map(|z| z / norm2).collect())
+}
+
 /// Newton's method on (r, omega, Ma) from (`mach0`, `omega0`, `r0`);
 /// `first` is T's LU at the start when the caller has it.
 fn newton(
@@ -293,12 +300,7 @@ fn newton(
 ) -> Option<CriticalPoint> {
     let s = pencil.s.clone();
     let n = s.dof();
-    let norm2: f64 = r0.iter().map(|z| z.norm_sqr()).sum();
-    if !(norm2 > 0.0 && norm2.is_finite()) {
-        return None;
-    }
-    // c^H r0 = 1.
-    let c: Vec<c64> = r0.iter().map(|z| z / norm2).collect();
+    let c = normalisation(&r0)?;
     let dot = |u: &[c64]| -> c64 { c.iter().zip(u).map(|(a, b)| a.conj() * b).sum() };
     let (mut r, mut omega, mut mach) = (r0, omega0, mach0);
     let zero = c64::new(0.0, 0.0);
@@ -481,18 +483,15 @@ fn fold(pencil: &mut Pencil, near: CriticalPoint, r: Vec<c64>) -> Option<Critica
 }
 
 /// The Ma and mode r of a neutral curve at the fixed frequency `omega`, from
-/// (`mach0`, `r0`): chord steps on the factorization `lu` of a nearby
-/// point, r_new = r - lu^-1 (T r + T_Ma r d_Ma) with c^H r_new = 1,
-/// refactored at the current point when a step contracts by less than
-/// [`CHORD_CONTRACTION`]. `None` when it does not converge.
+/// (`mach0`, `r0`): full Newton steps T r_new = -T_Ma r d_Ma with
+/// c^H r_new = 1, T factored at every step (near the fold T has a second
+/// small singular value, about the distance to the fold, so the
+/// factorization of another point does not contract). `None` when it does
+/// not converge.
 fn on_neutral_curve(pencil: &mut Pencil, omega: f64, mach0: f64, r0: Vec<c64>) -> Option<(f64, Vec<c64>)> {
     let s = pencil.s.clone();
     let n = s.dof();
-    let norm2: f64 = r0.iter().map(|z| z.norm_sqr()).sum();
-    if !(norm2 > 0.0 && norm2.is_finite()) {
-        return None;
-    }
-    let c: Vec<c64> = r0.iter().map(|z| z / norm2).collect();
+    let c = normalisation(&r0)?;
     let dot = |u: &[c64]| -> c64 { c.iter().zip(u).map(|(a, b)| a.conj() * b).sum() };
     let (mut r, mut mach) = (r0, mach0);
     let sv = c64::new(0.0, omega);
