@@ -162,13 +162,13 @@ impl Pencil {
 
     /// [`Pencil::analyse`], taking `other` when its pattern is this
     /// pencil's ([`LinearCombination::analyse_like`]).
-    pub fn analyse_like(&mut self, other: &Analysis) -> Option<()> {
+    pub fn analyse_like(&mut self, other: &Arc<Analysis>) -> Option<()> {
         self.t.analyse_like(other)
     }
 
     /// Take `other` when its pattern is this pencil's
     /// ([`LinearCombination::adopt`]); whether it was taken.
-    pub fn adopt(&mut self, other: &Analysis) -> bool {
+    pub fn adopt(&mut self, other: &Arc<Analysis>) -> bool {
         self.t.adopt(other)
     }
 

@@ -281,38 +281,59 @@ struct Union {
 }
 
 impl Union {
+    /// The union pattern of `matrices` (n x n), each column's rows sorted,
+    /// found with a marker per row (no sort of repeated rows), and each
+    /// entry's union position by a row-to-slot map of its column.
     fn of(n: usize, matrices: &[&SparseColMat<usize, f64>]) -> Union {
         let mut col_ptr = Vec::with_capacity(n + 1);
         let mut row_idx = Vec::new();
         col_ptr.push(0);
-        let mut rows = Vec::new();
+        // mark[r] = j + 1 once row r is in column j; slot[r] its position there.
+        let (mut mark, mut slot) = (vec![0usize; n], vec![0usize; n]);
+        let mut positions: Vec<Vec<usize>> = matrices.iter().map(|a| Vec::with_capacity(a.val().len())).collect();
         for j in 0..n {
-            rows.clear();
+            let start = row_idx.len();
             for a in matrices {
                 let cp = a.symbolic().col_ptr();
-                rows.extend_from_slice(&a.symbolic().row_idx()[cp[j]..cp[j + 1]]);
-            }
-            rows.sort_unstable();
-            rows.dedup();
-            row_idx.extend_from_slice(&rows);
-            col_ptr.push(row_idx.len());
-        }
-        let positions = matrices
-            .iter()
-            .map(|a| {
-                let (cp, ri) = (a.symbolic().col_ptr(), a.symbolic().row_idx());
-                let mut at = Vec::with_capacity(ri.len());
-                for j in 0..n {
-                    let column = &row_idx[col_ptr[j]..col_ptr[j + 1]];
-                    for &r in &ri[cp[j]..cp[j + 1]] {
-                        // Every row of every matrix is in the union's column.
-                        at.push(col_ptr[j] + column.binary_search(&r).unwrap_or_default());
+                for &r in &a.symbolic().row_idx()[cp[j]..cp[j + 1]] {
+                    if mark[r] != j + 1 {
+                        mark[r] = j + 1;
+                        row_idx.push(r);
                     }
                 }
-                at
-            })
-            .collect();
+            }
+            row_idx[start..].sort_unstable();
+            for (p, &r) in row_idx.iter().enumerate().skip(start) {
+                slot[r] = p;
+            }
+            col_ptr.push(row_idx.len());
+            for (a, at) in matrices.iter().zip(positions.iter_mut()) {
+                let cp = a.symbolic().col_ptr();
+                at.extend(a.symbolic().row_idx()[cp[j]..cp[j + 1]].iter().map(|&r| slot[r]));
+            }
+        }
         Union { symbolic: SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx), positions }
+    }
+
+    /// Whether `matrices` have, entry for entry, the patterns this union
+    /// was made of: each entry's recorded position lies in its own column
+    /// and holds its row (O(nnz), no union is built).
+    fn made_of(&self, matrices: &[&SparseColMat<usize, f64>]) -> bool {
+        let (ucp, uri) = (self.symbolic.col_ptr(), self.symbolic.row_idx());
+        let n = self.symbolic.ncols();
+        matrices.len() == self.positions.len()
+            && matrices.iter().zip(&self.positions).all(|(a, at)| {
+                let (cp, ri) = (a.symbolic().col_ptr(), a.symbolic().row_idx());
+                a.ncols() == n
+                    && ri.len() == at.len()
+                    && cp[n] == ri.len()
+                    && (0..n).all(|j| {
+                        (cp[j]..cp[j + 1]).all(|e| {
+                            let p = at[e];
+                            p >= ucp[j] && p < ucp[j + 1] && uri[p] == ri[e]
+                        })
+                    })
+            })
     }
 
     /// sum_k w_k A_k, the matrices in the order given to [`Union::of`].
@@ -423,29 +444,29 @@ impl LinearCombination {
         self.analysis.clone()
     }
 
-    /// [`Self::analyse`], taking `other`'s symbolic LU when this
-    /// combination's union pattern is the same as `other`'s
-    /// ([`Self::adopt`]); otherwise its own analysis.
-    pub fn analyse_like(&mut self, other: &Analysis) -> Option<()> {
+    /// [`Self::analyse`], taking `other` when this combination's
+    /// operators have the patterns `other` was made of ([`Self::adopt`]);
+    /// otherwise its own analysis.
+    pub fn analyse_like(&mut self, other: &Arc<Analysis>) -> Option<()> {
         if self.adopt(other) {
             return Some(());
         }
         self.analyse()
     }
 
-    /// Take `other`'s symbolic LU when this combination's union pattern is
-    /// the same as `other`'s, entry for entry: the factors are then the
-    /// same as with its own analysis, to the bit (the analysis depends on
-    /// the pattern alone). Whether it was taken; `false` also for dense
-    /// operators and for a combination already analysed.
-    pub fn adopt(&mut self, other: &Analysis) -> bool {
+    /// Take `other` (its union pattern and symbolic LU) when this
+    /// combination's operators have, entry for entry, the patterns `other`
+    /// was made of: the factors are then the same as with its own
+    /// analysis, to the bit (the analysis depends on the pattern alone).
+    /// The check costs one pass over the entries. Whether it was taken;
+    /// `false` also for dense operators and for a combination already
+    /// analysed.
+    pub fn adopt(&mut self, other: &Arc<Analysis>) -> bool {
         let (Storage::Sparse(ops), None) = (&self.storage, &self.analysis) else { return false };
         let refs: Vec<&SparseColMat<usize, f64>> = ops.iter().collect();
-        let union = Union::of(self.dim(), &refs);
-        let (mine, theirs) = (union.symbolic.as_ref(), other.union.symbolic.as_ref());
-        let same = mine.col_ptr() == theirs.col_ptr() && mine.row_idx() == theirs.row_idx();
+        let same = self.dim() == other.union.symbolic.ncols() && other.union.made_of(&refs);
         if same {
-            self.analysis = Some(Arc::new(Analysis { union, symbolic: other.symbolic.clone() }));
+            self.analysis = Some(other.clone());
         }
         same
     }
@@ -601,5 +622,44 @@ mod tests {
             assert!((xd[(i, 0)] - xs[(i, 0)]).norm() < 1e-12);
         }
         assert!(dense.factor(&w[..1]).is_none());
+    }
+
+    #[test]
+    fn a_combination_adopts_an_analysis_only_of_its_own_patterns() {
+        let trip = |entries: &[(usize, usize)]| -> SparseColMat<usize, f64> {
+            sparse_from(
+                5,
+                &entries.iter().map(|&(i, j)| Triplet::new(i, j, 1.0 + (i + 2 * j) as f64)).collect::<Vec<_>>(),
+            )
+        };
+        let diag: Vec<(usize, usize)> = (0..5).map(|i| (i, i)).collect();
+        let band: Vec<(usize, usize)> = (0..4).flat_map(|i| [(i, i + 1), (i + 1, i)]).collect();
+        // The band with one entry moved to another row of the same column.
+        let mut moved = band.clone();
+        moved[0] = (3, 1);
+        let (a, b, c) = (Op::Sparse(trip(&diag)), Op::Sparse(trip(&band)), Op::Sparse(trip(&moved)));
+        // The union against its definition: column j holds the rows of both, sorted.
+        let u = Union::of(5, &[&trip(&diag), &trip(&band)]);
+        for j in 0..5 {
+            let cp = u.symbolic.col_ptr();
+            let mut want: Vec<usize> = diag.iter().chain(&band).filter(|e| e.1 == j).map(|e| e.0).collect();
+            want.sort_unstable();
+            want.dedup();
+            assert_eq!(&u.symbolic.row_idx()[cp[j]..cp[j + 1]], &want[..]);
+        }
+        let mut first = LinearCombination::new(&[&a, &b]);
+        first.analyse().unwrap();
+        let analysis = first.analysis().unwrap();
+        assert!(LinearCombination::new(&[&a, &b]).adopt(&analysis));
+        // Same number of entries, one in another row; the ops in another order; one op fewer.
+        assert!(!LinearCombination::new(&[&a, &c]).adopt(&analysis));
+        assert!(!LinearCombination::new(&[&b, &a]).adopt(&analysis));
+        assert!(!LinearCombination::new(&[&a]).adopt(&analysis));
+        // An adopted analysis factors as its own does, to the bit.
+        let w = [c64::new(2.0, 0.1), c64::new(0.3, -1.0)];
+        let rhs = Mat::from_fn(5, 1, |i, _| c64::new(1.0, i as f64));
+        let mut second = LinearCombination::new(&[&a, &b]);
+        assert!(second.adopt(&analysis));
+        assert_eq!(first.factor(&w).unwrap().solve(&rhs), second.factor(&w).unwrap().solve(&rhs));
     }
 }
