@@ -4,6 +4,8 @@
 //! serialised rows (the JSON Lines of `aeroplate study`, every digit,
 //! `eigen_solves` included where a row carries it) must be identical, and
 //! the sharing must actually happen (fewer structures than points x levels).
+//! (A spline basis' convergence report continues its finer levels from a
+//! neighbouring point's critical points: tests/study_continuation.rs.)
 
 use aeroplate::studies::reuse::{Analyses, StructureCache};
 use aeroplate::studies::study::{Axis, Compute, PointOverrides, Study, StudyPoint, StudyRow};
@@ -146,9 +148,10 @@ fn a_spline_basis_gain_study_is_bit_identical() {
     }
     same_bits(&base, &["control.kd=0,1.5e5,3e5"], Compute::Both, false);
     same_bits(&base, &["control.kv=0,30"], Compute::CriticalMach, false);
-    // With the convergence report: the finer levels continue the coarsest
-    // level's critical point on the shared structures' matrices.
-    same_bits(&base, &["control.kd=0,1.5e5"], Compute::CriticalMach, true);
+    // With the convergence report on a spline basis a point's finer levels
+    // continue from a finished neighbour's critical points, so its rows
+    // equal single runs to the Newton tolerance, not to the bit
+    // (tests/study_continuation.rs).
 }
 
 /// The points of `grid` as a list of overrides.

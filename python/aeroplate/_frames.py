@@ -123,6 +123,12 @@ def _study_columns(st: StudyResult) -> list[_Column]:
             ),
             _Column("modes_x", np.array([m[0] for m in modes], dtype=np.int64), "1", "basis size along x (0: none)"),
             _Column("modes_y", np.array([m[1] for m in modes], dtype=np.int64), "1", "basis size along y (0: none)"),
+            _Column(
+                "method",
+                _text([None if c is None else c.method for c in convs]),
+                None,
+                "search (levels from the point's own search) or continuation (from a neighbour's)",
+            ),
         ]
     freqs = st.frequencies
     if any(f is not None for f in freqs):

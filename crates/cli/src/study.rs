@@ -26,9 +26,10 @@ pub const FREQUENCIES: usize = ROW_FREQUENCIES;
 /// The convergence columns of a critical-Mach study (CSV and table): the
 /// basis used, Ma_c at the next smaller level, the extrapolated Ma_c, its
 /// estimated error, the fitted order and whether the levels kept the patch
-/// edges' phase.
-pub const CONVERGENCE_COLUMNS: [&str; 7] =
-    ["modes_x", "modes_y", "previous_mach", "extrapolated_mach", "estimated_error", "order", "aligned"];
+/// edges' phase, and how the finer levels were found (`search`, or
+/// `continuation` from a neighbouring point's critical points).
+pub const CONVERGENCE_COLUMNS: [&str; 8] =
+    ["modes_x", "modes_y", "previous_mach", "extrapolated_mach", "estimated_error", "order", "aligned", "method"];
 
 /// The limit-cycle columns of a `--compute lco` study (CSV and table),
 /// before the patches' peak voltages: the Mach number of the orbit, the
@@ -115,6 +116,7 @@ pub fn row(study: &Study, p: &StudyPoint, format: Format, patches: usize) -> Str
             cols.push(opt(ext.map(|e| e.error)));
             cols.push(opt(ext.and_then(|e| e.order)));
             cols.push(conv.map(|c| c.aligned.to_string()).unwrap_or_default());
+            cols.push(conv.map(|c| c.method().to_string()).unwrap_or_default());
         }
     }
     if study.compute.frequencies() {

@@ -484,6 +484,13 @@ impl PyConvergence {
     fn aligned(&self) -> bool {
         self.conv.aligned
     }
+    /// How the finer levels were found: ``"search"`` (from this point's
+    /// own coarsest level, as a single run) or ``"continuation"`` (from a
+    /// neighbouring study point's critical points).
+    #[getter]
+    fn method(&self) -> &'static str {
+        self.conv.method()
+    }
     /// ``(retained, doubled, Ma_c with doubled)``: the truncation check of
     /// ``modes.retained``, or None without a reduction.
     #[getter]

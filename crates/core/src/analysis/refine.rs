@@ -189,6 +189,12 @@ impl Pencil {
     /// numeric LU. `None` as
     /// for [`refine_critical_point`].
     pub fn continue_from(&mut self, mach0: f64, omega0: f64) -> Option<CriticalPoint> {
+        self.continue_from_keeping(mach0, omega0).map(|(p, _)| p)
+    }
+
+    /// [`Pencil::continue_from`], with the [`Seed`] a neighbouring point
+    /// continues from.
+    pub fn continue_from_keeping(&mut self, mach0: f64, omega0: f64) -> Option<(CriticalPoint, Seed)> {
         if !(mach0 > 1.0 && omega0.is_finite() && omega0 > 0.0) {
             return None;
         }
@@ -205,7 +211,45 @@ impl Pencil {
             }
             x = (0..n).map(|k| z[(k, 0)] / norm).collect();
         }
-        newton(self, mach0, omega0, x, Some(lu))
+        newton(self, mach0, omega0, x, Some(lu)).map(Converged::seed)
+    }
+
+    /// The critical point of this pencil near a neighbouring pencil's
+    /// critical point `seed` (the same discretization, another value of a
+    /// study's parameter), from (`mach0`, `omega0`) (the seed's point moved
+    /// by the change its study point's coarsest level saw) and the seed's
+    /// mode: Newton as in [`Pencil::continue_from`], with no inverse
+    /// iterations, from a start that is usually within 1e-7 of the point
+    /// (2e-7 to 3e-7 on the built-in case's kd steps of 15000, against
+    /// 5e-5 to 7e-5 from the coarsest level), so that the chord steps after
+    /// its one LU reach the rounding sooner. `None` as for
+    /// [`refine_critical_point`], and for a seed of another size.
+    pub fn continue_from_seed(&mut self, seed: &Seed, mach0: f64, omega0: f64) -> Option<(CriticalPoint, Seed)> {
+        if seed.mode.len() != self.s.dof() || !(mach0 > 1.0 && omega0.is_finite() && omega0 > 0.0) {
+            return None;
+        }
+        newton(self, mach0, omega0, seed.mode.to_vec(), None).map(Converged::seed)
+    }
+}
+
+/// A level's critical point kept for a neighbouring study point to
+/// continue from ([`Pencil::continue_from_seed`]): the point and its mode r.
+#[derive(Debug, Clone)]
+pub struct Seed {
+    /// The critical point.
+    pub point: CriticalPoint,
+    mode: Arc<[c64]>,
+}
+
+/// What Newton converged to: the point and its mode.
+struct Converged {
+    point: CriticalPoint,
+    mode: Vec<c64>,
+}
+
+impl Converged {
+    fn seed(self) -> (CriticalPoint, Seed) {
+        (self.point, Seed { point: self.point, mode: self.mode.into() })
     }
 }
 
@@ -272,7 +316,7 @@ pub fn refine_critical_point(
     if r0.len() != s.dof() || !(mach0 > 1.0 && omega0.is_finite()) {
         return None;
     }
-    newton(&mut Pencil::new(s.clone(), *flow), mach0, omega0, r0.to_vec(), None)
+    newton(&mut Pencil::new(s.clone(), *flow), mach0, omega0, r0.to_vec(), None).map(|c| c.point)
 }
 
 /// Inverse iterations that turn a generic start into the mode of the
@@ -291,13 +335,7 @@ fn normalisation(r0: &[c64]) -> Option<Vec<c64>> {
 
 /// Newton's method on (r, omega, Ma) from (`mach0`, `omega0`, `r0`);
 /// `first` is T's LU at the start when the caller has it.
-fn newton(
-    pencil: &mut Pencil,
-    mach0: f64,
-    omega0: f64,
-    r0: Vec<c64>,
-    first: Option<Factored>,
-) -> Option<CriticalPoint> {
+fn newton(pencil: &mut Pencil, mach0: f64, omega0: f64, r0: Vec<c64>, first: Option<Factored>) -> Option<Converged> {
     let s = pencil.s.clone();
     let n = s.dof();
     let c = normalisation(&r0)?;
@@ -390,14 +428,15 @@ fn newton(
                 // On a neutral curve near the coalescence: move along it to
                 // the coalescence itself (the fold), or keep this point.
                 let near = CriticalPoint { mach, omega, steps: step };
-                return Some(fold(pencil, near, r).unwrap_or(near));
+                let point = fold(pencil, near, r.clone()).unwrap_or(near);
+                return Some(Converged { point, mode: r });
             }
             lu = None;
         } else if size <= STEP_TOLERANCE && (size <= CHORD_FLOOR || !contracted) {
             // Within the tolerance, and at the floor or no longer
             // contracting (the solves' rounding): done. Chord steps are
             // cheap, so they run on past the tolerance while they contract.
-            return Some(CriticalPoint { mach, omega, steps: step });
+            return Some(Converged { point: CriticalPoint { mach, omega, steps: step }, mode: r });
         } else if !contracted {
             // Factor T at the new point.
             lu = None;

@@ -15,10 +15,11 @@
 
 use crate::analysis::buckling::assemble_unbuckled;
 use crate::analysis::flutter::{accepts, FlutterResult, FlutterStatus};
-use crate::analysis::refine::{Pencil, NEUTRAL_TOLERANCE, STEP_TOLERANCE};
+use crate::analysis::refine::{Pencil, Seed, NEUTRAL_TOLERANCE, STEP_TOLERANCE};
 use crate::discretization::{Level, Matrices, Refinement};
 use crate::error::{Error, Result};
 use crate::model::Model;
+use crate::studies::seeds::{Branch, Seeds, Start};
 use crate::system::aeroelastic::AeroelasticSystem;
 use crate::system::cost::{check_against, flutter_cost, Request};
 use rayon::prelude::*;
@@ -49,6 +50,11 @@ pub struct FlutterConvergence {
     /// doubled count (`None` without a reduction, or when doubling reaches
     /// the full basis and the full model flutters nowhere).
     pub retained_check: Option<RetainedCheck>,
+    /// Finer levels whose critical point was continued from a neighbouring
+    /// study point's ([`crate::studies::seeds`]) rather than from this
+    /// point's own coarsest level (0 outside a study).
+    #[serde(default)]
+    pub from_neighbours: usize,
 }
 
 /// Ma_c of the requested basis with twice the retained structural modes.
@@ -144,6 +150,17 @@ impl FlutterConvergence {
         let (_, v) = *self.sequence.last()?;
         self.extrapolation.map(|e| (v - e.limit).abs() / e.limit.abs())
     }
+    /// How the finer levels' critical points were found: `"continuation"`
+    /// when at least one was continued from a neighbouring study point's
+    /// ([`crate::studies::seeds`]), `"search"` when every one came from
+    /// this point's own coarsest level's search, as in a single run.
+    pub fn method(&self) -> &'static str {
+        if self.from_neighbours > 0 {
+            "continuation"
+        } else {
+            "search"
+        }
+    }
     /// Relative change of Ma_c when the retained modes are doubled,
     /// |Ma(2k) - Ma(k)| / Ma(k).
     pub fn retained_effect(&self) -> Option<f64> {
@@ -179,6 +196,19 @@ pub(crate) trait Parts: Sync {
         let mut pencil = Pencil::new(mats, *model.flow());
         pencil.analyse()?;
         Some(pencil)
+    }
+    /// A finished neighbouring study point's critical point on `level`, on
+    /// the same `branch`, to continue from, for a point whose coarsest
+    /// level's critical point is (`mach0`, `omega0`) ([`Seeds`]); none
+    /// outside a study.
+    fn start(&self, level: &Level, branch: Branch, mach0: f64, omega0: f64) -> Option<Start> {
+        let _ = (level, branch, mach0, omega0);
+        None
+    }
+    /// Keep this point's critical point on `level` for its neighbours
+    /// (nothing outside a study).
+    fn keep(&self, level: &Level, branch: Branch, coarsest: (f64, f64), seed: Seed) {
+        let _ = (level, branch, coarsest, seed);
     }
 }
 
@@ -253,7 +283,7 @@ fn searched_level(model: &Model, level: &Level, check: Option<(usize, usize)>, b
 /// failed), or when its continuation fails or leaves [`accepts`]. `None`
 /// (the usual path for every level) when the coarsest level cannot be
 /// built or searched: the usual path reports that error.
-fn continued_levels(model: &Model, refinement: &Refinement, build: Build) -> Option<Vec<LevelOutcome>> {
+fn continued_levels(model: &Model, refinement: &Refinement, build: Build) -> Option<(Vec<LevelOutcome>, usize)> {
     let (coarsest, finer) = refinement.levels.split_first()?;
     if finer.is_empty() {
         return None;
@@ -283,27 +313,48 @@ fn continued_levels(model: &Model, refinement: &Refinement, build: Build) -> Opt
         _ => None,
     };
     let range = model.search();
-    let outcomes: Vec<LevelOutcome> = finer
+    let branch = Branch::of(&first).filter(|_| point.is_some());
+    let outcomes: Vec<(LevelOutcome, bool)> = finer
         .par_iter()
         .zip(pencils)
-        .map(|(level, pencil)| -> LevelOutcome {
-            let continued = point.and_then(|(mach0, omega0)| {
-                pencil?.continue_from(mach0, omega0).filter(|p| accepts(p, mach0, omega0, &range))
+        .map(|(level, pencil)| -> (LevelOutcome, bool) {
+            let continued = point.zip(pencil).and_then(|((mach0, omega0), mut pencil)| {
+                // From the nearest finished study point's level, when its
+                // coarsest level found this branch and Newton lands where
+                // that neighbour predicts; else from this point's own
+                // coarsest level.
+                let neighbour = branch.and_then(|(b, ..)| {
+                    let start = build.start(level, b, mach0, omega0)?;
+                    let (p, seed) = pencil.continue_from_seed(&start.seed, start.mach, start.omega)?;
+                    (Seeds::agrees(&start, &p) && accepts(&p, mach0, omega0, &range)).then_some((p, seed))
+                });
+                let from_neighbour = neighbour.is_some();
+                let (p, seed) = match neighbour {
+                    Some(found) => found,
+                    None => pencil
+                        .continue_from_keeping(mach0, omega0)
+                        .filter(|(p, _)| accepts(p, mach0, omega0, &range))?,
+                };
+                if let Some((b, ..)) = branch {
+                    build.keep(level, b, (mach0, omega0), seed);
+                }
+                Some((p, from_neighbour))
             });
             match continued {
-                Some(p) => {
+                Some((p, from_neighbour)) => {
                     let mut r = first.clone();
                     r.modes = level.size;
                     r.move_to(&p, &at_level(model, level));
-                    Ok((r, None))
+                    (Ok((r, None)), from_neighbour)
                 }
-                None => searched_level(model, level, None, build),
+                None => (searched_level(model, level, None, build), false),
             }
         })
         .collect();
+    let from_neighbours = outcomes.iter().filter(|o| o.1).count();
     let mut all = vec![Ok((first, None))];
-    all.extend(outcomes);
-    Some(all)
+    all.extend(outcomes.into_iter().map(|o| o.0));
+    Some((all, from_neighbours))
 }
 
 /// [`critical_mach_converged`] with each level's parts from `build`.
@@ -333,9 +384,9 @@ pub(crate) fn critical_mach_converged_with(model: &Model, build: Build) -> Resul
     // outcomes are read in order below, so the report and the first error
     // are those of the sequential loop. On the requested level with a
     // reduction, the retained-mode check's search runs beside the result's.
-    let outcomes: Vec<LevelOutcome> = match continued {
+    let (outcomes, from_neighbours): (Vec<LevelOutcome>, usize) = match continued {
         Some(outcomes) => outcomes,
-        None => refinement.levels.par_iter().map(|level| searched_level(model, level, check, build)).collect(),
+        None => (refinement.levels.par_iter().map(|level| searched_level(model, level, check, build)).collect(), 0),
     };
     let mut doubled_result = None;
     for (level, outcome) in refinement.levels.iter().zip(outcomes) {
@@ -397,7 +448,7 @@ pub(crate) fn critical_mach_converged_with(model: &Model, build: Build) -> Resul
         e.error = e.error.max(if damped { STEP_TOLERANCE } else { NEUTRAL_TOLERANCE } * v.abs());
     }
     let (periods, aligned) = (refinement.periods, refinement.aligned);
-    Ok((result, FlutterConvergence { sequence, extrapolation, periods, aligned, retained_check }))
+    Ok((result, FlutterConvergence { sequence, extrapolation, periods, aligned, retained_check, from_neighbours }))
 }
 
 /// Grow the discretization of `model` ([`crate::Discretization::grown`]) until the

@@ -17,5 +17,6 @@ pub mod preset_study;
 pub mod reproduce;
 pub mod reuse;
 pub mod row;
+pub mod seeds;
 pub mod study;
 pub mod tables;

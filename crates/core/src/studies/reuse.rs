@@ -16,13 +16,14 @@
 //! held (a Monte Carlo over a structural key holds a few structures, not
 //! thousands).
 
-use crate::analysis::refine::Pencil;
+use crate::analysis::refine::{Pencil, Seed};
 use crate::discretization::same;
-use crate::discretization::Matrices;
+use crate::discretization::{Level, Matrices};
 use crate::error::Result;
 use crate::linalg::op::Analysis;
 use crate::model::Model;
 use crate::studies::convergence::Parts;
+use crate::studies::seeds::{Branch, Seeds, Start};
 use crate::system::aeroelastic::AeroelasticSystem;
 use crate::system::shared::{cell_of, Cells, SharedStructure, StructureKey};
 use std::collections::HashMap;
@@ -70,6 +71,11 @@ pub struct StructureCache {
 #[derive(Debug, Default)]
 pub struct Analyses {
     list: Mutex<Vec<KeptAnalysis>>,
+    /// The finer levels' critical points of the finished points, for their
+    /// neighbours to continue from ([`Seeds`]), across the groups too (a
+    /// structural axis redoes the assembly, and its neighbours still start
+    /// near each other).
+    seeds: Seeds,
 }
 
 /// An analysis kept, with the discretization it was made on.
@@ -111,6 +117,11 @@ impl Analyses {
     /// Whether none is kept.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
+    }
+
+    /// Number of finished points' levels kept to continue from.
+    pub fn seeds(&self) -> usize {
+        self.seeds.len()
     }
 }
 
@@ -313,6 +324,35 @@ impl Parts for StructureCache {
     /// pattern is the same (else their own).
     fn pencil(&self, model: &Model, mats: Arc<Matrices>) -> Option<Pencil> {
         self.analyses.pencil(model, mats)
+    }
+}
+
+/// One study point's view of its group's cache: the cache's systems,
+/// matrices and pencils, and the finished points' levels nearest the
+/// point's `position` to continue from ([`Seeds`]).
+#[derive(Debug)]
+pub struct AtPoint<'a> {
+    /// The group's cache.
+    pub cache: &'a StructureCache,
+    /// The point's position in its study ([`crate::studies::study::Study::position_of`]).
+    pub position: Vec<f64>,
+}
+
+impl Parts for AtPoint<'_> {
+    fn system(&self, model: &Model) -> Result<AeroelasticSystem> {
+        self.cache.system(model)
+    }
+    fn matrices(&self, model: &Model) -> Result<Arc<Matrices>> {
+        Parts::matrices(self.cache, model)
+    }
+    fn pencil(&self, model: &Model, mats: Arc<Matrices>) -> Option<Pencil> {
+        Parts::pencil(self.cache, model, mats)
+    }
+    fn start(&self, level: &Level, branch: Branch, mach0: f64, omega0: f64) -> Option<Start> {
+        self.cache.analyses.seeds.start(level.discretization.as_ref(), &self.position, branch, mach0, omega0)
+    }
+    fn keep(&self, level: &Level, branch: Branch, coarsest: (f64, f64), seed: Seed) {
+        self.cache.analyses.seeds.keep(level.discretization.clone(), self.position.clone(), branch, coarsest, seed);
     }
 }
 

@@ -10,7 +10,8 @@ pub const ROW_FREQUENCIES: usize = 6;
 /// A study point as one record (a JSON Lines row of `aeroplate study`):
 /// `index`, each axis key with its value, `status` (`error`, `ok` or the
 /// flutter status), and, as the study computes them, `critical_mach`,
-/// `flutter_frequency_hz`, `basis` with `convergence`, `modes` (the lowest
+/// `flutter_frequency_hz`, `basis` with `convergence` and `method`
+/// ([`FlutterConvergence::method`]), `modes` (the lowest
 /// [`ROW_FREQUENCIES`] natural modes: p, q, frequency_hz, omega_bar) and
 /// `error`.
 #[derive(Debug, Clone, Copy)]
@@ -57,6 +58,8 @@ impl serde::Serialize for StudyRow<'_> {
                 map.serialize_entry("basis", &flutter.map(|f| f.modes))?;
                 let conv = ok.and_then(|r| r.convergence.as_ref()).map(FlutterConvergence::report);
                 map.serialize_entry("convergence", &conv)?;
+                let method = ok.and_then(|r| r.convergence.as_ref()).map(FlutterConvergence::method);
+                map.serialize_entry("method", &method)?;
             }
             // With a nonzero gain: the closed loop's stability without flow.
             if let Some(sp) = flutter.and_then(|f| f.spillover.as_ref()) {

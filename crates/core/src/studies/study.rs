@@ -47,7 +47,7 @@ use crate::model::limits::{show_bytes, Limits};
 use crate::model::Model;
 use crate::studies::axis::integral_axis;
 use crate::studies::convergence::{grown_to_target_with, Build, FlutterConvergence, Fresh};
-use crate::studies::reuse::{GroupCaches, Schedule, StructureCache};
+use crate::studies::reuse::{AtPoint, GroupCaches, Schedule, StructureCache};
 use crate::system::cost::Request;
 use crate::system::nonlinear::NonlinearSystem;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -441,7 +441,25 @@ impl Study {
     /// Compute point `index` with its systems from `cache` (shared with the
     /// other points of its group).
     pub fn point_in(&self, index: usize, cache: &StructureCache) -> StudyPoint {
-        self.point_with(index, cache)
+        self.point_with(index, &AtPoint { cache, position: self.position_of(index) })
+    }
+
+    /// Where point `index` lies in the study, for finding its nearest
+    /// finished neighbour: each axis' value index over the axis' last
+    /// index (0 for an axis of one value), or, for a list of points, its
+    /// position in the list.
+    pub fn position_of(&self, index: usize) -> Vec<f64> {
+        if self.points.is_some() {
+            return vec![index as f64];
+        }
+        let mut rest = index;
+        let mut out = vec![0.0; self.axes.len()];
+        for (k, a) in self.axes.iter().enumerate().rev() {
+            let len = a.values.len().max(1);
+            out[k] = (rest % len) as f64 / (len - 1).max(1) as f64;
+            rest /= len;
+        }
+        out
     }
 
     fn point_with(&self, index: usize, build: Build) -> StudyPoint {
