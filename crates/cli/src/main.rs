@@ -8,14 +8,6 @@
 //! failure prints one message on stderr. Everything else on stderr
 //! (progress bars, `--verbose` lines) goes through [`ui`]; results go to
 //! stdout or `--output` only.
-
-/// mimalloc keeps the memory it frees for the next allocation of its size:
-/// each sparse LU's factors (tens of MB on the finer spline levels) then
-/// reuse pages already mapped instead of faulting fresh ones in, which was
-/// a sixth of a study's time under the system allocator.
-#[global_allocator]
-static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
-
 mod chart;
 mod design;
 mod lco;

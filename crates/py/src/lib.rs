@@ -77,11 +77,5 @@ mod _aeroplate {
     }
 }
 
-/// As in the CLI, mimalloc: each sparse LU's factors reuse pages already
-/// mapped instead of faulting fresh ones in (the Rust allocations of this
-/// extension only; Python's own go through its allocator).
-#[global_allocator]
-static GLOBAL: mimalloc::MiMalloc = mimalloc::MiMalloc;
-
 #[allow(unused_imports)]
 use _aeroplate as _;
