@@ -12,7 +12,10 @@
 
 use faer::linalg::solvers::Solve;
 use faer::sparse::linalg::matmul::sparse_dense_matmul;
-use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::sparse::linalg::lu::{factorize_symbolic_lu, LuRef, NumericLu, SymbolicLu};
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::Conj;
+use std::sync::Mutex;
 use faer::sparse::{SparseColMat, SymbolicSparseColMat, Triplet};
 use faer::{c64, Accum, Mat, Par};
 use std::sync::Arc;
@@ -370,6 +373,16 @@ pub struct LinearCombination {
 pub struct Analysis {
     union: Union,
     symbolic: SymbolicLu<usize>,
+    /// The numeric storage of a dropped factorization, for the next:
+    /// refilled in place, its pages are not faulted in afresh (at most
+    /// one is kept).
+    spare: Mutex<Option<NumericLu<usize, c64>>>,
+}
+
+impl Analysis {
+    fn new(union: Union, symbolic: SymbolicLu<usize>) -> Analysis {
+        Analysis { union, symbolic, spare: Mutex::new(None) }
+    }
 }
 
 #[derive(Debug)]
@@ -391,7 +404,55 @@ enum ComplexOp {
 
 enum ComplexLu {
     Dense(faer::linalg::solvers::PartialPivLu<c64>),
-    Sparse(Lu<usize, c64>),
+    Sparse(SparseLu),
+}
+
+/// A sparse LU on a kept analysis; its numeric storage goes back to the
+/// analysis when dropped.
+struct SparseLu {
+    analysis: Arc<Analysis>,
+    numeric: Option<NumericLu<usize, c64>>,
+}
+
+impl SparseLu {
+    /// The LU of `t` (of the analysis' pattern), on the analysis' spare
+    /// storage when it has one.
+    fn new(analysis: Arc<Analysis>, t: &SparseColMat<usize, c64>) -> Option<SparseLu> {
+        let spare = analysis.spare.lock().unwrap_or_else(std::sync::PoisonError::into_inner).take();
+        let mut numeric = spare.unwrap_or_default();
+        let par = faer::get_global_parallelism();
+        let req = analysis.symbolic.factorize_numeric_lu_scratch::<c64>(par, Default::default());
+        let mut mem = MemBuffer::try_new(req).ok()?;
+        analysis
+            .symbolic
+            .factorize_numeric_lu(&mut numeric, t.as_ref(), par, MemStack::new(&mut mem), Default::default())
+            .ok()?;
+        Some(SparseLu { analysis, numeric: Some(numeric) })
+    }
+
+    /// T^-1 b (`adjoint` false) or T^-H b (true).
+    fn solve(&self, b: &Mat<c64>, adjoint: bool) -> Mat<c64> {
+        let mut x = b.clone();
+        let Some(numeric) = &self.numeric else { return x };
+        let par = faer::get_global_parallelism();
+        let req = self.analysis.symbolic.solve_in_place_scratch::<c64>(x.ncols(), par);
+        let mut mem = MemBuffer::new(req);
+        let lu = LuRef::new_unchecked(&self.analysis.symbolic, numeric);
+        if adjoint {
+            lu.solve_transpose_in_place_with_conj(Conj::Yes, x.as_mut(), par, MemStack::new(&mut mem));
+        } else {
+            lu.solve_in_place_with_conj(Conj::No, x.as_mut(), par, MemStack::new(&mut mem));
+        }
+        x
+    }
+}
+
+impl Drop for SparseLu {
+    fn drop(&mut self) {
+        if let Some(n) = self.numeric.take() {
+            *self.analysis.spare.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = Some(n);
+        }
+    }
 }
 
 impl std::fmt::Debug for Factored {
@@ -432,8 +493,8 @@ impl LinearCombination {
         if let (Storage::Sparse(ops), None) = (&self.storage, &self.analysis) {
             let refs: Vec<&SparseColMat<usize, f64>> = ops.iter().collect();
             let union = Union::of(self.dim(), &refs);
-            let symbolic = SymbolicLu::try_new(union.symbolic.as_ref()).ok()?;
-            self.analysis = Some(Arc::new(Analysis { union, symbolic }));
+            let symbolic = factorize_symbolic_lu(union.symbolic.as_ref(), Default::default()).ok()?;
+            self.analysis = Some(Arc::new(Analysis::new(union, symbolic)));
         }
         Some(())
     }
@@ -483,7 +544,7 @@ impl LinearCombination {
                 let terms: Vec<(&SparseColMat<usize, f64>, c64)> = ops.iter().zip(weights.iter().copied()).collect();
                 let a = self.analysis.as_ref()?;
                 let t = a.union.combine(&terms);
-                let lu = Lu::try_new_with_symbolic(a.symbolic.clone(), t.as_ref()).ok()?;
+                let lu = SparseLu::new(a.clone(), &t)?;
                 Some(Factored { t: ComplexOp::Sparse(t), lu: ComplexLu::Sparse(lu) })
             }
             Storage::Dense(ops) => {
@@ -508,7 +569,7 @@ impl Factored {
     pub fn solve_once(&self, b: &Mat<c64>) -> Mat<c64> {
         match &self.lu {
             ComplexLu::Dense(lu) => lu.solve(b),
-            ComplexLu::Sparse(lu) => lu.solve(b),
+            ComplexLu::Sparse(lu) => lu.solve(b, false),
         }
     }
 
@@ -516,7 +577,7 @@ impl Factored {
     pub fn solve_adjoint(&self, b: &Mat<c64>) -> Mat<c64> {
         match &self.lu {
             ComplexLu::Dense(lu) => lu.solve_adjoint(b),
-            ComplexLu::Sparse(lu) => lu.solve_adjoint(b),
+            ComplexLu::Sparse(lu) => lu.solve(b, true),
         }
     }
 
