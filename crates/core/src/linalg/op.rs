@@ -10,15 +10,15 @@
 //! copy, its asymmetry, and a factorisation of a
 //! combination. So no stage above the discretization branches on the basis.
 
-use faer::linalg::solvers::Solve;
-use faer::sparse::linalg::matmul::sparse_dense_matmul;
-use faer::sparse::linalg::lu::{factorize_symbolic_lu, LuRef, NumericLu, SymbolicLu};
 use faer::dyn_stack::{MemBuffer, MemStack};
-use faer::Conj;
-use std::sync::Mutex;
+use faer::linalg::solvers::Solve;
+use faer::sparse::linalg::lu::{factorize_symbolic_lu, LuRef, NumericLu, SymbolicLu};
+use faer::sparse::linalg::matmul::sparse_dense_matmul;
 use faer::sparse::{SparseColMat, SymbolicSparseColMat, Triplet};
+use faer::Conj;
 use faer::{c64, Accum, Mat, Par};
 use std::sync::Arc;
+use std::sync::Mutex;
 
 /// A real N x N operator, dense or sparse.
 #[derive(Debug, Clone)]

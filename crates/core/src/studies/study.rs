@@ -64,11 +64,17 @@ pub const MAX_THREADS: usize = 1024;
 /// its reduced onset), from the point's reduced model.
 fn lco_summary(model: &Model, nl: &NonlinearSystem) -> Result<LcoSummary> {
     let search = model.search();
-    let mach = match model.config().nonlinear.mach {
-        Some(m) => m,
-        None => 1.1 * nl.onset(search.mach_min, search.mach_max)?.mach,
+    let probe = model.probe_or_default(None)?;
+    // Without `nonlinear.mach` the onset gives the Mach number, and the
+    // limit cycle starts from that same onset.
+    let (mach, r) = match model.config().nonlinear.mach {
+        Some(m) => (m, nl.lco(&[m], probe)?),
+        None => {
+            let hopf = nl.onset(search.mach_min, search.mach_max)?;
+            let m = 1.1 * hopf.mach;
+            (m, nl.lco_about(hopf, &[m], probe)?)
+        }
     };
-    let r = nl.lco(&[mach], model.probe_or_default(None)?)?;
     let best = r
         .points
         .iter()

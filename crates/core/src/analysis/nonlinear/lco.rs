@@ -91,6 +91,17 @@ pub struct LcoReport {
     pub trivial_multiplier_defect: f64,
 }
 
+/// Each of `machs` a supersonic Mach number, and at least one.
+fn check_machs(machs: &[f64]) -> Result<()> {
+    for &m in machs {
+        crate::model::piston::check_mach("mach", m)?;
+    }
+    if machs.is_empty() {
+        return Err(Error::invalid("mach", "[]", "give at least one Mach number"));
+    }
+    Ok(())
+}
+
 /// What an orbit's measures need: the probe row and sensor rows on q.
 struct Rows {
     probe: Vec<f64>,
@@ -102,15 +113,18 @@ impl NonlinearSystem {
     /// The limit cycles at `machs` (module docs), w measured at `probe`
     /// (m). The Hopf point is searched in the model's `[analysis]` Mach range.
     pub fn lco(&self, machs: &[f64], probe: [f64; 2]) -> Result<LcoReport> {
-        for &m in machs {
-            crate::model::piston::check_mach("mach", m)?;
-        }
-        if machs.is_empty() {
-            return Err(Error::invalid("mach", "[]", "give at least one Mach number"));
-        }
-        let model = self.linear().model();
-        let search = model.search();
+        check_machs(machs)?;
+        let search = self.linear().model().search();
         let hopf = self.onset(search.mach_min, search.mach_max)?;
+        self.lco_about(hopf, machs, probe)
+    }
+
+    /// [`NonlinearSystem::lco`] from the onset `hopf` already found by
+    /// [`NonlinearSystem::onset`] over the model's `[analysis]` Mach range
+    /// (as a study point that first needs the onset for its Mach number).
+    pub(crate) fn lco_about(&self, hopf: Hopf, machs: &[f64], probe: [f64; 2]) -> Result<LcoReport> {
+        check_machs(machs)?;
+        let model = self.linear().model();
         let buckled = hopf.is_buckled();
         let harmonics = model.config().nonlinear.harmonics.unwrap_or(DEFAULT_HARMONICS);
         if harmonics == 0 || harmonics > 41 {
