@@ -282,7 +282,12 @@ fn searched_level(model: &Model, level: &Level, check: Option<(usize, usize)>, b
 /// critical point to continue (it does not flutter, or its refinement
 /// failed), or when its continuation fails or leaves [`accepts`]. `None`
 /// (the usual path for every level) when the coarsest level cannot be
-/// built or searched: the usual path reports that error.
+/// built or searched: the usual path reports that error. In a study
+/// ([`Parts::start`]) a finer level starts instead from the nearest
+/// finished point's critical point on it, when that point's coarsest level
+/// found the same branch and Newton lands where it predicts
+/// ([`Seeds::agrees`]; crate::studies::seeds); the count of such levels is
+/// returned beside the outcomes.
 fn continued_levels(model: &Model, refinement: &Refinement, build: Build) -> Option<(Vec<LevelOutcome>, usize)> {
     let (coarsest, finer) = refinement.levels.split_first()?;
     if finer.is_empty() {
