@@ -46,8 +46,14 @@ def test_no_load_and_a_buckled_plate_name_load() -> None:
     with pytest.raises(aeroplate.ConfigError, match="`load`"):
         plate(0.3, 0.3).buckling()
     n_cr = 4 * math.pi**2 * D / 0.09
+    # Past buckling the Model builds (its large-deflection analyses run),
+    # and each linear analysis raises the refusal naming `load`.
+    past = plate(0.3, 0.3, **{"load.nx": -1.5 * n_cr})
     with pytest.raises(aeroplate.ConfigError, match="buckles at load factor"):
-        plate(0.3, 0.3, **{"load.nx": -1.5 * n_cr})
+        past.frequencies()
+    with pytest.raises(aeroplate.ConfigError, match="buckles at load factor"):
+        past.eigenvalues(2.0)
+    assert past.buckling().load_factor == pytest.approx(1 / 1.5, rel=1e-6)
 
 
 def test_prestress_enters_the_frequencies_and_the_matrices() -> None:

@@ -217,9 +217,10 @@ def test_errors_after_validation_name_the_file(tmp_path: Path) -> None:
     with pytest.raises(aeroplate.ConfigError) as e:
         changed.buckling()
     assert str(e.value).startswith(f"{case}: invalid `load`")
-    # A refusal of with_ itself names its key after the file.
+    # Past buckling the model builds, and its linear analyses name `load`
+    # after the file.
     with pytest.raises(aeroplate.ConfigError) as e:
-        m.with_(**{"load.nx": -1e9})
+        m.with_(**{"load.nx": -1e9}).frequencies()
     assert e.value.key == "load"
     assert str(e.value).startswith(f"{case}: invalid `load`")
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import csv
 import io
+import json
 import pickle
 import subprocess
 from pathlib import Path
@@ -247,3 +248,26 @@ def test_study_compute_lco_rows_of_the_cli(plate: aeroplate.Model, cli: Path, tm
     assert [float(r["lco_amplitude"]) for r in rows] == st.lco_amplitude.tolist()
     assert [float(r["lco_hopf_mach"]) for r in rows] == st.lco_hopf_mach.tolist()
     assert [r["lco_stable"] == "true" for r in rows] == st.lco_stable.tolist()
+
+
+def test_a_plate_past_buckling_circles_its_buckled_equilibrium() -> None:
+    # The narrow heated panel of the CLI's golden case `buckled_lco`: a Model
+    # of it builds (its linear analyses refuse it, naming `load`), and its
+    # limit cycles are the CLI's, digit for digit (the golden file).
+    root = Path(__file__).resolve().parents[2]
+    m = aeroplate.Model.from_toml(root / "tests" / "golden" / "narrow_heated.toml")
+    with pytest.raises(aeroplate.ConfigError, match="load"):
+        m.frequencies()
+    with pytest.raises(aeroplate.ConfigError, match="load"):
+        m.critical_mach()
+    r = m.lco([2.0, 2.3])
+    golden = json.loads((root / "tests" / "golden" / "buckled_lco.json").read_text())
+    assert r["base"] == golden["base"] == "buckled"
+    assert r["hopf_mach"] == pytest.approx(golden["hopf_mach"], rel=1e-9)
+    for i, want in enumerate(golden["points"]):
+        assert r["method"][i] == want["method"]
+        for key in ("mach", "w_min", "w_max", "amplitude"):
+            assert r[key][i] == pytest.approx(want[key], rel=1e-9, abs=1e-12), key
+    # The nonlinear response runs too: at Ma 2 it stays at the buckled rest.
+    resp = m.response(mach=2.0, duration=0.05, samples=51, nonlinear=True)
+    assert resp is not None

@@ -40,7 +40,7 @@ def test_buckling_and_frequencies_bracket_the_critical_temperature(panel: aeropl
         assert (w / w0) ** 2 >= (1.0 - t) * (1.0 - 1e-9)
     assert (w / w0) ** 2 < 0.01
     with pytest.raises(aeroplate.ConfigError, match="load"):
-        panel.with_(**{"load.delta_t": 1.001 * dt_cr})
+        panel.with_(**{"load.delta_t": 1.001 * dt_cr}).frequencies()
 
 
 def test_flutter_is_the_sweeps_crossing_and_the_study_row(panel: aeroplate.Model) -> None:

@@ -57,7 +57,7 @@ pub fn design<'py>(
         }
     }
     cfg.design = Some(spec);
-    let limits = model.system().model().limits();
+    let limits = model.model().limits();
     let m = cfg.validate().map(|m| m.with_limits(limits)).map_err(|e| model.error(py, e))?;
     let report = py.detach(move || aeroplate::studies::design::design(&m)).map_err(|e| model.error(py, e))?;
     Ok(pythonize(py, &report)?)

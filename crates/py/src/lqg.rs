@@ -21,7 +21,7 @@ use pyo3::types::PyDict;
 /// joins.
 #[pyfunction]
 pub fn lqg_design<'py>(py: Python<'py>, model: &PyModel) -> PyResult<Bound<'py, PyDict>> {
-    let sys = model.system().clone();
+    let sys = model.sys(py)?.clone();
     let Some(lqg) = sys.model().lqg().copied() else {
         let e =
             Error::invalid("control.kind", "\"static\"", "the case has no LQG controller: set control.kind = \"lqg\"");

@@ -35,9 +35,21 @@ use std::sync::Arc;
 ///
 /// A Model is immutable (``with_`` returns a changed copy), hashable,
 /// comparable (by configuration) and picklable (as its TOML text).
+///
+/// A plate heated or compressed past buckling builds into a Model too: its
+/// large-deflection analyses (``lco``, ``response(..., nonlinear=True)``,
+/// ``postbuckling``, ``regime_chart``) and ``buckling`` run, on the
+/// unloaded plate's modes with the load added as the CLI does, and each
+/// linear analysis raises ``ConfigError`` naming ``load`` (the load factor
+/// s < 1 and its mode).
 #[pyclass(frozen, module = "aeroplate", name = "Model")]
 pub struct PyModel {
-    system: Arc<AeroelasticSystem>,
+    /// The validated case.
+    model: Arc<aeroplate::Model>,
+    /// Its linear system; `Err` (the refusal naming `load`) for a plate
+    /// heated or compressed past buckling, whose linear analyses raise that
+    /// refusal while its large-deflection analyses run.
+    system: std::result::Result<Arc<AeroelasticSystem>, Error>,
     /// The file the case was read from (kept by `with_`), the context of
     /// every error of its analyses; `None` for a case built from text, a
     /// dict or the defaults.
@@ -47,8 +59,24 @@ pub struct PyModel {
 impl PyModel {
     /// Validate and assemble `cfg` with the GIL released.
     pub fn build(py: Python<'_>, cfg: Config) -> PyResult<Self> {
-        let sys = py.detach(move || assemble(cfg)).py_err(py)?;
-        Ok(PyModel { system: Arc::new(sys), origin: None })
+        let built = py.detach(move || assemble(cfg)).py_err(py)?;
+        Ok(PyModel::of(built, None))
+    }
+
+    /// A model of an assembled case ([`assemble`]) read from `origin`.
+    fn of(built: Assembled, origin: Option<Arc<str>>) -> Self {
+        PyModel { model: Arc::new(built.0), system: built.1.map(Arc::new), origin }
+    }
+
+    /// The linear system, or the refusal of a plate past buckling (naming
+    /// `load`) as a Python exception.
+    pub(crate) fn sys(&self, py: Python<'_>) -> PyResult<&Arc<AeroelasticSystem>> {
+        self.system.as_ref().map_err(|e| self.error(py, e.clone()))
+    }
+
+    /// The validated case.
+    pub fn model(&self) -> &Arc<aeroplate::Model> {
+        &self.model
     }
 
     /// A core error of this model's analyses as a Python exception, with
@@ -64,18 +92,24 @@ impl PyModel {
 
     /// The configuration this model was built from.
     pub fn config(&self) -> &Config {
-        self.system.model().config()
-    }
-
-    /// The assembled system (shared, read-only).
-    pub fn system(&self) -> &Arc<AeroelasticSystem> {
-        &self.system
+        self.model.config()
     }
 }
 
-/// Validate and assemble a configuration (no Python involved).
-pub fn assemble(cfg: Config) -> aeroplate::Result<AeroelasticSystem> {
-    cfg.validate()?.with_limits(crate::limits::current()).system()
+/// A validated case and its linear system, or the refusal of a plate past
+/// buckling (naming `load`).
+pub type Assembled = (aeroplate::Model, std::result::Result<AeroelasticSystem, Error>);
+
+/// Validate and assemble a configuration (no Python involved): a plate
+/// past buckling keeps its model, with the refusal in place of the
+/// system; any other error is returned.
+pub fn assemble(cfg: Config) -> aeroplate::Result<Assembled> {
+    let model = cfg.validate()?.with_limits(crate::limits::current());
+    match model.system() {
+        Ok(sys) => Ok((model, Ok(sys))),
+        Err(e) if e.key() == Some("load") => Ok((model, Err(e))),
+        Err(e) => Err(e),
+    }
 }
 
 /// Apply `overrides` (dotted key -> Python value) to `cfg`, in order.
@@ -123,8 +157,8 @@ impl PyModel {
         let limit = aeroplate::input::case_file::READ_LIMIT;
         std::io::Read::read_to_end(&mut std::io::Read::take(std::fs::File::open(&path)?, limit), &mut bytes)?;
         let cfg = aeroplate::input::case_file::case_config(bytes).map_err(|e| to_py_err(py, e, Some(&shown)))?;
-        let sys = py.detach(move || assemble(cfg)).map_err(|e| to_py_err(py, e, Some(&shown)))?;
-        Ok(PyModel { system: Arc::new(sys), origin: Some(shown.into()) })
+        let built = py.detach(move || assemble(cfg)).map_err(|e| to_py_err(py, e, Some(&shown)))?;
+        Ok(PyModel::of(built, Some(shown.into())))
     }
 
     /// Parse a case from TOML text (the contents of a case file).
@@ -169,8 +203,8 @@ impl PyModel {
         // The context of this model's errors stays its file (the overrides
         // are the caller's own code, and every refusal names its key).
         let cfg = apply_overrides(self.config(), &all).map_err(|e| self.error(py, e))?;
-        let sys = py.detach(move || assemble(cfg)).map_err(|e| self.error(py, e))?;
-        Ok(PyModel { system: Arc::new(sys), origin: self.origin.clone() })
+        let built = py.detach(move || assemble(cfg)).map_err(|e| self.error(py, e))?;
+        Ok(PyModel::of(built, self.origin.clone()))
     }
 
     /// The case as TOML text (``Model.from_toml_str`` reads it back).
@@ -188,8 +222,8 @@ impl PyModel {
     /// Number of generalised coordinates of the aeroelastic analyses (the
     /// retained structural modes).
     #[getter]
-    fn dof(&self) -> usize {
-        self.system.dof()
+    fn dof(&self, py: Python<'_>) -> PyResult<usize> {
+        Ok(self.sys(py)?.dof())
     }
 
     /// The basis the model is assembled on, ``"sine"`` or ``"spline"``:
@@ -197,14 +231,14 @@ impl PyModel {
     /// the spline basis for a case with a patch.
     #[getter]
     fn basis(&self) -> &'static str {
-        self.system.model().discretization().name()
+        self.model.discretization().name()
     }
 
     /// The basis' size along x and y: the sine basis' half-waves (x, y),
     /// the spline basis' functions per direction.
     #[getter]
     fn modes(&self) -> (usize, usize) {
-        self.system.model().discretization().size()
+        self.model.discretization().size()
     }
 
     /// Remarks on how far the discretization represents the structure
@@ -212,12 +246,12 @@ impl PyModel {
     /// D16, D26): the ``notes`` of ``aeroplate flutter --format json``.
     #[getter]
     fn notes(&self) -> Vec<String> {
-        self.system.model().notes()
+        self.model.notes()
     }
 
     /// The structure's natural modes (plate + patch; no flow, no control).
-    fn frequencies(&self) -> PyNaturalModes {
-        PyNaturalModes(self.system.natural_modes())
+    fn frequencies(&self, py: Python<'_>) -> PyResult<PyNaturalModes> {
+        Ok(PyNaturalModes(self.sys(py)?.natural_modes()))
     }
 
     /// The estimated error of each natural frequency, from the
@@ -233,7 +267,7 @@ impl PyModel {
     /// model's basis, and ``omega`` is that basis' frequencies). The CLI's
     /// ``frequencies`` reports the same.
     fn frequencies_converged<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
-        let sys = (*self.system).clone();
+        let sys = (**self.sys(py)?).clone();
         let (sys, conv) = py
             .detach(move || aeroplate::studies::frequency_convergence::frequencies_to_target_from(sys))
             .map_err(|e| self.error(py, e))?;
@@ -254,13 +288,11 @@ impl PyModel {
     /// the smallest load factor s > 0 at which K_elastic + s Kg is singular,
     /// as a ``Buckling`` (``load_factor``, ``mode``, ``critical``, ``modes``,
     /// ``residual``; ``to_dict()`` has the keys of ``aeroplate buckling
-    /// --json``). No compressive load: ``ConfigError`` naming ``load``. (A
-    /// case past buckling, s < 1, cannot be built into a Model: its
-    /// construction raises ``ConfigError`` naming ``load`` with s and the
-    /// mode.)
+    /// --json``). No compressive load: ``ConfigError`` naming ``load``. A
+    /// case past buckling (s < 1) reports its s here too.
     fn buckling(&self, py: Python<'_>) -> PyResult<PyBuckling> {
-        let sys = Arc::clone(&self.system);
-        let b = py.detach(move || sys.model().buckling()).map_err(|e| self.error(py, e))?;
+        let model = Arc::clone(&self.model);
+        let b = py.detach(move || model.buckling()).map_err(|e| self.error(py, e))?;
         Ok(PyBuckling(b))
     }
 
@@ -268,7 +300,7 @@ impl PyModel {
     /// aeroelastic system at ``mach``, sorted by imaginary part then real
     /// part. Re(lambda) > 0 is flutter.
     fn eigenvalues<'py>(&self, py: Python<'py>, mach: f64) -> PyResult<Bound<'py, PyArray1<Complex64>>> {
-        let sys = Arc::clone(&self.system);
+        let sys = Arc::clone(self.sys(py)?);
         let v = py.detach(move || sys.eigenvalues(mach)).map_err(|e| self.error(py, e))?;
         Ok(vec_c64(py, &v))
     }
@@ -280,7 +312,7 @@ impl PyModel {
     /// Every Mach number must be finite and > 1 (piston theory), else
     /// ``ConfigError``.
     fn sweep(&self, py: Python<'_>, machs: Vec<f64>) -> PyResult<PySweep> {
-        let sys = Arc::clone(&self.system);
+        let sys = Arc::clone(self.sys(py)?);
         let s = py.detach(move || sys.sweep(&machs)).map_err(|e| self.error(py, e))?;
         Ok(PySweep::from_core(s))
     }
@@ -300,12 +332,12 @@ impl PyModel {
     fn critical_mach(&self, py: Python<'_>, convergence: bool, sensitivities: bool) -> PyResult<PyFlutterResult> {
         use aeroplate::studies::convergence::{critical_mach_to_target, critical_mach_to_target_with_sensitivities};
         if convergence {
-            let sys = Arc::clone(&self.system);
+            let sys = Arc::clone(self.sys(py)?);
             let run = if sensitivities { critical_mach_to_target_with_sensitivities } else { critical_mach_to_target };
             let (r, c) = py.detach(move || run(sys.model())).map_err(|e| self.error(py, e))?;
             return Ok(PyFlutterResult { r, conv: Some(c) });
         }
-        let sys = Arc::clone(&self.system);
+        let sys = Arc::clone(self.sys(py)?);
         let r = py
             .detach(move || {
                 let r = sys.critical_mach()?;
@@ -324,7 +356,7 @@ impl PyModel {
     /// until the estimated relative error meets it): what the CLI's
     /// ``flutter`` reports.
     fn critical_mach_converged(&self, py: Python<'_>) -> PyResult<PyConvergence> {
-        let sys = Arc::clone(&self.system);
+        let sys = Arc::clone(self.sys(py)?);
         let (r, c) = py
             .detach(move || aeroplate::studies::convergence::critical_mach_to_target(sys.model()))
             .map_err(|e| self.error(py, e))?;
@@ -412,10 +444,11 @@ impl PyModel {
         let spec =
             spec_of(py, mach.unwrap_or(0.0), duration, samples, probes, initial, load, aerodynamics, coordinates)?;
         choice.check(&spec).py_err(py)?;
-        let sys = Arc::clone(&self.system);
         if nonlinear {
+            // Past buckling (no linear system) on the unloaded plate's modes, as the CLI.
+            let (model, sys) = (Arc::clone(&self.model), self.system.clone());
             // The probe is checked before any work, named as the argument `probes`.
-            let probe = sys.model().probe_or_default(spec.probes.first().copied()).map_err(|e| match e {
+            let probe = model.probe_or_default(spec.probes.first().copied()).map_err(|e| match e {
                 Error::InvalidParameter { key, value, reason } if key == "probe" => {
                     to_py_err(py, Error::InvalidParameter { key: "probes".into(), value, reason }, self.origin())
                 }
@@ -424,15 +457,22 @@ impl PyModel {
             let r = py
                 .detach(move || {
                     let mach = match choice {
-                        MachChoice::Ratio(r) => sys.mach_at_ratio(r)?,
+                        MachChoice::Ratio(r) => sys.clone()?.mach_at_ratio(r)?,
                         MachChoice::Absolute(m) => m,
                         MachChoice::InVacuo => 0.0,
                     };
-                    NonlinearSystem::from_linear(&sys)?.response(mach, &spec.initial, duration, samples, probe)
+                    NonlinearSystem::from_system_or_unloaded(sys.map(|s| (*s).clone()), &model)?.response(
+                        mach,
+                        &spec.initial,
+                        duration,
+                        samples,
+                        probe,
+                    )
                 })
                 .map_err(|e| self.error(py, e))?;
             return Ok(crate::nonlinear::response(py, &r)?.into_any());
         }
+        let sys = Arc::clone(self.sys(py)?);
         let mut runs = py
             .detach(move || aeroplate::analysis::series::response_series(&[(String::new(), &*sys)], &[choice], &spec))
             .map_err(|e| self.error(py, e))?;
@@ -469,11 +509,12 @@ impl PyModel {
     /// ``mach`` or ``probe``.
     #[pyo3(signature = (machs, probe=None))]
     fn lco<'py>(&self, py: Python<'py>, machs: Vec<f64>, probe: Option<(f64, f64)>) -> PyResult<Bound<'py, PyDict>> {
-        let sys = Arc::clone(&self.system);
+        // Past buckling (no linear system) on the unloaded plate's modes, as the CLI.
+        let (model, sys) = (Arc::clone(&self.model), self.system.clone());
         let report = py
             .detach(move || {
-                let probe = sys.model().probe_or_default(probe.map(|(x, y)| [x, y]))?;
-                NonlinearSystem::from_linear(&sys)?.lco(&machs, probe)
+                let probe = model.probe_or_default(probe.map(|(x, y)| [x, y]))?;
+                NonlinearSystem::from_system_or_unloaded(sys.map(|s| (*s).clone()), &model)?.lco(&machs, probe)
             })
             .map_err(|e| self.error(py, e))?;
         crate::nonlinear::report(py, &report)
@@ -500,10 +541,10 @@ impl PyModel {
     /// raises ``ConfigError`` naming ``key``; a value that is not finite, or
     /// none, names the load key.
     fn postbuckling<'py>(&self, py: Python<'py>, key: &str, values: Vec<f64>) -> PyResult<Bound<'py, PyDict>> {
-        let sys = Arc::clone(&self.system);
+        let model = Arc::clone(&self.model);
         let key_text = key.to_string();
         let report = py
-            .detach(move || sys.model().postbuckling(&key_text, &values))
+            .detach(move || model.postbuckling(&key_text, &values))
             // The core names the varied key `vary` (the CLI's flag): here it is the argument `key`.
             .map_err(|e| self.error(py, e.renamed("vary", "key")))?;
         crate::nonlinear::postbuckling(py, &report)
@@ -533,10 +574,10 @@ impl PyModel {
         values: Vec<f64>,
         machs: Vec<f64>,
     ) -> PyResult<Bound<'py, PyDict>> {
-        let sys = Arc::clone(&self.system);
+        let model = Arc::clone(&self.model);
         let key_text = key.to_string();
         let chart = py
-            .detach(move || sys.model().regime_chart(&key_text, &values, &machs))
+            .detach(move || model.regime_chart(&key_text, &values, &machs))
             // The core names the varied key `vary` (the CLI's flag): here it is the argument `key`.
             .map_err(|e| self.error(py, e.renamed("vary", "key")))?;
         crate::nonlinear::chart(py, &chart)
@@ -545,7 +586,7 @@ impl PyModel {
     /// The Mach number ``ratio`` x Ma_c, with Ma_c from ``critical_mach()``
     /// (e.g. 0.99 for just below the computed flutter point).
     fn mach_at_ratio(&self, py: Python<'_>, ratio: f64) -> PyResult<f64> {
-        let sys = Arc::clone(&self.system);
+        let sys = Arc::clone(self.sys(py)?);
         py.detach(move || sys.mach_at_ratio(ratio)).map_err(|e| self.error(py, e))
     }
 
@@ -564,10 +605,10 @@ impl PyModel {
     ///   each; ``F`` the uniform-pressure load vector;
     /// - ``zeta``, ``mu``: the piston-theory coefficients (floats).
     fn matrices<'py>(&self, py: Python<'py>, mach: f64) -> PyResult<Bound<'py, PyDict>> {
-        let sys = Arc::clone(&self.system);
+        let sys = Arc::clone(self.sys(py)?);
         let (m, c, k) = py.detach(move || sys.matrices(mach)).map_err(|e| self.error(py, e))?;
-        let s = self.system.assembled();
-        let p = self.system.piston(mach);
+        let s = self.sys(py)?.assembled();
+        let p = self.sys(py)?.piston(mach);
         let d = PyDict::new(py);
         d.set_item("M", mat(py, &m))?;
         d.set_item("C", mat(py, &c))?;
@@ -596,15 +637,15 @@ impl PyModel {
     /// The labels of the discretization's coordinates, in the order of the
     /// rows of ``matrices()``: the (p, q) half-wave numbers of the sine
     /// basis, the (i, j) function indices (1-based) of the spline basis.
-    fn labels(&self) -> Vec<(usize, usize)> {
-        self.system.assembled().labels.clone()
+    fn labels(&self, py: Python<'_>) -> PyResult<Vec<(usize, usize)>> {
+        Ok(self.sys(py)?.assembled().labels.clone())
     }
 
     fn __repr__(&self) -> String {
         let c = self.config();
         let patch = if c.patch.is_some() { "patch" } else { "no patch" };
         let gains = c.control.as_ref().map(|k| format!(", kd={}, ka={}", k.kd, k.ka)).unwrap_or_default();
-        let model = self.system.model();
+        let model = &self.model;
         let retained = model.retained().map(|r| format!(" -> {r}")).unwrap_or_default();
         let d = model.discretization();
         let (x, y) = d.size();

@@ -92,7 +92,7 @@ pub fn study(
     convergence: bool,
 ) -> PyResult<PyStudyResult> {
     let m = model.get();
-    let base = m.system().model().clone();
+    let base = (**m.model()).clone();
     let case = Some(m.config().to_toml_string().py_err(py)?);
     let grid_given = grid.cast::<PyDict>().is_ok();
     let what = compute.parse::<Compute>().py_err(py)?;
