@@ -3,7 +3,8 @@ when the GPL properties are uncertain.
 
 The GPL's Young's modulus, aspect (length, width, thickness) and weight
 fraction are drawn at random around the paper's Section 4.3 values; each
-draw is one ``Model.with_`` of the base model, solved on a worker. Models
+draw is one point of an ``aeroplate.study`` of the base model (a list of
+points), a chunk of draws per task on a worker. Models
 pickle as their TOML text, so the same code runs on a ``LocalCluster`` (as
 here and in the tests) or on a real cluster (pass its scheduler address).
 
@@ -11,8 +12,8 @@ here and in the tests) or on a real cluster (pass its scheduler address).
     python examples/monte_carlo_dask.py --scheduler tcp://host:8786 --samples 5000
     python examples/monte_carlo_dask.py --plot mc.png          # needs matplotlib
 
-Each worker process runs one solve at a time per thread; the solves release
-the GIL, so ``--threads`` > 1 per worker uses more cores too.
+Each worker process runs one study at a time per thread; the studies release
+the GIL and run ``--threads`` points at once.
 """
 
 from __future__ import annotations
@@ -89,9 +90,11 @@ def run(
     workers: int = 2,
     threads: int = 1,
     seed: int = 0,
+    chunk: int = 16,
 ) -> Summary:
     """Solve ``n`` draws on ``client`` (a ``distributed.Client``), or on a
-    ``LocalCluster`` of ``workers`` processes started (and closed) here."""
+    ``LocalCluster`` of ``workers`` processes started (and closed) here, in
+    tasks of ``chunk`` draws each."""
     from distributed import Client, LocalCluster
 
     draws = draw(n, seed)
@@ -100,15 +103,20 @@ def run(
             n_workers=workers, threads_per_worker=threads, processes=True, dashboard_address=None
         ) as cluster:
             with Client(cluster) as c:
-                return run(model, n, client=c, seed=seed)
+                return run(model, n, client=c, threads=threads, seed=seed, chunk=chunk)
     # Ship the model once; every task refers to it. The tasks are the
     # package's own methods (Model.with_, then critical_mach), so the workers
     # need aeroplate installed but not this file.
     shared = client.scatter(model, broadcast=True)
-    variants = client.map(aeroplate.Model.with_, [shared] * n, draws, pure=False)
-    results = client.map(operator.methodcaller("critical_mach"), variants, pure=False)
-    flutter: list[aeroplate.FlutterResult] = client.gather(results)
-    return summarise([r.critical_mach for r in flutter])
+    # Each task is a study of `chunk` draws (aeroplate.study over a list of
+    # points): its points share what they can and start from their nearest
+    # finished neighbour in the drawn values, as the CLI's studies do.
+    chunks = [draws[i : i + chunk] for i in range(0, n, chunk)]
+    studies = client.map(aeroplate.study, [shared] * len(chunks), chunks, threads=threads, pure=False)
+    arrays = client.map(operator.attrgetter("critical_mach"), studies, pure=False)
+    ma: list[np.ndarray] = client.gather(arrays)
+    values = [float(v) for a in ma for v in a]
+    return summarise([None if math.isnan(v) else v for v in values])
 
 
 def main(argv: Optional[list[str]] = None) -> Summary:

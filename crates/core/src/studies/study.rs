@@ -452,11 +452,31 @@ impl Study {
 
     /// Where point `index` lies in the study, for finding its nearest
     /// finished neighbour: each axis' value index over the axis' last
-    /// index (0 for an axis of one value), or, for a list of points, its
-    /// position in the list.
+    /// index (0 for an axis of one value); for a list of points (Monte
+    /// Carlo draws), each numeric override over the span of that key's
+    /// values in the list (0 for a text value), or the list position when
+    /// the point has no numeric override.
     pub fn position_of(&self, index: usize) -> Vec<f64> {
-        if self.points.is_some() {
-            return vec![index as f64];
+        if let Some(points) = &self.points {
+            let number = |v: &toml::Value| v.as_float().or_else(|| v.as_integer().map(|i| i as f64));
+            let Some(point) = points.get(index) else { return vec![index as f64] };
+            if !point.iter().any(|(_, v)| number(v).is_some()) {
+                return vec![index as f64];
+            }
+            return point
+                .iter()
+                .map(|(key, v)| {
+                    let Some(x) = number(v) else { return 0.0 };
+                    let values =
+                        points.iter().flat_map(|p| p.iter().filter(|(k, _)| k == key).filter_map(|(_, v)| number(v)));
+                    let (lo, hi) = values.fold((x, x), |(lo, hi), y| (lo.min(y), hi.max(y)));
+                    if hi > lo {
+                        (x - lo) / (hi - lo)
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
         }
         let mut rest = index;
         let mut out = vec![0.0; self.axes.len()];
@@ -580,6 +600,30 @@ mod tests {
         c.modes.y = Some(2);
         c.modes.retained = None;
         c
+    }
+
+    #[test]
+    fn a_points_position_is_its_grid_index_or_its_scaled_draw() {
+        let m = small().validate().unwrap();
+        let axes = vec![Axis::parse("control.kd=0,1,2").unwrap(), Axis::parse("control.ka=0,1").unwrap()];
+        let grid = Study::new(&m, axes, Compute::Frequencies, Some(1)).unwrap();
+        // Index 3: kd's second value of three, ka's second of two.
+        assert_eq!(grid.position_of(3), vec![0.5, 1.0]);
+        assert_eq!(grid.position_of(0), vec![0.0, 0.0]);
+        let pt =
+            |kv: &[(&str, f64)]| kv.iter().map(|(k, v)| (k.to_string(), toml::Value::Float(*v))).collect::<Vec<_>>();
+        let draws = vec![
+            pt(&[("control.kd", 0.0), ("control.ka", 0.2)]),
+            pt(&[("control.kd", 10.0), ("control.ka", 0.1)]),
+            pt(&[("control.kd", 5.0), ("control.ka", 0.3)]),
+        ];
+        let list = Study::from_points(&m, draws, Compute::Frequencies, Some(1)).unwrap();
+        let p = list.position_of(2);
+        assert!((p[0] - 0.5).abs() < 1e-15 && (p[1] - 1.0).abs() < 1e-15, "{p:?}");
+        assert_eq!(list.position_of(1), vec![1.0, 0.0]);
+        // No numeric override: the list position.
+        let plain = Study::from_points(&m, vec![Vec::new(), Vec::new()], Compute::Frequencies, Some(1)).unwrap();
+        assert_eq!(plain.position_of(1), vec![1.0]);
     }
 
     #[test]
