@@ -220,9 +220,9 @@ impl Pencil {
     /// by the change its study point's coarsest level saw) and the seed's
     /// mode: Newton as in [`Pencil::continue_from`], with no inverse
     /// iterations, from a start that is usually within 1e-7 of the point
-    /// (2e-7 to 3e-7 on the built-in case's kd steps of 15000, against
-    /// 5e-5 to 7e-5 from the coarsest level), so that the chord steps after
-    /// its one LU reach the rounding sooner. `None` as for
+    /// (3e-8 to 4e-8, the first Newton step, on the built-in case's kd
+    /// steps of 15000, against 5e-5 to 7e-5 from the coarsest level), so
+    /// that the chord steps after its one LU reach the rounding sooner. `None` as for
     /// [`refine_critical_point`], and for a seed of another size.
     pub fn continue_from_seed(&mut self, seed: &Seed, mach0: f64, omega0: f64) -> Option<(CriticalPoint, Seed)> {
         if seed.mode.len() != self.s.dof() || !(mach0 > 1.0 && omega0.is_finite() && omega0 > 0.0) {

@@ -7,9 +7,10 @@
 //! that critical point to each finer level by Newton on the whole-space
 //! equations T(i omega, Ma) r = 0 (`crate::analysis::refine`), at one LU
 //! of T per level. A neighbouring point's level has almost the same
-//! critical point, mode and T: Newton started there, on that point's own
-//! LU (chord steps with the new point's residual), needs no LU of its own
-//! while the steps contract. Every point still searches its coarsest level
+//! critical point and mode: Newton started there (the neighbour's point
+//! moved by the change of the coarsest level's, and its mode) needs no
+//! inverse iterations and starts about 4e-8 from the point instead of
+//! 5e-5; it still makes its one LU. Every point still searches its coarsest level
 //! itself, so the guarantee of the first crossing (no lower instability)
 //! is the point's own; a neighbour is taken only when that coarsest level
 //! found the same branch (status and coalescing modes), and its outcome
@@ -51,8 +52,8 @@ impl Branch {
 #[derive(Debug, Clone)]
 struct Kept {
     discretization: Arc<dyn Discretization>,
-    /// The point's position in the study (each axis' index over its
-    /// length, or the list position).
+    /// The point's position in the study
+    /// ([`crate::studies::study::Study::position_of`]).
     position: Vec<f64>,
     branch: Branch,
     /// The point's coarsest level's critical point (Ma, omega).
@@ -61,8 +62,8 @@ struct Kept {
 }
 
 /// The levels kept of a study's finished points: at most
-/// [`SEEDS_PER_LEVEL`] per discretization (the most recent), since each
-/// holds an LU of T.
+/// [`SEEDS_PER_LEVEL`] per discretization (the most recent; each holds a
+/// mode, one complex vector of the level's size).
 #[derive(Debug, Default)]
 pub struct Seeds {
     list: Mutex<Vec<Kept>>,
