@@ -195,7 +195,7 @@ impl Pencil {
     /// [`Pencil::continue_from`], with the [`Seed`] a neighbouring point
     /// continues from.
     pub fn continue_from_keeping(&mut self, mach0: f64, omega0: f64) -> Option<(CriticalPoint, Seed)> {
-        if !(mach0 > 1.0 && omega0.is_finite() && omega0 > 0.0) {
+        if !is_start(mach0, omega0) {
             return None;
         }
         let n = self.s.dof();
@@ -225,11 +225,17 @@ impl Pencil {
     /// that the chord steps after its one LU reach the rounding sooner. `None` as for
     /// [`refine_critical_point`], and for a seed of another size.
     pub fn continue_from_seed(&mut self, seed: &Seed, mach0: f64, omega0: f64) -> Option<(CriticalPoint, Seed)> {
-        if seed.mode.len() != self.s.dof() || !(mach0 > 1.0 && omega0.is_finite() && omega0 > 0.0) {
+        if seed.mode.len() != self.s.dof() || !is_start(mach0, omega0) {
             return None;
         }
         newton(self, mach0, omega0, seed.mode.to_vec(), None).map(Converged::seed)
     }
+}
+
+/// Whether (`mach0`, `omega0`) can start Newton: supersonic, and a
+/// finite positive flutter frequency.
+fn is_start(mach0: f64, omega0: f64) -> bool {
+    mach0 > 1.0 && omega0.is_finite() && omega0 > 0.0
 }
 
 /// A level's critical point kept for a neighbouring study point to
