@@ -27,7 +27,7 @@ use crate::studies::seeds::{Branch, Seeds, Start};
 use crate::system::aeroelastic::AeroelasticSystem;
 use crate::system::shared::{cell_of, Cells, SharedStructure, StructureKey};
 use std::collections::HashMap;
-use std::sync::{Arc, Mutex, PoisonError};
+use std::sync::{Arc, Mutex, OnceLock, PoisonError};
 
 /// Whether the dotted config key `key` may enter the structure (the
 /// matrices, the buckling check or the structural modes). `false` only for
@@ -329,13 +329,30 @@ impl Parts for StructureCache {
 
 /// One study point's view of its group's cache: the cache's systems,
 /// matrices and pencils, and the finished points' levels nearest the
-/// point's `position` to continue from ([`Seeds`]).
-#[derive(Debug)]
+/// point's position to continue from ([`Seeds`]). The position
+/// ([`crate::studies::study::Study::position_of`]) is found only when a
+/// level asks for a neighbour (a list study scans its points for it).
 pub struct AtPoint<'a> {
-    /// The group's cache.
-    pub cache: &'a StructureCache,
-    /// The point's position in its study ([`crate::studies::study::Study::position_of`]).
-    pub position: Vec<f64>,
+    cache: &'a StructureCache,
+    locate: &'a (dyn Fn() -> Vec<f64> + Sync),
+    position: OnceLock<Vec<f64>>,
+}
+
+impl<'a> AtPoint<'a> {
+    /// The point of `cache`'s group whose position `locate` gives.
+    pub fn new(cache: &'a StructureCache, locate: &'a (dyn Fn() -> Vec<f64> + Sync)) -> Self {
+        AtPoint { cache, locate, position: OnceLock::new() }
+    }
+
+    fn position(&self) -> &[f64] {
+        self.position.get_or_init(|| (self.locate)())
+    }
+}
+
+impl std::fmt::Debug for AtPoint<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("AtPoint").field("cache", &self.cache).field("position", &self.position.get()).finish()
+    }
 }
 
 impl Parts for AtPoint<'_> {
@@ -349,10 +366,10 @@ impl Parts for AtPoint<'_> {
         Parts::pencil(self.cache, model, mats)
     }
     fn start(&self, level: &Level, branch: Branch, mach0: f64, omega0: f64) -> Option<Start> {
-        self.cache.analyses.seeds.start(level.discretization.as_ref(), &self.position, branch, mach0, omega0)
+        self.cache.analyses.seeds.start(level.discretization.as_ref(), self.position(), branch, mach0, omega0)
     }
     fn keep(&self, level: &Level, branch: Branch, coarsest: (f64, f64), seed: Seed) {
-        self.cache.analyses.seeds.keep(level.discretization.clone(), self.position.clone(), branch, coarsest, seed);
+        self.cache.analyses.seeds.keep(level.discretization.clone(), self.position().to_vec(), branch, coarsest, seed);
     }
 }
 

@@ -447,7 +447,8 @@ impl Study {
     /// Compute point `index` with its systems from `cache` (shared with the
     /// other points of its group).
     pub fn point_in(&self, index: usize, cache: &StructureCache) -> StudyPoint {
-        self.point_with(index, &AtPoint { cache, position: self.position_of(index) })
+        let locate = || self.position_of(index);
+        self.point_with(index, &AtPoint::new(cache, &locate))
     }
 
     /// Where point `index` lies in the study, for finding its nearest
