@@ -457,11 +457,11 @@ impl PyModel {
             let r = py
                 .detach(move || {
                     let mach = match choice {
-                        MachChoice::Ratio(r) => sys.clone()?.mach_at_ratio(r)?,
+                        MachChoice::Ratio(r) => sys.as_deref().map_err(Error::clone)?.mach_at_ratio(r)?,
                         MachChoice::Absolute(m) => m,
                         MachChoice::InVacuo => 0.0,
                     };
-                    NonlinearSystem::from_system_or_unloaded(sys.map(|s| (*s).clone()), &model)?.response(
+                    NonlinearSystem::from_system_or_unloaded(sys.as_deref(), &model)?.response(
                         mach,
                         &spec.initial,
                         duration,
@@ -514,7 +514,7 @@ impl PyModel {
         let report = py
             .detach(move || {
                 let probe = model.probe_or_default(probe.map(|(x, y)| [x, y]))?;
-                NonlinearSystem::from_system_or_unloaded(sys.map(|s| (*s).clone()), &model)?.lco(&machs, probe)
+                NonlinearSystem::from_system_or_unloaded(sys.as_deref(), &model)?.lco(&machs, probe)
             })
             .map_err(|e| self.error(py, e))?;
         crate::nonlinear::report(py, &report)

@@ -513,7 +513,7 @@ impl Study {
                 // The reduced model on the point's own (possibly shared)
                 // system; past buckling, where the linear system is refused
                 // naming `load`, on the unloaded plate's modes.
-                let nl = NonlinearSystem::from_system_or_unloaded(build.system(&model), &model)?;
+                let nl = NonlinearSystem::from_system_or_unloaded(build.system(&model).as_ref(), &model)?;
                 let lco = Some(lco_summary(&model, &nl)?);
                 return Ok(PointResult { flutter: None, frequencies: None, mach_min, convergence: None, lco });
             }

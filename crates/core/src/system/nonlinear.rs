@@ -190,18 +190,23 @@ impl NonlinearSystem {
     /// whole load's stiffness Phi^T (K(load) - K(0)) Phi added, which holds
     /// past buckling (as [`Self::load_stiffness`] does for one key).
     pub fn for_case(model: &Model) -> Result<Self> {
-        Self::from_system_or_unloaded(AeroelasticSystem::new(model), model)
+        Self::from_system_or_unloaded(AeroelasticSystem::new(model).as_ref(), model)
     }
 
     /// [`Self::for_case`] from the outcome of building `model`'s linear
     /// system (a study's possibly shared one): the reduced model on it, or,
     /// where it was refused as buckled (naming `load`), on the unloaded
-    /// plate's modes; any other error as it is.
-    pub fn from_system_or_unloaded(system: Result<AeroelasticSystem>, model: &Model) -> Result<Self> {
+    /// plate's modes; any other error as it is. The outcome is borrowed,
+    /// so a caller that keeps its system (a study's cache, a Python
+    /// `Model`) does not copy it.
+    pub fn from_system_or_unloaded(
+        system: std::result::Result<&AeroelasticSystem, &Error>,
+        model: &Model,
+    ) -> Result<Self> {
         match system {
-            Ok(sys) => Self::from_linear(&sys),
+            Ok(sys) => Self::from_linear(sys),
             Err(Error::InvalidParameter { key, .. }) if key == "load" => Self::on_unloaded_modes(model),
-            Err(e) => Err(e),
+            Err(e) => Err(e.clone()),
         }
     }
 
