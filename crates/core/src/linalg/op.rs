@@ -411,7 +411,7 @@ enum ComplexLu {
 /// analysis when dropped.
 struct SparseLu {
     analysis: Arc<Analysis>,
-    numeric: Option<NumericLu<usize, c64>>,
+    numeric: NumericLu<usize, c64>,
 }
 
 impl SparseLu {
@@ -427,17 +427,16 @@ impl SparseLu {
             .symbolic
             .factorize_numeric_lu(&mut numeric, t.as_ref(), par, MemStack::new(&mut mem), Default::default())
             .ok()?;
-        Some(SparseLu { analysis, numeric: Some(numeric) })
+        Some(SparseLu { analysis, numeric })
     }
 
     /// T^-1 b (`adjoint` false) or T^-H b (true).
     fn solve(&self, b: &Mat<c64>, adjoint: bool) -> Mat<c64> {
         let mut x = b.clone();
-        let Some(numeric) = &self.numeric else { return x };
         let par = faer::get_global_parallelism();
         let req = self.analysis.symbolic.solve_in_place_scratch::<c64>(x.ncols(), par);
         let mut mem = MemBuffer::new(req);
-        let lu = LuRef::new_unchecked(&self.analysis.symbolic, numeric);
+        let lu = LuRef::new_unchecked(&self.analysis.symbolic, &self.numeric);
         if adjoint {
             lu.solve_transpose_in_place_with_conj(Conj::Yes, x.as_mut(), par, MemStack::new(&mut mem));
         } else {
@@ -449,9 +448,8 @@ impl SparseLu {
 
 impl Drop for SparseLu {
     fn drop(&mut self) {
-        if let Some(n) = self.numeric.take() {
-            *self.analysis.spare.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = Some(n);
-        }
+        let numeric = std::mem::take(&mut self.numeric);
+        *self.analysis.spare.lock().unwrap_or_else(std::sync::PoisonError::into_inner) = Some(numeric);
     }
 }
 
